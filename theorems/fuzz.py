@@ -5,6 +5,11 @@
 tolerance"), steers the search with ``hypothesis.target`` toward the smallest slack (the margin
 divided by the size of the two sides), and on a certified failure lets hypothesis shrink it to a
 small witness.  Cases outside the hypotheses of the relation are discarded and counted.
+
+Generation is reproducible: a claim's cases depend on the run's seed and the claim alone, not on
+the other claims or modules loaded in the process (hypothesis's pool of constants mined from local
+modules is emptied, see :func:`oracles.check.reproducible_generation`), so ``ltf verify --claim ID``
+meets the same cases as the full run.
 """
 
 from __future__ import annotations
@@ -17,6 +22,8 @@ from typing import Any
 from hypothesis import HealthCheck, Phase, given, seed, settings, target
 from hypothesis import strategies as st
 from hypothesis.errors import Flaky
+
+from oracles.check import reproducible_generation
 
 from .claims import Relation
 from .evidence import Evidence, Witness
@@ -125,7 +132,8 @@ def fuzz(
 
     found: Mapping[str, Any] | None = None
     try:
-        run()
+        with reproducible_generation():  # a claim's cases depend on its seed, not on what else ran
+            run()
     except _Found as exc:
         found = exc.inputs
     except Flaky:  # the final replay "passed" because the shrink budget was spent
