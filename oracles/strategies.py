@@ -47,6 +47,13 @@ Parameters at the edges of the theorems (each confirmed by the project's exact f
 * :func:`cases` -- a whole :class:`oracles.cases.Case` for an algorithm (what :func:`oracles.check`
   fuzzes), with labels naming the kinds drawn.
 * :func:`scenario_problems` -- the thesis's scenarios of ``estimators.systems`` (when available).
+
+Exact inputs
+------------
+``oracles.strategies.exact`` (the module :mod:`oracles.exact_strategies`) draws
+:class:`fractions.Fraction` inputs for decisions in exact or ball arithmetic: intervals reaching
+both ends, positive values over many decades, regressor rows, symmetric matrices with a chosen
+spectrum.
 """
 
 from __future__ import annotations
@@ -57,7 +64,10 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
+from . import exact_strategies as exact
+
 __all__ = [
+    "exact",
     "pd_matrices",
     "condition_numbers",
     "orthogonal_matrices",

@@ -12,8 +12,8 @@ import pytest
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles import exact_strategies as S
 from theorems import checks
-from theorems import strategies as S
 from theorems.claims import ClaimError, Registry, claim
 from theorems.engine import run_claims
 from theorems.evidence import Evidence, claim_verdict

@@ -38,9 +38,8 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
+from oracles import exact_strategies as S
 from oracles import strategies as OS
-
-from . import strategies as S
 
 __all__ = [
     "REGRESSOR_KINDS",

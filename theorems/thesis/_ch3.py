@@ -14,7 +14,7 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 
 R = sp.Rational
 alpha, gamma, beta, delta = sp.symbols("alpha gamma beta delta", real=True)

@@ -8,7 +8,7 @@ from typing import Any
 import sympy as sp
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 from theorems.checks import rel, statement_claim
 from theorems.symbolic import Statement
 

@@ -15,7 +15,7 @@ from typing import Any
 import sympy as sp
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 from theorems.checks import prove_and_fuzz, rel, statement_claim
 from theorems.claims import Measure, Relation, claim
 from theorems.fuzz import fuzz

@@ -540,7 +540,7 @@ S330 = Statement(
 def _p_strategy():
     from hypothesis import strategies as st
 
-    from theorems import strategies as S
+    from oracles import exact_strategies as S
 
     return st.tuples(mrls_params(with_alpha=True), S.interval(-10, 10), S.interval(-10, 10)).map(
         lambda t: {**t[0], "p": t[1], "G": t[2]}
@@ -728,7 +728,7 @@ statement_claim(
 def _mu_strategy():
     from hypothesis import strategies as st
 
-    from theorems import strategies as S
+    from oracles import exact_strategies as S
 
     return st.tuples(mrls_params(with_alpha=True), S.unit(closed=True)).map(lambda t: {**t[0], "mu_t": t[1]})
 

@@ -7,7 +7,7 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 from theorems.claims import Measure, Relation, claim
 from theorems.fuzz import check_given, fuzz
 

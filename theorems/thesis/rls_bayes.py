@@ -16,8 +16,8 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles import exact_strategies as S
 from theorems import sequences as SQ
-from theorems import strategies as S
 from theorems.claims import Measure, Relation
 from theorems.fuzz import fuzz
 from theorems.limits import exact_value

@@ -19,7 +19,7 @@ import numpy as np
 import sympy as sp
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 from theorems.claims import Measure, Relation
 from theorems.fuzz import fuzz
 from theorems.limits import limit_relation, prove_limit

@@ -22,7 +22,7 @@ import numpy as np
 import sympy as sp
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 from theorems.checks import prove_and_fuzz, rel
 from theorems.claims import Measure, Relation
 from theorems.evidence import Evidence

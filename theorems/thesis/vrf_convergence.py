@@ -176,7 +176,7 @@ R_T4_LIM = limit_relation(
 
 
 def _thm4_extra(ctx: Any):
-    from theorems import strategies as S
+    from oracles import exact_strategies as S
     from theorems.fuzz import fuzz
 
     yield fuzz(
@@ -365,7 +365,7 @@ def _chain_extra(ctx: Any):
         prove_limit("thm4-bound-limit", R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0"),
         "the final '= 0' (xi(k, N+1) -> oo)",
     )
-    from theorems import strategies as S
+    from oracles import exact_strategies as S
     from theorems.fuzz import fuzz
 
     yield fuzz(

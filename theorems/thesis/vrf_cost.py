@@ -16,7 +16,7 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from theorems import strategies as S
+from oracles import exact_strategies as S
 from theorems.claims import Measure, Relation
 from theorems.spectra import qvec
 

@@ -19,8 +19,8 @@ import numpy as np
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles import exact_strategies as S
 from theorems import sequences as SQ
-from theorems import strategies as S
 from theorems.checks import prove_and_fuzz, rel
 from theorems.claims import Measure, Relation
 from theorems.fuzz import fuzz

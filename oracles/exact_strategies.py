@@ -1,4 +1,4 @@
-"""Hypothesis strategies of exact inputs that reach the edges of the hypotheses.
+"""Hypothesis strategies of exact inputs that reach the edges of the hypotheses (the claims' inputs).
 
 Every strategy yields :class:`fractions.Fraction` values (floats convert exactly), so a case is an
 exact input that the engine decides rigorously and a witness can store exactly.  Edges are reached
