@@ -41,6 +41,34 @@ def test_irrational_eigenvalues_are_enclosed():
     assert lam_max(A) > lam_min(A)
 
 
+def test_eigenvalues_agreeing_to_thousands_of_bits_are_isolated_exactly():
+    # I + 2^-3000 S: an irreducible cubic whose three roots agree to 3000 bits (flint's complex_roots
+    # did not return on such a cubic; Rump's method needs ~ 2^-3000 accuracy, the Sturm fallback does not)
+    S = [[2, 1, 0], [1, 3, 1], [0, 1, 5]]
+    eps = flint.fmpq(1, 2**3000)
+    M = [[(1 if i == j else 0) + eps * S[i][j] for j in range(3)] for i in range(3)]
+    old = flint.ctx.prec
+    flint.ctx.prec = 4096
+    try:
+        ev = eigenvalues(M)
+        mu = [(e - 1) / eps for e in ev]  # eigenvalues of S, from those of M
+    finally:
+        flint.ctx.prec = old
+    want = np.linalg.eigvalsh(np.array(S, dtype=float))[::-1]
+    assert [abs(float(m.mid()) - w) < 1e-9 for m, w in zip(mu, want)] == [True] * 3
+    assert ev[0] > ev[1] > ev[2]  # disjoint balls, largest first
+
+
+def test_the_sturm_fallback_encloses_the_same_roots_as_rump():
+    from theorems.spectra import _factor_roots, _sturm_roots
+
+    f = flint.fmpq_mat([[2, 1, 0], [1, 3, 1], [0, 1, 5]]).charpoly()
+    for a, b in zip(
+        sorted(_sturm_roots(f, 200), key=lambda x: x.mid()), sorted(_factor_roots(f), key=lambda x: x.mid())
+    ):
+        assert a.overlaps(b) and float(a.rad()) < 1e-55
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.integers(-3, 3), min_size=9, max_size=9))
 def test_is_psd_agrees_with_the_definition(entries):

@@ -11,9 +11,9 @@ tolerance:
   leading coefficient has no positive root);
 * :func:`eigenvalues` -- every eigenvalue with its multiplicity, from the exact characteristic
   polynomial factored over Q: rational eigenvalues exactly (``fmpq``), the others as Arb balls
-  enclosing the roots of their irreducible factors (so repeated eigenvalues are no obstacle).  The balls have the radius
-  of flint's working precision: call inside ``with backend.scope():`` (the engine does) to get the
-  precision of the backend.
+  enclosing the roots of their irreducible factors (so repeated eigenvalues are no obstacle),
+  isolated at the working precision or higher: call inside ``with backend.scope():`` (the engine
+  does) to get at least the precision of the backend.
 
 Numbering follows the thesis (section 4.2): ``lambda_i(A)`` is the ``i``-th *largest* eigenvalue,
 ``lambda_1 = lambda_max``, ``lambda_n = lambda_min``.
@@ -94,17 +94,17 @@ def eigenvalues(A: Any) -> list[Any]:
     """The eigenvalues of a rational symmetric matrix, largest first, repeated by multiplicity.
 
     Rational eigenvalues (linear factors of the characteristic polynomial over Q) are returned
-    *exactly* as ``fmpq``; the others as Arb balls enclosing them (roots of the irreducible
-    factors, isolated by flint).  Arithmetic mixing the two gives balls, so a relation that only
-    meets rational eigenvalues stays exact and ties are decided.
+    *exactly* as ``fmpq``; the others as Arb balls enclosing them (the simple roots of each
+    irreducible factor, isolated by :func:`_factor_roots`).  Arithmetic mixing the two gives balls,
+    so a relation that only meets rational eigenvalues stays exact and ties are decided.
 
     Raises
     ------
     ValueError
         ``A`` is not square and symmetric.
     UndecidableError
-        The root isolation returned a ball whose imaginary part excludes 0 (impossible for a
-        symmetric matrix; reported rather than trusted).
+        The roots of a factor could not be isolated within :data:`MAX_ISOLATION_BITS`, or a root
+        ball excludes the real axis (impossible for a symmetric matrix; reported, not trusted).
     """
     M = qmat(A)
     _check_sym(M, "eigenvalues")
@@ -115,10 +115,7 @@ def eigenvalues(A: Any) -> list[Any]:
         if f.degree() == 1:
             out.extend([-c[0] / c[1]] * int(mult))
             continue
-        for r, m2 in f.complex_roots():
-            if not r.imag.contains(0):
-                raise UndecidableError(f"eigenvalue ball {r} is not real")
-            out.extend([r.real] * (int(mult) * int(m2)))
+        out.extend([r for r in _factor_roots(f) for _ in range(int(mult))])
 
     def key(x: Any) -> Any:
         b = x if isinstance(x, flint.arb) else flint.arb(x)
@@ -127,6 +124,86 @@ def eigenvalues(A: Any) -> list[Any]:
     # balls of distinct roots are disjoint, so their midpoints order them
     out.sort(key=key, reverse=True)
     return out
+
+
+def _factor_roots(f: Any) -> list[Any]:
+    """Arb balls for the real roots of an irreducible rational polynomial ``f`` of a symmetric matrix.
+
+    First the eigenvalues of its companion matrix certified by Rump's method (``acb_mat.eig``,
+    algorithm ``"rump"``: each ball provably holds exactly one root) at twice and four times the
+    working precision -- a millisecond when the roots are apart.  Roots that agree to more bits than that
+    (eigenvalues of a symmetric matrix equal to thousands of bits, as after many exact forgetting
+    steps; flint's ``complex_roots`` ran for more than 20 minutes on such a cubic with 5000-bit
+    coefficients) are isolated exactly instead: Sturm counts and bisection on rational endpoints
+    (:func:`_sturm_roots`), which always terminates.
+    """
+    c = f.coeffs()
+    d = f.degree()
+    C = flint.fmpq_mat(d, d)
+    for i in range(1, d):
+        C[i, i - 1] = 1
+    for i in range(d):
+        C[i, d - 1] = -c[i] / c[d]
+    old = flint.ctx.prec
+    try:
+        for prec in (2 * max(64, old), 4 * max(64, old)):
+            flint.ctx.prec = prec
+            E = flint.acb_mat(flint.arb_mat(C)).eig(algorithm="rump", nonstop=True)
+            if all(e.is_finite() for e in E):
+                if not all(e.imag.contains(0) for e in E):
+                    raise UndecidableError(f"eigenvalue balls {E} are not all real")
+                return [e.real for e in E]
+    finally:
+        flint.ctx.prec = old
+    return _sturm_roots(f, max(64, old))
+
+
+def _sturm_roots(f: Any, prec: int) -> list[Any]:
+    """The real roots of the squarefree, real-rooted ``f`` as balls of relative radius ``2**-prec``.
+
+    Exact throughout: the Sturm sequence of ``f`` counts its roots in ``(a, b]``, the Cauchy bound
+    ``1 + max |c_i / c_d|`` brackets them all, bisection isolates each root, and bisection on the
+    sign of ``f`` at rational points refines it (``f`` has no rational root: it is irreducible of
+    degree >= 2).  Only the final interval ``[a, b]`` becomes a ball, ``arb(a) U arb(b)``.
+    """
+    seq = [f, f.derivative()]
+    while seq[-1].degree() > 0:
+        seq.append(-(seq[-2] % seq[-1]))
+
+    def changes(x: Any) -> int:
+        signs = [v > 0 for v in (p(x) for p in seq) if v != 0]
+        return sum(1 for u, w in zip(signs, signs[1:], strict=False) if u != w)
+
+    c = f.coeffs()
+    bound = 1 + max(abs(ci / c[-1]) for ci in c[:-1])
+    todo, isolated = [(-bound, bound)], []
+    while todo:
+        a, b = todo.pop()
+        k = changes(a) - changes(b)
+        if k == 1:
+            isolated.append((a, b))
+        elif k > 1:
+            m = (a + b) / 2
+            todo += [(a, m), (m, b)]
+    if len(isolated) != f.degree():
+        raise UndecidableError(f"{len(isolated)} real roots isolated for a degree-{f.degree()} factor")
+    out = []
+    scale = flint.fmpq(2) ** prec
+    for a, b in isolated:
+        negative_at_a = f(a) < 0
+        while (a < 0 < b) or (b - a) * scale > max(abs(a), abs(b)):
+            m = (a + b) / 2
+            if (f(m) < 0) == negative_at_a:
+                a = m
+            else:
+                b = m
+        out.append((a, b))
+    old = flint.ctx.prec
+    flint.ctx.prec = max(old, prec + 8)
+    try:
+        return [flint.arb(a).union(flint.arb(b)) for a, b in out]
+    finally:
+        flint.ctx.prec = old
 
 
 def lam(A: Any, i: int) -> Any:
