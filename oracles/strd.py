@@ -49,7 +49,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import re
 import sys
 import time
@@ -61,6 +60,7 @@ from typing import Any
 import numpy as np
 
 from .backends import ArbBackend, ExactBackend, parse_exact
+from .shared import shared_path
 
 __all__ = [
     "FLOAT_PRIOR",
@@ -314,18 +314,10 @@ def parse(path: str | Path) -> Dataset:
 
 
 def data_dir() -> Path:
-    """Where the StRD files are: ``$LTF_SHARED/data/nist-strd`` if set, else the first of
-    ``../shared/data/nist-strd`` beside the repository root (a source checkout) and beside the
-    current directory (an installed package run from the checkout) that holds ``.dat`` files."""
-    shared = os.environ.get("LTF_SHARED")
-    if shared:
-        return Path(shared) / "data" / "nist-strd"
-    candidates = [Path(__file__).resolve().parents[1].parent / "shared", Path.cwd().resolve().parent / "shared"]
-    for root in candidates:
-        d = root / "data" / "nist-strd"
-        if any(d.glob("*.dat")):
-            return d
-    return candidates[0] / "data" / "nist-strd"
+    """Where the StRD files are: ``data/nist-strd`` under the shared directory that holds ``.dat``
+    files (``$LTF_SHARED``, else ``../shared`` beside the checkout or the current directory; see
+    :func:`oracles.shared.shared_path`)."""
+    return shared_path("data", "nist-strd", glob="*.dat")
 
 
 def load_all(directory: str | Path | None = None) -> list[Dataset]:

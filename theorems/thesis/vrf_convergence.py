@@ -12,13 +12,13 @@ from __future__ import annotations
 import hashlib
 import re
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 import flint
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles.shared import THESIS, shared_path
 from theorems.claims import Measure, Relation
 from theorems.evidence import Evidence
 from theorems.limits import limit_relation, prove_limit
@@ -437,16 +437,33 @@ declare(
 
 # ---- the hypothesis a > 1 ------------------------------------------------------------------------------------------------
 def thesis_text() -> tuple[str, str]:
-    import os
+    """The thesis text and its sha256 prefix (:data:`oracles.shared.THESIS` under the shared directory).
 
-    shared = Path(os.environ.get("LTF_SHARED", Path(__file__).resolve().parents[2].parent / "shared"))
-    p = shared / "thesis" / "000_707cf3093ea56b49.txt"
+    Raises
+    ------
+    FileNotFoundError
+        The text is not there; the message names the path (set ``LTF_SHARED`` to point elsewhere).
+    """
+    p = shared_path(*THESIS)
+    if not p.is_file():
+        raise FileNotFoundError(f"the thesis text is not at {p} (set LTF_SHARED to the directory holding thesis/)")
     raw = p.read_bytes()
     return raw.decode("utf-8"), hashlib.sha256(raw).hexdigest()[:16]
 
 
 def _symbol_a_check(ctx: Any):
-    text, sha = thesis_text()
+    try:
+        text, sha = thesis_text()
+    except FileNotFoundError as exc:  # nothing to scan: the claim stays unchecked, saying why
+        yield Evidence(
+            "exact",
+            "inconclusive",
+            str(exc),
+            scope="given",
+            trusts=("the thesis text, which is not available",),
+            statement="a-occurs-once",
+        )
+        return
     start = text.index("**Theorem 4.**")
     end = text.index("## 4.5.2", start)
     block = text[start:end]
