@@ -9,10 +9,11 @@ either end (``k`` up to 60), the ends themselves where closed, and simple ration
 from __future__ import annotations
 
 from fractions import Fraction
+from typing import Any
 
 from hypothesis import strategies as st
 
-__all__ = ["interval", "unit", "positive", "matrix_spd", "row", "rows", "spread_spd"]
+__all__ = ["interval", "unit", "positive", "matrix_spd", "row", "rows", "spread_spd", "eigen_spd"]
 
 
 def _frac(x: float) -> Fraction:
@@ -97,6 +98,16 @@ def rows(p: int, n: int, **kw) -> st.SearchStrategy[list[list[Fraction]]]:
 def spread_spd(n: int, lo: Fraction, hi: Fraction) -> st.SearchStrategy[list[list[Fraction]]]:
     """Symmetric matrices with spectrum in ``[lo, hi]``: ``Q diag(d) Q^T`` for a rational
     orthogonal ``Q`` (Cayley transform of a skew matrix), eigenvalues reaching both ends."""
+    return eigen_spd(n, lo, hi).map(lambda t: t[0])
+
+
+def eigen_spd(
+    n: int, lo: Fraction, hi: Fraction
+) -> st.SearchStrategy[tuple[list[list[Fraction]], list[Fraction], list[list[Fraction]]]]:
+    """``(A, d, Q)``: a matrix of :func:`spread_spd` with its eigenvalues ``d`` and orthonormal
+    rational eigenvectors (the columns of ``Q``, returned as its rows ``Q[i]`` = column ``i``), so a
+    strategy can excite exactly one eigendirection -- e.g. the smallest, where a regressor along it
+    meets a covariance that is large in every other direction."""
     lo, hi = Fraction(lo), Fraction(hi)
     eig = interval(lo, hi, lo_closed=True, hi_closed=True)
 
@@ -106,7 +117,8 @@ def spread_spd(n: int, lo: Fraction, hi: Fraction) -> st.SearchStrategy[list[lis
         skew_entries = draw(
             st.lists(st.integers(-3, 3).map(Fraction), min_size=n * (n - 1) // 2, max_size=n * (n - 1) // 2)
         )
-        return _rotate(d, skew_entries, n)
+        A, Q = _rotate(d, skew_entries, n)
+        return A, d, Q
 
     return build()
 
@@ -116,7 +128,7 @@ def matrix_spd(n: int, lo: Fraction, hi: Fraction) -> st.SearchStrategy[list[lis
     return spread_spd(n, lo, hi)
 
 
-def _rotate(d: list[Fraction], skew: list[Fraction], n: int) -> list[list[Fraction]]:
+def _rotate(d: list[Fraction], skew: list[Fraction], n: int) -> tuple[list[list[Fraction]], list[list[Fraction]]]:
     import flint
 
     S = [[Fraction(0)] * n for _ in range(n)]
@@ -132,4 +144,8 @@ def _rotate(d: list[Fraction], skew: list[Fraction], n: int) -> list[list[Fracti
         [[flint.fmpq(d[i].numerator, d[i].denominator) if i == j else 0 for j in range(n)] for i in range(n)]
     )
     A = Q * D * Q.transpose()
-    return [[Fraction(int(A[i, j].p), int(A[i, j].q)) for j in range(n)] for i in range(n)]
+
+    def fr(M: Any, i: int, j: int) -> Fraction:
+        return Fraction(int(M[i, j].p), int(M[i, j].q))
+
+    return [[fr(A, i, j) for j in range(n)] for i in range(n)], [[fr(Q, j, i) for j in range(n)] for i in range(n)]

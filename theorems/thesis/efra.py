@@ -176,12 +176,18 @@ def efra_run(draw: Any, max_n: int = 3) -> dict[str, Any]:
         lo, hi = arb_upper(sg), arb_lower(nu)
     n = draw(st.integers(1, max_n))
     K = draw(st.integers(1, 4))
-    P0 = (
-        draw(S.spread_spd(n, lo, hi))
-        if lo < hi
-        else [[hi if i == j else Fraction(0) for j in range(n)] for i in range(n)]
-    )
-    return {**prm, "P0": P0, "phis": [[draw(S.row(n))] for _ in range(K)]}
+    if not lo < hi:
+        P0 = [[hi if i == j else Fraction(0) for j in range(n)] for i in range(n)]
+        return {**prm, "P0": P0, "phis": [[draw(S.row(n))] for _ in range(K)]}
+    P0, d, Q = draw(S.eigen_spd(n, lo, hi))
+    if n >= 2 and draw(st.booleans()):
+        # excitation along one eigendirection of P_0 (the smallest or any), scaled over many decades:
+        # the regressor meets a covariance that may be large in every other direction
+        j = min(range(n), key=d.__getitem__) if draw(st.booleans()) else draw(st.integers(0, n - 1))
+        phis = [[[c * x for x in Q[j]]] for c in draw(st.lists(S.positive(-6, 6), min_size=K, max_size=K))]
+    else:
+        phis = [[draw(S.row(n))] for _ in range(K)]
+    return {**prm, "P0": P0, "phis": phis}
 
 
 R_I = Relation(
