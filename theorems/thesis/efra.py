@@ -258,7 +258,8 @@ def check_bounds_i(ctx: Any):
 
     Checks
     ------
-    Fuzz of the printed recursion from P_0 in [sigma, nu] (both ends), n <= 3, regressors zero, sparse, huge.
+    Fuzz of the printed recursion from P_0 in [sigma, nu] (both ends), n <= 3, regressors zero, sparse, huge, or
+    along one eigendirection of P_0 (the smallest) scaled over 12 decades.
 
     Trust
     -----
