@@ -213,3 +213,27 @@ def test_rational_limit_with_vanishing_terms():
     assert rational_limit(j**2 / (2 * j + 1), j) == sp.oo
     with pytest.raises(ValueError):
         rational_limit(Z * j / (j + 1), j, (Z,))  # the leading coefficient vanishes with Z: not decided
+
+
+def test_a_claims_cases_do_not_depend_on_the_modules_loaded(tmp_path, monkeypatch):
+    # hypothesis mixes literals of loaded local modules into its draws; the fuzzer empties that pool,
+    # so `ltf verify --claim ID` meets the cases the full run met
+    seen: list[list[Fraction]] = [[], []]
+    run = [0]
+
+    def record(b, inputs):
+        seen[run[0]].append(Fraction(inputs["x"]))
+        return Measure(margin=flint.fmpq(1), test=">0")
+
+    rel = Relation("rec", "records its inputs", record)
+    ctx = Context(budget=BUDGETS["quick"], seed=5, claim_id="ch0.toy.reproducible")
+    strategy = st.fixed_dictionaries({"x": st.integers(-(10**9), 10**9).map(Fraction)})
+    fuzz(ctx, rel, strategy)
+    (tmp_path / "ltf_constants_probe.py").write_text("K = [731952, -731952, 412337, 99173311, 5551212]\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import importlib
+
+    importlib.import_module("ltf_constants_probe")
+    run[0] = 1
+    fuzz(ctx, rel, strategy)
+    assert seen[0] and seen[0] == seen[1]
