@@ -103,8 +103,8 @@ def eigenvalues(A: Any) -> list[Any]:
     ValueError
         ``A`` is not square and symmetric.
     UndecidableError
-        The roots of a factor could not be isolated within :data:`MAX_ISOLATION_BITS`, or a root
-        ball excludes the real axis (impossible for a symmetric matrix; reported, not trusted).
+        A root ball excludes the real axis, or the exact isolation found fewer real roots than the
+        degree (both impossible for a symmetric matrix; reported, not trusted).
     """
     M = qmat(A)
     _check_sym(M, "eigenvalues")
@@ -131,8 +131,8 @@ def _factor_roots(f: Any) -> list[Any]:
 
     First the eigenvalues of its companion matrix certified by Rump's method (``acb_mat.eig``,
     algorithm ``"rump"``: each ball provably holds exactly one root) at twice and four times the
-    working precision -- a millisecond when the roots are apart.  Roots that agree to more bits than that
-    (eigenvalues of a symmetric matrix equal to thousands of bits, as after many exact forgetting
+    working precision -- a millisecond when the roots are apart.  Roots that agree to more bits
+    than that (eigenvalues of a symmetric matrix equal to thousands of bits, as after many exact forgetting
     steps; flint's ``complex_roots`` ran for more than 20 minutes on such a cubic with 5000-bit
     coefficients) are isolated exactly instead: Sturm counts and bisection on rational endpoints
     (:func:`_sturm_roots`), which always terminates.
