@@ -109,7 +109,9 @@ def orthogonal_matrices(draw: st.DrawFn, n: int) -> np.ndarray:
     """Orthogonal ``n x n`` matrices (QR of a drawn Gaussian-like matrix; shrinks to the identity)."""
     entries = draw(st.lists(st.floats(-1.0, 1.0, allow_nan=False), min_size=n * n, max_size=n * n))
     M = np.eye(n) + np.array(entries, dtype=float).reshape(n, n)
-    if not np.all(np.isfinite(M)) or abs(np.linalg.det(M)) < 1e-8:
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # an exactly singular draw
+        singular = not np.all(np.isfinite(M)) or not abs(np.linalg.det(M)) >= 1e-8
+    if singular:
         return np.eye(n)
     Q, R = np.linalg.qr(M)
     return Q * np.sign(np.diag(R))
