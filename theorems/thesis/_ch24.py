@@ -12,7 +12,7 @@ rates), ``N`` (window), ``alpha`` (lower bound of (4.16)), ``lam``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -262,6 +262,25 @@ def stationarity(J: Callable[[flint.fmpq_mat], flint.fmpq], theta: flint.fmpq_ma
         d = J(theta + e) - J(theta - e)
         tot += d * d
     return tot
+
+
+def rmax(values: Iterable[Any]) -> Any:
+    """The maximum of exact numbers and balls, rigorously: exact when every value is an ``fmpq``,
+    else the Arb ``max`` of all (a ball holding the true maximum).  Never ``max(..., key=float)``:
+    values that round to the same float (``0`` and ``1e-450``) would tie and the smaller might win."""
+    vals = list(values)
+    if all(isinstance(v, flint.fmpq) for v in vals):
+        return max(vals)
+    out = None
+    for v in vals:
+        a = v if isinstance(v, flint.arb) else flint.arb(v)
+        out = a if out is None else out.max(a)
+    return out
+
+
+def rmin(values: Iterable[Any]) -> Any:
+    """The minimum, rigorously, as :func:`rmax`."""
+    return -rmax(-v for v in values)
 
 
 def worst(items: Sequence[tuple[Any, Any, Any, Mapping[str, Any]]], test: str = ">=0") -> Measure:

@@ -25,7 +25,7 @@ from theorems.limits import limit_relation, prove_limit
 from theorems.spectra import is_psd, lam, lam_max, lam_min, qmat
 from theorems.stochastic import bonferroni, wilson, z_value
 
-from ._ch24 import ARB_FUZZ, EXACT_FUZZ, doc, eye, fl, guarded, worst
+from ._ch24 import ARB_FUZZ, EXACT_FUZZ, doc, eye, fl, guarded, rmax, rmin, worst
 from ._claim import declare, reduction, shrink_seconds
 
 SEC = {"chapter": 4, "section": "4.8"}
@@ -272,10 +272,10 @@ def _lemma5(b: Any, inputs: Mapping[str, Any]) -> Measure:
         if not is_psd(A):
             return Measure(outside="A_k, B_k in N^n (positive semidefinite)")
     # periodic sequences of period T: limsup = max over the period, liminf = min
-    lmax_ab = max((lam_max(A + B) for A, B in zip(As, Bs)), key=lambda x: fl(x))
-    up = max((lam_max(A) for A in As), key=lambda x: fl(x)) + max((lam_max(B) for B in Bs), key=lambda x: fl(x))
-    lmin_ab = min((lam_min(A + B) for A, B in zip(As, Bs)), key=lambda x: fl(x))
-    lo = min((lam_min(A) for A in As), key=lambda x: fl(x)) + min((lam_min(B) for B in Bs), key=lambda x: fl(x))
+    lmax_ab = rmax(lam_max(A + B) for A, B in zip(As, Bs))
+    up = rmax(lam_max(A) for A in As) + rmax(lam_max(B) for B in Bs)
+    lmin_ab = rmin(lam_min(A + B) for A, B in zip(As, Bs))
+    lo = rmin(lam_min(A) for A in As) + rmin(lam_min(B) for B in Bs)
     items = [(up - lmax_ab, lmax_ab, up, {"part": "limsup"}), (lmin_ab - lo, lmin_ab, lo, {"part": "liminf"})]
     for k, (A, B) in enumerate(zip(As, Bs)):  # termwise (Weyl)
         items.append((lam_max(A) + lam_max(B) - lam_max(A + B), lam_max(A + B), lam_max(A) + lam_max(B), {"k": k}))
