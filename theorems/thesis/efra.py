@@ -152,7 +152,7 @@ def _bounds_rel(printed: bool, which: str):
                     b.scale(env["delta"], b.mul(Pm, Pm)),
                 )
                 m = lam_min(b, Q)
-            if worst is None or float(m.mid()) < float(worst.mid()):
+            if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints
                 worst = m
                 q.update({"k": k, "lambda_min(P_k)": lo, "lambda_max(P_k)": hi})
             if m < 0:

@@ -369,7 +369,7 @@ def _bounds(b: Any, inp: Any) -> Measure:
         Pm = mrls_P(b, Pm, mat(b, ph_rows), b.num(e), env["gamma"], env["alpha"], env["beta"], env["delta"])
         lo, hi = lam_min(b, Pm), lam_max(b, Pm)
         m = (lo - sa).min(s0 - hi)
-        if worst is None or float(m.mid()) < float(worst.mid()):
+        if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints
             worst = m
             q.update({"k": k, "lambda_min(P_k)": lo, "lambda_max(P_k)": hi})
         if m < 0:
