@@ -13,7 +13,7 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-__all__ = ["interval", "unit", "positive", "matrix_spd", "row", "rows", "spread_spd", "eigen_spd"]
+__all__ = ["interval", "unit", "positive", "row", "rows", "spread_spd", "eigen_spd"]
 
 
 def _frac(x: float) -> Fraction:
@@ -121,11 +121,6 @@ def eigen_spd(
         return A, d, Q
 
     return build()
-
-
-def matrix_spd(n: int, lo: Fraction, hi: Fraction) -> st.SearchStrategy[list[list[Fraction]]]:
-    """Alias of :func:`spread_spd` (symmetric, spectrum in ``[lo, hi]``)."""
-    return spread_spd(n, lo, hi)
 
 
 def _rotate(d: list[Fraction], skew: list[Fraction], n: int) -> tuple[list[list[Fraction]], list[list[Fraction]]]:
