@@ -193,11 +193,11 @@ class EFRA(Estimator):
         self,
         theta0: Any,
         P0: Any,
+        *,
         alpha: Any,
         gamma: Any,
         beta: Any,
         delta: Any,
-        *,
         check_feasible: bool = True,
         form: Literal["outer", "printed"] = "outer",
     ):

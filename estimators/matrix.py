@@ -51,7 +51,7 @@ working precision and is treated as singular.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -117,7 +117,7 @@ class VDF(ForgettingMatrix):
     """
 
     lam: float = 0.99
-    eps: float = 1e-8
+    eps: float = field(default=1e-8, kw_only=True)
 
     def __post_init__(self) -> None:
         check_in_interval(self.lam, "lam", 0.0, 1.0, low_closed=False, high_closed=True, what="forgetting factor")
@@ -155,7 +155,7 @@ class VRDF(ForgettingMatrix):
     """
 
     beta: Any = 1.0
-    eps: float = 1e-8
+    eps: float = field(default=1e-8, kw_only=True)
 
     def __post_init__(self) -> None:
         _positive(self.eps, "eps")
@@ -295,9 +295,9 @@ class MatrixForgetting(Estimator):
         self,
         theta0: Any,
         P0: Any,
+        *,
         B: Any,
         Q: Any = None,
-        *,
         form: Literal["theorem7", "corollary2"] = "theorem7",
         rank_tol: float | None = None,
     ):

@@ -4,7 +4,7 @@ MRLS keeps ``sigma(alpha) I <= P_k <= sigma(0) I`` (3.19) for any number p of ou
 parameters satisfy the hypotheses of the theorem of section 3.5: ``beta, delta > 0``,
 ``gamma in [1, 3/2)``, (3.12), ``alpha in (0, alpha_bar)`` with ``alpha_bar`` from (3.13), and
 (3.16) for ``P0``.  The coefficient procedure of section 3.7 is
-:func:`estimators.mrls_coefficients.select_coefficients`, re-exported here.
+:func:`estimators.mrls_coefficients.select_coefficients`.
 
 Reduction to RLS (section 3.6)
 ------------------------------
@@ -29,7 +29,7 @@ from ._gain import correction_fraction, svd_update, weighted_sum
 from ._hypotheses import Violation, for_each_entry, matrix_between, raise_first, scalar_parameter
 from ._validation import check_in_interval
 
-__all__ = ["MRLS", "alpha_bar", "sigma", "feasibility", "select_coefficients", "CoefficientReport"]
+__all__ = ["MRLS", "alpha_bar", "sigma", "feasibility"]
 
 HYP_BETA = "beta > 0"
 HYP_DELTA = "delta > 0"
@@ -244,13 +244,13 @@ class MRLS(Estimator):
         self,
         theta0: Any,
         P0: Any,
+        *,
         alpha: Any,
         gamma: Any,
         beta: Any,
         delta: Any,
         eps: Any = 1.0,
         eta: Any = 1.0,
-        *,
         check_feasible: bool = True,
     ):
         super().__init__(theta0, P0)
@@ -304,6 +304,3 @@ class MRLS(Estimator):
             "eps": np.broadcast_to(np.asarray(self.eps.constant, dtype=float), shape).copy(),
             "eta": np.broadcast_to(np.asarray(self.eta.constant, dtype=float), shape).copy(),
         }
-
-
-from .mrls_coefficients import CoefficientReport, select_coefficients  # noqa: E402  (section 3.7)

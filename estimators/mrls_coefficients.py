@@ -123,7 +123,17 @@ class CoefficientReport:
         """An :class:`~estimators.MRLS` with these coefficients (``check_feasible`` as given)."""
         if self.alpha is None or self.beta is None or self.delta is None or self.gamma is None:
             raise InputError("report", "a report with computed coefficients", "a failed procedure")
-        return MRLS(theta0, P0, self.alpha, self.gamma, self.beta, self.delta, self.eps, self.eta, **kwargs)
+        return MRLS(
+            theta0,
+            P0,
+            alpha=self.alpha,
+            gamma=self.gamma,
+            beta=self.beta,
+            delta=self.delta,
+            eps=self.eps,
+            eta=self.eta,
+            **kwargs,
+        )
 
     def __str__(self) -> str:
         head = f"MRLS coefficients for lam={self.lam:g}, x={self.x:g}, y={self.y:g}: {'ok' if self.ok else 'FAILED'}"

@@ -66,8 +66,8 @@ reconverge after each parameter change, under an explicit :class:`ReconvergenceC
 Scenarios
 ---------
 The thesis's examples, as seeded objects with their true parameters and estimator configurations,
-are in :mod:`estimators.scenarios` and re-exported here: :data:`SCENARIOS`, :func:`scenario`,
-:class:`Scenario`, :class:`ScenarioData`.
+are in :mod:`estimators.scenarios` (:data:`SCENARIOS`, :func:`scenario`, :class:`Scenario`,
+:class:`ScenarioData`), which builds on this module.
 
 This module depends on numpy alone.
 """
@@ -76,15 +76,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ._validation import as_float_array, check_finite
 from .errors import InputError, ParameterRangeError, ShapeError
-
-if TYPE_CHECKING:  # re-exported lazily by __getattr__ at the end of the module
-    from .scenarios import SCENARIOS, Scenario, ScenarioData, scenario
 
 __all__ = [
     "NOISE_MODELS",
@@ -103,10 +100,6 @@ __all__ = [
     "ReconvergenceCriterion",
     "Convergence",
     "reconvergence",
-    "Scenario",
-    "ScenarioData",
-    "SCENARIOS",
-    "scenario",
 ]
 
 NOISE_MODELS: dict[str, str] = {
@@ -633,15 +626,3 @@ def reconvergence(
     if r.ndim == 1:
         return crit(r, changes)
     return [crit(r[:, b], changes) for b in range(r.shape[1])]
-
-
-_SCENARIO_NAMES = ("SCENARIOS", "Scenario", "ScenarioData", "scenario")
-
-
-def __getattr__(name: str) -> Any:
-    """Re-export the scenarios of :mod:`estimators.scenarios` (imported on first use; no import cycle)."""
-    if name in _SCENARIO_NAMES:
-        from . import scenarios
-
-        return getattr(scenarios, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -8,7 +8,9 @@
 * :mod:`oracles.agreement` -- agreement of a candidate trajectory with the reference against a
   predicted tolerance (the forward-error model).
 * :mod:`oracles.cases` -- test cases, their exact JSON form, the certified reference of a case.
-* :func:`oracles.check` (module ``oracles/check.py``) -- fuzz any implementation of the protocol.
+* :func:`oracles.check` (module :mod:`oracles.campaign`) -- fuzz any implementation of the protocol;
+  :mod:`oracles.trace` runs and decides one case, :mod:`oracles.generation` seeds hypothesis
+  reproducibly, :mod:`oracles.files` reads untrusted JSON.
 * :mod:`oracles.conform` -- test vectors and trace checking for other languages (``ltf conform``).
 """
 
@@ -25,7 +27,7 @@ from .backends import (
     certify,
     parse_exact,
 )
-from .check import CheckReport, Failure, check, replay
+from .campaign import CheckReport, Failure, check, replay
 
 __all__ = [
     "check",

@@ -49,6 +49,7 @@ from estimators import sgd as FS
 from . import agreement as A
 from . import reference as R
 from .backends import ArbBackend, ExactBackend, PrecisionNotReached, SingularError, UndecidableError, parse_exact
+from .files import CaseFormatError
 
 __all__ = [
     "Case",
@@ -67,14 +68,6 @@ __all__ = [
 
 ALGORITHMS = A.ALGORITHMS
 SCHEMA = "ltf-case/1"
-
-
-class CaseFormatError(ValueError):
-    """A case (or trace) file that does not follow its schema; ``.path`` says where."""
-
-    def __init__(self, path: str, message: str):
-        self.path = path
-        super().__init__(f"{path}: {message}")
 
 
 # -- the case -------------------------------------------------------------------------------------
@@ -349,7 +342,7 @@ def _params_from_checked(alg: str, v: Any, path: str, n: int, p: int, K: int) ->
             kind = B.get("rule")
             if kind == "vdf":
                 r = _obj(B, path + ".B", {"rule", "lam", "eps"}, {"rule", "lam", "eps"})
-                Bv: Any = FM.VDF(read_number(r["lam"], path + ".B.lam"), read_number(r["eps"], path + ".B.eps"))
+                Bv: Any = FM.VDF(read_number(r["lam"], path + ".B.lam"), eps=read_number(r["eps"], path + ".B.eps"))
             elif kind == "vrdf":
                 r = _obj(B, path + ".B", {"rule", "beta", "eps"}, {"rule", "beta", "eps"})
                 beta = (
@@ -357,7 +350,7 @@ def _params_from_checked(alg: str, v: Any, path: str, n: int, p: int, K: int) ->
                     if isinstance(r["beta"], dict)
                     else read_number(r["beta"], path + ".B.beta")
                 )
-                Bv = FM.VRDF(beta, read_number(r["eps"], path + ".B.eps"))
+                Bv = FM.VRDF(beta, eps=read_number(r["eps"], path + ".B.eps"))
             else:
                 raise CaseFormatError(path + ".B", f"unknown rule {kind!r}")
         else:
@@ -485,18 +478,25 @@ def _reference(case: Case, backend: Any, replay: dict[str, np.ndarray] | None) -
         return R.VRF(th, P0, beta, backend=backend)
     if alg == "efra":
         return R.EFRA(
-            th, P0, prm["alpha"], prm["gamma"], prm["beta"], prm["delta"], check_feasible=False, backend=backend
+            th,
+            P0,
+            alpha=prm["alpha"],
+            gamma=prm["gamma"],
+            beta=prm["beta"],
+            delta=prm["delta"],
+            check_feasible=False,
+            backend=backend,
         )
     if alg == "mrls":
         return R.MRLS(
             th,
             P0,
-            prm["alpha"],
-            prm["gamma"],
-            prm["beta"],
-            prm["delta"],
-            prm.get("eps", 1.0),
-            prm.get("eta", 1.0),
+            alpha=prm["alpha"],
+            gamma=prm["gamma"],
+            beta=prm["beta"],
+            delta=prm["delta"],
+            eps=prm.get("eps", 1.0),
+            eta=prm.get("eta", 1.0),
             check_feasible=False,
             backend=backend,
         )
@@ -504,7 +504,7 @@ def _reference(case: Case, backend: Any, replay: dict[str, np.ndarray] | None) -
         B = prm["B"]
         if isinstance(B, FM.ForgettingMatrix) and replay is not None and "B" in replay:
             B = np.asarray(replay["B"], dtype=float)
-        return R.MatrixForgetting(th, P0, B, prm.get("Q"), backend=backend)
+        return R.MatrixForgetting(th, P0, B=B, Q=prm.get("Q"), backend=backend)
     if alg == "sgd":
         return R.SGD(th, prm["mu"], window=prm.get("window", 0), weights=prm.get("weights"), backend=backend)
     raise ValueError(f"algorithm: expected one of {ALGORITHMS}, found {alg!r}")

@@ -57,81 +57,22 @@ from .cases import (
     needs_replay,
     solve_reference,
 )
+from .files import MAX_BYTES, MAX_NUMBER_CHARS, read_json
+from .generation import reproducible_generation
+from .trace import Trace, decide
 
 __all__ = [
     "add_arguments",
     "main",
-    "read_json",
     "write_vectors",
     "read_trace",
     "write_trace",
     "check_trace",
     "TRACE_SCHEMA",
-    "MAX_BYTES",
 ]
 
 TRACE_SCHEMA = "ltf-trace/1"
 INDEX_SCHEMA = "ltf-vectors/1"
-#: Default size limit of a file read (bytes).
-MAX_BYTES = 256 * 2**20
-MAX_NUMBER_CHARS = 2000
-
-
-class _Num(str):
-    """A JSON number token kept as its text."""
-
-
-def _no_dups(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for k, v in pairs:
-        if k in out:
-            raise ValueError(f"duplicate key {k!r}")
-        out[k] = v
-    return out
-
-
-def _reject(token: str) -> Any:
-    raise ValueError(f"{token} is not a JSON number")
-
-
-def _number(token: str) -> _Num:
-    if len(token) > MAX_NUMBER_CHARS:
-        raise ValueError("number token too long")
-    return _Num(token)
-
-
-def _int(token: str) -> int | _Num:
-    if len(token) > 30:
-        return _number(token)
-    return int(token)
-
-
-def read_json(path: Path, max_bytes: int = MAX_BYTES) -> Any:
-    """Parse an untrusted JSON file strictly: size-limited, no NaN/Infinity, no duplicate keys;
-    non-integer numbers are kept as their text (read later by ``parse_exact``).
-
-    Raises
-    ------
-    CaseFormatError
-        With the file name and the reason.
-    """
-    p = Path(path)
-    try:
-        size = p.stat().st_size
-    except OSError as exc:
-        raise CaseFormatError(str(p), f"cannot read: {exc.strerror or exc}") from None
-    if size > max_bytes:
-        raise CaseFormatError(str(p), f"{size} bytes exceeds the limit of {max_bytes}")
-    try:
-        raw = p.read_bytes()
-        text = raw.decode("utf-8")
-        return json.loads(text, parse_float=_number, parse_int=_int, parse_constant=_reject, object_pairs_hook=_no_dups)
-    except UnicodeDecodeError:
-        raise CaseFormatError(str(p), "not UTF-8 text") from None
-    except RecursionError:
-        raise CaseFormatError(str(p), "nested too deeply") from None
-    except ValueError as exc:
-        raise CaseFormatError(str(p), f"not valid JSON: {exc}") from None
 
 
 def _decimal(q: Fraction, digits: int = 25) -> str:
@@ -184,8 +125,6 @@ def write_vectors(
     @given(S.cases(algorithm, length=length, long_horizon=long_horizon, laws=laws, rules=rules))
     def collect(case: Case) -> None:
         drawn.append(case)
-
-    from .check import reproducible_generation
 
     with reproducible_generation():
         collect()
@@ -278,9 +217,8 @@ def _tarray(v: Any, path: str, shape: tuple[int, ...], dtype: Any) -> np.ndarray
 
 
 def read_trace(obj: Any, case: Case, path: str = "trace") -> Any:
-    """A :class:`oracles.check.Trace` from a parsed ``ltf-trace/1`` object (validated against the
+    """A :class:`oracles.trace.Trace` from a parsed ``ltf-trace/1`` object (validated against the
     case's shapes)."""
-    from .check import Trace
 
     if not isinstance(obj, dict):
         raise CaseFormatError(path, "expected an object")
@@ -389,11 +327,10 @@ def write_trace(
 
 
 def check_trace(trace_obj: Any, case: Case, *, path: str = "trace", max_prec: int = 16384) -> Any:
-    """Decide a parsed trace against its case: an :class:`oracles.check.Outcome`."""
-    from .check import _decide
+    """Decide a parsed trace against its case: an :class:`oracles.trace.Outcome`."""
 
     tr = read_trace(trace_obj, case, path)
-    return _decide(tr, case, 1.0, max_prec)
+    return decide(tr, case, 1.0, max_prec)
 
 
 # -- command line ------------------------------------------------------------------------------------

@@ -46,7 +46,7 @@ Parameters at the edges of the theorems (each confirmed by the project's exact f
   rule ``c / lambda_max(A_k)``) and windows ``l_k`` (constant or per step in ``[0, k]``).
 * :func:`cases` -- a whole :class:`oracles.cases.Case` for an algorithm (what :func:`oracles.check`
   fuzzes), with labels naming the kinds drawn.
-* :func:`scenario_problems` -- the thesis's scenarios of ``estimators.systems`` (when available).
+* :func:`scenario_problems` -- the thesis's scenarios of ``estimators.scenarios``.
 
 Exact inputs
 ------------
@@ -618,22 +618,22 @@ def singular_R_problems(draw: st.DrawFn, n: tuple[int, int] = (2, 3), length: tu
     for k in range(2, K):
         perm = rng.permutation(nn)
         Bs[k] = np.eye(nn)[perm] * (2.0 ** rng.integers(-1, 2, nn)) * rng.choice([-1.0, 1.0], nn)
-    traj = R.run(R.MatrixForgetting(theta0, P0, Bs, backend="exact"), phis, ys)
+    traj = R.run(R.MatrixForgetting(theta0, P0, B=Bs, backend="exact"), phis, ys)
     ranks = [int(r) for r in traj.extras["rank_R"]]
     return {"theta0": theta0, "P0": P0, "phis": phis, "ys": ys, "B": Bs, "ranks": ranks}
 
 
 def vdf_rules(scale: float = 1.0) -> st.SearchStrategy[Any]:
-    """``estimators.matrix.VDF(lam, eps)``: ``lam`` from :func:`forgetting_factors` (near 0 and 1,
+    """``estimators.matrix.VDF(lam, eps=...)``: ``lam`` from :func:`forgetting_factors` (near 0 and 1,
     and 1), ``eps`` log-uniform within ``1e-6 .. 2`` times ``scale`` (the regressors' size), so
     that excited and unexcited directions both occur."""
     from estimators.matrix import VDF
 
-    return st.builds(VDF, forgetting_factors(1e-2), _log_uniform(1e-6 * scale, 2.0 * scale))
+    return st.builds(VDF, forgetting_factors(1e-2), eps=_log_uniform(1e-6 * scale, 2.0 * scale))
 
 
 def vrdf_rules(scale: float = 1.0, residual_scale: float = 1.0) -> st.SearchStrategy[Any]:
-    """``estimators.matrix.VRDF(beta, eps)`` with ``beta`` a constant in ``[1, 10]`` or a law of
+    """``estimators.matrix.VRDF(beta, eps=...)`` with ``beta`` a constant in ``[1, 10]`` or a law of
     :func:`forgetting_laws` (for residuals of size ``residual_scale``); ``eps`` as for
     :func:`vdf_rules`."""
     from estimators.matrix import VRDF
@@ -641,7 +641,7 @@ def vrdf_rules(scale: float = 1.0, residual_scale: float = 1.0) -> st.SearchStra
     return st.builds(
         VRDF,
         st.one_of(st.floats(1.0, 10.0), forgetting_laws(residual_scale)),
-        _log_uniform(1e-6 * scale, 2.0 * scale),
+        eps=_log_uniform(1e-6 * scale, 2.0 * scale),
     )
 
 
@@ -894,9 +894,9 @@ def cases(
 
 
 def _scenario_uses_objects(pair: tuple[str, str]) -> bool:
-    from estimators import systems
+    from estimators import scenarios
 
-    cfg = systems.scenario(pair[0]).estimators()[pair[1]]
+    cfg = scenarios.scenario(pair[0]).estimators()[pair[1]]
     return any(hasattr(v, "build") or hasattr(v, "start") for v in cfg.params.values())
 
 
@@ -911,11 +911,11 @@ _SCENARIO_CLASSES = {
 
 
 def _scenario_configs(algorithm: str | None) -> list[tuple[str, str]]:
-    """``(scenario, configuration key)`` pairs of ``estimators.systems`` whose estimator is ``algorithm``."""
-    from estimators import systems
+    """``(scenario, configuration key)`` pairs of ``estimators.scenarios`` whose estimator is ``algorithm``."""
+    from estimators import scenarios
 
     out = []
-    for name, sc in systems.SCENARIOS.items():
+    for name, sc in scenarios.SCENARIOS.items():
         for key, cfg in sc.estimators().items():
             alg = _SCENARIO_CLASSES.get(cfg.cls.rpartition(":")[2])
             if alg is not None and (algorithm is None or alg == algorithm) and cfg.available() is None:
@@ -927,12 +927,12 @@ def _scenario_configs(algorithm: str | None) -> list[tuple[str, str]]:
 def scenario_problems(
     draw: st.DrawFn, algorithm: str | None = None, horizon: tuple[int, int] = (10, 400), laws: bool = True
 ) -> Any:
-    """The thesis's scenarios (``estimators.systems.SCENARIOS``) as :class:`oracles.cases.Case`
+    """The thesis's scenarios (``estimators.scenarios.SCENARIOS``) as :class:`oracles.cases.Case`
     objects: one of a scenario's estimator configurations (optionally only those of
     ``algorithm``; without ``laws``, only configurations of numbers) on a seeded prefix of its
     data, with the configuration's ``P_0``.  Labels:
     ``"scenario:<name>"``, ``"config:<key>"``."""
-    from estimators import systems
+    from estimators import scenarios
 
     from .cases import Case
 
@@ -940,7 +940,7 @@ def scenario_problems(
     if not pairs:
         raise ValueError(f"no scenario configuration for {algorithm!r}")
     name, key = draw(st.sampled_from(pairs))
-    sc = systems.scenario(name)
+    sc = scenarios.scenario(name)
     cfg = sc.estimators()[key]
     K = draw(st.integers(*horizon))
     data = sc.generate(seed=draw(st.integers(0, 1000)), horizon=max(K, 1))

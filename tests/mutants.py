@@ -193,8 +193,8 @@ class MrlsNoDeltaP2(E.MRLS):
 class MrlsEtaSwapped(E.MRLS):
     """(3.17) with ``eps_k`` and ``eta_k`` swapped (``S_k = eta_k I + phi P phi^T``, step ``eps_k``)."""
 
-    def __init__(self, theta0, P0, alpha, gamma, beta, delta, eps=1.0, eta=1.0, **kw):
-        super().__init__(theta0, P0, alpha, gamma, beta, delta, eta, eps, **kw)
+    def __init__(self, theta0, P0, *, alpha, gamma, beta, delta, eps=1.0, eta=1.0, **kw):
+        super().__init__(theta0, P0, alpha=alpha, gamma=gamma, beta=beta, delta=delta, eps=eta, eta=eps, **kw)
 
 
 # -- matrix forgetting ------------------------------------------------------------------------------
@@ -222,10 +222,10 @@ class VdfNotInverted(VDF):
 class VdfInverted(E.MatrixForgetting):
     """Matrix forgetting whose VDF rule uses ``Lambdabar_k`` instead of its inverse."""
 
-    def __init__(self, theta0, P0, B, Q=None, **kw):
+    def __init__(self, theta0, P0, *, B, Q=None, **kw):
         if type(B) is VDF:
-            B = VdfNotInverted(B.lam, B.eps)
-        super().__init__(theta0, P0, B, Q, **kw)
+            B = VdfNotInverted(B.lam, eps=B.eps)
+        super().__init__(theta0, P0, B=B, Q=Q, **kw)
 
 
 # -- SGD ---------------------------------------------------------------------------------------------
@@ -288,11 +288,11 @@ MUTANTS: list[Mutant] = [
     Mutant("efra-no-delta-P2", "efra", lambda th, P, **kw: EfraNoDeltaP2(th, P, **kw), "EFRA's delta P^2 omitted"),
     Mutant("mrls-no-delta-P2", "mrls", lambda th, P, **kw: MrlsNoDeltaP2(th, P, **kw), "MRLS's delta P^2 omitted"),
     Mutant("mrls-eps-eta", "mrls", lambda th, P, **kw: MrlsEtaSwapped(th, P, **kw), "eps_k and eta_k swapped"),
-    Mutant("no-Pi-term", "matrix", lambda th, P, B, Q=None: NoPiTerm(th, P, B, Q), "dropped Pi_k term of (6.18)"),
+    Mutant("no-Pi-term", "matrix", lambda th, P, B, Q=None: NoPiTerm(th, P, B=B, Q=Q), "dropped Pi_k term of (6.18)"),
     Mutant(
         "vdf-not-inverted",
         "matrix",
-        lambda th, P, B, Q=None: VdfInverted(th, P, B, Q),
+        lambda th, P, B, Q=None: VdfInverted(th, P, B=B, Q=Q),
         "VDF with Lambda, not Lambda^-1",
     ),
     Mutant(
@@ -309,7 +309,7 @@ CORRECT: dict[str, Callable[..., Any]] = {
     "vrf": lambda th, P, beta: E.VRF(th, P, beta),
     "efra": lambda th, P, **kw: E.EFRA(th, P, **kw),
     "mrls": lambda th, P, **kw: E.MRLS(th, P, **kw),
-    "matrix": lambda th, P, B, Q=None: E.MatrixForgetting(th, P, B, Q),
+    "matrix": lambda th, P, B, Q=None: E.MatrixForgetting(th, P, B=B, Q=Q),
     "sgd": lambda th, **kw: E.SGD(th, **kw),
 }
 

@@ -126,7 +126,7 @@ def test_forgetting_contracts_the_accumulated_error_and_conditioning_enlarges_it
 def test_huge_regressors_put_the_covariance_beyond_working_precision_not_in_error():
     # n = 1, phi = 1e8: P_1 = P_0 lam / (lam + 1e16 P_0) loses every digit in covariance form; the
     # estimator reports P_1 not positive definite, which the model says is legitimate there
-    from oracles.check import evaluate
+    from oracles.trace import evaluate
 
     case = crf_case(seed=6, n=1, K=5, lam=0.99, cond=1.0, scale=1e8)
     rr = solve_reference(case, U64)
@@ -174,7 +174,7 @@ def test_vdf_matrices_are_checked_against_the_rule_on_the_candidates_covariance(
     ys = rng.standard_normal((25, 1))
     rule = VDF(lam=0.9, eps=1e-3)
     P0 = np.diag([1.0, 2.0, 3.0])
-    f = E.run(E.MatrixForgetting(np.zeros(3), P0, rule), phis, ys)
+    f = E.run(E.MatrixForgetting(np.zeros(3), P0, B=rule), phis, ys)
     assert A.check_rule(rule, f.P, phis, f.B, U64).ok
     inverted = np.array([np.linalg.inv(B) for B in f.B])
     rc = A.check_rule(rule, f.P, phis, inverted, U64)

@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from estimators import run
-from estimators.systems import ReconvergenceCriterion, scenario
+from estimators.scenarios import scenario
+from estimators.systems import ReconvergenceCriterion
 from theorems import behaviour as bh
 from theorems.claims import Registry, claim
 from theorems.engine import BUDGETS, Context, run_registry

@@ -15,8 +15,9 @@ import estimators as E
 import oracles
 from estimators.errors import InputError
 from oracles.agreement import ALGORITHMS
+from oracles.campaign import load_failure, replay
 from oracles.cases import Case, case_from_json, case_to_json
-from oracles.check import evaluate, load_failure, replay
+from oracles.trace import evaluate
 
 ESCAPE: dict[str, float] = {}
 

@@ -14,8 +14,9 @@ from mutants import CORRECT, MUTANTS
 from test_agreement import Float32CRF
 
 from oracles.cases import case_from_json
-from oracles.check import run_candidate
-from oracles.conform import read_json, write_trace
+from oracles.conform import write_trace
+from oracles.files import read_json
+from oracles.trace import run_candidate
 from theorems.cli import main as ltf
 
 

@@ -60,7 +60,7 @@ def test_matrix_forgetting_recursion_is_the_exact_minimiser_of_6_1_for_a_general
     rng = np.random.default_rng(3)
     Bs = [np.eye(3) + np.round(rng.standard_normal((3, 3)) * 4) / 16 for _ in range(6)]  # not symmetric
     Q = [[F(2), F(1, 2)], [F(1, 2), F(1)]]
-    rec = R.run(R.MatrixForgetting(th0, P0, Bs, Q, backend="exact"), phis, ys)
+    rec = R.run(R.MatrixForgetting(th0, P0, B=Bs, Q=Q, backend="exact"), phis, ys)
     d = D.matrix_forgetting(th0, P0, Bs, phis, ys, Q, backend="exact")
     for k in range(6):
         assert rec.theta[k + 1] == d.theta[k]  # (6.17)-(6.20) minimise (6.1) with (6.14)-(6.16)
@@ -82,7 +82,7 @@ def singular_problem():
 
 def test_theorem_7_with_a_singular_R_k_uses_Pi_k_and_still_minimises_6_1():
     th0, P0, Bs, phis, ys = singular_problem()
-    rec = R.run(R.MatrixForgetting(th0, P0, Bs, backend="exact"), phis, ys)
+    rec = R.run(R.MatrixForgetting(th0, P0, B=Bs, backend="exact"), phis, ys)
     d = D.matrix_forgetting(th0, P0, Bs, phis, ys, backend="exact")
     assert [m.extras["rank_R"] for m in d.minima] == rec.extras["rank_R"] and min(rec.extras["rank_R"]) < 2
     assert all(rec.theta[k + 1] == d.theta[k] for k in range(len(ys)))
@@ -95,7 +95,7 @@ def test_dropping_the_Pi_term_breaks_the_minimiser_when_R_k_is_singular():
     # Corollary 2's update (6.24) alone is the minimiser only when R_k is nonsingular.
     th0, P0, Bs, phis, ys = singular_problem()
     d = D.matrix_forgetting(th0, P0, Bs, phis, ys, backend="exact")
-    rec = R.run(R.MatrixForgetting(th0, P0, Bs, backend="exact"), phis, ys)
+    rec = R.run(R.MatrixForgetting(th0, P0, B=Bs, backend="exact"), phis, ys)
     k = rec.extras["rank_R"].index(1)
     gamma = EX.column(rec.extras["gamma"][k])
     Pn = EX.matrix(rec.P[k + 1])
@@ -267,7 +267,7 @@ def test_fuzzed_matrix_forgetting_equals_the_minimiser_of_6_1_exactly(prob, data
         if EX.matrix(M.tolist()).det() == 0:
             M = np.eye(n, dtype=object)
         Bs.append(M.tolist())
-    rec = R.run(R.MatrixForgetting(prob.theta0, prob.P0, Bs, backend="exact"), prob.phis, prob.ys)
+    rec = R.run(R.MatrixForgetting(prob.theta0, prob.P0, B=Bs, backend="exact"), prob.phis, prob.ys)
     d = D.matrix_forgetting(prob.theta0, prob.P0, Bs, prob.phis, prob.ys, backend="exact")
     assert rec.theta[1:] == d.theta and rec.extras["rank_R"] == [m.extras["rank_R"] for m in d.minima]
     assert all(m.extras["A_positive_definite"] for m in d.minima)  # Theorem 7's claim

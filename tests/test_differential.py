@@ -26,7 +26,7 @@ from oracles import definitions as D
 from oracles import strategies as S
 from oracles.backends import ExactBackend
 from oracles.cases import Case, solve_reference
-from oracles.check import evaluate, run_candidate
+from oracles.trace import evaluate, run_candidate
 
 EX = ExactBackend()
 

@@ -19,6 +19,12 @@ from estimators.errors import (
 )
 from oracles import strategies as S
 
+
+def coefficients(params):
+    """(alpha, gamma, beta, delta) as the keyword arguments of the constructor."""
+    return dict(zip(("alpha", "gamma", "beta", "delta"), params))
+
+
 FEASIBLE = {"alpha": 0.5, "gamma": 0.1, "beta": 0.2, "delta": 0.1}  # sigma = 0.4495, nu = 2
 
 
@@ -158,7 +164,7 @@ def test_recursion_is_3_9_3_10(form):
     n, K = 3, 30
     params = (0.6, 0.05, 0.3, 0.02)
     sigma, nu = bounds(*params)
-    est = E.EFRA(np.zeros(n), 0.5 * (sigma + nu) * np.eye(n), *params, form=form, check_feasible=False)
+    est = E.EFRA(np.zeros(n), 0.5 * (sigma + nu) * np.eye(n), **coefficients(params), form=form, check_feasible=False)
     theta, P = est.theta.copy(), est.P.copy()
     for _ in range(K):
         phi, y = rng.standard_normal(n), rng.standard_normal()
@@ -218,7 +224,7 @@ def check_statement_i(data, K_max):
     assume(sigma > 100 * tol)  # a bound below the rounding level of P_k is not resolvable in float64
     P0 = data.draw(spd_between(n, sigma, nu, rng))
     assume(feasibility(*params, P0=P0) == [])
-    traj = E.run(E.EFRA(np.zeros(n), P0, *params), phis, rng.standard_normal(K))
+    traj = E.run(E.EFRA(np.zeros(n), P0, **coefficients(params)), phis, rng.standard_normal(K))
     ev = np.linalg.eigvalsh(traj.P[1:])  # P_0 is given (and rounded when built); i) is about the recursion
     lo, hi = ev[:, 0].min(), ev[:, -1].max()
     target(-min((lo - sigma) / sigma, (nu - hi) / nu), label="relative slack of statement i)")
@@ -254,11 +260,13 @@ def test_batch_equals_separate_objects():
     sig, nu = bounds(alpha, gamma, beta, delta)
     P0 = np.stack([np.diag(np.linspace(s, v, n)) for s, v in zip(sig, nu)])
     phis, ys = rng.standard_normal((K, Bt, 1, n)), rng.standard_normal((K, Bt, 1))
-    batch = E.run(E.EFRA(np.zeros((Bt, n)), P0, alpha, gamma, beta, delta), phis, ys)
+    batch = E.run(E.EFRA(np.zeros((Bt, n)), P0, alpha=alpha, gamma=gamma, beta=beta, delta=delta), phis, ys)
     for b in range(Bt):
-        one = E.run(E.EFRA(np.zeros(n), P0[b], alpha[b], gamma, beta, delta[b]), phis[:, b], ys[:, b])
+        one = E.run(
+            E.EFRA(np.zeros(n), P0[b], alpha=alpha[b], gamma=gamma, beta=beta, delta=delta[b]), phis[:, b], ys[:, b]
+        )
         assert np.allclose(one.theta, batch.theta[:, b], rtol=1e-13, atol=1e-13)
         assert np.allclose(one.P, batch.P[:, b], rtol=1e-13, atol=1e-13)
     with pytest.raises(InfeasibleParametersError) as info:
-        E.EFRA(np.zeros((Bt, n)), P0, alpha, gamma, np.array([0.05, 0.05, 9.0, 0.05]), delta)
+        E.EFRA(np.zeros((Bt, n)), P0, alpha=alpha, gamma=gamma, beta=np.array([0.05, 0.05, 9.0, 0.05]), delta=delta)
     assert "batch entry 2" in str(info.value)

@@ -12,7 +12,7 @@ import pytest
 
 from estimators import EFRA, MRLS, Schedule, run
 from estimators import trajectory as T
-from estimators.systems import scenario
+from estimators.scenarios import scenario
 
 
 def checked(est, phis, ys):

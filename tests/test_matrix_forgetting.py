@@ -130,7 +130,7 @@ def test_vdf_forgets_only_excited_directions():
     phis = np.zeros((K, 1, 2))
     phis[:, 0, 0] = 1.0  # only e_1 is ever excited
     ys = np.ones((K, 1))
-    vdf = E.run(E.MatrixForgetting(np.zeros(2), np.eye(2), B=VDF(lam, 1e-8)), phis, ys)
+    vdf = E.run(E.MatrixForgetting(np.zeros(2), np.eye(2), B=VDF(lam, eps=1e-8)), phis, ys)
     crf = E.run(E.CRF(np.zeros(2), np.eye(2), lam), phis, ys)
     assert np.allclose(vdf.P[:, 1, 1], 1.0) and np.allclose(crf.P[-1, 1, 1], lam**-K)
     assert np.allclose(vdf.theta, crf.theta)  # the excited direction is CRF's
@@ -139,9 +139,9 @@ def test_vdf_forgets_only_excited_directions():
     # every direction excited: VDF is CRF, and VRDF with beta = 1/lam is VDF
     rng = np.random.default_rng(9)
     phis, ys = rng.standard_normal((K, 2, 3)), rng.standard_normal((K, 2))
-    a = E.run(E.MatrixForgetting(np.zeros(3), np.eye(3), B=VDF(lam, 1e-8)), phis, ys)
+    a = E.run(E.MatrixForgetting(np.zeros(3), np.eye(3), B=VDF(lam, eps=1e-8)), phis, ys)
     b = E.run(E.CRF(np.zeros(3), np.eye(3), lam), phis, ys)
-    c = E.run(E.MatrixForgetting(np.zeros(3), np.eye(3), B=VRDF(1 / lam, 1e-8)), phis, ys)
+    c = E.run(E.MatrixForgetting(np.zeros(3), np.eye(3), B=VRDF(1 / lam, eps=1e-8)), phis, ys)
     tol = tolerance(K, np.linalg.inv(b.P[-1]))
     assert np.allclose(a.theta, b.theta, rtol=tol, atol=tol) and np.allclose(c.theta, a.theta, rtol=tol, atol=tol)
 
@@ -150,7 +150,7 @@ def test_vrdf_with_a_forgetting_law_reports_beta():
     rng = np.random.default_rng(11)
     K, law = 80, WindowedResidual(eta=1.0, gamma=1.0, tau=5)
     phis, ys = rng.standard_normal((K, 1, 2)), 3.0 * rng.standard_normal((K, 1))
-    t = E.run(E.MatrixForgetting(np.zeros(2), np.eye(2), B=VRDF(law, 1e-8)), phis, ys)
+    t = E.run(E.MatrixForgetting(np.zeros(2), np.eye(2), B=VRDF(law, eps=1e-8)), phis, ys)
     s, betas = law.start(None), []
     for k in range(K):  # replay the law on the recorded residuals
         b, s = law(s, k, t.residual[k])
@@ -169,10 +169,10 @@ def test_batch_equals_separate_objects(form):
     Bs = np.stack([[random_orthogonal_scaled(rng, n) for _ in range(Bt)] for _ in range(K)])  # (K, Bt, n, n)
     phis, ys = rng.standard_normal((K, Bt, p, n)), rng.standard_normal((K, Bt, p))
     batch = E.run(E.MatrixForgetting(theta0, P0, B=Bs, form=form), phis, ys)
-    rule = E.run(E.MatrixForgetting(theta0, P0, B=VDF(0.9, 0.5), form=form), phis, ys)
+    rule = E.run(E.MatrixForgetting(theta0, P0, B=VDF(0.9, eps=0.5), form=form), phis, ys)
     for b in range(Bt):
         one = E.run(E.MatrixForgetting(theta0[b], P0[b], B=Bs[:, b], form=form), phis[:, b], ys[:, b])
-        one_rule = E.run(E.MatrixForgetting(theta0[b], P0[b], B=VDF(0.9, 0.5), form=form), phis[:, b], ys[:, b])
+        one_rule = E.run(E.MatrixForgetting(theta0[b], P0[b], B=VDF(0.9, eps=0.5), form=form), phis[:, b], ys[:, b])
         tol = tolerance(K, np.linalg.inv(one.P[-1]))
         assert np.allclose(one.theta, batch.theta[:, b], rtol=tol, atol=tol)
         assert np.allclose(one.P, batch.P[:, b], rtol=tol, atol=tol * np.abs(one.P).max())
@@ -226,9 +226,9 @@ def test_bad_construction_names_the_argument(kwargs, error, argument):
 @pytest.mark.parametrize(
     "make, error, argument",
     [
-        (lambda: VDF(1.5, 1e-8), ParameterRangeError, "lam"),
-        (lambda: VDF(0.9, 0.0), ParameterRangeError, "eps"),
-        (lambda: VRDF(-1.0, 1e-8), ParameterRangeError, "beta"),
+        (lambda: VDF(1.5, eps=1e-8), ParameterRangeError, "lam"),
+        (lambda: VDF(0.9, eps=0.0), ParameterRangeError, "eps"),
+        (lambda: VRDF(-1.0, eps=1e-8), ParameterRangeError, "beta"),
     ],
 )
 def test_bad_rules_name_the_argument(make, error, argument):
@@ -241,7 +241,7 @@ def test_bad_rules_name_the_argument(make, error, argument):
     "B, Q, phi, error, argument",
     [
         (lambda k: np.full((2, 2), np.inf), None, [1.0, 0.0], NonFiniteError, "B_k"),
-        (VRDF(lambda k: -1.0, 1e-8), None, [1.0, 0.0], ParameterRangeError, "beta_k"),
+        (VRDF(lambda k: -1.0, eps=1e-8), None, [1.0, 0.0], ParameterRangeError, "beta_k"),
         (np.eye(2), lambda k: -np.eye(1), [1.0, 0.0], NotPositiveDefiniteError, "Q_k"),
         (np.eye(2), np.eye(2), [1.0, 0.0], ShapeError, "Q"),  # Q for p = 2, phi with p = 1
     ],

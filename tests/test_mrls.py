@@ -20,8 +20,15 @@ from estimators.errors import (
     ParameterRangeError,
     ShapeError,
 )
-from estimators.mrls import alpha_bar, feasibility, select_coefficients, sigma
+from estimators.mrls import alpha_bar, feasibility, sigma
+from estimators.mrls_coefficients import select_coefficients
 from oracles import strategies as S
+
+
+def coefficients(params):
+    """(alpha, gamma, beta, delta) as the keyword arguments of the constructor."""
+    return dict(zip(("alpha", "gamma", "beta", "delta"), params))
+
 
 FEASIBLE = {"alpha": 0.991, "gamma": 1.001, "beta": 0.001, "delta": 1e-5}  # (3.50)
 EXAMPLES = {  # (alpha, gamma, beta, delta) of the thesis, with eps = 0.999, eta = 1, P0 = 100
@@ -206,7 +213,7 @@ def test_recursion_is_3_17_3_18_with_per_step_eps_and_eta(p):
     params = (0.6, 1.2, 0.3, 0.1)
     assert feasibility(*params) == []
     P0 = np.diag(np.linspace(sigma(*params), sigma(0.0, *params[1:]), n))
-    est = E.MRLS(np.zeros(n), P0, *params, eps=eps, eta=E.Schedule(eta))
+    est = E.MRLS(np.zeros(n), P0, **coefficients(params), eps=eps, eta=E.Schedule(eta))
     theta, P = np.zeros(n), P0
     for k in range(K):
         phi, y = rng.standard_normal((p, n)), rng.standard_normal(p)
@@ -233,7 +240,7 @@ def check_3_19(data, K_max):
     P0 = data.draw(spd_between(n, lo, hi, rng))
     assume(feasibility(*params, P0=P0) == [])
     eps = 10.0 ** data.draw(st.floats(-3.0, 3.0))
-    traj = E.run(E.MRLS(np.zeros(n), P0, *params, eps=eps, eta=1.0), phis, rng.standard_normal((K, p)))
+    traj = E.run(E.MRLS(np.zeros(n), P0, **coefficients(params), eps=eps, eta=1.0), phis, rng.standard_normal((K, p)))
     ev = np.linalg.eigvalsh(traj.P[1:])
     target(-min((ev[:, 0].min() - lo) / lo, (hi - ev[:, -1].max()) / hi), label="relative slack of (3.19)")
     assert ev[:, 0].min() >= lo - tol and ev[:, -1].max() <= hi + tol
@@ -256,7 +263,7 @@ def test_repeated_huge_rows_whose_S_is_singular_in_float64():
     assert feasibility(*params) == []
     lo, hi = sigma(*params), sigma(0.0, *params[1:])
     for P0 in (lo, hi):
-        est = E.MRLS(np.zeros(1), [[P0]], *params)
+        est = E.MRLS(np.zeros(1), [[P0]], **coefficients(params))
         traj = E.run(est, np.full((5, 2, 1), 1e8), np.ones((5, 2)))
         assert np.all((traj.P >= lo * (1 - 1e-12)) & (traj.P <= hi * (1 + 1e-12)))
     mf = E.MatrixForgetting(np.zeros(1), [[1.0]], B=[[2.0]])
@@ -280,12 +287,12 @@ def test_mrls_approaches_rls_as_beta_delta_to_0_alpha_gamma_to_1():
     for t in [1e-1, 1e-2, 1e-3, 1e-4, 1e-5]:
         params = (1 - t, 1 + t, t * t, t)  # alpha, gamma, beta, delta; eps = eta = 1
         assert feasibility(*params, P0=P0) == []
-        mrls = E.run(E.MRLS(np.zeros(n), P0, *params), phis, ys)
+        mrls = E.run(E.MRLS(np.zeros(n), P0, **coefficients(params)), phis, ys)
         errors.append(np.max(np.linalg.norm(mrls.theta - rls.theta, axis=-1)))
     ratios = np.array(errors[1:]) / np.array(errors[:-1])
     assert np.all(ratios < 0.2) and np.all(ratios > 0.05), errors  # error ~ t
     # and in the limit itself (outside the theorem: alpha = gamma = 1, beta = delta = 0) it is RLS
-    limit = E.run(E.MRLS(np.zeros(n), P0, 1.0, 1.0, 0.0, 0.0, check_feasible=False), phis, ys)
+    limit = E.run(E.MRLS(np.zeros(n), P0, alpha=1.0, gamma=1.0, beta=0.0, delta=0.0, check_feasible=False), phis, ys)
     tol = tolerance(len(ys), np.linalg.inv(rls.P[-1]))
     assert np.allclose(limit.theta, rls.theta, rtol=tol, atol=tol) and np.allclose(limit.P, rls.P, rtol=tol, atol=tol)
 
@@ -313,16 +320,26 @@ def test_which_eps_and_eta_reduce_3_17_3_18_to_3_38_3_39():
     phis, ys = data_for_limits(K=60)
     n, P0 = phis.shape[-1], np.eye(phis.shape[-1])
     ref_theta, ref_P = rls_3_38_3_39(np.zeros(n), P0, phis, ys[:, None], lam)
-    ours = E.run(E.MRLS(np.zeros(n), P0, 1.0, gamma, 0.0, 0.0, eps=eps, eta=eta, check_feasible=False), phis, ys)
+    ours = E.run(
+        E.MRLS(np.zeros(n), P0, alpha=1.0, gamma=gamma, beta=0.0, delta=0.0, eps=eps, eta=eta, check_feasible=False),
+        phis,
+        ys,
+    )
     printed = E.run(
-        E.MRLS(np.zeros(n), P0, 1.0, gamma, 0.0, 0.0, eps=1.0, eta=1 / gamma, check_feasible=False), phis, ys
+        E.MRLS(
+            np.zeros(n), P0, alpha=1.0, gamma=gamma, beta=0.0, delta=0.0, eps=1.0, eta=1 / gamma, check_feasible=False
+        ),
+        phis,
+        ys,
     )
     tol = tolerance(len(ys), np.linalg.inv(ref_P))
     assert np.allclose(ours.theta, ref_theta, rtol=tol, atol=tol) and np.allclose(ours.P[-1], ref_P, rtol=tol, atol=tol)
     assert np.linalg.norm(printed.theta - ref_theta) > 1e-3 * np.linalg.norm(ref_theta)
     # and with alpha = gamma = 1/lam (outside alpha < 1) MRLS is CRF (3.3)-(3.4) exactly
     crf = E.run(E.CRF(np.zeros(n), P0, lam), phis, ys)
-    as_crf = E.run(E.MRLS(np.zeros(n), P0, gamma, gamma, 0.0, 0.0, eps=lam, check_feasible=False), phis, ys)
+    as_crf = E.run(
+        E.MRLS(np.zeros(n), P0, alpha=gamma, gamma=gamma, beta=0.0, delta=0.0, eps=lam, check_feasible=False), phis, ys
+    )
     tol = tolerance(len(ys), np.linalg.inv(crf.P[-1]))
     assert np.allclose(as_crf.theta, crf.theta, rtol=tol, atol=tol) and np.allclose(as_crf.P, crf.P, rtol=tol, atol=tol)
 
@@ -336,9 +353,11 @@ def test_batch_equals_separate_objects():
     P0 = np.stack([np.diag(np.linspace(a, b, n)) for a, b in zip(lo, hi)])
     eps = E.Schedule(rng.uniform(0.5, 2.0, (K, Bt)))
     phis, ys = rng.standard_normal((K, Bt, p, n)), rng.standard_normal((K, Bt, p))
-    batch = E.run(E.MRLS(np.zeros((Bt, n)), P0, alpha, gamma, beta, delta, eps=eps), phis, ys)
+    batch = E.run(E.MRLS(np.zeros((Bt, n)), P0, alpha=alpha, gamma=gamma, beta=beta, delta=delta, eps=eps), phis, ys)
     for b in range(Bt):
-        one = E.MRLS(np.zeros(n), P0[b], alpha[b], gamma[b], beta, delta[b], eps=eps.values[:, b])
+        one = E.MRLS(
+            np.zeros(n), P0[b], alpha=alpha[b], gamma=gamma[b], beta=beta, delta=delta[b], eps=eps.values[:, b]
+        )
         t = E.run(one, phis[:, b], ys[:, b])
         assert np.allclose(t.theta, batch.theta[:, b], rtol=1e-12, atol=1e-12)
         assert np.allclose(t.P, batch.P[:, b], rtol=1e-12, atol=1e-12)

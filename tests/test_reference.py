@@ -56,11 +56,13 @@ REFS = {
     "vrf": lambda th, P, bk: R.VRF(th, P, ["1.5", "1", "2", "0.8", "1.25", "3", "1", "1.1"], backend=bk),
     "rls": lambda th, P, bk: R.RLS(th, P, backend=bk),
     "mrls": lambda th, P, bk: R.MRLS(
-        th, P, "1/2", "1.01", "0.01", "0.01", eps="0.99", check_feasible=False, backend=bk
+        th, P, alpha="1/2", gamma="1.01", beta="0.01", delta="0.01", eps="0.99", check_feasible=False, backend=bk
     ),
-    "efra": lambda th, P, bk: R.EFRA(th, P, "1/2", "1/4", "1/100", "1/10", check_feasible=False, backend=bk),
+    "efra": lambda th, P, bk: R.EFRA(
+        th, P, alpha="1/2", gamma="1/4", beta="1/100", delta="1/10", check_feasible=False, backend=bk
+    ),
     "matrix": lambda th, P, bk: R.MatrixForgetting(
-        th, P, [[F(5, 4), F(1, 8), 0], [0, F(9, 8), 0], [0, 0, 1]], backend=bk
+        th, P, B=[[F(5, 4), F(1, 8), 0], [0, F(9, 8), 0], [0, 0, 1]], backend=bk
     ),
     "sgd": lambda th, P, bk: R.SGD(th, "1/4", window=1, backend=bk),
 }
@@ -156,24 +158,24 @@ def test_efra_and_mrls_against_float_transcriptions_of_the_printed_equations():
     th0, P0, phis, ys = problem(4, n=3, K=80)
     sig, nu = (float(ARB.to_float(v)) for v in R.efra.bounds(0.5, 0.25, 0.01, 0.1))
     P0e = np.eye(3) * (sig + nu) / 2
-    r = R.run(R.EFRA(th0, P0e, 0.5, 0.25, 0.01, 0.1), phis[:, 0], ys[:, 0])
+    r = R.run(R.EFRA(th0, P0e, alpha=0.5, gamma=0.25, beta=0.01, delta=0.1), phis[:, 0], ys[:, 0])
     close(r, efra_float(th0, P0e, phis[:, 0], ys[:, 0], 0.5, 0.25, 0.01, 0.1))
     lo, hi = R.mrls.sigma(0.5, 1.01, 0.01, 0.01), R.mrls.sigma(0, 1.01, 0.01, 0.01)
     P0m = np.eye(3) * (ARB.to_float(lo) + ARB.to_float(hi)) / 2
-    r = R.run(R.MRLS(th0, P0m, 0.5, 1.01, 0.01, 0.01, eps=0.9, eta=1.1), phis, ys)
+    r = R.run(R.MRLS(th0, P0m, alpha=0.5, gamma=1.01, beta=0.01, delta=0.01, eps=0.9, eta=1.1), phis, ys)
     close(r, mrls_float(th0, P0m, phis, ys, 0.5, 1.01, 0.01, 0.01, 0.9, 1.1))
     for fast_name in ("EFRA", "MRLS"):
         if not hasattr(E, fast_name):
             continue
         fast = (
-            E.EFRA(th0, P0e, 0.5, 0.25, 0.01, 0.1)
+            E.EFRA(th0, P0e, alpha=0.5, gamma=0.25, beta=0.01, delta=0.1)
             if fast_name == "EFRA"
-            else E.MRLS(th0, P0m, 0.5, 1.01, 0.01, 0.01, 0.9, 1.1)
+            else E.MRLS(th0, P0m, alpha=0.5, gamma=1.01, beta=0.01, delta=0.01, eps=0.9, eta=1.1)
         )
         ref = (
-            R.EFRA(th0, P0e, 0.5, 0.25, 0.01, 0.1)
+            R.EFRA(th0, P0e, alpha=0.5, gamma=0.25, beta=0.01, delta=0.1)
             if fast_name == "EFRA"
-            else R.MRLS(th0, P0m, 0.5, 1.01, 0.01, 0.01, 0.9, 1.1)
+            else R.MRLS(th0, P0m, alpha=0.5, gamma=1.01, beta=0.01, delta=0.01, eps=0.9, eta=1.1)
         )
         data = (phis[:, 0], ys[:, 0]) if fast_name == "EFRA" else (phis, ys)
         close(R.run(ref, *data), E.run(fast, *data).theta)
@@ -185,7 +187,7 @@ def test_efra_covariance_stays_within_its_bounds_when_feasible():
     b = ArbBackend(prec=200)
     with b.scope():
         sig, nu = R.efra.bounds("1/2", "1/4", "1/100", "1/10", backend=b)
-        ref = R.EFRA(th0, np.eye(2) * 0.5, "1/2", "1/4", "1/100", "1/10", backend=b)
+        ref = R.EFRA(th0, np.eye(2) * 0.5, alpha="1/2", gamma="1/4", beta="1/100", delta="1/10", backend=b)
         traj = R.run(ref, phis[:, 0] * 10, ys[:, 0])
         for P in traj.P_matrices:
             assert b.is_positive_definite(b.sub(P, b.scale(sig, b.eye(2))))
@@ -199,7 +201,7 @@ def test_crf_equals_vrf_with_inverse_rate_equals_matrix_forgetting_with_scalar_B
     B = [[F(4, 3) if i == j else 0 for j in range(3)] for i in range(3)]  # lam^(-1/2) I
     crf = R.run(R.CRF(th0, P0, lam, backend="exact"), phis, ys)
     vrf = R.run(R.VRF(th0, P0, 1 / lam, backend="exact"), phis, ys)
-    mat = R.run(R.MatrixForgetting(th0, P0, B, backend="exact"), phis, ys)
+    mat = R.run(R.MatrixForgetting(th0, P0, B=B, backend="exact"), phis, ys)
     assert crf.theta == vrf.theta == mat.theta and crf.P == vrf.P == mat.P
     assert set(mat.extras["rank_R"]) == {3}
 
@@ -208,16 +210,18 @@ def test_vrf_is_matrix_forgetting_with_sqrt_beta_not_beta():
     # Section 6.5 prints B_k = beta_k I for VRF; (6.19) then gives L_k = beta_k^2 P_k, not (6.25).
     th0, P0, phis, ys = problem(7, K=6)
     vrf = R.run(R.VRF(th0, P0, 4, backend="exact"), phis, ys)
-    root = R.run(R.MatrixForgetting(th0, P0, 2 * np.eye(3), backend="exact"), phis, ys)
-    printed = R.run(R.MatrixForgetting(th0, P0, 4 * np.eye(3), backend="exact"), phis, ys)
+    root = R.run(R.MatrixForgetting(th0, P0, B=2 * np.eye(3), backend="exact"), phis, ys)
+    printed = R.run(R.MatrixForgetting(th0, P0, B=4 * np.eye(3), backend="exact"), phis, ys)
     assert vrf.theta == root.theta and vrf.theta[1:] != printed.theta[1:]
 
 
 def test_mrls_and_efra_reduce_to_rls_at_their_degenerate_parameters():
     th0, P0, phis, ys = problem(8, K=5)
     rls = R.run(R.RLS(th0, P0, backend="exact"), phis, ys)
-    mrls = R.run(R.MRLS(th0, P0, 1, 1, 0, 0, check_feasible=False, backend="exact"), phis, ys)
-    efra = R.run(R.EFRA(th0, P0, 1, 0, 0, 0, check_feasible=False, backend="exact"), phis[:, 0], ys[:, 0])
+    mrls = R.run(R.MRLS(th0, P0, alpha=1, gamma=1, beta=0, delta=0, check_feasible=False, backend="exact"), phis, ys)
+    efra = R.run(
+        R.EFRA(th0, P0, alpha=1, gamma=0, beta=0, delta=0, check_feasible=False, backend="exact"), phis[:, 0], ys[:, 0]
+    )
     assert rls.theta == mrls.theta == efra.theta and rls.P == mrls.P == efra.P
 
 
@@ -295,11 +299,11 @@ def test_vdf_reference_against_a_float_transcription_and_its_replay():
     phis[::3, 1] = rng.standard_normal(len(phis[::3]))
     ys = rng.standard_normal(K)
     P0 = np.diag([1.0, 2.0, 3.0])
-    traj = R.run(R.MatrixForgetting(np.zeros(n), P0, R.VDF(0.9, 1e-6)), phis, ys)
+    traj = R.run(R.MatrixForgetting(np.zeros(n), P0, B=R.VDF(0.9, eps=1e-6)), phis, ys)
     close(traj, vdf_float(np.zeros(n), P0, phis, ys, 0.9, 1e-6), tol=1e-9)
     assert min(traj.extras["forget"]) < n  # some directions are not forgotten
     # replaying the recorded B_k gives the same trajectory, rigorously given those B_k
-    replay = R.run(R.MatrixForgetting(np.zeros(n), P0, traj.extras["B"]), phis, ys)
+    replay = R.run(R.MatrixForgetting(np.zeros(n), P0, B=traj.extras["B"]), phis, ys)
     for a, b in zip(traj.theta_matrices, replay.theta_matrices):
         assert a.overlaps(b)
 
@@ -307,18 +311,18 @@ def test_vdf_reference_against_a_float_transcription_and_its_replay():
 def test_vdf_at_a_repeated_eigenvalue_is_ill_defined_unless_the_basis_is_chosen():
     phis, ys = [[1.0, 1.0, 0.0]], [1.0]
     with pytest.raises(R.IllDefinedRuleError, match="eigenbasis"):
-        R.run(R.MatrixForgetting(np.zeros(3), np.eye(3), R.VDF(0.9, 0.5)), phis, ys)
-    traj = R.run(R.MatrixForgetting(np.zeros(3), np.eye(3), R.VDF(0.9, 0.5, on_ambiguous="basis")), phis, ys)
+        R.run(R.MatrixForgetting(np.zeros(3), np.eye(3), B=R.VDF(0.9, eps=0.5)), phis, ys)
+    traj = R.run(R.MatrixForgetting(np.zeros(3), np.eye(3), B=R.VDF(0.9, eps=0.5, on_ambiguous="basis")), phis, ys)
     assert traj.extras["ambiguous"] == [True]
     # when the test has one outcome on the whole eigenspace, B_k is basis-free
-    traj = R.run(R.MatrixForgetting(np.zeros(3), np.eye(3), R.VDF(0.9, 5.0)), phis, ys)
+    traj = R.run(R.MatrixForgetting(np.zeros(3), np.eye(3), B=R.VDF(0.9, eps=5.0)), phis, ys)
     assert traj.extras["ambiguous"] == [False] and traj.extras["forget"] == [0]
 
 
 def test_vrdf_with_a_forgetting_law():
     th0, P0, phis, ys = problem(10, K=20)
     P0 = np.diag([1.0, 2.0, 3.0])
-    traj = R.run(R.MatrixForgetting(th0, P0, R.VRDF(SaturatedResidual(1.0, 1.0), 1e-8)), phis, ys * 3)
+    traj = R.run(R.MatrixForgetting(th0, P0, B=R.VRDF(SaturatedResidual(1.0, 1.0), eps=1e-8)), phis, ys * 3)
     beta = traj.extra_float("beta")
     assert np.all(beta >= 1) and np.all(beta <= 2)
     vrf = R.run(R.VRF(th0, P0, SaturatedResidual(1.0, 1.0)), phis, ys * 3)  # every direction excited
@@ -328,14 +332,16 @@ def test_vrdf_with_a_forgetting_law():
 def test_matrix_forgetting_tracks_a_singular_R_k():
     # n = 1: R_0 = 3, R_1 = R_0 + A_0 / 4 - A_0 = 0 with A_0 = 4 (P0 = 1/3, phi_0 = 1, B_1 = 2)
     traj = R.run(
-        R.MatrixForgetting([F(1, 2)], [[F(1, 3)]], [[[1]], [[2]], [[1]]], backend="exact"), [[1], [2], [1]], [1, 2, 3]
+        R.MatrixForgetting([F(1, 2)], [[F(1, 3)]], B=[[[1]], [[2]], [[1]]], backend="exact"), [[1], [2], [1]], [1, 2, 3]
     )
     assert traj.extras["rank_R"] == [1, 0, 0] and traj.extras["Pi"][1] == ((0,),)
     # P_0 = 1/3 is not a dyadic number, so Arb's R_1 is a ball around 0: its rank is undecidable
     with pytest.raises(UndecidableError):
-        R.run(R.MatrixForgetting([F(1, 2)], [[F(1, 3)]], [[[1]], [[2]], [[1]]]), [[1], [2], [1]], [1, 2, 3])
+        R.run(R.MatrixForgetting([F(1, 2)], [[F(1, 3)]], B=[[[1]], [[2]], [[1]]]), [[1], [2], [1]], [1, 2, 3])
     mp = R.run(
-        R.MatrixForgetting([F(1, 2)], [[F(1, 3)]], [[[1]], [[2]], [[1]]], backend="mpmath"), [[1], [2], [1]], [1, 2, 3]
+        R.MatrixForgetting([F(1, 2)], [[F(1, 3)]], B=[[[1]], [[2]], [[1]]], backend="mpmath"),
+        [[1], [2], [1]],
+        [1, 2, 3],
     )  # rank by a relative pivot tolerance
     assert mp.extras["rank_R"] == [1, 0, 0]
     assert np.allclose(mp.theta_float, traj.theta_float, rtol=1e-30)
@@ -404,10 +410,22 @@ def test_certify_run_reports_the_widest_output_when_the_cap_is_too_low():
         (lambda: R.CRF([0.0, 0.0], np.eye(2), "1.5"), ParameterRangeError, "lam"),
         (lambda: R.CRF([0.0, 0.0], np.eye(2), 0), ParameterRangeError, "lam"),
         (lambda: R.VRF([0.0, 0.0], np.eye(2), [1.0, -1.0]), ParameterRangeError, "beta"),
-        (lambda: R.MatrixForgetting([0.0, 0.0], np.eye(2), [[1, 2], [2, 4]]), SingularMatrixError, "B"),
-        (lambda: R.EFRA([0.0, 0.0], np.eye(2), 0.5, 0.25, 1.0, 1.0), InfeasibleParametersError, "alpha"),
-        (lambda: R.EFRA([0.0, 0.0], 10 * np.eye(2), 0.5, 0.25, 0.01, 0.1), InfeasibleParametersError, "P0"),
-        (lambda: R.MRLS([0.0, 0.0], np.eye(2), 0.5, 1.4, 1.0, 1.0), InfeasibleParametersError, "gamma"),
+        (lambda: R.MatrixForgetting([0.0, 0.0], np.eye(2), B=[[1, 2], [2, 4]]), SingularMatrixError, "B"),
+        (
+            lambda: R.EFRA([0.0, 0.0], np.eye(2), alpha=0.5, gamma=0.25, beta=1.0, delta=1.0),
+            InfeasibleParametersError,
+            "alpha",
+        ),
+        (
+            lambda: R.EFRA([0.0, 0.0], 10 * np.eye(2), alpha=0.5, gamma=0.25, beta=0.01, delta=0.1),
+            InfeasibleParametersError,
+            "P0",
+        ),
+        (
+            lambda: R.MRLS([0.0, 0.0], np.eye(2), alpha=0.5, gamma=1.4, beta=1.0, delta=1.0),
+            InfeasibleParametersError,
+            "gamma",
+        ),
         (lambda: R.SGD([0.0, 0.0], -1.0), ParameterRangeError, "mu"),
         (lambda: R.SGD([0.0, 0.0], 1.0, window=-1), ParameterRangeError, "window"),
     ],
@@ -420,7 +438,7 @@ def test_bad_input_raises_a_typed_error_naming_the_argument(make, error, argumen
 
 def test_infeasible_parameters_name_the_hypothesis():
     with pytest.raises(InfeasibleParametersError) as info:
-        R.MRLS([0.0], [[1.0]], 0.5, 1.4, 1.0, 1.0)
+        R.MRLS([0.0], [[1.0]], alpha=0.5, gamma=1.4, beta=1.0, delta=1.0)
     assert info.value.hypothesis.startswith("(3.12)")
     assert R.mrls.feasibility(0.5, 1.01, 0.01, 0.01, backend="exact") == []
     assert R.efra.feasibility(0.5, 0.25, 1.0, 1.0) == ["(3.5) (alpha - gamma)^2 + 4*beta*delta < (1 - alpha)^2"]
@@ -452,7 +470,7 @@ def test_beta_k_not_positive_from_a_callable_is_rejected_and_state_kept():
 
 
 def test_single_output_efra_refuses_p_2():
-    ref = R.EFRA([0, 0], np.eye(2) * 0.5, 0.5, 0.25, 0.01, 0.1)
+    ref = R.EFRA([0, 0], np.eye(2) * 0.5, alpha=0.5, gamma=0.25, beta=0.01, delta=0.1)
     with pytest.raises(ShapeError):
         ref.update([[1, 0], [0, 1]], [1, 1])
 
@@ -470,18 +488,26 @@ def test_efra_printed_reading_and_matrix_forgetting_corollary2_form():
     # (3.10) as printed, ||phi||^2 P_k^2, against the outer-product reading; equal for n = 1
     th0, P0, phis, ys = problem(13, n=2, K=5)
     kw = dict(check_feasible=False, backend="exact")
-    outer = R.run(R.EFRA(th0, P0, "1/2", "1/4", "1/100", "1/10", **kw), phis[:, 0], ys[:, 0])
-    printed = R.run(R.EFRA(th0, P0, "1/2", "1/4", "1/100", "1/10", form="printed", **kw), phis[:, 0], ys[:, 0])
+    outer = R.run(R.EFRA(th0, P0, alpha="1/2", gamma="1/4", beta="1/100", delta="1/10", **kw), phis[:, 0], ys[:, 0])
+    printed = R.run(
+        R.EFRA(th0, P0, alpha="1/2", gamma="1/4", beta="1/100", delta="1/10", form="printed", **kw),
+        phis[:, 0],
+        ys[:, 0],
+    )
     assert outer.theta[1] == printed.theta[1] and outer.P[1] != printed.P[1]
     one = [
-        R.run(R.EFRA([1], [[F(1, 2)]], "1/2", "1/4", "1/100", "1/10", form=f, **kw), [[2], [1]], [1, 3]).P
+        R.run(
+            R.EFRA([1], [[F(1, 2)]], alpha="1/2", gamma="1/4", beta="1/100", delta="1/10", form=f, **kw),
+            [[2], [1]],
+            [1, 3],
+        ).P
         for f in ("outer", "printed")
     ]
     assert one[0] == one[1]
     # Corollary 2's update equals Theorem 7's while R_k is nonsingular, and not after it turns singular
-    data = ([F(1, 2)], [[F(1, 3)]], [[[1]], [[2]], [[1]]])
-    full = R.run(R.MatrixForgetting(*data, backend="exact"), [[1], [2], [1]], [1, 2, 3])
-    cor2 = R.run(R.MatrixForgetting(*data, form="corollary2", backend="exact"), [[1], [2], [1]], [1, 2, 3])
+    theta0, P0, B = [F(1, 2)], [[F(1, 3)]], [[[1]], [[2]], [[1]]]
+    full = R.run(R.MatrixForgetting(theta0, P0, B=B, backend="exact"), [[1], [2], [1]], [1, 2, 3])
+    cor2 = R.run(R.MatrixForgetting(theta0, P0, B=B, form="corollary2", backend="exact"), [[1], [2], [1]], [1, 2, 3])
     assert full.theta[1] == cor2.theta[1] and full.theta[2] != cor2.theta[2] and full.P == cor2.P
     assert "rank_R" not in cor2.extras and "B" in cor2.extras
 

@@ -8,7 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from estimators.errors import InputError, ParameterRangeError
-from estimators.systems import SCENARIOS, ReconvergenceCriterion, reconvergence, scenario
+from estimators.scenarios import SCENARIOS, scenario
+from estimators.systems import ReconvergenceCriterion, reconvergence
 from theorems import cli, simulate
 
 SHORT = {"example1": 300, "example2": 300, "example3": 300, "sec4.7": 200, "sec4.7-noisy": 200, "sec6.6": 1300}

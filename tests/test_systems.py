@@ -11,14 +11,13 @@ import estimators as E
 import estimators.scenarios
 import estimators.systems
 from estimators.errors import InputError, ParameterRangeError, ShapeError
+from estimators.scenarios import SCENARIOS, scenario
 from estimators.systems import (
     NOISE_MODELS,
-    SCENARIOS,
     ARXStructure,
     TransferFunction,
     arx_regressors,
     mimo_regressor,
-    scenario,
     simulate,
     simulate_switched,
     switched_parameters,

@@ -7,7 +7,7 @@ data.  This module turns it into a :class:`~theorems.claims.Relation` that *re-r
 simulation* from numbers alone, so a refutation is a witness that ``ltf replay`` recomputes:
 
 * the scenario and the estimator configurations are bound to the relation by name when the
-  claim is declared (:func:`estimators.systems.scenario` and ``Scenario.estimators()``, plus the
+  claim is declared (:func:`estimators.scenarios.scenario` and ``Scenario.estimators()``, plus the
   few recursions the text names that are not a scenario configuration, :data:`EXTRA_CONFIGS`);
   a witness file carries numbers only -- the seeds, the horizon, the criterion's threshold and
   hold, the band or level of the statement, the confidence -- and no module or name in it is
@@ -96,7 +96,7 @@ EXTRA_CONFIGS: dict[str, dict[str, Any]] = {}
 
 def config(name: str, key: str) -> Any:
     """The estimator configuration ``key`` of scenario ``name`` (scenario's own, or :data:`EXTRA_CONFIGS`)."""
-    from estimators.systems import scenario
+    from estimators.scenarios import scenario
 
     if not EXTRA_CONFIGS:
         EXTRA_CONFIGS.update(_extra_configs())
@@ -182,7 +182,7 @@ def _remember(cache: OrderedDict, key: tuple, value: Any) -> Any:
 
 
 def _data(name: str, seeds: tuple[int, ...], horizon: int) -> tuple[np.ndarray, np.ndarray, Any]:
-    from estimators.systems import scenario
+    from estimators.scenarios import scenario
 
     for (n_, s_, K_), v in reversed(_DATA.items()):
         if n_ == name and s_ == seeds and K_ >= horizon:
@@ -201,7 +201,8 @@ def _data(name: str, seeds: tuple[int, ...], horizon: int) -> tuple[np.ndarray, 
 def simulate(name: str, key: str, seeds: Sequence[int], horizon: int) -> SimRun:
     """Run configuration ``key`` of scenario ``name`` on the data of each seed (cached, see module docstring)."""
     from estimators import run
-    from estimators.systems import relative_error, scenario
+    from estimators.scenarios import scenario
+    from estimators.systems import relative_error
 
     seeds = tuple(int(s) for s in seeds)
     horizon = int(horizon)
@@ -290,7 +291,7 @@ def deterministic(name: str) -> bool:
     Decided by generating 200 samples with two seeds and comparing them.
     """
     if name not in _DETERMINISTIC:
-        from estimators.systems import scenario
+        from estimators.scenarios import scenario
 
         sc = scenario(name)
         a, b = sc.generate(seed=0, horizon=200), sc.generate(seed=1, horizon=200)
@@ -570,7 +571,8 @@ def reference_errors(name: str, key: str, seed: int, horizon: int, *, digits: in
     The high-precision twin of :func:`simulate` for one trajectory (about 0.5 ms per step for CRF,
     1 ms for MRLS and EFRA): it shows whether the float64 rounding of a run moves a step count.
     """
-    from estimators.systems import relative_error, scenario
+    from estimators.scenarios import scenario
+    from estimators.systems import relative_error
     from oracles import reference
 
     sc = scenario(name)

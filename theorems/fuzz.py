@@ -8,7 +8,7 @@ small witness.  Cases outside the hypotheses of the relation are discarded and c
 
 Generation is reproducible: a claim's cases depend on the run's seed and the claim alone, not on
 the other claims or modules loaded in the process (hypothesis's pool of constants mined from local
-modules is emptied, see :func:`oracles.check.reproducible_generation`), so ``ltf verify --claim ID``
+modules is emptied, see :func:`oracles.generation.reproducible_generation`), so ``ltf verify --claim ID``
 meets the same cases as the full run.
 """
 
@@ -23,7 +23,7 @@ from hypothesis import HealthCheck, Phase, given, seed, settings, target
 from hypothesis import strategies as st
 from hypothesis.errors import Flaky
 
-from oracles.check import reproducible_generation
+from oracles.generation import reproducible_generation
 
 from .claims import Relation
 from .evidence import Evidence, Witness

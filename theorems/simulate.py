@@ -81,7 +81,7 @@ def run_scenario(
     Parameters
     ----------
     name : str
-        A key of :data:`estimators.systems.SCENARIOS`.
+        A key of :data:`estimators.scenarios.SCENARIOS`.
     keys : list of str, optional
         Estimator configurations to run (default: all of the scenario's, skipping those whose
         classes are not available and recording why in ``skipped``).  A key that is asked for but
@@ -99,7 +99,8 @@ def run_scenario(
     """
     from estimators import run
     from estimators.errors import InputError
-    from estimators.systems import ReconvergenceCriterion, relative_error, scenario
+    from estimators.scenarios import scenario
+    from estimators.systems import ReconvergenceCriterion, relative_error
 
     try:
         sc = scenario(name)
@@ -398,7 +399,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _list(console: Any) -> None:
-    from estimators.systems import SCENARIOS
+    from estimators.scenarios import SCENARIOS
 
     for sc in SCENARIOS.values():
         console.print(sc.describe(), highlight=False)
@@ -424,7 +425,8 @@ def main(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from estimators.errors import InputError
-    from estimators.systems import SCENARIOS, ReconvergenceCriterion
+    from estimators.scenarios import SCENARIOS
+    from estimators.systems import ReconvergenceCriterion
 
     out = Console(width=None if sys.stdout.isatty() else 120)
     err = Console(stderr=True, width=None if sys.stderr.isatty() else 120)

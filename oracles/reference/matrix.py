@@ -166,7 +166,7 @@ class VDF(_DirectionRule):
         What to do when the eigenbasis is not unique and matters (see the module docstring).
     """
 
-    def __init__(self, lam: Any, eps: Any, *, on_ambiguous: str = "raise", extra_digits: int = 20):
+    def __init__(self, lam: Any, *, eps: Any, on_ambiguous: str = "raise", extra_digits: int = 20):
         if on_ambiguous not in ("raise", "basis"):
             raise ValueError(f'on_ambiguous: expected "raise" or "basis", found {on_ambiguous!r}')
         self.lam, self.eps, self.on_ambiguous, self.extra_digits = lam, eps, on_ambiguous, int(extra_digits)
@@ -194,7 +194,7 @@ class VRDF(_DirectionRule):
     on_ambiguous : {"raise", "basis"}
     """
 
-    def __init__(self, beta: Any, eps: Any, *, on_ambiguous: str = "raise", extra_digits: int = 20):
+    def __init__(self, beta: Any, *, eps: Any, on_ambiguous: str = "raise", extra_digits: int = 20):
         if on_ambiguous not in ("raise", "basis"):
             raise ValueError(f'on_ambiguous: expected "raise" or "basis", found {on_ambiguous!r}')
         self.beta, self.eps, self.on_ambiguous, self.extra_digits = beta, eps, on_ambiguous, int(extra_digits)
@@ -236,9 +236,9 @@ def as_reference_rule(rule: Any) -> MatrixRule | None:
         return rule
     cls = type(rule)
     if cls.__module__.startswith("estimators") and cls.__name__ == "VDF":
-        return VDF(rule.lam, rule.eps, on_ambiguous="basis")
+        return VDF(rule.lam, eps=rule.eps, on_ambiguous="basis")
     if cls.__module__.startswith("estimators") and cls.__name__ == "VRDF":
-        return VRDF(rule.beta, rule.eps, on_ambiguous="basis")
+        return VRDF(rule.beta, eps=rule.eps, on_ambiguous="basis")
     if any(c.__name__ == "ForgettingMatrix" and c.__module__.startswith("estimators") for c in cls.__mro__):
         raise TypeError(
             f"B: cannot evaluate the rule {cls.__name__} in a backend; pass an "
@@ -292,9 +292,9 @@ class MatrixForgetting(Reference):
         self,
         theta0: Any,
         P0: Any,
+        *,
         B: Any,
         Q: Any = None,
-        *,
         form: str = "theorem7",
         rank_tol: float | None = None,
         backend: str | Backend = "arb",

@@ -105,7 +105,7 @@ def _loss(run: bh.SimRun) -> int:
 
 
 def _horizon(ctx: Any, name: str, quick: int | None = None, full: int | None = None) -> int:
-    from estimators.systems import scenario
+    from estimators.scenarios import scenario
 
     K = full if full is not None else scenario(name).horizon
     return quick if (quick is not None and ctx.budget.name == "quick") else K
@@ -116,7 +116,7 @@ def _inputs(ctx: Any, name: str, horizon: int, **params: Any) -> dict[str, Any]:
 
 
 def _note(ctx: Any, name: str, horizon: int) -> dict[str, Any]:
-    from estimators.systems import scenario
+    from estimators.scenarios import scenario
 
     full = scenario(name).horizon
     out: dict[str, Any] = {"criterion": _criterion_text()}
