@@ -9,12 +9,13 @@ independent trajectories at once.  :func:`run` feeds a whole data set and return
 This package depends on numpy alone.
 """
 
-from . import efra, errors, forgetting, matrix, mrls, sgd, systems
+from . import efra, errors, forgetting, matrix, mrls, scenarios, sgd, systems
 from ._base import Estimator, Schedule
 from .efra import EFRA
 from .matrix import MatrixForgetting
 from .mrls import MRLS
 from .rls import CRF, RLS
+from .scenarios import scenario
 from .sgd import SGD
 from .trajectory import Trajectory, run
 from .vrf import VRF
@@ -30,6 +31,7 @@ __all__ = [
     "MatrixForgetting",
     "SGD",
     "run",
+    "scenario",
     "Trajectory",
     "errors",
     "forgetting",
@@ -38,4 +40,5 @@ __all__ = [
     "matrix",
     "sgd",
     "systems",
+    "scenarios",
 ]
