@@ -1,4 +1,4 @@
-"""theorems.behaviour: simulated behaviours decided over seeds, and their replayable witnesses.
+"""theorems.thesis.common.behaviour: simulated behaviours decided over seeds, and their replayable witnesses.
 
 The engine feature under test: a per-seed relation on runs of a scenario, the Wilson interval over
 seeds, the runs shared through the cache (prefixes, batches, chunks equal to one run), and a
@@ -17,10 +17,10 @@ import pytest
 from estimators import run
 from estimators.scenarios import scenario
 from estimators.systems import ReconvergenceCriterion
-from theorems import behaviour as bh
-from theorems.claims import Registry, claim
-from theorems.engine import BUDGETS, Context, run_registry
-from theorems.witness import replay
+from theorems.engine.claims import Registry, claim
+from theorems.engine.run import BUDGETS, Context, run_registry
+from theorems.engine.witness import replay
+from theorems.thesis.common import behaviour as bh
 
 
 def wilson_float(s, n, z=1.959963984540054):

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import pytest
 
-from theorems.claims import load_all
-from theorems.engine import run_claims
-from theorems.witness import replay
+from theorems.engine.claims import load_all
+from theorems.engine.run import run_claims
+from theorems.engine.witness import replay
 
 REG = load_all()
 CH3 = [c.id for c in REG if c.ref.chapter == 3]

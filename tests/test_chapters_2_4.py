@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import pytest
 
-from theorems.claims import load_all
-from theorems.engine import run_claims
-from theorems.witness import replay
+from theorems.engine.claims import load_all
+from theorems.engine.run import run_claims
+from theorems.engine.witness import replay
 
 REG = load_all()
 CH24 = [c.id for c in REG if c.ref.chapter in (2, 4)]
@@ -72,7 +72,7 @@ def test_lemma5_is_not_refuted_by_values_that_round_to_the_same_float():
     # so 0 and 2^-1500 tied and the maximum came out as 0 (an exact "margin" of -2^-1500)
     from fractions import Fraction
 
-    from theorems.numeric import decide
+    from theorems.engine.numeric import decide
     from theorems.thesis.vrf_lemmas import R_L5
 
     eps = Fraction(1, 2**1500)

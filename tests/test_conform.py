@@ -17,7 +17,7 @@ from oracles.cases import case_from_json
 from oracles.conform import write_trace
 from oracles.files import read_json
 from oracles.trace import run_candidate
-from theorems.cli import main as ltf
+from theorems.engine.cli import main as ltf
 
 
 @pytest.fixture(scope="module")

@@ -13,13 +13,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems import checks
-from theorems.claims import ClaimError, Registry, claim
-from theorems.engine import run_claims
-from theorems.evidence import Evidence, claim_verdict
-from theorems.report import render, to_json
-from theorems.symbolic import Statement
-from theorems.witness import WitnessError, read_witness, replay
+from theorems.engine.claims import ClaimError, Registry, claim
+from theorems.engine.evidence import Evidence, claim_verdict
+from theorems.engine.report import render, to_json
+from theorems.engine.run import run_claims
+from theorems.engine.witness import WitnessError, read_witness, replay
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common import checks
 
 x = sp.Symbol("x", real=True)
 H = (("x > 0", x > 0), ("x < 1", x < 1))
@@ -74,7 +74,7 @@ def toy_registry() -> Registry:
 
     @decl("ch0.toy.unquickchecked", TRUE)
     def _unquickchecked(ctx):
-        from theorems.decision import z3_prove
+        from theorems.maths.decision import z3_prove
 
         yield z3_prove(TRUE, timeout_ms=5000)[0]
 
@@ -163,7 +163,7 @@ def test_refutation_without_witness_is_an_error():
 
 
 def test_proof_and_refutation_of_one_statement_is_an_error():
-    from theorems.evidence import Witness
+    from theorems.engine.evidence import Witness
 
     w = Witness("ch0.a.b", "s", "s", {"x": "1"}, ">0", "-1")
     evs = [
@@ -255,7 +255,7 @@ def test_claim_declarations_are_validated():
 
 
 def test_printed_numbers_claim_the_digits_printed():
-    from theorems.checks import Printed
+    from theorems.thesis.common.checks import Printed
 
     p = Printed.parse("1.011e4")
     assert p.value == 10110 and p.half_ulp == 5 and p.digits == 4
@@ -272,7 +272,7 @@ def test_huge_exact_rationals_are_reported_as_rounded_decimals():
     from fractions import Fraction
 
     from oracles.backends import parse_exact
-    from theorems.numeric import to_str
+    from theorems.engine.numeric import to_str
 
     assert to_str(Fraction(-3, 7)) == "-3/7"
     big = Fraction(10**6000 + 1, 3)

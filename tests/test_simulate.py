@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from estimators.errors import InputError, ParameterRangeError
 from estimators.scenarios import SCENARIOS, scenario
 from estimators.systems import ReconvergenceCriterion, reconvergence
-from theorems import cli, simulate
+from theorems.engine import cli
+from theorems.engine import cmd_simulate as simulate
 
 SHORT = {"example1": 300, "example2": 300, "example3": 300, "sec4.7": 200, "sec4.7-noisy": 200, "sec6.6": 1300}
 

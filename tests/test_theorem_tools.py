@@ -13,16 +13,16 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from theorems import sequences as SQ
-from theorems.claims import Measure, Relation
-from theorems.covariance import propagate
-from theorems.engine import BUDGETS, Context
-from theorems.fuzz import fuzz
-from theorems.limits import limit_relation, prove_limit
-from theorems.numeric import decide
-from theorems.rates import fit_geometric, fit_power, t_quantile
-from theorems.spectra import eigenvalues, is_psd, lam, lam_max, lam_min, loewner_le
-from theorems.stochastic import bonferroni, compare, mean_interval, wilson, z_value
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.fuzz import fuzz
+from theorems.engine.numeric import decide
+from theorems.engine.run import BUDGETS, Context
+from theorems.maths import sequences as SQ
+from theorems.maths.covariance import propagate
+from theorems.maths.limits import limit_relation, prove_limit
+from theorems.maths.rates import fit_geometric, fit_power, t_quantile
+from theorems.maths.spectra import eigenvalues, is_psd, lam, lam_max, lam_min, loewner_le
+from theorems.maths.stochastic import bonferroni, compare, mean_interval, wilson, z_value
 
 
 # ---- spectra --------------------------------------------------------------------------------------
@@ -60,7 +60,7 @@ def test_eigenvalues_agreeing_to_thousands_of_bits_are_isolated_exactly():
 
 
 def test_the_sturm_fallback_encloses_the_same_roots_as_rump():
-    from theorems.spectra import _factor_roots, _sturm_roots
+    from theorems.maths.spectra import _factor_roots, _sturm_roots
 
     f = flint.fmpq_mat([[2, 1, 0], [1, 3, 1], [0, 1, 5]]).charpoly()
     for a, b in zip(
@@ -205,7 +205,7 @@ def test_a_spent_shrink_budget_still_gives_a_certified_witness():
 
 
 def test_rational_limit_with_vanishing_terms():
-    from theorems.limits import rational_limit
+    from theorems.maths.limits import rational_limit
 
     j, Z = sp.symbols("j Z", positive=True)
     assert rational_limit((3 * j + Z) / (j + 1), j) == 3

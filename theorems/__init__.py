@@ -1,8 +1,8 @@
 """The claims of *Learning to Forget*, their checks, the verdict engine and its reports.
 
-Start at :mod:`theorems.claims` (declaring claims, the registry), :mod:`theorems.evidence`
-(evidence and the verdict rules), :mod:`theorems.engine` (running checks under a budget) and
-:mod:`theorems.checks` (helpers for writing checks).  The claims themselves live in
+Start at :mod:`theorems.engine.claims` (declaring claims, the registry), :mod:`theorems.engine.evidence`
+(evidence and the verdict rules), :mod:`theorems.engine.run` (running checks under a budget) and
+:mod:`theorems.thesis.common.checks` (helpers for writing checks).  The claims themselves live in
 :mod:`theorems.thesis`, one module per thesis topic.
 """
 

@@ -10,12 +10,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.checks import prove_and_fuzz, rel, statement_claim
-from theorems.claims import claim
-from theorems.evidence import Evidence
-from theorems.symbolic import Statement
-
-from ._ch3 import ALPHA_BAR, MRLS_H, MRLS_V, beta, delta, gamma, mrls_params
+from theorems.engine.claims import claim
+from theorems.engine.evidence import Evidence
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.bounded import ALPHA_BAR, MRLS_H, MRLS_V, beta, delta, gamma, mrls_params
+from theorems.thesis.common.checks import prove_and_fuzz, rel, statement_claim
 
 SEC = {"chapter": 3, "section": "3.6", "label": "Section 3.6 (approximation of RLS by MRLS)"}
 FINITE = Statement(

@@ -9,13 +9,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.checks import rel, statement_claim
-from theorems.symbolic import Statement
-
-from ._ch3 import F, R, alpha, lam, sigma, x, y
-from ._ch3 import beta as B_
-from ._ch3 import delta as D_
-from ._ch3 import gamma as G_
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.bounded import F, R, alpha, lam, sigma, x, y
+from theorems.thesis.common.bounded import beta as B_
+from theorems.thesis.common.bounded import delta as D_
+from theorems.thesis.common.bounded import gamma as G_
+from theorems.thesis.common.checks import rel, statement_claim
 
 SEC = {"chapter": 3, "section": "3.7", "label": "Section 3.7 (coefficient selection for MRLS)"}
 gam = 1 / lam  # step i)

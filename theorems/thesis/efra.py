@@ -16,12 +16,10 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.checks import prove_and_fuzz, rel, statement_claim
-from theorems.claims import Measure, Relation, claim
-from theorems.fuzz import fuzz
-from theorems.symbolic import Statement
-
-from ._ch3 import (
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import fuzz
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.bounded import (
     EFRA_H,
     EFRA_V,
     NU,
@@ -42,6 +40,7 @@ from ._ch3 import (
     value,
     within,
 )
+from theorems.thesis.common.checks import prove_and_fuzz, rel, statement_claim
 
 THM = {"chapter": 3, "section": "3.4", "label": "Theorem 3.1 (EFRA)"}
 TRUST_M = "Arb balls from exact inputs; eigenvalues by rigorous enclosure (acb_mat.eig)"
@@ -617,7 +616,7 @@ def check_coincidence_corrected(ctx: Any):
     """
     import time
 
-    from theorems.evidence import Evidence
+    from theorems.engine.evidence import Evidence
 
     t0 = time.perf_counter()
     a, g, be, d, L = SOLVE_VARS

@@ -9,11 +9,10 @@ from typing import Any
 
 import sympy as sp
 
-from theorems.checks import Printed, hypotheses_on, printed_relation
-from theorems.claims import Measure, Relation, claim
-from theorems.fuzz import check_given
-
-from ._ch3 import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E, value
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import check_given
+from theorems.thesis.common.bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E, value
+from theorems.thesis.common.checks import Printed, hypotheses_on, printed_relation
 
 Q = Fraction
 P0 = sp.Symbol("P0", real=True)

@@ -3,7 +3,7 @@
 Each sentence of the examples that describes a run ("Figure 3.1 shows the similarity ...",
 "RLS and MRLS quickly converge ... reconverge after approximately 20,000 steps", "the RLS
 covariance diverges", ...) is a claim whose vague words are read as explicit relations on the
-runs of the scenarios of :mod:`estimators.scenarios` (see :mod:`theorems.behaviour` for how runs
+runs of the scenarios of :mod:`estimators.scenarios` (see :mod:`theorems.thesis.common.behaviour` for how runs
 are made, shared, decided over seeds and replayed).  The readings, stated in each claim:
 
 * **converged** -- the criterion of :class:`estimators.systems.ReconvergenceCriterion`, the
@@ -27,7 +27,7 @@ are made, shared, decided over seeds and replayed).  The readings, stated in eac
   persistency is lost;
 * **covariance bounds observed** -- every eigenvalue of every simulated ``P_k`` inside the bounds
   ((3.14) for MRLS, (3.6)-(3.7) for EFRA) up to float64 rounding
-  (:func:`theorems.behaviour.rounding_allowance`).
+  (:func:`theorems.thesis.common.behaviour.rounding_allowance`).
 
 The printed ``P_0 = 100 I`` breaks (3.8) for EFRA (3.49)=(3.53) and (3.16) for MRLS (3.46) and
 (3.54)-(3.55): their first update already makes ``P_1`` indefinite (certified by the claims
@@ -52,8 +52,8 @@ from typing import Any
 
 import numpy as np
 
-from theorems import behaviour as bh
-from theorems.claims import claim
+from theorems.engine.claims import claim
+from theorems.thesis.common import behaviour as bh
 
 Q = Fraction
 LAMBDA = Q("0.999")  # "Let lambda = 0.999" in all three examples
@@ -475,7 +475,7 @@ _declare(
     reading=f"Printed configuration (RLS lambda = 0.999 and MRLS (3.45), both from P_0 = 100 I; (3.45) satisfies Theorem 3.1 (MRLS) with it). 'Similarity of the responses' (the parameter estimates of Figure 3.1(a)): {RHO} with A = MRLS (3.45) is below 1, i.e. MRLS differs from RLS by less than RLS differs from the true parameters. "
     + SEEDS_TEXT,
     relations=((SIM_345, _std("example1")),),
-    doc="Example 1, (3.45): RLS and MRLS estimates compared.\n\nChecks\n------\nSimulation over seeds (theorems.behaviour).",
+    doc="Example 1, (3.45): RLS and MRLS estimates compared.\n\nChecks\n------\nSimulation over seeds (theorems.thesis.common.behaviour).",
 )
 SIM_346 = bh.seed_relation(
     "different-3-46",
@@ -632,7 +632,7 @@ def _check_band(ctx: Any):
     One deterministic simulation; the steps to reconverge under the default criterion, their
     distance to the band of one significant digit, and their sensitivity to the threshold.  In the
     deep budget, the float64 step counts are cross-checked against the same runs in mpmath at 30
-    digits (:func:`theorems.behaviour.cross_check_steps`).
+    digits (:func:`theorems.thesis.common.behaviour.cross_check_steps`).
 
     Trust
     -----
@@ -801,7 +801,7 @@ def _check_long(ctx: Any):
 
 
 # declared before the other Example 3 claims so that its long run is made first and the
-# scenario-horizon claims use its prefix (theorems.behaviour caches runs and serves prefixes)
+# scenario-horizon claims use its prefix (theorems.thesis.common.behaviour caches runs and serves prefixes)
 claim(
     "ch3.ex3.sim.mrls-holds-estimates-long-at-sigma0",
     **EX3,

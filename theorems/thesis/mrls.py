@@ -9,10 +9,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from theorems.checks import chain, rel, statement_claim
-from theorems.symbolic import Statement
-
-from ._ch3 import (
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.bounded import (
     ALPHA_BAR,
     MRLS_H,
     MRLS_HA,
@@ -28,6 +26,7 @@ from ._ch3 import (
     mrls_params,
     mu,
 )
+from theorems.thesis.common.checks import chain, rel, statement_claim
 
 THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
 PARAMS = mrls_params(with_alpha=False)

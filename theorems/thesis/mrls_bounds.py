@@ -15,13 +15,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.checks import prove_and_fuzz
-from theorems.claims import Measure, Relation, claim
-from theorems.fuzz import fuzz
-from theorems.symbolic import Statement
-
-from . import mrls as _printed  # noqa: F401  (the scalar steps these claims use)
-from ._ch3 import (
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import fuzz
+from theorems.maths.symbolic import Statement
+from theorems.thesis import mrls as _printed  # noqa: F401  (the scalar steps these claims use)
+from theorems.thesis.common.bounded import (
     MRLS_HA,
     SIGMA_0,
     SIGMA_A,
@@ -36,10 +34,11 @@ from ._ch3 import (
     value,
     within,
 )
-from ._ch3 import alpha as A_
-from ._ch3 import beta as B_
-from ._ch3 import delta as D_
-from ._ch3 import gamma as G_
+from theorems.thesis.common.bounded import alpha as A_
+from theorems.thesis.common.bounded import beta as B_
+from theorems.thesis.common.bounded import delta as D_
+from theorems.thesis.common.bounded import gamma as G_
+from theorems.thesis.common.checks import prove_and_fuzz
 
 THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
 NAMES = ("gamma", "beta", "delta", "alpha")

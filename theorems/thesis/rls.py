@@ -8,10 +8,9 @@ from typing import Any
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.claims import Measure, Relation, claim
-from theorems.fuzz import check_given, fuzz
-
-from ._ch3 import lam_min, mat
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import check_given, fuzz
+from theorems.thesis.common.bounded import lam_min, mat
 
 REF = {"chapter": 3, "section": "3.3", "label": "Theorem 3.1 (RLS)"}
 

@@ -14,10 +14,10 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from theorems.claims import Measure, Relation
-from theorems.spectra import qmat, qvec
-
-from ._ch24 import (
+from theorems.engine.claims import Measure, Relation
+from theorems.maths.spectra import qmat, qvec
+from theorems.thesis.common.declare import declare
+from theorems.thesis.common.problems import (
     EXACT_FUZZ,
     Q,
     doc,
@@ -30,7 +30,6 @@ from ._ch24 import (
     rls_step,
     stationarity,
 )
-from ._claim import declare
 
 SEC = {"chapter": 2, "section": "2.2"}
 DATA = problems(n=(1, 3), p=(1, 3), length=(1, 7))
@@ -391,7 +390,7 @@ def _mimo_corrected(b: Any, inputs: Mapping[str, Any]) -> Measure:
 
 
 def _mimo_inputs() -> Any:
-    from theorems import sequences as SQ
+    from theorems.maths import sequences as SQ
 
     @st.composite
     def build(draw: Any) -> dict[str, Any]:

@@ -17,14 +17,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems import sequences as SQ
-from theorems.claims import Measure, Relation
-from theorems.fuzz import fuzz
-from theorems.limits import exact_value
-from theorems.spectra import qvec
-
-from ._ch24 import EXACT_FUZZ, Q, doc, guarded, outer, problem, problems, quad, stationarity
-from ._claim import declare, reduction
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.fuzz import fuzz
+from theorems.maths import sequences as SQ
+from theorems.maths.limits import exact_value
+from theorems.maths.spectra import qvec
+from theorems.thesis.common.declare import declare, reduction
+from theorems.thesis.common.problems import EXACT_FUZZ, Q, doc, guarded, outer, problem, problems, quad, stationarity
 
 SEC = {"chapter": 2, "section": "2.2.2"}
 
@@ -289,7 +288,7 @@ B_IN = st.fixed_dictionaries(
 def _b220_extra(ctx: Any):
     import time
 
-    from theorems.evidence import Evidence
+    from theorems.engine.evidence import Evidence
 
     yield fuzz(ctx, R220, B_IN, statement=R220.name, examples=ctx.budget.scaled(4, 12, 40))
     t0 = time.perf_counter()
@@ -352,7 +351,7 @@ def _b221_extra(ctx: Any):
         statement=R221.name,
         examples=ctx.budget.scaled(4, 12, 40),
     )
-    from theorems.evidence import Evidence
+    from theorems.engine.evidence import Evidence
 
     ok = sp.simplify(Z - sp.sqrt(2 * sp.pi)) == 0
     ev = Evidence(

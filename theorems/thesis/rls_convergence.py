@@ -20,12 +20,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.claims import Measure, Relation
-from theorems.fuzz import fuzz
-from theorems.limits import limit_relation, prove_limit
-from theorems.spectra import is_psd, lam_max, lam_min, qmat
-
-from ._ch24 import (
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.fuzz import fuzz
+from theorems.maths.limits import limit_relation, prove_limit
+from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat
+from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors, tail_evidence
+from theorems.thesis.common.declare import declare, reduction
+from theorems.thesis.common.problems import (
     ARB_FUZZ,
     EXACT_FUZZ,
     Q,
@@ -40,8 +41,6 @@ from ._ch24 import (
     worst,
     xi,
 )
-from ._claim import declare, reduction
-from ._consistency import error_moments, float_problem, mc_errors, tail_evidence
 
 SEC = {"chapter": 2, "section": "2.2.1"}
 PE = problems(n=(1, 3), p=(1, 2), length=(1, 10), window=(0, 4), ys=False, theta=True)
@@ -339,7 +338,7 @@ def _mse_bound(random_theta0: bool):
 
 
 def _v_strategy():
-    from theorems import sequences as SQ
+    from theorems.maths import sequences as SQ
 
     return st.one_of(st.just([[0]]), SQ.spd_matrices(1, decades=2))
 
@@ -347,7 +346,7 @@ def _v_strategy():
 def _with_v(base: Any) -> Any:
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
-        from theorems import sequences as SQ
+        from theorems.maths import sequences as SQ
 
         d = draw(base)
         p = len(d["phis"][0]) if d["phis"] else 1
@@ -399,7 +398,7 @@ def _thm2_extra(ctx: Any):
         random_theta0=False,
     )
     with flint.ctx.workprec(128):
-        from theorems.covariance import to_arb
+        from theorems.maths.covariance import to_arb
 
         pr = setup["pr"]
         mom = error_moments(pr, flint.fmpq_mat([[flint.fmpq(1, 20)]]), random_theta0=False, K=late)
@@ -476,7 +475,7 @@ R_VP = Relation(
 
 
 def _remark_extra(ctx: Any):
-    from .vrf_lemmas import lemma4_evidence
+    from theorems.thesis.vrf_lemmas import lemma4_evidence
 
     yield from lemma4_evidence(ctx, statement_prefix="remark")
 

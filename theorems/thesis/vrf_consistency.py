@@ -1,6 +1,6 @@
 """Chapter 4, section 4.6: Theorem 6 ((4.22)-(4.23)) and every display of its proof.
 
-The covariance var(theta_k) is propagated exactly (:mod:`theorems.covariance`) from the error
+The covariance var(theta_k) is propagated exactly (:mod:`theorems.maths.covariance`) from the error
 recursion, independently of the closed forms the proof prints; the bounds are decided in their
 finite-k forms (the ones that give (4.22)-(4.23) in the limit through Lemmas 5-7), and the limsup
 and liminf links of the proof are decided termwise on fuzzed data and, where a link fails in the
@@ -20,12 +20,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems import sequences as SQ
-from theorems.claims import Measure, Relation
-from theorems.spectra import is_psd, lam_max, lam_min, qmat, qvec
-from theorems.stochastic import bonferroni, mean_interval, montecarlo_evidence
-
-from ._ch24 import (
+from theorems.engine.claims import Measure, Relation
+from theorems.maths import sequences as SQ
+from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat, qvec
+from theorems.maths.stochastic import bonferroni, mean_interval, montecarlo_evidence
+from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors
+from theorems.thesis.common.declare import declare
+from theorems.thesis.common.problems import (
     ARB_FUZZ,
     EXACT_FUZZ,
     Q,
@@ -45,9 +46,7 @@ from ._ch24 import (
     worst,
     xi,
 )
-from ._claim import declare
-from ._consistency import error_moments, float_problem, mc_errors
-from .vrf_convergence import M_sum, given_data
+from theorems.thesis.vrf_convergence import M_sum, given_data
 
 SEC = {"chapter": 4, "section": "4.6"}
 THM = {**SEC, "label": "Theorem 6 (proof)"}
@@ -93,9 +92,8 @@ DATA = _with_v_beta(problems(n=(1, 2), p=(1, 2), length=(2, 8), window=(0, 2), y
 
 
 def _setup(inputs: Mapping[str, Any]) -> tuple[Any, Any, Any, Any]:
-    from theorems.sequences import pe_upper_bound_holds
-
-    from ._ch24 import Outside
+    from theorems.maths.sequences import pe_upper_bound_holds
+    from theorems.thesis.common.problems import Outside
 
     pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
     V = qmat(inputs["V"])
@@ -708,7 +706,7 @@ def _periodic_limits(g: sp.Expr, s: sp.Expr) -> dict[str, sp.Expr]:
 
 def _periodic(link: str):
     def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
-        from theorems.limits import exact_value, to_fmpq
+        from theorems.maths.limits import exact_value, to_fmpq
 
         g, s = exact_value(inputs["gamma"]), exact_value(inputs["s"])
         if not g > 1:

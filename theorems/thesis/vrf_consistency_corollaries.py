@@ -23,16 +23,15 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.checks import prove_and_fuzz, rel
-from theorems.claims import Measure, Relation
-from theorems.evidence import Evidence
-from theorems.limits import exact_value, rational_limit, to_fmpq
-from theorems.symbolic import Statement
-
-from ._ch24 import EXACT_FUZZ, Q, doc, fq, guarded, problem, q_l, q_u, rho_seq, s_l, s_u, xi
-from ._claim import declare, instance, reduction
-from ._consistency import float_problem, mc_errors, tail_evidence
-from .vrf_convergence import given_data
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.evidence import Evidence
+from theorems.maths.limits import exact_value, rational_limit, to_fmpq
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.checks import prove_and_fuzz, rel
+from theorems.thesis.common.consistency import float_problem, mc_errors, tail_evidence
+from theorems.thesis.common.declare import declare, instance, reduction
+from theorems.thesis.common.problems import EXACT_FUZZ, Q, doc, fq, guarded, problem, q_l, q_u, rho_seq, s_l, s_u, xi
+from theorems.thesis.vrf_convergence import given_data
 
 SEC = {"chapter": 4, "section": "4.6"}
 COR1 = {**SEC, "label": "Corollary 4.1 (consistency)"}
@@ -246,7 +245,7 @@ def _families(draw: Any, fams: tuple[str, ...] = FAMILIES, v_zero: bool = True) 
 FAM_ALL = _families()
 FAM_V = _families(v_zero=False)
 TRUST = (
-    "exact limits of closed forms (theorems.limits.rational_limit: degrees and leading coefficients of rational "
+    "exact limits of closed forms (theorems.maths.limits.rational_limit: degrees and leading coefficients of rational "
     "functions of X = x^j or j, with z^j -> 0 only in lower-order terms); closed forms checked against the direct "
     "sums at small indices"
 )
@@ -414,7 +413,7 @@ def _eq426(corrected: bool):
                 continue
             rhs = num / den**2
             items.append((rhs - lhs, lhs, rhs, {"k": k, "xi": x, "xi_eps": xe}))
-        from ._ch24 import worst
+        from theorems.thesis.common.problems import worst
 
         m = worst(items)
         return Measure(margin=m.margin, test=m.test, quantities={**m.quantities, "K": K, "k_eps": k_eps}, scale=m.scale)

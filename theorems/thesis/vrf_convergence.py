@@ -19,12 +19,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.shared import THESIS, shared_path
-from theorems.claims import Measure, Relation
-from theorems.evidence import Evidence
-from theorems.limits import limit_relation, prove_limit
-from theorems.spectra import lam_max, lam_min
-
-from ._ch24 import (
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.evidence import Evidence
+from theorems.maths.limits import limit_relation, prove_limit
+from theorems.maths.spectra import lam_max, lam_min
+from theorems.thesis.common.declare import declare, reduction
+from theorems.thesis.common.problems import (
     ARB_FUZZ,
     EXACT_FUZZ,
     Q,
@@ -42,7 +42,6 @@ from ._ch24 import (
     worst,
     xi,
 )
-from ._claim import declare, reduction
 
 SEC = {"chapter": 4, "section": "4.5.1"}
 PE = problems(n=(1, 3), p=(1, 2), length=(1, 10), window=(0, 4), ys=False, theta=True, betas="any")
@@ -177,7 +176,7 @@ R_T4_LIM = limit_relation(
 
 def _thm4_extra(ctx: Any):
     from oracles import exact_strategies as S
-    from theorems.fuzz import fuzz
+    from theorems.engine.fuzz import fuzz
 
     yield fuzz(
         ctx,
@@ -366,7 +365,7 @@ def _chain_extra(ctx: Any):
         "the final '= 0' (xi(k, N+1) -> oo)",
     )
     from oracles import exact_strategies as S
-    from theorems.fuzz import fuzz
+    from theorems.engine.fuzz import fuzz
 
     yield fuzz(
         ctx,

@@ -17,10 +17,10 @@ import flint
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.claims import Measure, Relation
-from theorems.spectra import qvec
-
-from ._ch24 import (
+from theorems.engine.claims import Measure, Relation
+from theorems.maths.spectra import qvec
+from theorems.thesis.common.declare import declare
+from theorems.thesis.common.problems import (
     EXACT_FUZZ,
     Q,
     crf_step,
@@ -37,7 +37,6 @@ from ._ch24 import (
     stationarity,
     vrf_step,
 )
-from ._claim import declare
 
 SEC3 = {"chapter": 4, "section": "4.3"}
 SEC4 = {"chapter": 4, "section": "4.4"}
@@ -225,9 +224,8 @@ R_RE = Relation(
 
 
 def _weight_extra(ctx: Any):
-    from theorems.checks import given
-
-    from ._claim import instance
+    from theorems.thesis.common.checks import given
+    from theorems.thesis.common.declare import instance
 
     inst = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "lam": Fraction(1, 2)}
     yield instance(given(ctx, R_P1K, inst, what="lambda = 1/2, one datum phi_0 = y_0 = 1, P_0 = 1, theta_0 = 0"))

@@ -5,7 +5,7 @@ describes (VRF reconverges in about 10 / roughly 30 samples, CRF has not reconve
 discretisation at T = 1 s of ``m x'' + b x' + k x = u`` computed with Arb (matrix exponential of
 the state matrix, certified).  The behaviour is measured by simulation with the scenarios
 ``sec4.7`` and ``sec4.7-noisy`` of :mod:`estimators.systems` over many seeds, under that module's
-reconvergence criterion, through :mod:`theorems.behaviour` (cached batch runs, per-seed relations,
+reconvergence criterion, through :mod:`theorems.thesis.common.behaviour` (cached batch runs, per-seed relations,
 the fraction of seeds with a 95% Wilson interval, replayable witnesses); 60/300/1000 seeds per
 budget, since the fractions here are far from 0 and 1.
 """
@@ -19,11 +19,10 @@ from typing import Any
 import flint
 import numpy as np
 
-from theorems.checks import given, printed_relation
-from theorems.claims import Relation
-
-from ._ch24 import doc
-from ._claim import declare
+from theorems.engine.claims import Relation
+from theorems.thesis.common.checks import given, printed_relation
+from theorems.thesis.common.declare import declare
+from theorems.thesis.common.problems import doc
 
 SEC = {"chapter": 4, "section": "4.7"}
 
@@ -121,7 +120,7 @@ declare(
 )
 
 
-# ---- the behaviour: simulation over seeds (theorems.behaviour) ------------------------------------------------------
+# ---- the behaviour: simulation over seeds (theorems.thesis.common.behaviour) ------------------------------------------------------
 def _segment_steps(run: Any, b: int, seg: int) -> tuple[int | None, float]:
     """(Re)convergence steps of seed ``b`` in segment ``seg`` under the scenarios' criterion, and the
     relative error at the segment's last estimate."""
@@ -165,7 +164,7 @@ def _per_seed(key: str, statement: str, lo: int = 0, hi: int = 0):
 
 
 def _sr(scen: str, key: str, statement: str, lo: int = 0, hi: int = 0, text: str = "") -> Any:
-    from theorems.behaviour import seed_relation
+    from theorems.thesis.common.behaviour import seed_relation
 
     return seed_relation(f"{scen}:{key}:{statement}", text, scen, (key,), _per_seed(key, statement, lo, hi))
 
@@ -173,7 +172,7 @@ def _sr(scen: str, key: str, statement: str, lo: int = 0, hi: int = 0, text: str
 def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon: int) -> str:
     """Not used for the verdict: the median (re)convergence steps under a looser criterion (10%)."""
     from estimators.systems import ReconvergenceCriterion
-    from theorems.behaviour import simulate
+    from theorems.thesis.common.behaviour import simulate
 
     r = simulate(scen, key, seeds, horizon)
     loose = ReconvergenceCriterion(threshold=0.1)
@@ -188,7 +187,7 @@ def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon:
 
 def seeds(ctx: Any, scen: str) -> tuple[int, ...]:
     """60 (quick), 300 (standard) or 1000 (deep) seeds: enough for a Wilson interval to separate a
-    fraction of a third from 1/2 (theorems.behaviour's 8/32/64 are for fractions near 0 or 1)."""
+    fraction of a third from 1/2 (theorems.thesis.common.behaviour's 8/32/64 are for fractions near 0 or 1)."""
     n = ctx.budget.scaled(60, 300, 1000)
     base = ctx.seed_for(f"scenario:{scen}:ch4") % (1 << 20)
     return tuple(range(base, base + n))
@@ -197,7 +196,7 @@ def seeds(ctx: Any, scen: str) -> tuple[int, ...]:
 def _behaviour(sr: Any, what: str, seg: int | None):
     def check(ctx: Any):
         from estimators.systems import ReconvergenceCriterion
-        from theorems.behaviour import evidence
+        from theorems.thesis.common.behaviour import evidence
 
         sd = seeds(ctx, sr.scenario)
         inputs = {"seeds": list(sd), "horizon": 200}

@@ -18,15 +18,14 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems import sequences as SQ
-from theorems.claims import Measure, Relation
-from theorems.fuzz import fuzz
-from theorems.limits import limit_relation, prove_limit
-from theorems.spectra import is_psd, lam, lam_max, lam_min, qmat
-from theorems.stochastic import bonferroni, wilson, z_value
-
-from ._ch24 import ARB_FUZZ, EXACT_FUZZ, doc, eye, fl, guarded, rmax, rmin, worst
-from ._claim import declare, reduction, shrink_seconds
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.fuzz import fuzz
+from theorems.maths import sequences as SQ
+from theorems.maths.limits import limit_relation, prove_limit
+from theorems.maths.spectra import is_psd, lam, lam_max, lam_min, qmat
+from theorems.maths.stochastic import bonferroni, wilson, z_value
+from theorems.thesis.common.declare import declare, reduction, shrink_seconds
+from theorems.thesis.common.problems import ARB_FUZZ, EXACT_FUZZ, doc, eye, fl, guarded, rmax, rmin, worst
 
 SEC = {"chapter": 4, "section": "4.8"}
 MC_CONF = 0.999  # family-wise confidence of the sampled lemmas (a refutation needs strong evidence)
@@ -556,7 +555,7 @@ def _liminf_two(expr0: sp.Expr, expr1: sp.Expr) -> sp.Expr:
 
 
 def _lemma7(b: Any, inputs: Mapping[str, Any]) -> Measure:
-    from theorems.limits import exact_value, to_fmpq
+    from theorems.maths.limits import exact_value, to_fmpq
 
     q = {k: exact_value(v) for k, v in inputs.items()}
     if q["s"] <= 0 or q["B"] <= 0:

@@ -20,16 +20,16 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems import sequences as SQ
-from theorems.checks import prove_and_fuzz, rel
-from theorems.claims import Measure, Relation
-from theorems.fuzz import fuzz
-from theorems.limits import limit_relation, prove_limit
-from theorems.rates import fit_geometric, fit_power, rate_evidence
-from theorems.spectra import is_psd, lam_max, lam_min, qmat
-from theorems.symbolic import Statement
-
-from ._ch24 import (
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.fuzz import fuzz
+from theorems.maths import sequences as SQ
+from theorems.maths.limits import limit_relation, prove_limit
+from theorems.maths.rates import fit_geometric, fit_power, rate_evidence
+from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.checks import prove_and_fuzz, rel
+from theorems.thesis.common.declare import declare, instance, reduction
+from theorems.thesis.common.problems import (
     ARB_FUZZ,
     EXACT_FUZZ,
     Q,
@@ -48,8 +48,7 @@ from ._ch24 import (
     worst,
     xi,
 )
-from ._claim import declare, instance, reduction
-from .vrf_convergence import M_sum, given_data, vrf_errors
+from theorems.thesis.vrf_convergence import M_sum, given_data, vrf_errors
 
 SEC = {"chapter": 4, "section": "4.5.2"}
 
@@ -66,7 +65,7 @@ def _r(a: list[Any], j: int, N: int) -> Any:
 
 
 def _lemma2_inputs(pr: Any, inputs: Mapping[str, Any]) -> tuple[list[Any], list[Any], Any, int]:
-    from theorems.sequences import pe_upper_bound_holds
+    from theorems.maths.sequences import pe_upper_bound_holds
 
     a = [fq(v) for v in inputs["a"]]
     if any(x < 0 for x in a) or any(a[i + 1] < a[i] for i in range(len(a) - 1)):
@@ -201,7 +200,7 @@ ALT_GIVEN = {
 
 
 def _l2_extra(ctx: Any):
-    from theorems.checks import given
+    from theorems.thesis.common.checks import given
 
     for r in R_L2_ALT:
         yield instance(given(ctx, r, ALT_GIVEN, what="phi cycling e_1, e_2, N = 1, alpha = beta = 1, a_i = 1"))
@@ -740,7 +739,7 @@ CORE_IN = st.tuples(S.interval(1, 10), S.interval(1, 100, lo_closed=True), S.int
 
 def _cor_proof_extra(ctx: Any):
     # sympy: rho_m = prod_{i=0}^m gamma = gamma^{m+1}; the geometric sum in closed form
-    from theorems.evidence import Evidence
+    from theorems.engine.evidence import Evidence
 
     m = sp.Symbol("m", integer=True, nonnegative=True)
     i = sp.Symbol("i", integer=True, nonnegative=True)

@@ -15,11 +15,11 @@ __all__ = ["main", "SUBCOMMANDS"]
 
 #: name -> (module, one-line help)
 SUBCOMMANDS: dict[str, tuple[str, str]] = {
-    "simulate": ("theorems.simulate", "run the thesis's scenarios and report reconvergence"),
-    "list": ("theorems.cmd_list", "list the thesis's claims"),
-    "show": ("theorems.cmd_show", "show one claim: declaration, relations, how it is checked"),
-    "verify": ("theorems.cmd_verify", "check the thesis's claims and report computed verdicts"),
-    "replay": ("theorems.cmd_replay", "recompute a refutation witness; exit 0 iff it stands"),
+    "simulate": ("theorems.engine.cmd_simulate", "run the thesis's scenarios and report reconvergence"),
+    "list": ("theorems.engine.cmd_list", "list the thesis's claims"),
+    "show": ("theorems.engine.cmd_show", "show one claim: declaration, relations, how it is checked"),
+    "verify": ("theorems.engine.cmd_verify", "check the thesis's claims and report computed verdicts"),
+    "replay": ("theorems.engine.cmd_replay", "recompute a refutation witness; exit 0 iff it stands"),
     "strd": ("oracles.strd", "NIST StRD linear regression: LRE of the reference RLS and of float64"),
     "conform": ("oracles.conform", "conformance test vectors and trace checking for implementations in any language"),
 }

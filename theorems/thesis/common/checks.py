@@ -1,10 +1,10 @@
 """Check helpers that claim modules compose: prove-and-quick-check, given numbers, printed numbers.
 
-Every helper returns or yields :class:`~theorems.evidence.Evidence`; none decides a verdict.
+Every helper returns or yields :class:`~theorems.engine.evidence.Evidence`; none decides a verdict.
 
 * :func:`prove_and_fuzz` -- the knuckledragger discipline: a statement is fuzzed (the quick-check)
   and proved (sympy identity for an equality, z3 for an inequality) -- both on the *same*
-  :class:`~theorems.symbolic.Statement`.  A z3 model of the negation is re-decided with Arb and
+  :class:`~theorems.maths.symbolic.Statement`.  A z3 model of the negation is re-decided with Arb and
   becomes a witness only if the failure is certified.
 * :func:`given` -- decide a relation on the numbers the thesis prints (certified / exact).
 * :class:`Printed` and :func:`printed_relation` -- a number stated in the text, compared at the
@@ -22,11 +22,11 @@ from typing import Any
 
 import sympy as sp
 
-from .claims import Measure, Relation
-from .decision import z3_prove
-from .evidence import Evidence
-from .fuzz import check_given, fuzz, witness_from
-from .symbolic import Statement, prove_identity
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.evidence import Evidence
+from theorems.engine.fuzz import check_given, fuzz, witness_from
+from theorems.maths.decision import z3_prove
+from theorems.maths.symbolic import Statement, prove_identity
 
 __all__ = [
     "prove_and_fuzz",
@@ -88,7 +88,7 @@ def statement_claim(
     **declaration: Any,
 ) -> Any:
     """Declare a claim checked by :func:`prove_and_fuzz` on each of ``statements``."""
-    from .claims import claim
+    from theorems.engine.claims import claim
 
     def check(ctx: Any) -> Iterator[Evidence]:
         for s in statements:
@@ -104,7 +104,7 @@ def hypotheses_on(
 ) -> Iterator[Evidence]:
     """Each named hypothesis decided on given numbers: certified when it holds, ``inapplicable``
     (naming it, with its margin) when the numbers break it."""
-    from .numeric import decide
+    from theorems.engine.numeric import decide
 
     for hname, h in hypotheses:
         s = Statement(f"hypothesis {hname}", hname, variables, (), h)

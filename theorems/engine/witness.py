@@ -1,6 +1,6 @@
 """Witness files: writing them, reading them as untrusted input, and replaying them.
 
-A witness file is JSON with the fields of :class:`~theorems.evidence.Witness` and
+A witness file is JSON with the fields of :class:`~theorems.engine.evidence.Witness` and
 ``"schema": "ltf-witness/1"``.  Reading follows an explicit grammar and nothing else:
 
 * the file is at most 4 MB of UTF-8 JSON, an object with exactly the known keys;
@@ -23,9 +23,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .claims import Registry
-from .evidence import Witness
-from .numeric import Decision, decide, exact_inputs
+from theorems.engine.claims import Registry
+from theorems.engine.evidence import Witness
+from theorems.engine.numeric import Decision, decide, exact_inputs
 
 __all__ = ["WitnessError", "write_witness", "read_witness", "replay", "ReplayResult", "MAX_BYTES"]
 

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .evidence import VERDICTS
+from theorems.engine.evidence import VERDICTS
 
 __all__ = ["add_arguments", "main"]
 
@@ -39,9 +39,9 @@ def _fail_set(text: str) -> set[str]:
 
 
 def main(args: argparse.Namespace) -> int:
-    from .claims import load_all
-    from .engine import run_claims
-    from .report import render
+    from theorems.engine.claims import load_all
+    from theorems.engine.report import render
+    from theorems.engine.run import run_claims
 
     fail_on = _fail_set(args.fail_on)
     reg = load_all()

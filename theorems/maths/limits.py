@@ -6,7 +6,7 @@ An asymptotic claim whose sequence has a closed form is decided by the exact lim
   sympy assumptions (positive, integer, ...): Evidence(symbolic, universal) when sympy's limit
   minus ``expected`` simplifies to 0, ``inconclusive`` otherwise (never a refutation: sympy failing
   to simplify is not a counterexample);
-* :func:`limit_relation` -- a :class:`~theorems.claims.Relation` on exact numeric parameters: it
+* :func:`limit_relation` -- a :class:`~theorems.engine.claims.Relation` on exact numeric parameters: it
   substitutes them, computes the limit, and returns the exact difference from the claimed value
   (test ``== 0``), so an instance is decided exactly, fuzzed, written as a witness and replayed.
 
@@ -24,8 +24,8 @@ from typing import Any
 import flint
 import sympy as sp
 
-from .claims import Measure, Relation
-from .evidence import Evidence
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.evidence import Evidence
 
 __all__ = ["prove_limit", "limit_relation", "exact_value", "to_fmpq", "rational_limit"]
 

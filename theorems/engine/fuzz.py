@@ -1,7 +1,7 @@
 """Searching for refutations: hypothesis drives a relation, Arb decides every case.
 
 :func:`fuzz` draws exact inputs from a hypothesis strategy, decides the relation on each with
-:func:`theorems.numeric.decide` (so a case *holds* or *fails* rigorously, never "within a
+:func:`theorems.engine.numeric.decide` (so a case *holds* or *fails* rigorously, never "within a
 tolerance"), steers the search with ``hypothesis.target`` toward the smallest slack (the margin
 divided by the size of the two sides), and on a certified failure lets hypothesis shrink it to a
 small witness.  Cases outside the hypotheses of the relation are discarded and counted.
@@ -24,10 +24,9 @@ from hypothesis import strategies as st
 from hypothesis.errors import Flaky
 
 from oracles.generation import reproducible_generation
-
-from .claims import Relation
-from .evidence import Evidence, Witness
-from .numeric import decide, input_strings
+from theorems.engine.claims import Relation
+from theorems.engine.evidence import Evidence, Witness
+from theorems.engine.numeric import decide, input_strings
 
 __all__ = ["fuzz", "check_given", "witness_from"]
 

@@ -6,7 +6,7 @@ The estimation error of (4.11)-(4.13) with ``y_k = phi_k theta + nu_k`` obeys (p
                                               G_k = P_{k+1} phi_k^T,
 
 with ``P_k`` deterministic, so its mean and covariance propagate exactly
-(:func:`theorems.covariance.propagate`) -- independently of every closed form the thesis prints.
+(:func:`theorems.maths.covariance.propagate`) -- independently of every closed form the thesis prints.
 :func:`mc_errors` runs the printed estimator itself in float64 on seeded Gaussian noise (a batch
 of ``B`` independent runs), and :func:`tail_evidence` turns the tail frequencies
 ``P(||theta_k - theta|| >= eps)`` at two horizons into Monte Carlo evidence with Wilson intervals.
@@ -20,10 +20,9 @@ from typing import Any
 import flint
 import numpy as np
 
-from theorems.covariance import Moments, propagate
-from theorems.stochastic import Interval, bonferroni, mean_interval, montecarlo_evidence, wilson
-
-from ._ch24 import Problem, eye, outer, vrf_step
+from theorems.maths.covariance import Moments, propagate
+from theorems.maths.stochastic import Interval, bonferroni, mean_interval, montecarlo_evidence, wilson
+from theorems.thesis.common.problems import Problem, eye, outer, vrf_step
 
 __all__ = ["error_moments", "mc_errors", "tail_evidence", "float_problem"]
 

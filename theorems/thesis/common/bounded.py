@@ -129,7 +129,7 @@ def mat(b: Any, rows: Any) -> Any:
 
 
 def lam_min(b: Any, A: Any) -> Any:
-    from theorems.numeric import min_eig
+    from theorems.engine.numeric import min_eig
 
     return min_eig(b, A)
 
@@ -157,8 +157,8 @@ def mrls_P(b: Any, Pm: Any, ph: Any, e: Any, g: Any, a: Any, be: Any, d: Any) ->
 
 def hyp_failure(b: Any, hyps: Any, env: dict[str, Any]) -> str | None:
     """Name of the first hypothesis that does not certainly hold at ``env`` (backend numbers)."""
-    from theorems.numeric import hypothesis_status
-    from theorems.symbolic import compile_expr, margin_of
+    from theorems.engine.numeric import hypothesis_status
+    from theorems.maths.symbolic import compile_expr, margin_of
 
     for name, h in hyps:
         m, t, _, _ = margin_of(h)
@@ -169,7 +169,7 @@ def hyp_failure(b: Any, hyps: Any, env: dict[str, Any]) -> str | None:
 
 def within(b: Any, lo: Any, hi: Any, A: Any) -> bool:
     """lo I <= A <= hi I decided rigorously (undecidable balls raise, so precision is raised)."""
-    from theorems.numeric import hypothesis_status
+    from theorems.engine.numeric import hypothesis_status
 
     ok_lo = True if lo is None else hypothesis_status(lam_min(b, A) - lo, ">=0")
     ok_hi = True if hi is None else hypothesis_status(hi - lam_max(b, A), ">=0")
@@ -177,7 +177,7 @@ def within(b: Any, lo: Any, hi: Any, A: Any) -> bool:
 
 
 def value(b: Any, expr: sp.Expr, env: dict[str, Any]) -> Any:
-    from theorems.symbolic import compile_expr
+    from theorems.maths.symbolic import compile_expr
 
     return compile_expr(expr)(b, env)
 

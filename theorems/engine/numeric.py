@@ -1,6 +1,6 @@
 """Deciding a relation rigorously on exact inputs: Arb balls, exact rationals, doubling precision.
 
-:func:`decide` evaluates a :class:`~theorems.claims.Relation` on exact inputs and returns a
+:func:`decide` evaluates a :class:`~theorems.engine.claims.Relation` on exact inputs and returns a
 :class:`Decision`: ``holds``, ``fails``, ``undecided`` (a ball that straddles the boundary at the
 precision cap, or an equality that balls cannot prove) or ``outside`` (the input breaks the
 relation's hypotheses).  The order is: Arb at ``start_prec`` bits; exact rationals when the

@@ -22,8 +22,8 @@ from typing import Any
 import mpmath
 import numpy as np
 
-from .evidence import Evidence
-from .stochastic import z_value
+from theorems.engine.evidence import Evidence
+from theorems.maths.stochastic import z_value
 
 __all__ = ["Fit", "t_quantile", "fit_line", "fit_power", "fit_geometric", "rate_evidence"]
 

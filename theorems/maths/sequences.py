@@ -100,7 +100,7 @@ def float_alpha(phis: list[list[list[Fraction]]], N: int) -> float:
 
 def pe_lower_bound_holds(phis: list[list[list[Fraction]]], N: int, alpha: Fraction) -> bool:
     """Exactly: ``alpha I <= sum_{i=0}^N phi_{i+j}^T phi_{i+j}`` for every complete window ``j``."""
-    from .spectra import is_psd, qmat
+    from theorems.maths.spectra import is_psd, qmat
 
     K = len(phis)
     if K < N + 1:
@@ -119,7 +119,7 @@ def pe_lower_bound_holds(phis: list[list[list[Fraction]]], N: int, alpha: Fracti
 
 def pe_upper_bound_holds(phis: list[list[list[Fraction]]], N: int, beta: Fraction) -> bool:
     """Exactly: ``sum_{i=0}^N phi_{i+j}^T phi_{i+j} <= beta I`` for every complete window ``j`` (4.17)."""
-    from .spectra import is_psd, qmat
+    from theorems.maths.spectra import is_psd, qmat
 
     K = len(phis)
     Ss = [qmat(ph).transpose() * qmat(ph) for ph in phis]

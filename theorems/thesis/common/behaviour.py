@@ -3,7 +3,7 @@ per-seed relations, the fraction of seeds with a Wilson interval, and replayable
 
 A sentence such as "RLS and MRLS ... reconverge to the new values after approximately 20,000
 steps" or "the RLS covariance diverges" is a claim about runs of an estimator on an example's
-data.  This module turns it into a :class:`~theorems.claims.Relation` that *re-runs the
+data.  This module turns it into a :class:`~theorems.engine.claims.Relation` that *re-runs the
 simulation* from numbers alone, so a refutation is a witness that ``ltf replay`` recomputes:
 
 * the scenario and the estimator configurations are bound to the relation by name when the
@@ -30,7 +30,7 @@ when it holds, never ``proved``), and a witness says that replay re-runs the flo
 and decides the relation on its numbers (step counts are integers; margins near a threshold are
 reported with the quantities, so their distance to float64 rounding can be read off).
 
-:func:`wilson` is a minimal Wilson interval; ``theorems.stochastic`` (branch ``ch24``, not yet
+:func:`wilson` is a minimal Wilson interval; ``theorems.maths.stochastic`` (branch ``ch24``, not yet
 on main) provides the float version of the same formula with more Monte Carlo helpers.
 """
 
@@ -48,10 +48,10 @@ from typing import Any
 import flint
 import numpy as np
 
-from .claims import Measure, Relation
-from .evidence import Evidence, Witness
-from .numeric import decide, input_strings, to_str
-from .stochastic import wilson_balls as wilson
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.evidence import Evidence, Witness
+from theorems.engine.numeric import decide, input_strings, to_str
+from theorems.maths.stochastic import wilson_balls as wilson
 
 __all__ = [
     "CONFIDENCE",

@@ -10,7 +10,7 @@ standard   400       60 s         32 seeds          default
 deep       4000      300 s        64 seeds (2)      long fuzzing (hours)
 =========  ========  ===========  ================  ====================================
 
-Simulations (:mod:`theorems.behaviour`) run the scenarios' horizons; (1) a claim may shorten a
+Simulations (:mod:`theorems.thesis.common.behaviour`) run the scenarios' horizons; (1) a claim may shorten a
 horizon in the quick budget and says so in its evidence; (2) plus high-precision cross-checks.
 
 A :class:`Context` is passed to every check: it carries the budget, the seed (every random choice
@@ -29,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from .claims import Claim, Registry
-from .evidence import Evidence, claim_verdict, proof_gaps
-from .witness import write_witness
+from theorems.engine.claims import Claim, Registry
+from theorems.engine.evidence import Evidence, claim_verdict, proof_gaps
+from theorems.engine.witness import write_witness
 
 __all__ = ["Budget", "BUDGETS", "Context", "ClaimResult", "Report", "run_claims"]
 

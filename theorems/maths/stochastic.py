@@ -13,7 +13,7 @@ evidence whose confidence is explicit:
 * :func:`compare` -- the three-way decision of ``interval`` against a threshold: ``holds`` when
   the whole interval lies on the claimed side, ``fails`` when it lies on the other side,
   ``inconclusive`` when it straddles;
-* :func:`montecarlo_evidence` -- :class:`~theorems.evidence.Evidence` of method ``montecarlo``
+* :func:`montecarlo_evidence` -- :class:`~theorems.engine.evidence.Evidence` of method ``montecarlo``
   carrying the confidence, the number of samples and the intervals.
 
 The confidence is per interval; a check that makes ``m`` comparisons states it and may use
@@ -32,7 +32,7 @@ import flint
 import mpmath
 import numpy as np
 
-from .evidence import Evidence
+from theorems.engine.evidence import Evidence
 
 __all__ = [
     "z_value",

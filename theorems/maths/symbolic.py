@@ -8,7 +8,7 @@ quick-check concern literally the same statement:
 * :meth:`Statement.relation` evaluates it in a backend (Arb, exact) for fuzzing and replay;
 * :func:`prove_identity` proves an equality as an identity of rational functions, with every
   square root ``sqrt(E)`` replaced by a symbol ``r`` subject to ``r**2 = E``;
-* :func:`theorems.decision.z3_prove` proves an inequality with z3 (real arithmetic).
+* :func:`theorems.maths.decision.z3_prove` proves an inequality with z3 (real arithmetic).
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ from typing import Any
 
 import sympy as sp
 
-from .claims import Measure, Relation
-from .evidence import Evidence
+from theorems.engine.claims import Measure, Relation
+from theorems.engine.evidence import Evidence
 
 __all__ = ["Statement", "compile_expr", "prove_identity", "sqrt_atoms", "margin_of"]
 
@@ -180,7 +180,7 @@ class Statement:
 
         def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
             env = {k: b.num(inputs[k]) for k in names}
-            from .numeric import hypothesis_status
+            from theorems.engine.numeric import hypothesis_status
 
             for hname, hf, ht in hyps:
                 if not hypothesis_status(hf(b, env), ht):
@@ -199,7 +199,7 @@ class Statement:
 
 
 def _flt(x: Any) -> float:
-    from .numeric import to_float
+    from theorems.engine.numeric import to_float
 
     try:
         return to_float(x)

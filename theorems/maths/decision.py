@@ -1,4 +1,4 @@
-"""Decision procedure: z3 real arithmetic (nlsat) on a :class:`~theorems.symbolic.Statement`.
+"""Decision procedure: z3 real arithmetic (nlsat) on a :class:`~theorems.maths.symbolic.Statement`.
 
 Translation rules (every one stated in the evidence's trust base):
 
@@ -25,8 +25,8 @@ from typing import Any
 import sympy as sp
 import z3
 
-from .evidence import Evidence
-from .symbolic import Statement
+from theorems.engine.evidence import Evidence
+from theorems.maths.symbolic import Statement
 
 __all__ = ["Z3Result", "z3_prove", "to_z3"]
 
@@ -171,7 +171,7 @@ def z3_prove(stmt: Statement, *, timeout_ms: int) -> tuple[Evidence, dict[str, F
     """Evidence from z3 on ``stmt``, and a counterexample candidate (exact inputs) if z3 found one.
 
     The candidate is *not* a refutation: the caller re-decides it with
-    :func:`theorems.numeric.decide` and only a certified failure becomes a witness.
+    :func:`theorems.engine.numeric.decide` and only a certified failure becomes a witness.
     """
     res = z3_run(stmt, timeout_ms=timeout_ms)
     trusts = (

@@ -20,8 +20,8 @@ import json
 import xml.etree.ElementTree as ET
 from typing import Any
 
-from .engine import ClaimResult, Report
-from .evidence import VERDICTS
+from theorems.engine.evidence import VERDICTS
+from theorems.engine.run import ClaimResult, Report
 
 __all__ = ["to_json", "render", "FORMATS", "verdict_label"]
 
@@ -65,7 +65,7 @@ def claim_json(r: ClaimResult) -> dict[str, Any]:
 
 
 def to_json(rep: Report) -> dict[str, Any]:
-    from . import __version__
+    from theorems import __version__
 
     counts = {v: 0 for v in VERDICTS}
     counts.update(rep.by_verdict())

@@ -13,7 +13,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from .claims import load_all
+    from theorems.engine.claims import load_all
 
     reg = load_all()
     if args.id not in reg:

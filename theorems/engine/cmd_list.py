@@ -15,7 +15,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from .claims import load_all
+    from theorems.engine.claims import load_all
 
     reg = load_all()
     claims = [c for c in reg if args.chapter is None or c.ref.chapter == args.chapter]

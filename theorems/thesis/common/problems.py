@@ -19,8 +19,8 @@ from typing import Any
 
 import flint
 
-from theorems.claims import Measure
-from theorems.spectra import is_psd, qmat, qvec, sqnorm
+from theorems.engine.claims import Measure
+from theorems.maths.spectra import is_psd, qmat, qvec, sqnorm
 
 __all__ = [
     "Problem",
@@ -139,7 +139,7 @@ def problem(
     N = int(Fraction(inputs["N"])) if "N" in inputs else None
     alpha = fq(inputs["alpha"]) if "alpha" in inputs else None
     if persistent:
-        from theorems.sequences import pe_lower_bound_holds
+        from theorems.maths.sequences import pe_lower_bound_holds
 
         if alpha is None or N is None or alpha <= 0:
             raise Outside("(4.16) persistent: alpha > 0")
@@ -336,12 +336,12 @@ def problems(
     """Exact problems ``{"P0", "theta0", "phis", "N", "alpha"[, "ys"][, "theta"][, "betas"]}``.
 
     ``betas``: ``None`` (no forgetting rates), ``"any"`` (every kind of
-    :func:`theorems.sequences.forgetting_rates`) or a kind; ``beta_extra`` more rates than data
+    :func:`theorems.maths.sequences.forgetting_rates`) or a kind; ``beta_extra`` more rates than data
     (the sums ``s_u``, ``q_u`` of Theorem 6 look ahead to ``rho_{xi(k,N)(N+1)+N}``).
     """
     from hypothesis import strategies as st
 
-    from theorems import sequences as SQ
+    from theorems.maths import sequences as SQ
 
     kw = {} if kinds is None else {"kinds": kinds}
 
@@ -376,7 +376,7 @@ def problems(
 
 
 def doc(summary: str, statement: str, checks: str, trust: str, notes: str = "", reading: str = "") -> str:
-    """A check's docstring in the engine's template (:data:`theorems.claims.TEMPLATE`)."""
+    """A check's docstring in the engine's template (:data:`theorems.engine.claims.TEMPLATE`)."""
     out = f"{summary}\n\nStatement\n---------\n{statement}\n\n"
     if reading:
         out += f"Reading\n-------\n{reading}\n\n"

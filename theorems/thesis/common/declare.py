@@ -1,7 +1,7 @@
 """Declaring a claim checked by relations: fuzzed, decided on given numbers, plus extra evidence.
 
-:func:`declare` is :func:`theorems.claims.claim` with the common check body of chapters 2 and 4:
-every ``(relation, strategy[, options])`` in ``fuzzed`` is searched with :func:`theorems.fuzz.fuzz`
+:func:`declare` is :func:`theorems.engine.claims.claim` with the common check body of chapters 2 and 4:
+every ``(relation, strategy[, options])`` in ``fuzzed`` is searched with :func:`theorems.engine.fuzz.fuzz`
 (each case decided rigorously, ``target`` steering to the smallest slack); every
 ``(relation, inputs, what)`` in ``given`` is decided on those numbers; ``extra(ctx)`` yields any
 further evidence (proofs, exact limits, Monte Carlo, simulations).  Every relation used is
@@ -14,10 +14,10 @@ from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
-from theorems.checks import given as given_check
-from theorems.claims import Relation, claim
-from theorems.evidence import Evidence
-from theorems.fuzz import fuzz
+from theorems.engine.claims import Relation, claim
+from theorems.engine.evidence import Evidence
+from theorems.engine.fuzz import fuzz
+from theorems.thesis.common.checks import given as given_check
 
 __all__ = ["declare", "instance", "reduction"]
 
@@ -39,7 +39,7 @@ def shrink_seconds(ctx: Any) -> float:
 def reduction(ev: Evidence, what: str = "") -> Evidence:
     """A proof of a *reduction* of the claim (its scalar core, a limit its bound relies on): it must
     not make the claim proved.  Scope ``lemma`` where the engine knows it, else ``instances``."""
-    from theorems.evidence import SCOPES
+    from theorems.engine.evidence import SCOPES
 
     scope = "lemma" if "lemma" in SCOPES else "instances"
     note = f" [proof of a reduction{': ' + what if what else ''}; does not prove the claim]"
@@ -57,7 +57,7 @@ def declare(
     relations: Iterable[Relation] = (),
     **declaration: Any,
 ) -> Callable[[Any], Iterator[Evidence]]:
-    """Declare claim ``cid`` (keywords of :func:`theorems.claims.claim`) with the check described above."""
+    """Declare claim ``cid`` (keywords of :func:`theorems.engine.claims.claim`) with the check described above."""
     rels: dict[str, Relation] = {}
     for item in fuzzed:
         rels[item[0].name] = item[0]

@@ -2,15 +2,15 @@
 
 A *claim* is one statement of the thesis -- a theorem, a lemma, one displayed step of a proof,
 an example's parameter set, a behaviour an example describes -- declared once with a decorator
-on the function that checks it.  The check returns :class:`~theorems.evidence.Evidence`; the
-engine (:mod:`theorems.engine`), never the claim, turns evidence into a verdict.
+on the function that checks it.  The check returns :class:`~theorems.engine.evidence.Evidence`; the
+engine (:mod:`theorems.engine.run`), never the claim, turns evidence into a verdict.
 
 Declaring a claim
 -----------------
 ::
 
-    from theorems.claims import claim, relation
-    from theorems import checks
+    from theorems.engine.claims import claim, relation
+    from theorems.thesis.common import checks
 
     STMT = checks.Statement(...)          # sympy expressions written from the printed text
 

@@ -14,8 +14,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from .claims import load_all
-    from .witness import WitnessError, replay
+    from theorems.engine.claims import load_all
+    from theorems.engine.witness import WitnessError, replay
 
     reg = load_all()
     status = 0
