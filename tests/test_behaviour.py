@@ -17,8 +17,8 @@ import pytest
 from estimators import run
 from estimators.scenarios import scenario
 from estimators.systems import ReconvergenceCriterion
+from theorems.engine import BUDGETS, Context, run_registry
 from theorems.engine.claims import Registry, claim
-from theorems.engine.run import BUDGETS, Context, run_registry
 from theorems.engine.witness import replay
 from theorems.thesis.common import behaviour as bh
 

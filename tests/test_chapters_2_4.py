@@ -73,7 +73,7 @@ def test_lemma5_is_not_refuted_by_values_that_round_to_the_same_float():
     from fractions import Fraction
 
     from theorems.engine.numeric import decide
-    from theorems.thesis.vrf_lemmas import R_L5
+    from theorems.thesis.ch4.lemmas import R_L5
 
     eps = Fraction(1, 2**1500)
     inputs = {"As": [[[0]], [[0]], [[eps]]], "Bs": [[[0]], [[0]], [[1]]]}

@@ -13,10 +13,10 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from theorems.engine import BUDGETS, Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
 from theorems.engine.numeric import decide
-from theorems.engine.run import BUDGETS, Context
 from theorems.maths import sequences as SQ
 from theorems.maths.covariance import propagate
 from theorems.maths.limits import limit_relation, prove_limit
@@ -199,9 +199,19 @@ def _false(b, inputs):
 def test_a_spent_shrink_budget_still_gives_a_certified_witness():
     rel = Relation("x<1", "x < 1", _false)
     ctx = Context(budget=BUDGETS["quick"], seed=3, claim_id="ch0.toy.shrink")
-    ev = fuzz(ctx, rel, st.fixed_dictionaries({"x": st.fractions(0, 10**6)}), shrink_seconds=0.0)
+    ev = fuzz(ctx, rel, st.fixed_dictionaries({"x": st.fractions(0, 10**6)}), shrink_steps=0)
     assert ev.outcome == "fails" and ev.witness is not None
     assert Fraction(ev.witness.inputs["x"]) >= 1
+
+
+def test_the_shrunk_witness_depends_on_the_seed_alone():
+    rel = Relation("x<1", "x < 1", _false)
+    strat = st.fixed_dictionaries({"x": st.fractions(0, 10**6)})
+    runs = [
+        fuzz(Context(budget=BUDGETS["quick"], seed=3, claim_id="ch0.toy.shrink"), rel, strat, shrink_steps=20)
+        for _ in range(3)
+    ]
+    assert len({r.witness.inputs["x"] for r in runs}) == 1
 
 
 def test_rational_limit_with_vanishing_terms():

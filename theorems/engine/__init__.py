@@ -1,0 +1,53 @@
+"""The verdict engine: claims and their registry, evidence and verdicts, budgets, runs, witnesses,
+reports and the ``ltf`` command line.
+
+Modules: :mod:`~theorems.engine.claims` (declaring a claim with :func:`claim`, relations, the
+registry, :func:`load_all`), :mod:`~theorems.engine.evidence` (evidence and the verdict rules),
+:mod:`~theorems.engine.budget` (typed budgets, the check's :class:`Context`),
+:mod:`~theorems.engine.run` (running checks), :mod:`~theorems.engine.numeric` (deciding a relation
+rigorously), :mod:`~theorems.engine.fuzz` (searching for refutations),
+:mod:`~theorems.engine.witness` (witness files and replay), :mod:`~theorems.engine.report`
+(JSON, table, Markdown, JUnit), :mod:`~theorems.engine.cli` and the ``cmd_*`` subcommands.
+"""
+
+from theorems.engine.budget import BUDGETS, Budget, Context, Tier
+from theorems.engine.claims import (
+    REGISTRY,
+    Claim,
+    ClaimError,
+    EvidenceSource,
+    Measure,
+    Ref,
+    Registry,
+    Relation,
+    claim,
+    load_all,
+    relation,
+)
+from theorems.engine.evidence import VERDICTS, Evidence, Witness
+from theorems.engine.run import ClaimResult, Report, run_claims, run_registry
+
+__all__ = [
+    "claim",
+    "relation",
+    "Measure",
+    "Relation",
+    "Ref",
+    "Claim",
+    "ClaimError",
+    "EvidenceSource",
+    "Registry",
+    "REGISTRY",
+    "load_all",
+    "Evidence",
+    "Witness",
+    "VERDICTS",
+    "Budget",
+    "BUDGETS",
+    "Tier",
+    "Context",
+    "run_claims",
+    "run_registry",
+    "Report",
+    "ClaimResult",
+]

@@ -7,12 +7,15 @@ engine (:mod:`theorems.engine.run`), never the claim, turns evidence into a verd
 
 Declaring a claim
 -----------------
-::
+There is one way: the decorator :func:`claim` on the check function, in the module
+``theorems/thesis/ch<N>/<topic>.py`` (or the package ``ch<N>/<topic>/``) of the claim's id
+``ch<N>.<topic>.<name>``.  Its docstring follows :data:`TEMPLATE`; ``checks=`` lists the
+declarative evidence sources (numbers decided as given, relations fuzzed, statements proved and
+quick-checked -- see :mod:`theorems.thesis.common.checks`), and the body yields any further
+evidence.  The engine runs the sources in order, then the body::
 
-    from theorems.engine.claims import claim, relation
-    from theorems.thesis.common import checks
-
-    STMT = checks.Statement(...)          # sympy expressions written from the printed text
+    from theorems.engine import claim
+    from theorems.thesis.common.checks import Fuzzed, Given, Proved
 
     @claim(
         "ch3.mrls.sigma-bounds",                      # stable id: ch<chapter>.<topic>.<name>
@@ -20,11 +23,10 @@ Declaring a claim
         kind="theorem", form="inequality",
         statement="0 < sigma(alpha) < (1 - alpha) sigma(0) < sigma(0)  (3.15)",
         uses=("ch3.mrls.proof.3-20", ...),            # ids of the claims it rests on
-        relations=STMT.relations(),                   # named relations a witness can refer to
+        checks=[Proved(STMT, strategy)],              # evidence sources (their relations are registered)
     )
-    def sigma_bounds(ctx):
+    def check_sigma_bounds(ctx):
         '''<one docstring layout, see TEMPLATE below>'''
-        yield from checks.prove_and_fuzz(ctx, STMT, strategy)
 
 Fields (all in the JSON report, see the README section "Verifying the thesis: ltf verify"):
 
@@ -42,7 +44,10 @@ Fields (all in the JSON report, see the README section "Verifying the thesis: lt
                  theorem uses its proof steps.  A refuted claim among them is a *proof gap*.
 ``corrects``     for a corrected form, the id of the printed claim it corrects.
 ``relations``    name -> :class:`Relation`: the computable relations the check decides and that a
-                 witness file names; ``ltf replay`` recomputes a witness through them only.
+                 witness file names; ``ltf replay`` recomputes a witness through them only.  Those of
+                 the ``checks=`` sources are registered with them.
+``origin``       where the claim is declared: the file (relative to the repository root) and the line
+                 of its decorator, as ``path:line`` (``ltf show``, ``ltf list --format json``).
 
 Relations
 ---------
@@ -55,9 +60,11 @@ check of given numbers, and in replay.  :func:`relation` is a decorator for writ
 Registry
 --------
 :data:`REGISTRY` collects every claim declared with :func:`claim`; :func:`load_all` imports the
-claim modules (every module of the package :mod:`theorems.thesis`, found by ``pkgutil``, so a
-new chapter is one new module and no list to edit).  Tests and tools may build their own
-:class:`Registry` and pass ``registry=`` to :func:`claim`.
+claim modules -- every module of the chapter packages ``theorems.thesis.ch<N>`` and their
+subpackages, found by walking them, so a new topic is one new module and no list to edit -- and
+then resolves ``uses``/``corrects`` in the registry (a claim module never imports another for its
+side effects).  Tests and tools may build their own :class:`Registry` and pass ``registry=`` to
+:func:`claim`.
 
 Docstring template of a check function (PEPit's layout, made explicit)
 ----------------------------------------------------------------------
@@ -69,11 +76,13 @@ rests on), Notes (typos, findings).
 from __future__ import annotations
 
 import importlib
+import inspect
 import pkgutil
 import re
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from pathlib import Path
+from typing import Any, Literal, Protocol, runtime_checkable
 
 __all__ = [
     "KINDS",
@@ -86,7 +95,9 @@ __all__ = [
     "Registry",
     "REGISTRY",
     "ClaimError",
+    "EvidenceSource",
     "claim",
+    "origin_path",
     "relation",
     "load_all",
 ]
@@ -199,7 +210,29 @@ def relation(name: str, text: str, *, trust: str | None = None, numeric: str = "
     return wrap
 
 
-CheckFn = Callable[[Any], Iterable[Any]]
+CheckFn = Callable[[Any], Iterable[Any] | None]
+
+
+@runtime_checkable
+class EvidenceSource(Protocol):
+    """A declarative evidence source of ``claim(checks=...)``: the relations it decides (registered
+    with the claim, so a witness names them) and the evidence it yields for a context."""
+
+    relations: tuple[Relation, ...]
+
+    def evidence(self, ctx: Any) -> Iterable[Any]: ...
+
+
+_ROOT = Path(__file__).resolve().parents[2]
+
+
+def origin_path(path: str | Path) -> str:
+    """``path`` relative to the repository root (as POSIX), or as given when it lies outside it."""
+    p = Path(path).resolve()
+    try:
+        return p.relative_to(_ROOT).as_posix()
+    except ValueError:
+        return p.as_posix()
 
 
 @dataclass(frozen=True)
@@ -216,10 +249,22 @@ class Claim:
     corrects: str | None = None
     reading: str = ""
     relations: Mapping[str, Relation] = field(default_factory=dict)
+    #: ``path:line`` of the declaring decorator, the path relative to the repository root
+    origin: str = ""
+    #: the declarative evidence sources, run by :meth:`evidence` before the body
+    sources: tuple[Any, ...] = ()
 
     @property
     def doc(self) -> str:
-        return (self.check.__doc__ or "").strip()
+        return inspect.cleandoc(self.check.__doc__ or "")
+
+    def evidence(self, ctx: Any) -> Iterator[Any]:
+        """Run the check: every source of ``checks=`` in order, then the body's own evidence."""
+        for src in self.sources:
+            yield from src.evidence(ctx)
+        out = self.check(ctx)
+        if out is not None:
+            yield from out
 
     def declaration(self) -> dict[str, Any]:
         return {
@@ -232,6 +277,7 @@ class Claim:
             "uses": list(self.uses),
             "corrects": self.corrects,
             "relations": {name: r.text for name, r in self.relations.items()},
+            "origin": self.origin,
         }
 
 
@@ -319,9 +365,32 @@ def claim(
     corrects: str | None = None,
     reading: str = "",
     relations: Iterable[Relation] | Mapping[str, Relation] = (),
+    checks: Iterable[EvidenceSource] = (),
     registry: Registry | None = None,
 ) -> Callable[[CheckFn], CheckFn]:
-    """Declare a claim on its check function and register it (see the module docstring)."""
+    """Declare a claim on its check function and register it (see the module docstring).
+
+    Parameters
+    ----------
+    id : str
+        ``ch<N>.<topic>.<name>``; corrected forms end in ``.corrected``.
+    chapter, section, label, equations
+        Where it is printed (:class:`Ref`).
+    kind, form, statement, reading, uses, corrects
+        See the module docstring.
+    relations : iterable of Relation
+        Relations the body decides (those of ``checks`` are added).
+    checks : iterable of EvidenceSource
+        Declarative evidence, run in order before the body.
+    registry : Registry, optional
+        Where to register (default :data:`REGISTRY`).
+
+    Raises
+    ------
+    ClaimError
+        A malformed declaration (bad id, unknown kind or form, empty statement, a source that is
+        not an :class:`EvidenceSource`, two relations of one name).
+    """
     if not _ID.match(id):
         raise ClaimError(f"claim id {id!r}: expected ch<N>.<topic>.<name> in lowercase, digits and '-'")
     if not id.startswith(f"ch{chapter}."):
@@ -333,9 +402,19 @@ def claim(
     if not statement.strip():
         raise ClaimError(f"claim {id}: empty statement")
     rels = dict(relations) if isinstance(relations, Mapping) else {r.name: r for r in relations}
+    sources = tuple(checks)
+    for src in sources:
+        if not isinstance(src, EvidenceSource):
+            raise ClaimError(f"claim {id}: checks= item {src!r} is not an evidence source")
+        for r in src.relations:
+            if r.name in rels and rels[r.name].text != r.text:
+                raise ClaimError(f"claim {id}: two different relations named {r.name!r}")
+            rels.setdefault(r.name, r)
     reg = REGISTRY if registry is None else registry
 
     def wrap(fn: CheckFn) -> CheckFn:
+        path = inspect.getsourcefile(fn) or fn.__code__.co_filename
+        where = f"{origin_path(path)}:{fn.__code__.co_firstlineno}"
         reg.add(
             Claim(
                 id=id,
@@ -348,6 +427,8 @@ def claim(
                 corrects=corrects,
                 reading=" ".join(reading.split()),
                 relations=rels,
+                origin=where,
+                sources=sources,
             )
         )
         return fn
@@ -356,15 +437,39 @@ def claim(
 
 
 _LOADED = False
+_CHAPTER = re.compile(r"^ch\d+$")
+
+
+def claim_modules() -> list[str]:
+    """Names of the claim modules: every module under the chapter packages ``theorems.thesis.ch<N>``
+    (subpackages included), in a stable order."""
+    pkg = importlib.import_module("theorems.thesis")
+    out: list[str] = []
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name):
+        if not (info.ispkg and _CHAPTER.match(info.name)):
+            continue
+        chap = importlib.import_module(f"theorems.thesis.{info.name}")
+        out.append(chap.__name__)
+        for sub in sorted(pkgutil.walk_packages(chap.__path__, prefix=chap.__name__ + "."), key=lambda m: m.name):
+            out.append(sub.name)
+    return out
 
 
 def load_all() -> Registry:
-    """Import every claim module (the modules of :mod:`theorems.thesis`) and return :data:`REGISTRY`."""
+    """Import every claim module (:func:`claim_modules`), check that every ``uses``/``corrects``
+    names a registered claim, and return :data:`REGISTRY`.
+
+    Raises
+    ------
+    ClaimError
+        A ``uses`` or ``corrects`` that names no registered claim.
+    """
     global _LOADED
     if not _LOADED:
-        pkg = importlib.import_module("theorems.thesis")
-        for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name):
-            if not info.name.startswith("_"):
-                importlib.import_module(f"theorems.thesis.{info.name}")
+        for name in claim_modules():
+            importlib.import_module(name)
+        missing = REGISTRY.dangling()
+        if missing:
+            raise ClaimError("uses/corrects naming no claim: " + ", ".join(f"{a} -> {b}" for a, b in missing))
         _LOADED = True
     return REGISTRY

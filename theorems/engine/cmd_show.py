@@ -23,6 +23,7 @@ def main(args: argparse.Namespace) -> int:
     d = c.declaration()
     print(f"{c.id}\n  {c.ref.label}, section {c.ref.section}, chapter {c.ref.chapter}, {' '.join(c.ref.equations)}")
     print(f"  kind: {c.kind}; form: {c.form}")
+    print(f"  declared at: {c.origin}")
     print(f"  statement: {c.statement}")
     if c.reading:
         print(f"  reading: {c.reading}")

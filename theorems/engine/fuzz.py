@@ -70,16 +70,17 @@ def fuzz(
     start_prec: int = 128,
     max_prec: int = 1024,
     note: str = "",
-    shrink_seconds: float | None = None,
+    shrink_steps: int | None = None,
 ) -> Evidence:
     """Fuzz ``rel`` over ``strategy`` (dicts of exact inputs) with the budget of ``ctx``.
 
     Returns ``Evidence(method="fuzz")``: ``holds`` with the number of decided cases and the best
     (smallest) slack found, or ``fails`` with a certified, shrunk witness.
 
-    ``shrink_seconds`` bounds the time spent shrinking a counterexample (default: unbounded): once
-    it is spent, the smallest failing input found so far is the witness (it is re-decided at high
-    precision like any other).
+    ``shrink_steps`` bounds the number of candidates evaluated while shrinking a counterexample
+    (default: unbounded): once they are spent, the last failing input found is the witness (it is
+    re-decided at high precision like any other).  A count, not a time, so that the witness depends
+    on the seed and the claim only, never on the machine's load.
     """
     t0 = time.perf_counter()
     n_examples = int(examples if examples is not None else ctx.budget.examples)
@@ -88,7 +89,7 @@ def fuzz(
     best = [math.inf]
     best_inputs: list[Any] = [None]
     outside_names: dict[str, int] = {}
-    first_fail: list[float] = []
+    first_fail: list[int] = []  # candidates evaluated since the first failure
     last_fail: list[Any] = [None]
 
     @settings(
@@ -104,8 +105,10 @@ def fuzz(
     @seed(ctx.seed_for(f"{ctx.claim_id}:{key}"))
     @given(strategy)
     def run(inputs: Mapping[str, Any]) -> None:
-        if first_fail and shrink_seconds is not None and time.perf_counter() - first_fail[0] > shrink_seconds:
-            return  # shrink budget spent: no further candidate counts as failing
+        if first_fail:
+            first_fail[0] += 1
+            if shrink_steps is not None and first_fail[0] > shrink_steps:
+                return  # shrink budget spent: no further candidate counts as failing
         d = decide(rel, inputs, start_prec=start_prec, max_prec=max_prec, try_exact=try_exact)
         if d.status == "outside":
             stats["outside"] += 1
@@ -113,7 +116,7 @@ def fuzz(
             return
         if d.status == "fails":
             if not first_fail:
-                first_fail.append(time.perf_counter())
+                first_fail.append(0)
             last_fail[0] = dict(inputs)
             raise _Found(dict(inputs))
         if d.status == "undecided":
@@ -136,7 +139,7 @@ def fuzz(
     except _Found as exc:
         found = exc.inputs
     except Flaky:  # the final replay "passed" because the shrink budget was spent
-        if last_fail[0] is None or shrink_seconds is None:
+        if last_fail[0] is None or shrink_steps is None:
             raise
         found = last_fail[0]
     elapsed = time.perf_counter() - t0

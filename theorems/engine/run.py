@@ -1,86 +1,27 @@
 """The verdict engine: run the checks of the selected claims under a budget and decide verdicts.
 
-Budgets
--------
-=========  ========  ===========  ================  ====================================
-budget     fuzz      z3 timeout   simulations       use
-=========  ========  ===========  ================  ====================================
-quick      40 cases  10 s         8 seeds (1)       ``ltf verify --budget quick`` (CI, <= 60 s/chapter)
-standard   400       60 s         32 seeds          default
-deep       4000      300 s        64 seeds (2)      long fuzzing (hours)
-=========  ========  ===========  ================  ====================================
-
-Simulations (:mod:`theorems.thesis.common.behaviour`) run the scenarios' horizons; (1) a claim may shorten a
-horizon in the quick budget and says so in its evidence; (2) plus high-precision cross-checks.
-
-A :class:`Context` is passed to every check: it carries the budget, the seed (every random choice
-derives from ``seed`` and the claim id, so a run is reproducible claim by claim), and helpers.
+Budgets and the :class:`~theorems.engine.budget.Context` every check receives are in
+:mod:`theorems.engine.budget`.  :func:`run_claims` runs the checks of the selected claims
+(:meth:`~theorems.engine.claims.Claim.evidence`: the declared sources, then the body), decides each
+verdict from its evidence (:mod:`theorems.engine.evidence`), writes the witnesses of refutations
+and finds the proof gaps.
 """
 
 from __future__ import annotations
 
-import hashlib
 import time
 import traceback
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
+from theorems.engine.budget import Budget, Context, budget_named
 from theorems.engine.claims import Claim, Registry
 from theorems.engine.evidence import Evidence, claim_verdict, proof_gaps
 from theorems.engine.witness import write_witness
 
-__all__ = ["Budget", "BUDGETS", "Context", "ClaimResult", "Report", "run_claims"]
-
-
-@dataclass(frozen=True)
-class Budget:
-    """How hard the checks work (see the table in the module docstring)."""
-
-    name: str
-    examples: int
-    z3_timeout_ms: int
-    mc_factor: int = 1
-    long: bool = False
-
-    def scaled(self, quick: int, standard: int | None = None, deep: int | None = None) -> int:
-        """A size chosen per budget: ``quick`` / ``standard`` / ``deep`` values (defaults x10, x100)."""
-        if self.name == "quick":
-            return quick
-        if self.name == "standard":
-            return standard if standard is not None else 10 * quick
-        return deep if deep is not None else 100 * quick
-
-
-BUDGETS: dict[str, Budget] = {
-    "quick": Budget("quick", examples=40, z3_timeout_ms=10_000),
-    "standard": Budget("standard", examples=400, z3_timeout_ms=60_000, mc_factor=1),
-    "deep": Budget("deep", examples=4000, z3_timeout_ms=300_000, mc_factor=10, long=True),
-}
-
-
-@dataclass
-class Context:
-    """What a check receives: budget, seed, the claim being checked, seeded randomness."""
-
-    budget: Budget
-    seed: int = 0
-    claim_id: str = ""
-    notes: list[str] = field(default_factory=list)
-
-    def seed_for(self, key: str) -> int:
-        """A 32-bit seed derived from the run's seed and ``key`` (stable across runs and machines)."""
-        h = hashlib.sha256(f"{self.seed}:{key}".encode()).digest()
-        return int.from_bytes(h[:4], "little")
-
-    def rng(self, key: str = "") -> np.random.Generator:
-        return np.random.default_rng(self.seed_for(f"{self.claim_id}:{key}"))
-
-    def note(self, text: str) -> None:
-        self.notes.append(text)
+__all__ = ["ClaimResult", "Report", "run_claims", "run_registry"]
 
 
 @dataclass(frozen=True)
@@ -124,9 +65,11 @@ def _run_one(claim: Claim, ctx: Context, witness_dir: Path | None) -> ClaimResul
     errors: list[str] = []
     evs: list[Evidence] = []
     try:
-        for ev in claim.check(ctx):
+        for ev in claim.evidence(ctx):
             if not isinstance(ev, Evidence):
                 raise TypeError(f"check yielded {type(ev).__name__}, not Evidence")
+            if ev.witness is not None and ev.witness.relation not in claim.relations:
+                raise TypeError(f"a witness names relation {ev.witness.relation!r}, not declared by the claim")
             evs.append(ev)
     except Exception as exc:  # a check that raises is an engine error, reported, never a verdict
         tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
@@ -158,7 +101,7 @@ def run_claims(
     progress: Callable[[Claim, ClaimResult | None], None] | None = None,
 ) -> Report:
     """Run every claim's check, decide verdicts and proof gaps; return a :class:`Report`."""
-    b = BUDGETS[budget] if isinstance(budget, str) else budget
+    b = budget_named(budget) if isinstance(budget, str) else budget
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     t0 = time.perf_counter()
     claims = list(claims)

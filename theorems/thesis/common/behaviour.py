@@ -307,7 +307,7 @@ def seeds_for(ctx: Any, name: str) -> tuple[int, ...]:
     """
     if deterministic(name):
         return (0,)
-    n = ctx.budget.scaled(8, 32, 64)
+    n = ctx.budget.seeds
     base = ctx.seed_for(f"scenario:{name}") % (1 << 20)
     return tuple(range(base, base + n))
 

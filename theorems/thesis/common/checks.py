@@ -1,6 +1,17 @@
-"""Check helpers that claim modules compose: prove-and-quick-check, given numbers, printed numbers.
+"""Check helpers that claim modules compose: evidence sources, prove-and-quick-check, given and
+printed numbers.
 
 Every helper returns or yields :class:`~theorems.engine.evidence.Evidence`; none decides a verdict.
+
+Evidence sources (the ``checks=`` of :func:`theorems.engine.claim`; each registers its relations):
+
+* :class:`Given` -- a relation decided on given numbers (certified / exact; ``instance=True``: one
+  instance of a universal claim, which supports it and never certifies it);
+* :class:`Fuzzed` -- a relation searched for a refutation over a hypothesis strategy;
+* :class:`Proved` -- a :class:`~theorems.maths.symbolic.Statement` quick-checked by fuzzing and
+  proved (sympy for an identity, z3 otherwise).
+
+Helpers:
 
 * :func:`prove_and_fuzz` -- the knuckledragger discipline: a statement is fuzzed (the quick-check)
   and proved (sympy identity for an equality, z3 for an inequality) -- both on the *same*
@@ -15,8 +26,8 @@ Every helper returns or yields :class:`~theorems.engine.evidence.Evidence`; none
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import Any
 
@@ -29,6 +40,11 @@ from theorems.maths.decision import z3_prove
 from theorems.maths.symbolic import Statement, prove_identity
 
 __all__ = [
+    "Given",
+    "Fuzzed",
+    "Proved",
+    "instance",
+    "reduction",
     "prove_and_fuzz",
     "search",
     "given",
@@ -37,7 +53,6 @@ __all__ = [
     "printed_relation",
     "statement_relations",
     "chain",
-    "statement_claim",
     "rel",
 ]
 
@@ -75,28 +90,6 @@ def chain(
             Statement(f"{name}.link{i + 1}", f"{text}, link {i + 1}: {lab}", variables, hypotheses, rel(a, op, b))
         )
     return out
-
-
-def statement_claim(
-    cid: str,
-    *,
-    statements: list[Statement],
-    strategy: Any,
-    doc: str,
-    prove: bool = True,
-    try_exact: bool = False,
-    **declaration: Any,
-) -> Any:
-    """Declare a claim checked by :func:`prove_and_fuzz` on each of ``statements``."""
-    from theorems.engine.claims import claim
-
-    def check(ctx: Any) -> Iterator[Evidence]:
-        for s in statements:
-            yield from prove_and_fuzz(ctx, s, strategy, prove=prove, try_exact=try_exact)
-
-    check.__doc__ = doc
-    check.__name__ = check.__qualname__ = "check_" + cid.replace(".", "_").replace("-", "_")
-    return claim(cid, relations=statement_relations(*statements), **declaration)(check)
 
 
 def hypotheses_on(
@@ -257,3 +250,104 @@ def printed_relation(
         )
 
     return Relation(name, f"{what} = {printed} (to the {p.digits} significant digits printed)", fn)
+
+
+# ---- evidence sources -----------------------------------------------------------------------------
+def instance(ev: Evidence) -> Evidence:
+    """A rigorous decision on given data used as *one instance* of a universal claim: scope
+    ``instances`` (so it supports the claim, never certifies it)."""
+    if ev.scope == "given" and ev.outcome == "holds":
+        return replace(ev, scope="instances", summary=ev.summary + " (one instance of a universal claim)")
+    return ev
+
+
+def reduction(ev: Evidence, what: str = "") -> Evidence:
+    """A proof of a *reduction* of the claim (its scalar core, a limit its bound relies on): it must
+    not make the claim proved (scope ``lemma``)."""
+    note = f" [proof of a reduction{': ' + what if what else ''}; does not prove the claim]"
+    return replace(ev, scope="lemma", summary=ev.summary + note)
+
+
+@dataclass(frozen=True)
+class Given:
+    """Decide ``relation`` on the given numbers ``inputs`` (described by ``what``).
+
+    With ``instance=True`` (the default) the numbers are one instance of a universal claim: a holding
+    decision supports the claim (scope ``instances``); with ``instance=False`` the claim is about these
+    numbers (an example's parameters, a printed value) and a holding decision certifies it.  A failing
+    decision is a witness either way.
+    """
+
+    relation: Relation
+    inputs: Mapping[str, Any]
+    what: str = ""
+    instance: bool = True
+
+    @property
+    def relations(self) -> tuple[Relation, ...]:
+        return (self.relation,)
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        ev = given(ctx, self.relation, self.inputs, what=self.what)
+        yield instance(ev) if self.instance else ev
+
+
+@dataclass(frozen=True)
+class Fuzzed:
+    """Search ``relation`` for a refutation over ``strategy`` (:func:`theorems.engine.fuzz.fuzz`).
+
+    ``examples`` (an int, or a function of the context) overrides the budget's case count; the other
+    options are those of :func:`~theorems.engine.fuzz.fuzz`.  The candidates evaluated shrinking a
+    counterexample is the budget's ``shrink_steps`` unless given.
+    """
+
+    relation: Relation
+    strategy: Any
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+    def __init__(self, relation: Relation, strategy: Any, **options: Any):
+        object.__setattr__(self, "relation", relation)
+        object.__setattr__(self, "strategy", strategy)
+        object.__setattr__(self, "options", dict(options))
+
+    @property
+    def relations(self) -> tuple[Relation, ...]:
+        return (self.relation,)
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        opts = dict(self.options)
+        if callable(opts.get("examples")):
+            opts["examples"] = opts["examples"](ctx)
+        opts.setdefault("shrink_steps", ctx.budget.shrink_steps)
+        yield fuzz(ctx, self.relation, self.strategy, statement=self.relation.name, **opts)
+
+
+@dataclass(frozen=True)
+class Proved:
+    """Quick-check ``statement`` by fuzzing it over ``strategy`` and prove it (:func:`prove_and_fuzz`:
+    sympy for an identity, z3 for an inequality; a z3 model of the negation certified with Arb is a
+    witness).  ``prove=False`` only fuzzes; ``try_exact`` decides cases in exact rationals first."""
+
+    statement: Statement
+    strategy: Any
+    prove: bool = True
+    try_exact: bool = False
+
+    @property
+    def relations(self) -> tuple[Relation, ...]:
+        return (self.statement.relation(),)
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        yield from prove_and_fuzz(ctx, self.statement, self.strategy, prove=self.prove, try_exact=self.try_exact)
+
+
+def _each_given(items: Iterable[tuple[Any, ...]], *, instance: bool = True) -> list[Given]:
+    return [Given(*item, instance=instance) for item in items]
+
+
+def _each_fuzzed(items: Iterable[tuple[Any, ...]]) -> list[Fuzzed]:
+    return [Fuzzed(item[0], item[1], **(dict(item[2]) if len(item) > 2 else {})) for item in items]
+
+
+Given.each = staticmethod(_each_given)  # type: ignore[attr-defined]
+Fuzzed.each = staticmethod(_each_fuzzed)  # type: ignore[attr-defined]

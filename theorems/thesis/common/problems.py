@@ -24,6 +24,9 @@ from theorems.maths.spectra import is_psd, qmat, qvec, sqnorm
 
 __all__ = [
     "Problem",
+    "given_data",
+    "vrf_errors",
+    "M_sum",
     "problem",
     "eye",
     "outer",
@@ -375,18 +378,49 @@ def problems(
     return build()
 
 
-def doc(summary: str, statement: str, checks: str, trust: str, notes: str = "", reading: str = "") -> str:
-    """A check's docstring in the engine's template (:data:`theorems.engine.claims.TEMPLATE`)."""
-    out = f"{summary}\n\nStatement\n---------\n{statement}\n\n"
-    if reading:
-        out += f"Reading\n-------\n{reading}\n\n"
-    out += f"Checks\n------\n{checks}\n\nTrust\n-----\n{trust}"
-    if notes:
-        out += f"\n\nNotes\n-----\n{notes}"
-    return out
-
-
 EXACT_FUZZ = "hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)"
 ARB_FUZZ = (
     "hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)"
 )
+
+
+# ---- data and sums shared by the claims of chapter 4 ------------------------------------------------
+def given_data(K: int, beta: str) -> dict[str, Any]:
+    """The given persistent sequence (phi cycling [1 0], [0 1], [1 1]; N = 2, alpha = 1) with beta_k
+    = 2 (``"crf"``), 1 + 1/(k+1) (``"harmonic"``) or 1 (``"rls"``)."""
+    from fractions import Fraction
+
+    cyc = [[[1, 0]], [[0, 1]], [[1, 1]]]
+    betas = {
+        "crf": [Fraction(2)] * K,
+        "harmonic": [1 + Fraction(1, k + 1) for k in range(K)],
+        "rls": [Fraction(1)] * K,
+    }[beta]
+    return {
+        "P0": [[1, 0], [0, 1]],
+        "theta0": [0, 0],
+        "theta": [1, -1],
+        "N": 2,
+        "alpha": 1,
+        "phis": [cyc[k % 3] for k in range(K)],
+        "betas": betas,
+    }
+
+
+def vrf_errors(pr: Any) -> tuple[list[Any], list[Any]]:
+    """theta~_k = theta_k - theta of (4.11)-(4.13) on y_k = phi_k theta, and P_0..P_K."""
+    th, P = pr.theta0, pr.P0
+    errs, Ps = [th - pr.theta], [P]
+    for k in range(pr.K):
+        th, P = vrf_step(th, P, pr.phis[k], pr.ys[k], pr.betas[k])
+        errs.append(th - pr.theta)
+        Ps.append(P)
+    return errs, Ps
+
+
+def M_sum(pr: Any, rho: list[Any], k: int) -> flint.fmpq_mat:
+    """M_k = sum_{i=0}^k rho_i phi_i^T phi_i (Theorem 6's notation; zero for k = -1)."""
+    M = flint.fmpq_mat(pr.n, pr.n)
+    for i in range(k + 1):
+        M = M + outer(pr.phis[i]) * rho[i]
+    return M

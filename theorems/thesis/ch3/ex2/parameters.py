@@ -1,0 +1,80 @@
+"""Sections 3.8-3.10, Examples 1-3: the parameter sets against their theorems' hypotheses, the
+covariance bounds the text states, and what the printed P_0 = 100 does to the bounded-covariance
+recursions in the first step.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from theorems.engine.claims import claim
+from theorems.thesis.common.checks import Given
+from theorems.thesis.common.examples3 import (
+    P0_VALUE,
+    R_FIRST_E,
+    SETS,
+    printed_hypotheses,
+)
+
+
+@claim(
+    "ch3.ex2.params-3-49",
+    chapter=3,
+    section="3.9",
+    label="Example 2",
+    equations=("(3.49)",),
+    kind="example",
+    form="parameters",
+    statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.49), P_0 = 100.",
+    uses=("ch3.efra.bounds-i",),
+)
+def check_params_3_49(ctx: Any) -> Any:
+    """The EFRA parameters (3.49) of Example 2 against the hypotheses of Theorem 3.1 (EFRA).
+
+    Checks
+    ------
+    Each hypothesis decided on the printed numbers (exact rationals or Arb).
+    """
+    yield from printed_hypotheses(ctx, "EFRA", "3.49", "Example 2")
+
+
+@claim(
+    "ch3.ex2.params-3-50",
+    chapter=3,
+    section="3.9",
+    label="Example 2",
+    equations=("(3.50)",),
+    kind="example",
+    form="parameters",
+    statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 0.00001, beta = 0.001, eta = 1, eps = 0.999 (3.50), P_0 = 100.",
+    uses=("ch3.mrls.covariance-bounds",),
+)
+def check_params_3_50(ctx: Any) -> Any:
+    """The MRLS parameters (3.50) of Example 2 against the hypotheses of Theorem 3.1 (MRLS).
+
+    Checks
+    ------
+    Each hypothesis decided on the printed numbers (exact rationals or Arb).
+    """
+    yield from printed_hypotheses(ctx, "MRLS", "3.50", "Example 2")
+
+
+@claim(
+    "ch3.ex2.efra-covariance",
+    chapter=3,
+    section="3.9",
+    label="Example 2",
+    equations=("(3.49)",),
+    kind="example",
+    form="behaviour",
+    statement="Figure 3.3 shows the covariance eigenvalues for RLS, EFRA and MRLS with the EFRA and MRLS covariance bounds; the choice of constraint on the covariance prevents convergence of EFRA.",
+    uses=("ch3.ex2.params-3-49",),
+    checks=[Given(R_FIRST_E, {**SETS["3.49"], "P0": P0_VALUE}, "(3.49), P_0 = 100 I, n = 4", instance=False)],
+)
+def check_efra_covariance(ctx: Any) -> Any:
+    """The first covariance update of Example 2 from the printed P_0 = 100 I with (3.49).
+
+    Checks
+    ------
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    """

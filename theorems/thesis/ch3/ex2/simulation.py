@@ -1,0 +1,441 @@
+"""Sections 3.6 and 3.8-3.10: the behaviours Examples 1-3 describe, measured by simulation.
+
+Each sentence of the examples that describes a run ("Figure 3.1 shows the similarity ...",
+"RLS and MRLS quickly converge ... reconverge after approximately 20,000 steps", "the RLS
+covariance diverges", ...) is a claim whose vague words are read as explicit relations on the
+runs of the scenarios of :mod:`estimators.scenarios` (see :mod:`theorems.thesis.common.behaviour` for how runs
+are made, shared, decided over seeds and replayed).  The readings, stated in each claim:
+
+* **converged** -- the criterion of :class:`estimators.systems.ReconvergenceCriterion`, the
+  scenarios' default: relative error ``r_j = ||theta_j - theta_j^true|| / ||theta_j^true|| <= 5 %``
+  for 10 consecutive estimates before the next change; steps counted from the segment's start;
+* **quickly** -- within the memory length ``1 / (1 - lambda) = 1000`` steps of RLS with the
+  examples' ``lambda = 0.999``;
+* **approximately N** -- within N at the precision printed (one significant digit for
+  "20,000": ``[15,000, 25,000]``, the engine's rule for printed numbers);
+* **similar / different responses** -- ``rho = RMS_j ||theta^A_j - theta^RLS_j|| / RMS_j
+  ||theta^RLS_j - theta_j^true||`` (both over the whole run) below / above 1: the two estimates
+  differ by less / more than RLS differs from the true parameters;
+* **diverges** -- after the loss of persistency the covariance grows beyond the initial
+  covariance (``lambda_max(P_j) > lambda_max(P_0) = 100``, the prior uncertainty), and the
+  estimate gets farther from the truth than the initial guess ``theta_0 = 0`` (``r_j > r_0 = 1``),
+  within the horizon;
+* **close to zero** -- at least two orders of magnitude below the printed initial covariance:
+  ``lambda_max(P_j) <= 10^-2 lambda_max(P_0)``;
+* **close to the converged values** -- ``||theta_j - theta_loss|| / ||theta^true|| <= 5 %`` (the
+  criterion's threshold) for every estimate after the loss, ``theta_loss`` the estimate when
+  persistency is lost;
+* **covariance bounds observed** -- every eigenvalue of every simulated ``P_k`` inside the bounds
+  ((3.14) for MRLS, (3.6)-(3.7) for EFRA) up to float64 rounding
+  (:func:`theorems.thesis.common.behaviour.rounding_allowance`).
+
+The printed ``P_0 = 100 I`` breaks (3.8) for EFRA (3.49)=(3.53) and (3.16) for MRLS (3.46) and
+(3.54)-(3.55): their first update already makes ``P_1`` indefinite (certified by the claims
+``ch3.ex*.{efra,mrls}-covariance``).  A sentence about such a run is declared twice: as printed
+(``inapplicable``: the hypothesis it breaks, and the divergence at the first update) and for the
+scenarios' labelled variant that starts at the largest ``P_0`` its theorem allows (``efra@nu``:
+``P_0 = nu I``; ``mrls-3.46@sigma0``, ``mrls@sigma0``: ``P_0 = sigma(0) I``), the variant stated in
+the claim's reading.
+
+``uses`` links a claim only to what it rests on: the printed-configuration claims to the
+certificate of the first update and the parameter checks, ``ch3.approx.examples-3-38`` to the
+identity that MRLS with those coefficients is (3.38)-(3.39).  An observation of a run does not rest
+on a theorem's proof, so a refuted proof step of Theorem 3.1 (MRLS) is no gap in it; the readings
+name the related claims instead.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from theorems.engine.claims import claim
+from theorems.thesis.common import behaviour as bh
+from theorems.thesis.common.examples3 import (
+    CRIT,
+    EX2_CHANGE_PLUS_BAND,
+    LAMBDA,
+    Q,
+    ScenarioRuns,
+    budget_note,
+    criterion_of,
+    ex2_inputs,
+    scenario_horizon,
+    segments_of,
+    steps_of,
+    within_bounds,
+)
+
+MEMORY = 1 / (1 - LAMBDA)  # 1000 steps
+
+
+def _quick(keys: Sequence[str]):
+    def per_seed(runs, inputs):
+        crit = criterion_of(inputs)
+        memory = float(inputs["memory"])
+        worst, q = None, {}
+        for k in keys:
+            r = runs[k]
+            st = np.array([steps_of(s[0], r.horizon + 1) for s in segments_of(r, crit)], dtype=float)
+            q[f"{k}: steps to converge initially"] = st.tolist()
+            worst = st if worst is None else np.maximum(worst, st)
+        return memory - worst, q
+
+    return per_seed
+
+
+def _band(keys: Sequence[str]):
+    def per_seed(runs, inputs):
+        crit = criterion_of(inputs)
+        lo, hi = float(inputs["band_lo"]), float(inputs["band_hi"])
+        m, q = None, {}
+        for k in keys:
+            r = runs[k]
+            st = np.array([steps_of(s[1], r.horizon + 1) for s in segments_of(r, crit)], dtype=float)
+            q[f"{k}: steps to reconverge after the change"] = st.tolist()
+            q.update(_crossing(r, crit, k))
+            mk = np.minimum(st - lo, hi - st)
+            m = mk if m is None else np.minimum(m, mk)
+        return m, q
+
+    return per_seed
+
+
+def _crossing(r: bh.SimRun, crit: Any, k: str) -> dict[str, Any]:
+    """How far from the threshold the errors are where the criterion first holds after the change
+    (seed 0): a float64 rounding of the run (relative 1e-13 or so) cannot move the step count
+    unless one of these distances is of that order."""
+    c = crit(r.errors[:, 0], r.changes)[1]
+    if c.steps is None:
+        return {}
+    j = c.start + c.steps
+    t = crit.threshold
+    before = float(r.errors[j - 1, 0])
+    window = r.errors[j : j + crit.hold, 0]
+    return {
+        f"{k}: relative error at the step before (re)convergence minus threshold": before - t,
+        f"{k}: threshold minus largest relative error in the hold window": float(t - np.max(window)),
+    }
+
+
+def _within_all_thresholds(keys: Sequence[str]):
+    from estimators.systems import ReconvergenceCriterion
+
+    def per_seed(runs, inputs):
+        hi, hold = float(inputs["band_hi"]), int(inputs["hold"])
+        m, q = None, {}
+        for t in inputs["thresholds"]:
+            crit = ReconvergenceCriterion(float(t), hold)
+            for k in keys:
+                r = runs[k]
+                st = np.array([steps_of(s[1], r.horizon + 1) for s in segments_of(r, crit)], dtype=float)
+                q[f"{k}: steps to reconverge, threshold {float(t):g}"] = st.tolist()
+                mk = hi - st
+                m = mk if m is None else np.minimum(m, mk)
+        return m, q
+
+    return per_seed
+
+
+def _never_converges(key: str):
+    """In no segment do `hold` consecutive errors all lie at or below the threshold: margin = the
+    smallest, over windows of `hold` estimates inside a segment, of (largest error in it - threshold)."""
+
+    def per_seed(runs, inputs):
+        r = runs[key]
+        t, h = float(inputs["threshold"]), int(inputs["hold"])
+        bounds = [0, *r.changes, r.horizon + 1]
+        m = np.full(len(r.seeds), np.inf)
+        q = {}
+        for i, (s, e) in enumerate(zip(bounds, bounds[1:])):
+            seg = r.errors[s:e]
+            win = np.lib.stride_tricks.sliding_window_view(seg, h, axis=0).max(axis=-1)  # (windows, B)
+            mm = win.min(axis=0) - t
+            m = np.minimum(m, mm)
+            q[f"segment {i} (j {s}..{e - 1}): smallest windowed error"] = [round(float(v), 5) for v in win.min(axis=0)]
+        return m, q
+
+    return per_seed
+
+
+# ---- Example 2 (section 3.9) -----------------------------------------------------------------
+EX2 = {"chapter": 3, "section": "3.9", "label": "Example 2"}
+
+QUICK = bh.seed_relation(
+    "quick-convergence",
+    "example2: RLS and MRLS (3.50) converge initially within 1/(1 - lambda) = 1000 steps",
+    "example2",
+    ("rls", "mrls"),
+    _quick(("rls", "mrls")),
+    test=">=0",
+)
+
+
+@claim(
+    "ch3.ex2.sim.quick-convergence",
+    kind="example",
+    form="behaviour",
+    **EX2,
+    equations=("(3.47)", "(3.48)", "(3.50)"),
+    statement="In contrast, RLS and MRLS quickly converge to the true parameter values.",
+    reading="Printed configuration (RLS lambda = 0.999, MRLS (3.50), P_0 = 100 I, which (3.50) satisfies). 'Converge': the criterion of estimators.systems.ReconvergenceCriterion (relative error <= 5% for 10 consecutive estimates); 'quickly': within the memory length 1/(1 - lambda) = 1000 steps of RLS with lambda = 0.999. Noise free with a deterministic input: one run.",
+    checks=[ScenarioRuns(((QUICK, ex2_inputs(memory=MEMORY)),))],
+)
+def check_sim_quick_convergence(ctx: Any) -> Any:
+    """Example 2: initial convergence of RLS and MRLS.
+
+    Checks
+    ------
+    One deterministic simulation.
+
+    Trust
+    -----
+    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
+    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+    """
+
+
+BAND = bh.seed_relation(
+    "reconvergence-band",
+    "example2: RLS and MRLS (3.50) reconverge after the change in [15000, 25000] steps (approximately 20,000)",
+    "example2",
+    ("rls", "mrls"),
+    _band(("rls", "mrls")),
+    test=">=0",
+)
+
+
+def _sensitivity(ctx: Any) -> dict[str, Any]:
+    from estimators.systems import ReconvergenceCriterion
+
+    K = scenario_horizon(ctx, "example2", quick=EX2_CHANGE_PLUS_BAND)
+    out = {}
+    for t in (0.01, 0.02, 0.05, 0.1, 0.2):
+        crit = ReconvergenceCriterion(t, int(CRIT["hold"]))
+        row = {}
+        for k in ("rls", "mrls"):
+            r = bh.simulate("example2", k, (0,), K)
+            c = crit(r.errors[:, 0], r.changes)
+            row[k] = [None if s.steps is None else s.steps for s in c]
+        out[f"threshold {t:g}"] = row
+    return out
+
+
+@claim(
+    "ch3.ex2.sim.reconvergence-20000",
+    **EX2,
+    equations=("(3.47)", "(3.48)", "(3.50)"),
+    kind="example",
+    form="behaviour",
+    statement="In contrast, RLS and MRLS quickly converge to the true parameter values, and then reconverge to the new values after approximately 20,000 steps.",
+    reading="Printed configuration (RLS lambda = 0.999, MRLS (3.50), P_0 = 100 I). 'Reconverge': the criterion of estimators.systems.ReconvergenceCriterion (5%, hold 10), steps counted from the change (data index j = 50,000, thesis k = 50,001); 'approximately 20,000': within the number at its printed precision, one significant digit: [15,000, 25,000], for both RLS and MRLS. Noise free with a deterministic input: one run. The evidence lists the steps for thresholds 1%-20%.",
+    relations=(BAND.relation,),
+)
+def check_sim_reconvergence_20000(ctx: Any):
+    """Example 2: 'reconverge to the new values after approximately 20,000 steps'.
+
+    Checks
+    ------
+    One deterministic simulation; the steps to reconverge under the default criterion, their
+    distance to the band of one significant digit, and their sensitivity to the threshold.  In the
+    deep budget, the float64 step counts are cross-checked against the same runs in mpmath at 30
+    digits (:func:`theorems.thesis.common.behaviour.cross_check_steps`).
+
+    Trust
+    -----
+    float64 simulation, re-run by replay; the mpmath re-run in the deep budget.
+
+    Notes
+    -----
+    The quick-convergence half of the sentence is ch3.ex2.sim.quick-convergence.
+    """
+    inputs = ex2_inputs(band_lo=Q(15_000), band_hi=Q(25_000))(ctx)
+    details = {
+        **budget_note(ctx, "example2", int(inputs["horizon"])),
+        "steps (initial, after the change) by threshold, hold 10": _sensitivity(ctx),
+    }
+    yield bh.evidence(ctx, BAND, inputs, details=details)
+    if ctx.budget.cross_checks:  # deep: the float64 step counts against the same runs in mpmath (about 2 minutes)
+        yield bh.cross_check_steps("example2", ("rls", "mrls"), EX2_CHANGE_PLUS_BAND, criterion_of(inputs))
+
+
+WITHIN = bh.seed_relation(
+    "reconvergence-within",
+    "example2: RLS and MRLS (3.50) reconverge within 25,000 steps of the change for thresholds 1%, 2%, 5%, 10%",
+    "example2",
+    ("rls", "mrls"),
+    _within_all_thresholds(("rls", "mrls")),
+    test=">=0",
+)
+
+
+@claim(
+    "ch3.ex2.sim.reconvergence-20000.corrected",
+    kind="example",
+    form="behaviour",
+    **EX2,
+    equations=("(3.47)", "(3.48)", "(3.50)"),
+    statement="Corrected: RLS and MRLS reconverge to the new values within approximately 20,000 steps (RLS after about 15,000, MRLS after about 16,000 under the 5% criterion).",
+    reading="Printed configuration. 'Within approximately 20,000': at most 25,000 steps (20,000 at its printed precision) after the change, for both RLS and MRLS and for every threshold 1%, 2%, 5%, 10% of the criterion (hold 10), so that the corrected statement does not rest on the choice of threshold. One deterministic run.",
+    corrects="ch3.ex2.sim.reconvergence-20000",
+    checks=[
+        ScenarioRuns(
+            ((WITHIN, ex2_inputs(band_hi=Q(25_000), thresholds=[Q(1, 100), Q(2, 100), Q(5, 100), Q(10, 100)])),)
+        )
+    ],
+)
+def check_sim_reconvergence_20000_corrected(ctx: Any) -> Any:
+    """Example 2: reconvergence within 20,000 steps at the printed precision.
+
+    Checks
+    ------
+    One deterministic simulation, four thresholds.
+
+    Trust
+    -----
+    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
+    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+    """
+    # Deep budget: the float64 step counts at every threshold against the same runs in mpmath.
+    from estimators.systems import ReconvergenceCriterion
+
+    if ctx.budget.cross_checks:
+        crits = [ReconvergenceCriterion(t, int(CRIT["hold"])) for t in (0.01, 0.02, 0.05, 0.1)]
+        yield bh.cross_check_steps("example2", ("rls", "mrls"), EX2_CHANGE_PLUS_BAND, crits)
+
+
+NOCONV = bh.seed_relation(
+    "efra-no-convergence",
+    "example2: EFRA (3.49) meets the convergence criterion in neither segment",
+    "example2",
+    ("efra",),
+    _never_converges("efra"),
+)
+
+
+@claim(
+    "ch3.ex2.sim.efra-no-convergence",
+    kind="example",
+    form="behaviour",
+    **EX2,
+    equations=("(3.49)",),
+    statement="The choice of constraint on the covariance prevents convergence of EFRA to the true value both before and after the parameter change.",
+    reading="Printed configuration (EFRA (3.49) from P_0 = 100 I).",
+    uses=("ch3.ex2.params-3-49", "ch3.ex2.efra-covariance"),
+    checks=[ScenarioRuns(((NOCONV, ex2_inputs()),), printed=("example2", ("efra",), ("ch3.ex2.efra-covariance",)))],
+)
+def check_sim_efra_no_convergence(ctx: Any) -> Any:
+    """Example 2, EFRA as printed.
+
+    Checks
+    ------
+    The hypotheses of the printed run; simulation if they hold.
+
+    Trust
+    -----
+    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
+    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+    """
+
+
+NOCONV_NU = bh.seed_relation(
+    "efra-no-convergence-at-nu",
+    "example2: EFRA (3.49) started at P_0 = nu I meets the convergence criterion in neither segment",
+    "example2",
+    ("efra@nu",),
+    _never_converges("efra@nu"),
+)
+
+
+@claim(
+    "ch3.ex2.sim.efra-no-convergence-at-nu",
+    kind="example",
+    form="behaviour",
+    **EX2,
+    equations=("(3.49)", "(3.7)"),
+    statement="The choice of constraint on the covariance prevents convergence of EFRA to the true value both before and after the parameter change -- for the variant started at P_0 = nu I.",
+    reading="Variant efra@nu (ours): EFRA (3.49) started at P_0 = nu I = 5.015 I, the largest P_0 that (3.8) allows (the printed P_0 = 100 I makes P_1 indefinite, ch3.ex2.efra-covariance). 'Prevents convergence before and after the change': in neither segment (before j = 50,000; after it, to the horizon) do 10 consecutive estimates have relative error <= 5% (the criterion of estimators.systems.ReconvergenceCriterion); the margin is the smallest, over windows of 10 estimates, of the largest error in the window minus 5%. One deterministic run.",
+    checks=[ScenarioRuns(((NOCONV_NU, ex2_inputs()),))],
+)
+def check_sim_efra_no_convergence_at_nu(ctx: Any) -> Any:
+    """Example 2, EFRA from P_0 = nu I.
+
+    Checks
+    ------
+    One deterministic simulation.
+
+    Trust
+    -----
+    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
+    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+    """
+
+
+B_350 = bh.seed_relation(
+    "bounds-3-50",
+    "example2: sigma(alpha) I <= P_k <= sigma(0) I (3.14) along the MRLS (3.50) run, k >= 1",
+    "example2",
+    ("mrls",),
+    within_bounds("mrls", "sigma(alpha) (3.14)", "sigma(0) (3.14)", 1),
+    test=">=0",
+)
+
+
+@claim(
+    "ch3.ex2.sim.bounds-3-50",
+    kind="example",
+    form="behaviour",
+    **EX2,
+    equations=("(3.50)", "(3.14)", "(3.19)"),
+    statement="Figure 3.3 shows the parameter estimates and covariance eigenvalues for RLS, EFRA, and MRLS, along with the EFRA and MRLS covariance bounds -- the MRLS (3.50) eigenvalues inside its bounds.",
+    reading="Printed configuration (MRLS (3.50), P_0 = 100 I, which satisfies (3.16)). Measured fact: every eigenvalue of every P_k, k >= 1, in [sigma(alpha), sigma(0)] by (3.14) (0.00101 and 101.0), up to a relative float64 rounding allowance of 64 n u. One deterministic run.",
+    checks=[ScenarioRuns(((B_350, ex2_inputs()),))],
+)
+def check_sim_bounds_3_50(ctx: Any) -> Any:
+    """Example 2: the MRLS covariance bounds observed.
+
+    Checks
+    ------
+    Eigenvalues of the simulated P_k.
+
+    Trust
+    -----
+    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
+    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+    """
+
+
+B_349 = bh.seed_relation(
+    "bounds-3-49-at-nu",
+    "example2: sigma I <= P_k <= nu I (3.6)-(3.7) along the EFRA (3.49) run from P_0 = nu I, k >= 0",
+    "example2",
+    ("efra@nu",),
+    within_bounds("efra@nu", "sigma (3.6)", "nu (3.7)", 0),
+    test=">=0",
+)
+
+
+@claim(
+    "ch3.ex2.sim.bounds-3-49-at-nu",
+    kind="example",
+    form="behaviour",
+    **EX2,
+    equations=("(3.49)", "(3.6)", "(3.7)"),
+    statement="Figure 3.3 shows ... the EFRA and MRLS covariance bounds -- the EFRA (3.49) eigenvalues inside [sigma, nu], for the variant started at P_0 = nu I.",
+    reading="Variant efra@nu (ours, P_0 = nu I: the printed P_0 = 100 I makes P_1 indefinite, ch3.ex2.efra-covariance). Measured fact: every eigenvalue of every P_k, k >= 0, in [sigma, nu] by (3.6)-(3.7) (2.508 and 5.015), up to a relative rounding allowance of 64 n u. One deterministic run.",
+    checks=[ScenarioRuns(((B_349, ex2_inputs()),))],
+)
+def check_sim_bounds_3_49_at_nu(ctx: Any) -> Any:
+    """Example 2: the EFRA covariance bounds observed (variant).
+
+    Checks
+    ------
+    Eigenvalues of the simulated P_k.
+
+    Trust
+    -----
+    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
+    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+    """

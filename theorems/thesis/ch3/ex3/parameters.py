@@ -1,0 +1,148 @@
+"""Sections 3.8-3.10, Examples 1-3: the parameter sets against their theorems' hypotheses, the
+covariance bounds the text states, and what the printed P_0 = 100 does to the bounded-covariance
+recursions in the first step.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import check_given
+from theorems.thesis.common.checks import Given
+from theorems.thesis.common.examples3 import (
+    P0_VALUE,
+    R_FIRST_E,
+    R_FIRST_M,
+    SETS,
+    printed_hypotheses,
+)
+
+
+@claim(
+    "ch3.ex3.params-3-53",
+    chapter=3,
+    section="3.10",
+    label="Example 3",
+    equations=("(3.53)",),
+    kind="example",
+    form="parameters",
+    statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.53), P_0 = 100.",
+    uses=("ch3.efra.bounds-i",),
+)
+def check_params_3_53(ctx: Any) -> Any:
+    """The EFRA parameters (3.53) of Example 3 against the hypotheses of Theorem 3.1 (EFRA).
+
+    Checks
+    ------
+    Each hypothesis decided on the printed numbers (exact rationals or Arb).
+    """
+    yield from printed_hypotheses(ctx, "EFRA", "3.53", "Example 3")
+
+
+@claim(
+    "ch3.ex3.params-3-54",
+    chapter=3,
+    section="3.10",
+    label="Example 3",
+    equations=("(3.54)",),
+    kind="example",
+    form="parameters",
+    statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 1 (3.54), beta = 0.001, eta = 1, eps = 0.999 (3.55), P_0 = 100.",
+    uses=("ch3.mrls.covariance-bounds",),
+)
+def check_params_3_54(ctx: Any) -> Any:
+    """The MRLS parameters (3.54) of Example 3 against the hypotheses of Theorem 3.1 (MRLS).
+
+    Checks
+    ------
+    Each hypothesis decided on the printed numbers (exact rationals or Arb).
+    """
+    yield from printed_hypotheses(ctx, "MRLS", "3.54", "Example 3")
+
+
+@claim(
+    "ch3.ex3.efra-covariance",
+    chapter=3,
+    section="3.10",
+    label="Example 3",
+    equations=("(3.53)",),
+    kind="example",
+    form="behaviour",
+    statement="Since EFRA and MRLS both have bounded covariance, neither can diverge (EFRA, (3.53)).",
+    uses=("ch3.ex3.params-3-53",),
+    checks=[Given(R_FIRST_E, {**SETS["3.53"], "P0": P0_VALUE}, "(3.53), P_0 = 100 I, n = 4", instance=False)],
+)
+def check_efra_covariance(ctx: Any) -> Any:
+    """The first covariance update of Example 3 from the printed P_0 = 100 I with (3.53).
+
+    Checks
+    ------
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    """
+
+
+@claim(
+    "ch3.ex3.mrls-covariance",
+    chapter=3,
+    section="3.10",
+    label="Example 3",
+    equations=("(3.54)",),
+    kind="example",
+    form="behaviour",
+    statement="Since EFRA and MRLS both have bounded covariance, neither can diverge. The MRLS covariance is bounded to be close to zero (MRLS, (3.54)-(3.55)).",
+    uses=("ch3.ex3.params-3-54",),
+    checks=[Given(R_FIRST_M, {**SETS["3.54"], "P0": P0_VALUE}, "(3.54), P_0 = 100 I, n = 4", instance=False)],
+)
+def check_mrls_covariance(ctx: Any) -> Any:
+    """The first covariance update of Example 3 from the printed P_0 = 100 I with (3.54).
+
+    Checks
+    ------
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    """
+
+
+def _switch(b: Any, inp: Any) -> Measure:
+    # (3.52): u(k) = nu(k) for k <= 5000 and sin(k/10) for k > 5000: the deterministic branch starts at
+    k = 1
+    while k <= int(inp["horizon"]) and not k > 5000:
+        k += 1
+    return Measure(
+        margin=b.num(int(inp["caption_step"]) - (k - 1)),
+        test="==0",
+        quantities={
+            "last step of the random input by (3.52)": b.num(k - 1),
+            "step in the caption": b.num(int(inp["caption_step"])),
+        },
+    )
+
+
+R_SWITCH = Relation(
+    "loss-step",
+    "the loss of persistency in Figure 3.4's caption (k = 10,000) is the step where (3.52) switches",
+    _switch,
+    trust="integer arithmetic on the definition (3.52)",
+)
+
+
+@claim(
+    "ch3.ex3.loss-step",
+    chapter=3,
+    section="3.10",
+    label="Example 3",
+    equations=("(3.52)",),
+    kind="example",
+    form="number",
+    statement="Figure 3.4: Example 3: Loss of persistency at k = 10,000.",
+    relations=(R_SWITCH,),
+)
+def check_loss_step(ctx: Any):
+    """Figure 3.4's caption against (3.52) and the text ('u suddenly loses persistency at k = 5000').
+
+    Checks
+    ------
+    The switch step of the input (3.52), computed from its definition.
+    """
+    yield check_given(ctx, R_SWITCH, {"horizon": Fraction(20000), "caption_step": Fraction(10000)}, what="(3.52)")

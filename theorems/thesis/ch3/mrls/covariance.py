@@ -1,0 +1,439 @@
+"""Theorem 3.1 (MRLS): the matrix steps (3.25)-(3.28), (3.33)-(3.35), the two inductions, and (3.19).
+
+The recursion (3.18) is written here from the printed text over a number backend; each fuzzed
+case is an exact input (rational P_0, regressors, eps_k) decided with Arb balls, eigenvalue
+enclosures included.  Strategies reach P_0 at both ends of (3.16), regressors that are zero,
+rank-deficient, tiny or huge, eps_k tiny and huge, alpha near alpha_bar and gamma = 1.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+import sympy as sp
+from hypothesis import strategies as st
+
+from oracles import exact_strategies as S
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import fuzz
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.bounded import (
+    MRLS_HA,
+    SIGMA_0,
+    SIGMA_A,
+    gain_term,
+    hyp_failure,
+    lam_max,
+    lam_min,
+    mat,
+    mrls_P,
+    mrls_params,
+    sigma_bounds_rational,
+    value,
+    within,
+)
+from theorems.thesis.common.bounded import alpha as A_
+from theorems.thesis.common.bounded import beta as B_
+from theorems.thesis.common.bounded import delta as D_
+from theorems.thesis.common.bounded import gamma as G_
+from theorems.thesis.common.checks import prove_and_fuzz
+
+THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
+NAMES = ("gamma", "beta", "delta", "alpha")
+TRUST_M = "Arb balls from exact inputs; eigenvalues by rigorous enclosure (acb_mat.eig)"
+
+
+def _env(b: Any, inp: Any) -> dict[str, Any]:
+    return {k: b.num(inp[k]) for k in NAMES if k in inp}
+
+
+# ---- (3.25)-(3.28) -------------------------------------------------------------------------------
+def _schur(b: Any, inp: Any) -> Measure:
+    Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
+    if not lam_min(b, Pm) >= 0:
+        return Measure(outside="P_k positive semidefinite")
+    Gm = gain_term(b, Pm, ph, e)
+    m = lam_min(b, b.sub(Pm, Gm))
+    return Measure(
+        margin=m,
+        test=">=0",
+        quantities={"lambda_min(P - G)": m, "lambda_max(P)": lam_max(b, Pm)},
+        scale=abs(float(lam_max(b, Pm).mid())) or 1.0,
+    )
+
+
+def _gain_psd(b: Any, inp: Any) -> Measure:
+    Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
+    if not lam_min(b, Pm) >= 0:
+        return Measure(outside="P_k positive semidefinite")
+    Gm = gain_term(b, Pm, ph, e)
+    m = lam_min(b, Gm)
+    return Measure(margin=m, test=">=0", quantities={"lambda_min(G)": m}, scale=abs(float(lam_max(b, Pm).mid())) or 1.0)
+
+
+R328 = Relation("3.28", "P phi^T [eps I + phi P phi^T]^{-1} phi P <= P  (3.28)", _schur, trust=TRUST_M)
+R_GPSD = Relation("G>=0", "G = P phi^T [eps I + phi P phi^T]^{-1} phi P >= 0", _gain_psd, trust=TRUST_M)
+
+
+@st.composite
+def psd_case(draw: Any) -> dict[str, Any]:
+    n = draw(st.integers(1, 3))
+    p = draw(st.integers(1, 2))
+    hi = draw(S.positive(-6, 6))
+    Pm = draw(S.spread_spd(n, Fraction(0), hi))
+    return {"P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
+
+
+@claim(
+    "ch3.mrls.proof.3-28",
+    **THM,
+    equations=("(3.25)", "(3.26)", "(3.27)", "(3.28)"),
+    kind="proof step",
+    form="inequality",
+    statement="For P_k positive semidefinite and eps_k > 0, M_k (3.25) = (3.26) is positive semidefinite, so is N_k "
+    "(3.27), and the Schur complement gives P_k phi(k)^T [eps_k + phi(k) P_k phi(k)^T]^{-1} phi(k) P_k <= P_k (3.28).",
+    reading="(3.28) prints [eps_k + phi P phi^T]; with p >= 2 outputs the scalar eps_k stands for eps_k I as in (3.17).",
+    relations=(R328, R_GPSD),
+)
+def check_3_28(ctx: Any):
+    """(3.28): the gain term G_k lies between 0 and P_k.
+
+    Statement
+    ---------
+    P_k >= 0, eps_k > 0 imply G_k = P_k phi^T [eps_k I + phi P_k phi^T]^{-1} phi P_k <= P_k; also G_k >= 0.
+
+    Checks
+    ------
+    Fuzz over n in 1..3, p in 1..2, singular P, rank-deficient / zero / huge regressors, eps tiny and huge.
+
+    Trust
+    -----
+    Arb balls from exact inputs with rigorous eigenvalue enclosures.
+    """
+    yield fuzz(ctx, R328, psd_case(), statement="3.28", max_prec=2048)
+    yield fuzz(ctx, R_GPSD, psd_case(), statement="G>=0", max_prec=2048)
+
+
+# ---- the upper-bound induction -----------------------------------------------------------------
+def _upper(require_psd: bool):
+    def fn(b: Any, inp: Any) -> Measure:
+        env = _env(b, inp)
+        bad = hyp_failure(b, MRLS_HA, env)
+        if bad:
+            return Measure(outside=bad)
+        s0 = value(b, SIGMA_0, env)
+        Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
+        if not within(b, None, s0, Pm):
+            return Measure(outside="P_{k-1} <= sigma(0) I")
+        if require_psd and not lam_min(b, Pm) >= 0:
+            return Measure(outside="P_{k-1} >= 0")
+        p = b.shape(ph)[0]
+        S_ = b.add(b.scale(e, b.eye(p)), b.mul(b.mul(ph, Pm), b.T(ph)))
+        if not abs(lam_min(b, S_)) > 0 and p == 1:
+            return Measure(outside="eps I + phi P phi^T invertible")
+        Pn = mrls_P(b, Pm, ph, e, env["gamma"], env["alpha"], env["beta"], env["delta"])
+        m = s0 - lam_max(b, Pn)
+        return Measure(
+            margin=m,
+            test=">=0",
+            quantities={"sigma(0)": s0, "lambda_max(P_k)": lam_max(b, Pn), "lambda_min(P_{k-1})": lam_min(b, Pm)},
+            scale=abs(float(s0.mid())) if hasattr(s0, "mid") else 1.0,
+        )
+
+    return fn
+
+
+R_UP = Relation("upper-induction", "P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I", _upper(False), trust=TRUST_M)
+R_UP_C = Relation(
+    "upper-induction-psd", "0 <= P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I", _upper(True), trust=TRUST_M
+)
+
+
+@st.composite
+def upper_case(draw: Any, psd: bool) -> dict[str, Any]:
+    prm = draw(mrls_params(with_alpha=True))
+    lo_s, hi_s = sigma_bounds_rational(prm["gamma"], prm["beta"], prm["delta"], prm["alpha"])
+    if psd or draw(st.booleans()):
+        n = draw(st.integers(1, 3))
+        p = draw(st.integers(1, 2))
+        low = Fraction(0) if psd else -draw(S.positive(-3, 6))
+        Pm = draw(S.spread_spd(n, low, hi_s))
+        return {**prm, "P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
+    # n = p = 1 at the edge where eps + phi P phi^T changes sign (P indefinite): S = -t q phi^2
+    q = draw(S.positive(-3, 3))
+    ph = draw(S.positive(-3, 3))
+    t = draw(S.unit())
+    return {**prm, "P": [[-q]], "phi": [[ph]], "eps": q * ph * ph * (1 - t)}
+
+
+@claim(
+    "ch3.mrls.proof.upper-induction",
+    **THM,
+    equations=("(3.16)", "(3.29)", "(3.30)"),
+    kind="proof step",
+    form="inequality",
+    statement="Let k >= 1. By (3.16), P_0 <= sigma(0) I. Suppose that P_{k-1} <= sigma(0) I. Since a is positive, it "
+    "follows from P_{k-1} <= sigma(0) I and (3.30) that P_k - sigma(0) I <= 0.",
+    reading="The induction hypothesis as printed is P_{k-1} <= sigma(0) I only; the step also needs G_{k-1} >= 0, "
+    "which (3.28) gives only for P_{k-1} >= 0.",
+    uses=("ch3.mrls.proof.3-30", "ch3.mrls.proof.a-positive", "ch3.mrls.proof.3-28"),
+    relations=(R_UP,),
+)
+def check_upper_induction(ctx: Any):
+    """The upper-bound induction step, as printed.
+
+    Statement
+    ---------
+    P_{k-1} <= sigma(0) I and (3.30) with a > 0 give P_k <= sigma(0) I.
+
+    Checks
+    ------
+    Fuzz over symmetric P_{k-1} with spectrum up to sigma(0), including indefinite ones at the edge where
+    eps I + phi P phi^T changes sign.
+
+    Trust
+    -----
+    Arb balls, rigorous eigenvalue enclosures.
+
+    Notes
+    -----
+    Without P_{k-1} >= 0 the term -alpha G_{k-1} can be positive and unbounded.  The theorem survives: the two
+    inductions of the proof must be done jointly, so that P_{k-1} >= sigma(alpha) I > 0 is available.
+    """
+    yield fuzz(ctx, R_UP, upper_case(psd=False), statement="upper-induction", max_prec=2048)
+
+
+X_, Gs_ = sp.symbols("x g", real=True)
+UPPER_CORE = Statement(
+    "upper-core",
+    "a x - delta x^2 - alpha g <= 0 for x <= 0, g >= 0",
+    (G_, B_, D_, A_, X_, Gs_),
+    (*MRLS_HA, ("x <= 0", X_ <= 0), ("g >= 0", Gs_ >= 0)),
+    sp.Le((1 - sp.sqrt((1 - G_) ** 2 + 4 * B_ * D_)) * X_ - D_ * X_**2 - A_ * Gs_, 0, evaluate=False),
+)
+
+
+@claim(
+    "ch3.mrls.proof.upper-induction.corrected",
+    **THM,
+    equations=("(3.16)", "(3.29)", "(3.30)"),
+    kind="proof step",
+    form="inequality",
+    statement="Corrected: if sigma(alpha) I <= P_{k-1} <= sigma(0) I (joint induction; P_{k-1} >= 0 suffices), then "
+    "P_k <= sigma(0) I.",
+    corrects="ch3.mrls.proof.upper-induction",
+    uses=("ch3.mrls.proof.3-30", "ch3.mrls.proof.a-positive.corrected", "ch3.mrls.proof.3-28"),
+    relations=(R_UP_C, UPPER_CORE.relation()),
+)
+def check_upper_induction_corrected(ctx: Any):
+    """The upper-bound step with P_{k-1} >= 0 carried in the induction.
+
+    Statement
+    ---------
+    0 <= P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I.
+
+    Checks
+    ------
+    Fuzz of the matrix statement; z3 proof of its scalar core: with X = P_{k-1} - sigma(0) I <= 0 and
+    G >= 0, each eigen-direction of a X - delta X^2 is a x - delta x^2 <= 0 and -alpha G <= 0.
+
+    Trust
+    -----
+    Arb balls and eigenvalue enclosures (matrix fuzz); z3 nlsat (scalar core); the spectral mapping of a polynomial
+    in one symmetric matrix (stated, not machine-checked).
+    """
+    yield fuzz(ctx, R_UP_C, upper_case(psd=True), statement="upper-induction-psd", max_prec=2048)
+    core_strat = st.tuples(
+        mrls_params(with_alpha=True), S.interval(-100, 0, hi_closed=True), S.interval(0, 100, lo_closed=True)
+    ).map(lambda t: {**t[0], "x": t[1], "g": t[2]})
+    yield from prove_and_fuzz(ctx, UPPER_CORE, core_strat, lemma=True)
+
+
+# ---- (3.33)-(3.35) -------------------------------------------------------------------------------
+def _f_of(b: Any, env: dict[str, Any], Pm: Any) -> Any:
+    n = b.shape(Pm)[0]
+    out = b.scale(env["gamma"] - env["alpha"], Pm)
+    out = b.add(out, b.scale(env["beta"], b.eye(n)))
+    return b.sub(out, b.scale(env["delta"], b.mul(Pm, Pm)))
+
+
+def _band_case_rel(kind: str):
+    def fn(b: Any, inp: Any) -> Measure:
+        env = _env(b, inp)
+        bad = hyp_failure(b, MRLS_HA, env)
+        if bad:
+            return Measure(outside=bad)
+        Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
+        sa, s0 = value(b, SIGMA_A, env), value(b, SIGMA_0, env)
+        if kind == "3.34":
+            if not lam_min(b, Pm) > 0:
+                return Measure(outside="P_{k-1} positive definite")
+        elif not within(b, sa, s0, Pm):
+            return Measure(outside="sigma(alpha) I <= P_{k-1} <= sigma(0) I")
+        Pn = mrls_P(b, Pm, ph, e, env["gamma"], env["alpha"], env["beta"], env["delta"])
+        fP = _f_of(b, env, Pm)
+        if kind == "3.34":
+            m = lam_min(b, b.sub(Pn, fP))
+            q = {"lambda_min(P_k - f(P_{k-1}))": m}
+        elif kind == "3.35a":
+            m = lam_min(b, Pn) - lam_min(b, fP)
+            q = {"lambda_min(P_k)": lam_min(b, Pn), "min f on spec(P_{k-1})": lam_min(b, fP)}
+        else:
+            fa = (env["gamma"] - env["alpha"]) * sa + env["beta"] - env["delta"] * sa * sa
+            f0 = (env["gamma"] - env["alpha"]) * s0 + env["beta"] - env["delta"] * s0 * s0
+            m = lam_min(b, fP) - fa.min(f0)
+            q = {"min f on spec(P_{k-1})": lam_min(b, fP), "f(sigma(alpha))": fa, "f(sigma(0))": f0}
+        return Measure(margin=m, test=">=0", quantities=q, scale=abs(float(s0.mid())) or 1.0)
+
+    return fn
+
+
+R334 = Relation(
+    "3.34",
+    "P_k >= (gamma - alpha) P_{k-1} + beta I - delta P_{k-1}^2  (3.33)-(3.34)",
+    _band_case_rel("3.34"),
+    trust=TRUST_M,
+)
+R335A = Relation(
+    "3.35-right", "min_{spec(P_{k-1})} f <= lambda_min(P_k)  (3.35)", _band_case_rel("3.35a"), trust=TRUST_M
+)
+R335B = Relation(
+    "3.35-left",
+    "min_{[sigma(alpha), sigma(0)]} f <= min_{spec(P_{k-1})} f  (3.35)",
+    _band_case_rel("3.35b"),
+    trust=TRUST_M,
+)
+
+
+@st.composite
+def band_case(draw: Any, band: bool = True) -> dict[str, Any]:
+    prm = draw(mrls_params(with_alpha=True))
+    lo_s, hi_s = sigma_bounds_rational(prm["gamma"], prm["beta"], prm["delta"], prm["alpha"])
+    n = draw(st.integers(1, 3))
+    p = draw(st.integers(1, 2))
+    if band and lo_s < hi_s:
+        Pm = draw(S.spread_spd(n, lo_s, hi_s))
+    else:
+        Pm = draw(S.spread_spd(n, hi_s / 2**20 if hi_s > 0 else Fraction(1, 10**6), 2 * hi_s + 1))
+    return {**prm, "P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
+
+
+@claim(
+    "ch3.mrls.proof.3-33-3-35",
+    **THM,
+    equations=("(3.31)", "(3.32)", "(3.33)", "(3.34)", "(3.35)"),
+    kind="proof step",
+    form="inequality",
+    statement="Since P_{k-1} is positive definite, P_{k-1} >= G_{k-1}, and thus P_k = gamma P_{k-1} - alpha G_{k-1} + "
+    "beta I - delta P_{k-1}^2 (3.33) >= (gamma - alpha) P_{k-1} + beta I - delta P_{k-1}^2 (3.34); since spec(P_{k-1}) "
+    "is in [sigma(alpha), sigma(0)], min_{[sigma(alpha), sigma(0)]} f <= min_{spec(P_{k-1})} f <= lambda_min(P_k) (3.35).",
+    uses=("ch3.mrls.proof.3-28",),
+    relations=(R334, R335A, R335B),
+)
+def check_3_33_3_35(ctx: Any):
+    """(3.33)-(3.35): the lower-bound step reduced to the scalar function f (3.32).
+
+    Statement
+    ---------
+    (3.33), (3.34) and both inequalities of (3.35), as printed.
+
+    Checks
+    ------
+    Fuzz: (3.34) for any positive-definite P_{k-1}; (3.35) for P_{k-1} in the band (3.16).
+
+    Trust
+    -----
+    Arb balls and rigorous eigenvalue enclosures.
+    """
+    yield fuzz(ctx, R334, band_case(band=False), statement="3.34", max_prec=2048)
+    yield fuzz(ctx, R335A, band_case(), statement="3.35-right", max_prec=2048)
+    yield fuzz(ctx, R335B, band_case(), statement="3.35-left", max_prec=2048)
+
+
+# ---- (3.19) --------------------------------------------------------------------------------------
+def _bounds(b: Any, inp: Any) -> Measure:
+    env = _env(b, inp)
+    bad = hyp_failure(b, MRLS_HA, env)
+    if bad:
+        return Measure(outside=bad)
+    sa, s0 = value(b, SIGMA_A, env), value(b, SIGMA_0, env)
+    Pm = mat(b, inp["P0"])
+    if not within(b, sa, s0, Pm):
+        return Measure(outside="(3.16) sigma(alpha) I <= P_0 <= sigma(0) I")
+    worst = None
+    q: dict[str, Any] = {"sigma(alpha)": sa, "sigma(0)": s0}
+    for k, (ph_rows, e) in enumerate(zip(inp["phis"], inp["epss"]), start=1):
+        Pm = mrls_P(b, Pm, mat(b, ph_rows), b.num(e), env["gamma"], env["alpha"], env["beta"], env["delta"])
+        lo, hi = lam_min(b, Pm), lam_max(b, Pm)
+        m = (lo - sa).min(s0 - hi)
+        if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints
+            worst = m
+            q.update({"k": k, "lambda_min(P_k)": lo, "lambda_max(P_k)": hi})
+        if m < 0:
+            break
+    return Measure(margin=worst, test=">=0", quantities=q, scale=abs(float(s0.mid())) or 1.0)
+
+
+R319 = Relation("3.19", "sigma(alpha) I <= P_k <= sigma(0) I for k = 1..K  (3.19)", _bounds, trust=TRUST_M)
+
+
+@st.composite
+def run_case(draw: Any) -> dict[str, Any]:
+    prm = draw(mrls_params(with_alpha=True))
+    lo_s, hi_s = sigma_bounds_rational(prm["gamma"], prm["beta"], prm["delta"], prm["alpha"])
+    n = draw(st.integers(1, 3))
+    p = draw(st.integers(1, 2))
+    K = draw(st.integers(1, 4))
+    P0 = (
+        draw(S.spread_spd(n, lo_s, hi_s))
+        if lo_s < hi_s
+        else [[hi_s if i == j else Fraction(0) for j in range(n)] for i in range(n)]
+    )
+    return {
+        **prm,
+        "P0": P0,
+        "phis": [draw(S.rows(p, n)) for _ in range(K)],
+        "epss": [draw(S.positive(-9, 9)) for _ in range(K)],
+    }
+
+
+@claim(
+    "ch3.mrls.covariance-bounds",
+    **THM,
+    equations=("(3.16)", "(3.17)", "(3.18)", "(3.19)"),
+    kind="theorem",
+    form="inequality",
+    statement="Let theta_0, P_0 with P_0 positive definite satisfying sigma(alpha) I <= P_0 <= sigma(0) I (3.16); for "
+    "all k >= 0 let eps_k, eta_k > 0, y(k) in R^p, phi(k) in R^{p x n}, and consider (3.17), (3.18). Then for all "
+    "k >= 1, sigma(alpha) I <= P_k <= sigma(0) I (3.19).",
+    reading="eta_k and y(k) do not enter (3.18), so the covariance recursion is fuzzed alone.",
+    uses=(
+        "ch3.mrls.sigma-bounds",
+        "ch3.mrls.proof.3-28",
+        "ch3.mrls.proof.upper-induction",
+        "ch3.mrls.proof.3-33-3-35",
+        "ch3.mrls.proof.concavity",
+        "ch3.mrls.proof.f-endpoints",
+        "ch3.mrls.proof.f-order",
+    ),
+    relations=(R319,),
+)
+def check_covariance_bounds(ctx: Any):
+    """(3.19): the MRLS covariance stays in [sigma(alpha), sigma(0)].
+
+    Statement
+    ---------
+    Under (3.12), alpha in (0, alpha_bar) and (3.16), sigma(alpha) I <= P_k <= sigma(0) I for all k >= 1.
+
+    Checks
+    ------
+    Fuzz of (3.18) from P_0 anywhere in the band (3.16) (both ends reached), K <= 4 steps (quick), n <= 3,
+    p <= 2, regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9 to 1e9.
+
+    Trust
+    -----
+    Arb balls from exact inputs, rigorous eigenvalue enclosures.  Supported, never proved: the scalar core of
+    each induction step is proved by z3 (see the corrected proof steps it rests on).
+    """
+    yield fuzz(ctx, R319, run_case(), statement="3.19", max_prec=2048)

@@ -1,0 +1,531 @@
+"""Chapter 4, section 4.5.1: Definition 3 and Theorem 4 (VRF converges under persistency) with every
+display of its proof, and the hypothesis "let a > 1".
+
+The limsup inequalities of the proof are derived termwise (each is the limsup of an inequality
+between the k-th terms); they are checked termwise, in exact/Arb arithmetic on fuzzed persistent
+data with beta_k >= 1 of every kind (exactly 1, near 1, large, convergent and divergent products).
+A termwise failure is a gap in the proof even where both limsups are 0.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from collections.abc import Mapping
+from typing import Any
+
+import sympy as sp
+from hypothesis import strategies as st
+
+from oracles.shared import THESIS, shared_path
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.evidence import Evidence
+from theorems.maths.limits import limit_relation, prove_limit
+from theorems.maths.spectra import lam_max, lam_min
+from theorems.thesis.common.checks import Fuzzed, Given, reduction
+from theorems.thesis.common.problems import (
+    M_sum,
+    Q,
+    eye,
+    given_data,
+    guarded,
+    outer,
+    problem,
+    problems,
+    rho_at,
+    rho_seq,
+    s_l,
+    sqn,
+    vrf_errors,
+    worst,
+    xi,
+)
+
+SEC = {"chapter": 4, "section": "4.5.1"}
+PE = problems(n=(1, 3), p=(1, 2), length=(1, 10), window=(0, 4), ys=False, theta=True, betas="any")
+
+
+# ---- shapes of Definition 3 / Theorem 4 -----------------------------------------------------------------------------
+@guarded
+def _shape(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    from fractions import Fraction
+
+    n, m = int(Fraction(inputs["n"])), int(Fraction(inputs["m"]))
+    # phi_k in R^{n x m}: phi_k theta needs theta in R^m, phi_k^T phi_k is m x m; both need m = n
+    return Measure(margin=Q((n - m) ** 2), test="==0", quantities={"n": n, "m": m})
+
+
+R_SHAPE = Relation(
+    "phi-in-R^{n x m}",
+    "(phi_k) in R^{n x m} with theta in R^n, y_k = phi_k theta and phi_k^T phi_k in N^n is well formed",
+    _shape,
+    trust="matrix sizes",
+)
+
+
+@claim(
+    "ch4.convergence.regressor-shape",
+    **SEC,
+    label="Definition 3, Theorem 4",
+    equations=("(4.16)",),
+    kind="definition",
+    form="well-formed",
+    statement="The sequence (phi_k) in R^{n x m} is persistent if (phi_k^T phi_k) is persistent [Definition 3]; "
+    "Theorem 4: let (phi_k) in R^{n x m} be persistent, theta in R^n, y_k = phi_k theta.",
+    checks=[Fuzzed(R_SHAPE, st.fixed_dictionaries({"n": st.integers(1, 4), "m": st.integers(1, 4)}))],
+)
+def check_regressor_shape(ctx: Any) -> Any:
+    """The regressor's size in Definition 3 and Theorem 4.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    The sizes the products need.
+
+    Trust
+    -----
+    matrix sizes (integers)
+
+    Notes
+    -----
+    phi_k theta and phi_k^T phi_k in N^n need n columns: R^{n x m} works only for m = n (square regressors, p = n outputs).  Section 4.3 has phi_k in R^{p x n}, which is what is meant.
+    """
+
+
+@claim(
+    "ch4.convergence.regressor-shape.corrected",
+    **SEC,
+    label="Definition 3, Theorem 4",
+    equations=("(4.16)",),
+    kind="definition",
+    form="well-formed",
+    statement="Corrected: (phi_k) in R^{p x n} (as in section 4.3).",
+    corrects="ch4.convergence.regressor-shape",
+    checks=[Fuzzed(R_SHAPE, st.integers(1, 4).map(lambda n: {"n": n, "m": n}))],
+)
+def check_regressor_shape_corrected(ctx: Any) -> Any:
+    """With p x n regressors the products are defined.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    Sizes.
+
+    Trust
+    -----
+    matrix sizes (integers)
+    """
+
+
+# ---- Theorem 4: finite-k form ---------------------------------------------------------------------------------------
+@guarded
+def _thm4(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+    rho = rho_seq(pr.betas)
+    errs, _ = vrf_errors(pr)
+    c = sqn(pr.P0inv * errs[0])
+    lmin0 = lam_min(pr.P0inv)
+    items = []
+    for k, e in enumerate(errs):
+        den = lmin0 + pr.alpha * s_l(xi(k, pr.N), rho, pr.N)
+        rhs = c / (den * den)
+        lhs = sqn(e)
+        items.append((rhs - lhs, lhs, rhs, {"k": k}))
+    return worst(items)
+
+
+R_T4 = Relation(
+    "thm4-finite-k",
+    "||theta~_k||^2 <= ||P_0^{-1} theta~_0||^2 / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, s_{l,j} = "
+    "sum_{i<j} rho_{i(N+1)} >= j (beta_k >= 1, y_k = phi_k theta, persistent)",
+    _thm4,
+)
+a_, al_, c_, x_ = sp.symbols("a alpha c xi", positive=True)
+EXPR = c_ / (a_ + x_ * al_) ** 2
+R_T4_LIM = limit_relation(
+    "thm4-bound-limit",
+    "lim_{j -> oo} c / (a + alpha j)^2 = 0 (the finite-k bound with s_{l,xi(k,N)} >= xi(k, N) -> oo)",
+    lambda q: (EXPR.subs({a_: q["a"], al_: q["alpha"], c_: q["c"]}), x_, sp.Integer(0)),
+)
+
+
+K_GIVEN = 60
+
+
+@claim(
+    "ch4.convergence.thm4",
+    **SEC,
+    label="Theorem 4",
+    equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
+    kind="theorem",
+    form="limit",
+    statement="Let (phi_k) be persistent, theta in R^n, y_k = phi_k theta. Furthermore, let a > 1 and, for all k >= 0, "
+    "let beta_k >= 1. Finally, let theta_0 in R^n, P_0 in P^n, and define theta_{k+1} by (4.11)-(4.13). Then "
+    "lim theta_k = theta.",
+    reading="Decided in the finite-k form the corrected proof establishes, with the exact limit of its bound.",
+    uses=(
+        "ch4.vrf.thm3.corrected",
+        "ch4.convergence.thm4.proof.error-recursion",
+        "ch4.convergence.thm4.proof.chain",
+        "ch4.convergence.thm4.hypothesis-a",
+    ),
+    checks=[
+        Given(R_T4, given_data(K_GIVEN, "crf"), f"phi cycling [1 0], [0 1], [1 1], beta_k = 2, {K_GIVEN} steps"),
+        Given(R_T4, given_data(K_GIVEN, "harmonic"), f"same data, beta_k = 1 + 1/(k+1), {K_GIVEN} steps"),
+        Fuzzed(R_T4, PE),
+    ],
+)
+def check_thm4(ctx: Any) -> Any:
+    """Theorem 4: VRF converges under persistency for every beta_k >= 1.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    (a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
+    """
+    from oracles import exact_strategies as S
+    from theorems.engine.fuzz import fuzz
+
+    yield fuzz(
+        ctx,
+        R_T4_LIM,
+        st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)}),
+        statement=R_T4_LIM.name,
+        examples=6,
+    )
+    yield reduction(
+        prove_limit(R_T4_LIM.name, R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0, c >= 0"),
+        "the limit of the finite-k bound",
+    )
+
+
+# ---- the proof: error recursion -------------------------------------------------------------------------------------
+def _err(link: int):
+    @guarded
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        pr = problem(inputs, noise_free=True, beta_positive=True)
+        rho = rho_seq(pr.betas)
+        errs, Ps = vrf_errors(pr)
+        tot = Q(0)
+        for k in range(pr.K):
+            A1 = (eye(pr.n) - Ps[k + 1] * outer(pr.phis[k])) * errs[k]
+            A2 = Ps[k + 1] * Ps[k].inv() * errs[k] * (1 / pr.betas[k])
+            if link == 1:
+                d = errs[k + 1] - A1
+            elif link == 2:
+                d = A1 - A2
+            else:
+                d = errs[k + 1] - Ps[k + 1] * pr.P0inv * errs[0] * (1 / rho_at(rho, k))
+            tot += sqn(d)
+        return Measure(margin=tot, test="==0", quantities={"K": pr.K})
+
+    return fn
+
+
+ANY = problems(n=(1, 3), p=(1, 2), length=(1, 7), ys=False, theta=True, betas="any")
+R_ER = [
+    Relation("4.5.1-error.link1", "theta~_{k+1} = (I_n - P_{k+1} phi_k^T phi_k) theta~_k", _err(1), trust="exact"),
+    Relation(
+        "4.5.1-error.link2",
+        "(I_n - P_{k+1} phi_k^T phi_k) theta~_k = (1/beta_k) P_{k+1} P_k^{-1} theta~_k",
+        _err(2),
+        trust="exact",
+    ),
+    Relation("4.5.1-error.unrolled", "theta~_k = (1/rho_{k-1}) P_k P_0^{-1} theta~_0", _err(3), trust="exact"),
+]
+
+
+@claim(
+    "ch4.convergence.thm4.proof.error-recursion",
+    **SEC,
+    label="Theorem 4 (proof)",
+    equations=("(4.11)", "(4.14)"),
+    kind="proof step",
+    form="identity",
+    statement="Using (4.11) and (4.14), theta~_{k+1} = (I_n - P_{k+1} phi_k^T phi_k) theta~_k = (1/beta_k) P_{k+1} "
+    "P_k^{-1} theta~_k, thus theta~_k = (1/rho_{k-1}) P_k P_0^{-1} theta~_0.",
+    uses=("ch4.vrf.lemma1",),
+    checks=[Fuzzed(r, ANY) for r in R_ER],
+)
+def check_thm4_proof_error_recursion(ctx: Any) -> Any:
+    """The error recursion of VRF.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    Each display exactly.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
+    """
+
+
+# ---- the proof: the limsup chain, termwise ----------------------------------------------------------------------------
+def _chain(link: str):
+    @guarded
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+        rho = rho_seq(pr.betas)
+        errs, Ps = vrf_errors(pr)
+        c_printed = sqn(pr.P0inv * pr.theta0)  # ||P_0^{-1} theta_0||^2 as printed
+        c_true = sqn(pr.P0inv * errs[0])  # ||P_0^{-1} theta~_0||^2
+        lmax0, lmin0 = lam_max(pr.P0inv), lam_min(pr.P0inv)
+        items = []
+        for k in range(1, pr.K + 1):
+            A = pr.P0inv + M_sum(pr, rho, k - 1)
+            r2 = rho_at(rho, k - 1) ** 2
+            if link == "link1":  # ||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2
+                lhs, rhs = sqn(errs[k]), lam_max(Ps[k] * Ps[k]) / r2 * c_printed
+            elif link == "link2":  # ... <= ||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + M_{k-1})
+                lhs, rhs = lam_max(Ps[k] * Ps[k]) / r2 * c_printed, c_printed / lam_max(A) ** 2
+            elif link == "link3":  # ... <= ||P_0^{-1} theta_0||^2 / [lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2
+                d = lmax0 + xi(k, pr.N + 1) * pr.alpha
+                lhs, rhs = c_printed / lam_max(A) ** 2, c_printed / (d * d)
+            elif link == "link3-xi(k,N)":
+                d = lmax0 + xi(k, pr.N) * pr.alpha
+                lhs, rhs = c_printed / lam_max(A) ** 2, c_printed / (d * d)
+            elif link == "c1":  # corrected: ||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta~_0||^2
+                lhs, rhs = sqn(errs[k]), lam_max(Ps[k] * Ps[k]) / r2 * c_true
+            else:  # "c3": 1/lambda_min^2(P_0^{-1} + M_{k-1}) <= 1/[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2
+                d = lmin0 + xi(k, pr.N) * pr.alpha
+                lhs, rhs = 1 / lam_min(A) ** 2, 1 / (d * d)
+            items.append((rhs - lhs, lhs, rhs, {"k": k}))
+        return worst(items)
+
+    return fn
+
+
+@guarded
+def _c2(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    """P_k / rho_{k-1} = (P_0^{-1} + M_{k-1})^{-1} exactly, hence lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(...)."""
+    pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+    rho = rho_seq(pr.betas)
+    _, Ps = vrf_errors(pr)
+    tot = Q(0)
+    for k in range(1, pr.K + 1):
+        D = Ps[k] * (1 / rho_at(rho, k - 1)) - (pr.P0inv + M_sum(pr, rho, k - 1)).inv()
+        tot += sum((D[i, j] ** 2 for i in range(pr.n) for j in range(pr.n)), Q(0))
+    return Measure(margin=tot, test="==0", quantities={"K": pr.K})
+
+
+def _rel(link: str, text: str) -> Relation:
+    return Relation(f"thm4-chain.{link}", text, _chain(link))
+
+
+R_CH = {
+    "link1": _rel("link1", "||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2 (termwise)"),
+    "link2": _rel(
+        "link2",
+        "lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2 <= ||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + "
+        "sum_{i=0}^{k-1} rho_i phi_i^T phi_i) (termwise)",
+    ),
+    "link3": _rel(
+        "link3",
+        "||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta_0||^2 / "
+        "[lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2 (termwise)",
+    ),
+    "link3-xi(k,N)": _rel("link3-xi(k,N)", "the same with xi(k, N) in place of xi(k, N+1) (termwise)"),
+    "c1": _rel("c1", "||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta~_0||^2"),
+    "c2": Relation(
+        "thm4-chain.c2",
+        "P_k / rho_{k-1} = (P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i)^{-1} exactly, so lambda_max(P_k^2)/rho_{k-1}^2 = "
+        "1/lambda_min^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i)",
+        _c2,
+        trust="exact rational arithmetic",
+    ),
+    "c3": _rel(
+        "c3",
+        "1/lambda_min^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= 1/[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2",
+    ),
+}
+PE_T = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="any")
+z_ = sp.Symbol("z", positive=True)
+EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
+
+
+@claim(
+    "ch4.convergence.thm4.proof.chain",
+    **SEC,
+    label="Theorem 4 (proof)",
+    equations=("(4.15)", "(4.16)"),
+    kind="proof step",
+    form="inequality",
+    statement="From (4.15): limsup ||theta~_k||^2 <= limsup lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2 "
+    "<= limsup ||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + sum_{i=0}^{k-1} rho_i phi_i^T phi_i) <= limsup "
+    "||P_0^{-1} theta_0||^2 / [lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2 = 0.",
+    reading="Each limsup inequality is read as the termwise inequality it is derived from (k >= 1).  As limsup "
+    "statements the members are all 0 under the hypotheses, so the displayed limsups agree; the termwise "
+    "inequalities are what the argument establishes.",
+    uses=("ch4.convergence.thm4.proof.error-recursion", "ch4.vrf.lemma1"),
+    relations=[R_T4_LIM],
+    checks=[
+        Given(
+            R_CH["link1"],
+            {**given_data(6, "rls"), "theta0": [0, 0], "theta": [1, -1]},
+            "the given cyclic data, theta_0 = 0",
+            instance=False,
+        ),
+        Given(
+            R_CH["link2"],
+            {**given_data(6, "rls"), "theta0": [1, 0], "theta": [0, 0]},
+            "the given cyclic data, theta_0 = [1 0]",
+            instance=False,
+        ),
+        *[Fuzzed(R_CH[k], PE_T) for k in ("link1", "link2", "link3", "link3-xi(k,N)")],
+    ],
+)
+def check_thm4_proof_chain(ctx: Any) -> Any:
+    """The limsup chain of the proof of Theorem 4, link by link.
+
+    Statement
+    ---------
+    As printed, termwise.
+
+    Checks
+    ------
+    Each link on fuzzed persistent data (beta_k >= 1 of every kind), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); the final limit with sympy.
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+
+    Notes
+    -----
+    Link 1 has theta_0 where the recursion gives theta~_0 = theta_0 - theta (it fails, e.g., for theta_0 = 0).  Link 2 has the direction wrong: lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(P_0^{-1} + M_{k-1}) >= 1/lambda_max^2(...); it must be lambda_min.  Link 3 holds, with xi(k, N+1) and also with the larger xi(k, N) (k terms hold floor(k/(N+1)) full windows).
+    """
+    yield reduction(
+        prove_limit("thm4-bound-limit", R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0"),
+        "the final '= 0' (xi(k, N+1) -> oo)",
+    )
+    from oracles import exact_strategies as S
+    from theorems.engine.fuzz import fuzz
+
+    yield fuzz(
+        ctx,
+        R_T4_LIM,
+        st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)}),
+        statement="thm4-bound-limit",
+        examples=4,
+    )
+
+
+@claim(
+    "ch4.convergence.thm4.proof.chain.corrected",
+    **SEC,
+    label="Theorem 4 (proof)",
+    equations=("(4.15)", "(4.16)"),
+    kind="proof step",
+    form="inequality",
+    statement="Corrected: ||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta~_0||^2 = ||P_0^{-1} "
+    "theta~_0||^2 / lambda_min^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta~_0||^2 / "
+    "[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2 -> 0.",
+    corrects="ch4.convergence.thm4.proof.chain",
+    checks=[Fuzzed(R_CH[k], PE_T) for k in ("c1", "c2", "c3")],
+)
+def check_thm4_proof_chain_corrected(ctx: Any) -> Any:
+    """The chain with theta~_0 and lambda_min.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    Each link, fuzzed.
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    """
+
+
+# ---- the hypothesis a > 1 ------------------------------------------------------------------------------------------------
+def thesis_text() -> tuple[str, str]:
+    """The thesis text and its sha256 prefix (:data:`oracles.shared.THESIS` under the shared directory).
+
+    Raises
+    ------
+    FileNotFoundError
+        The text is not there; the message names the path (set ``LTF_SHARED`` to point elsewhere).
+    """
+    p = shared_path(*THESIS)
+    if not p.is_file():
+        raise FileNotFoundError(f"the thesis text is not at {p} (set LTF_SHARED to the directory holding thesis/)")
+    raw = p.read_bytes()
+    return raw.decode("utf-8"), hashlib.sha256(raw).hexdigest()[:16]
+
+
+@claim(
+    "ch4.convergence.thm4.hypothesis-a",
+    **SEC,
+    label="Theorem 4",
+    kind="remark",
+    form="statement",
+    statement="Theorem 4's hypothesis 'let a > 1' is never used: a occurs in no other formula of the theorem or of "
+    "its proof.",
+)
+def check_thm4_hypothesis_a(ctx: Any) -> Any:
+    """The stray hypothesis of Theorem 4.
+
+    Statement
+    ---------
+    Our finding, stated as a claim about the printed text.
+
+    Checks
+    ------
+    Scan the formulas of Theorem 4 and its proof in the thesis text for the symbol a; the finite-k form of the conclusion (ch4.convergence.thm4) involves no a.
+
+    Trust
+    -----
+    the thesis text file
+
+    Notes
+    -----
+    Probably a remnant of an earlier version (a weight a^k?).  Harmless: the conclusion holds without it.
+    """
+    try:
+        text, sha = thesis_text()
+    except FileNotFoundError as exc:  # nothing to scan: the claim stays unchecked, saying why
+        yield Evidence(
+            "exact",
+            "inconclusive",
+            str(exc),
+            scope="given",
+            trusts=("the thesis text, which is not available",),
+            statement="a-occurs-once",
+        )
+        return
+    start = text.index("**Theorem 4.**")
+    end = text.index("## 4.5.2", start)
+    block = text[start:end]
+    maths = re.findall(r"\$\$(.+?)\$\$|\$(.+?)\$", block, flags=re.S)
+    spans = [a or b for a, b in maths]
+    hits = [m for m in spans if re.search(r"(?<![A-Za-z\\])a(?![A-Za-z])", m)]
+    ok = len(hits) == 1 and re.search(r"a\s*>\s*1", hits[0]) is not None
+    yield Evidence(
+        "exact",
+        "holds" if ok else "inconclusive",
+        f"the symbol 'a' occurs in {len(hits)} of the {len(spans)} formulas of Theorem 4 and its proof: "
+        + "; ".join(h.strip()[:40] for h in hits),
+        scope="given",
+        trusts=(f"the thesis text {sha} (sha256 prefix), formulas between $...$ scanned for a standalone symbol a",),
+        statement="a-occurs-once",
+        details={"formulas": len(spans), "occurrences": [h.strip()[:80] for h in hits]},
+    )

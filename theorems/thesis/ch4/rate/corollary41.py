@@ -1,0 +1,475 @@
+"""Chapter 4, section 4.5.2: Definition 4, Lemma 2 (4.18) with its proof, Theorem 5 (4.19) with its
+constant M and proof chain, Corollary 4.1 (4.20) for gamma = 1 and gamma > 1 with its proof, and the
+remarks that follow.
+
+``O(.)`` statements are decided in the finite-k form with the explicit constants the proofs give
+(M = ||P_0^{-1} theta~_0|| / alpha, K = N + 1), in exact rational arithmetic; the rates of
+Corollary 4.1 are also fitted over a long run with a confidence interval; the sums and products
+the proofs evaluate are proved with sympy and z3.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import sympy as sp
+from hypothesis import strategies as st
+
+from oracles import exact_strategies as S
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.maths.limits import limit_relation
+from theorems.maths.rates import fit_geometric, fit_power, rate_evidence
+from theorems.maths.symbolic import Statement
+from theorems.thesis.common.checks import Fuzzed, prove_and_fuzz, reduction, rel
+from theorems.thesis.common.problems import (
+    Q,
+    fq,
+    guarded,
+    problem,
+    problems,
+    rho_seq,
+    s_l,
+    sqn,
+    vrf_errors,
+    worst,
+    xi,
+)
+
+SEC = {"chapter": 4, "section": "4.5.2"}
+
+
+# ---- Corollary 4.1 (rates) --------------------------------------------------------------------------------------------------
+def _cor41(case: str):
+    @guarded
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+        g = pr.betas[0] if pr.betas else Q(1)
+        if any(x != g for x in pr.betas):
+            return Measure(outside="beta_k = gamma constant")
+        if case == "gamma=1" and g != 1:
+            return Measure(outside="gamma = 1")
+        if case == "gamma>1" and not g > 1:
+            return Measure(outside="gamma > 1")
+        errs, _ = vrf_errors(pr)
+        M2 = sqn(pr.P0inv * errs[0]) / (pr.alpha * pr.alpha)  # M_0 of Theorem 5, squared
+        N = pr.N
+        items = []
+        for k, e in enumerate(errs):
+            x = xi(k, N)
+            if k < N + 1:
+                continue
+            if case == "gamma=1":
+                rhs = M2 / (x * x)
+            else:
+                rhs = M2 * g ** (2 * N) / g ** (2 * (N + 1) * x)  # (M_0 gamma^N / gamma^{(N+1) xi})^2
+            lhs = sqn(e)
+            items.append((rhs - lhs, lhs, rhs, {"k": k}))
+        return worst(items)
+
+    return fn
+
+
+R_C1 = Relation(
+    "4.20-gamma=1", "gamma = 1: ||theta~_k|| <= M / xi(k, N) for k >= N + 1", _cor41("gamma=1"), trust="exact"
+)
+
+R_C2 = Relation(
+    "4.20-gamma>1",
+    "gamma > 1: ||theta~_k|| <= M_0 gamma^N / gamma^{(N+1) xi(k,N)} for k >= K = N + 1 (M_0 = M of Theorem 5)",
+    _cor41("gamma>1"),
+    trust="exact",
+)
+
+PE1 = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="one")
+
+PEG = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="constant")
+
+PEG2 = problems(n=(1, 2), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="huge")
+
+
+def _float_run(gamma: float, K: int) -> tuple[np.ndarray, np.ndarray]:
+    """||theta~_k|| of (4.11)-(4.13) in float64 on the given cyclic sequence, beta_k = gamma."""
+    cyc = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    th, P = np.zeros(2), np.eye(2)
+    theta = np.array([1.0, -1.0])
+    out = []
+    for k in range(K):
+        ph = cyc[k % 3][None, :]
+        L = gamma * P
+        LpT = L @ ph.T
+        P = L - LpT @ LpT.T / (1.0 + (ph @ LpT).item())
+        th = th + (P @ ph.T)[:, 0] * (ph @ theta - ph @ th).item()
+        out.append(np.linalg.norm(th - theta))
+    return np.arange(1, K + 1), np.array(out)
+
+
+@claim(
+    "ch4.rate.cor41",
+    **SEC,
+    label="Corollary 4.1 (rate)",
+    equations=("(4.20)",),
+    kind="corollary",
+    form="asymptotic",
+    statement="Under the assumptions of Theorem 4, assume beta_k = gamma in [1, oo). Then ||theta~_k|| ~ O(1/xi(k, N)) "
+    "for gamma = 1 and O(gamma^{-(N+1) xi(k,N)}) for gamma > 1 (4.20).",
+    reading="O(.) with the constants of the proof: M for gamma = 1, M_0 gamma^N with K = N + 1 for gamma > 1.",
+    uses=("ch4.rate.thm5", "ch4.rate.cor41.proof"),
+    checks=[Fuzzed(R_C1, PE1), Fuzzed(R_C2, PEG), Fuzzed(R_C2, PEG2)],
+)
+def check_cor41(ctx: Any) -> Any:
+    """Corollary 4.1 (4.20): the rates of RLS and CRF.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    (a) the finite-k bounds with the proof's constants, exactly (gamma rational up to 10, and 100, 1000); (b) the rates fitted over long float64 runs on the given cyclic sequence with 95% t intervals: slope -1 in log xi (gamma = 1) and -(N+1) log gamma per unit xi (gamma = 1.05).
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat); least-squares rate fits
+
+    Notes
+    -----
+    The chapter prints two results labelled 'Corollary 4.1'; this one is the rate corollary of section 4.5.2.  The proof writes 'for all k >= K' before K is defined (K_0 is meant).
+    """
+    K = ctx.budget.scaled(3000, 10000, 100000)
+    ks, e = _float_run(1.0, K)
+    tail = ks >= K // 10
+    xis = ks[tail] // 3
+    f = fit_power(xis, e[tail])
+    yield rate_evidence(
+        f,
+        claimed=-1.0,
+        tolerance=0.02,
+        summary=f"gamma = 1 (RLS) on the given cyclic sequence, ||theta~_k|| against xi(k, 2) over k = {K // 10}..{K}",
+        statement="4.20-gamma=1-rate",
+        horizon=f"tolerance 0.02 = the O(1/xi) correction to the log-slope over xi >= {K // 30}",
+        trusts=("float64 run of the printed recursion (4.11)-(4.13)",),
+    )
+    g = 1.05
+    Kg = int(10 * np.log(10) / np.log(g))  # gamma^{-K} ~ 1e-10: above the float64 roundoff floor of ||theta~_k||
+    ks, e = _float_run(g, Kg)
+    tail = ks >= Kg // 2
+    f = fit_geometric(ks[tail] // 3, e[tail])
+    claimed = -3 * np.log(g)  # log of gamma^{-(N+1)} per unit of xi, N = 2
+    yield rate_evidence(
+        f,
+        claimed=float(claimed),
+        tolerance=0.02 * abs(float(claimed)),
+        summary=f"gamma = {g}: log ||theta~_k|| against xi(k, 2) over k = {Kg // 2}..{Kg}",
+        statement="4.20-gamma>1-rate",
+        horizon="tolerance 2% of the claimed rate",
+        trusts=("float64 run of the printed recursion (4.11)-(4.13)",),
+    )
+
+
+def _rho_const(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    g = fq(inputs["gamma"])
+    N = int(Fraction(inputs["N"]))
+    kk = int(Fraction(inputs["k"]))
+    rho = rho_seq([g] * (kk * (N + 1) + 1))
+    return Measure(margin=rho[kk * (N + 1)] - g ** (kk * (N + 1) + 1), test="==0")
+
+
+def _geo_sum(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    g = fq(inputs["gamma"])
+    N = int(Fraction(inputs["N"]))
+    x = int(Fraction(inputs["xi"]))
+    lhs = sum((g ** (i * (N + 1) + 1) for i in range(x)), Q(0))
+    rhs = g * (g ** ((N + 1) * x) - 1) / (g ** (N + 1) - 1)
+    return Measure(margin=lhs - rhs, test="==0", quantities={"sum": lhs, "closed form": rhs})
+
+
+def _last_step(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    g = fq(inputs["gamma"])
+    N = int(Fraction(inputs["N"]))
+    x = int(Fraction(inputs["xi"]))
+    if x < 1:
+        return Measure(outside="k >= K = N + 1 (xi >= 1)")
+    Y = g ** ((N + 1) * x)
+    lhs = (g ** (N + 1) - 1) / g / (Y - 1)  # (M_0/gamma)(gamma^{N+1} - 1)/(gamma^{(N+1) xi} - 1), M_0 = 1
+    rhs = g**N / Y  # M / gamma^{(N+1) xi}, M = M_0 gamma^N
+    return Measure(margin=rhs - lhs, test=">=0", quantities={"lhs": lhs, "rhs": rhs})
+
+
+G_IN = st.fixed_dictionaries(
+    {
+        "gamma": st.one_of(
+            S.interval(1, 10), st.sampled_from([Fraction(2), Fraction(1000)]), st.just(1 + Fraction(1, 2**40))
+        ),
+        "N": st.integers(0, 6),
+        "k": st.integers(0, 8),
+        "xi": st.integers(0, 8),
+    }
+)
+
+R_RHO = Relation(
+    "rho_{k(N+1)}=gamma^{k(N+1)+1}", "rho_{k(N+1)} = gamma^{k(N+1)+1} for beta_k = gamma", _rho_const, trust="exact"
+)
+
+R_GEO = Relation(
+    "geometric-sum",
+    "sum_{i=0}^{xi-1} gamma^{i(N+1)+1} = gamma (gamma^{(N+1) xi} - 1)/(gamma^{N+1} - 1)",
+    _geo_sum,
+    trust="exact",
+)
+
+R_LAST = Relation(
+    "last-step",
+    "(M_0/gamma)(gamma^{N+1} - 1)/(gamma^{(N+1) xi} - 1) <= M_0 gamma^N / gamma^{(N+1) xi} for xi >= 1",
+    _last_step,
+    trust="exact",
+)
+
+# z3: with X = gamma^{N+1} = gamma G (G = gamma^N >= 1) and Y = gamma^{(N+1) xi} >= X (xi >= 1)
+g_, G_, Y_ = sp.symbols("g G Y", real=True)
+
+LAST_CORE = Statement(
+    "last-step-core",
+    "g > 1, G >= 1, Y >= g G: (g G - 1)/(g (Y - 1)) <= G / Y",
+    (g_, G_, Y_),
+    (
+        ("gamma > 1", g_ > 1),
+        ("G = gamma^N >= 1", G_ >= 1),
+        ("Y = gamma^{(N+1) xi} >= gamma^{N+1} (xi >= 1)", Y_ >= g_ * G_),
+    ),
+    rel((g_ * G_ - 1) / (g_ * (Y_ - 1)), "<=", G_ / Y_),
+)
+
+CORE_IN = st.tuples(S.interval(1, 10), S.interval(1, 100, lo_closed=True), S.interval(1, 50, lo_closed=True)).map(
+    lambda t: {"g": t[0], "G": t[1], "Y": t[0] * t[1] * t[2]}
+)
+
+
+@claim(
+    "ch4.rate.cor41.proof",
+    **SEC,
+    label="Corollary 4.1 (rate, proof)",
+    equations=("(4.20)",),
+    kind="proof step",
+    form="inequality",
+    statement="Since rho_{k(N+1)} = gamma^{k(N+1)+1}, for all k >= K: ||theta~_k|| <= M_0 / sum_{i=0}^{xi-1} "
+    "gamma^{i(N+1)+1} = (M_0/gamma)(gamma^{N+1} - 1)/(gamma^{(N+1) xi} - 1) = ... <= M / gamma^{(N+1) xi}, with "
+    "M = M_0 gamma^N and K = max(K_0, N + 1).",
+    checks=[Fuzzed(R_RHO, G_IN), Fuzzed(R_GEO, G_IN), Fuzzed(R_LAST, G_IN)],
+)
+def check_cor41_proof(ctx: Any) -> Any:
+    """The proof of Corollary 4.1 for gamma > 1.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    Exact on fuzzed gamma (1 + 2^-40 to 1000), N, xi; sympy for the product and the geometric sum; z3 for the last inequality with gamma^N and gamma^{(N+1) xi} as variables (the step needs xi >= 1, i.e. k >= N + 1).
+
+    Trust
+    -----
+    exact rationals; sympy; z3
+    """
+    from theorems.engine.evidence import Evidence
+
+    m = sp.Symbol("m", integer=True, nonnegative=True)
+    i = sp.Symbol("i", integer=True, nonnegative=True)
+    g = sp.Symbol("gamma", positive=True)
+    N = sp.Symbol("N", integer=True, nonnegative=True)
+    x = sp.Symbol("xi", integer=True, positive=True)
+    prod = sp.simplify(sp.product(g, (i, 0, m)) - g ** (m + 1))
+    yield reduction(
+        Evidence(
+            "symbolic",
+            "holds" if prod == 0 else "inconclusive",
+            f"sympy: prod_{{i=0}}^m gamma - gamma^(m+1) = {prod}",
+            scope="universal",
+            trusts=(f"sympy {sp.__version__} product",),
+            statement=R_RHO.name,
+        ),
+        "rho_m for constant beta_k",
+    )
+    X = sp.Symbol("X", positive=True)
+    ssum = sp.summation((X**i) * g, (i, 0, x - 1))
+    diff = sp.simplify(ssum - g * (X**x - 1) / (X - 1))
+    if isinstance(diff, sp.Piecewise):  # the X != 1 branch (X = gamma^{N+1} > 1)
+        diff = diff.args[-1][0]
+    yield reduction(
+        Evidence(
+            "symbolic",
+            "holds" if diff == 0 else "inconclusive",
+            f"sympy: sum_{{i<xi}} gamma X^i - gamma (X^xi - 1)/(X - 1) = {diff} (X = gamma^(N+1) != 1)",
+            scope="universal",
+            trusts=(f"sympy {sp.__version__} summation",),
+            statement=R_GEO.name,
+        ),
+        "the geometric sum",
+    )
+    _ = N
+    yield from (
+        reduction(e, "the last inequality with gamma^N, gamma^{(N+1) xi} as variables") if e.method == "decision" else e
+        for e in prove_and_fuzz(ctx, LAST_CORE, CORE_IN)
+    )
+
+
+# ---- the remarks after Corollary 4.1 ---------------------------------------------------------------------------------------
+@guarded
+def _inv_le_xi(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    pr = problem(inputs, need_pd=False, beta_ge_1=True)
+    rho = rho_seq(pr.betas)
+    items = []
+    for k in range(pr.K):
+        x = xi(k, pr.N)
+        if x < 1 or (x - 1) * (pr.N + 1) >= len(rho):
+            continue
+        sl = s_l(x, rho, pr.N)
+        items.append((1 / Q(x) - 1 / sl, 1 / sl, 1 / Q(x), {"k": k}))
+    return worst(items)
+
+
+R_XI = Relation(
+    "1/sum<=1/xi",
+    "beta_k >= 1: 1 / sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= 1 / xi(k, N)",
+    _inv_le_xi,
+    trust="exact",
+)
+
+
+@claim(
+    "ch4.rate.remark-faster",
+    **SEC,
+    label="remark after Corollary 4.1",
+    equations=("(4.19)",),
+    kind="remark",
+    form="inequality",
+    statement="Since generally, for all k >= 0, beta_k >= 1, it follows that 1/sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= "
+    "1/xi(k, N).",
+    checks=[Fuzzed(R_XI, problems(n=(1, 1), p=(1, 1), length=(2, 16), window=(0, 4), betas="any"))],
+)
+def check_remark_faster(ctx: Any) -> Any:
+    """The bound of (4.19) is below RLS's.
+
+    Statement
+    ---------
+    As printed (xi >= 1).
+
+    Checks
+    ------
+    Exact, fuzzed.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
+    """
+
+
+# "in the case beta_k > 1 for an infinite set of indices, the asymptotic rate of VRF is faster than RLS's"
+R_, Nk, jv = (
+    sp.Symbol("R", positive=True),
+    sp.Symbol("N", integer=True, nonnegative=True),
+    sp.Symbol("j", positive=True),
+)
+
+
+def _ratio_expr(q: Mapping[str, sp.Expr], family: str) -> tuple[sp.Expr, sp.Symbol, sp.Expr]:
+    N = int(q["N"])
+    i = sp.Symbol("i", integer=True, nonnegative=True)
+    if family == "convergent":  # rho_k = R - (R - 1) 2^{-(k+1)}: beta_k = rho_k / rho_{k-1} > 1 for every k
+        R = q["R"]
+        s = sp.summation(R - (R - 1) * sp.Rational(1, 2) ** (i * (N + 1) + 1), (i, 0, jv - 1))
+    elif family == "harmonic":  # rho_k = k + 1 (beta_k = 1 + 1/k)
+        s = sp.summation(i * (N + 1) + 1, (i, 0, jv - 1))
+    else:  # constant gamma > 1: rho_k = gamma^{k+1}
+        g = q["gamma"]
+        s = sp.summation(g ** (i * (N + 1) + 1), (i, 0, jv - 1))
+    return jv / s, jv, sp.Integer(0)
+
+
+R_FAST = limit_relation(
+    "faster-than-1/xi(convergent-product)",
+    "beta_k > 1 for every k with convergent product (rho_k = R - (R-1) 2^{-(k+1)}): xi / sum_{i<xi} rho_{i(N+1)} -> 0, "
+    "i.e. the bound of (4.19) is o(1/xi)",
+    lambda q: _ratio_expr(q, "convergent"),
+    outside=lambda q: "R > 1" if not q.get("R", 2) > 1 else None,
+)
+
+R_FAST_C = {
+    fam: limit_relation(
+        f"faster-than-1/xi({fam})",
+        f"divergent product ({fam}): xi / sum_{{i<xi}} rho_{{i(N+1)}} -> 0",
+        (lambda f: lambda q: _ratio_expr(q, f))(fam),
+        outside=(lambda q: "gamma > 1" if not q.get("gamma", 2) > 1 else None) if fam == "constant" else None,
+    )
+    for fam in ("harmonic", "constant")
+}
+
+FAM_IN = st.fixed_dictionaries(
+    {"R": st.one_of(st.just(Fraction(2)), S.interval(1, 20)), "N": st.integers(0, 3), "gamma": S.interval(1, 5)}
+)
+
+
+@claim(
+    "ch4.rate.remark-faster-rate",
+    **SEC,
+    label="remark after Corollary 4.1",
+    equations=("(4.19)", "(4.20)"),
+    kind="remark",
+    form="asymptotic",
+    statement="Thus, this analysis suggests that, in the case where beta_k > 1 for an infinite set of indices, the "
+    "asymptotic convergence rate of VRF is faster than the asymptotic convergence rate of RLS without forgetting.",
+    reading="'Faster asymptotic rate' read as: the bound of (4.19) is o(1/xi(k, N)), i.e. xi / sum_{i<xi} "
+    "rho_{i(N+1)} -> 0 (a constant factor is not a faster rate).",
+    checks=[Fuzzed(R_FAST, FAM_IN, examples=6)],
+)
+def check_remark_faster_rate(ctx: Any) -> Any:
+    """Does beta_k > 1 infinitely often give a faster rate?
+
+    Statement
+    ---------
+    As read above.
+
+    Checks
+    ------
+    The exact limit of xi / sum rho (sympy summation and limit) on a family with beta_k > 1 for every k and a convergent product.
+
+    Trust
+    -----
+    sympy exact limits
+
+    Notes
+    -----
+    With a convergent product (rho_k -> R) the ratio tends to 1/R > 0: the bound is R times smaller than RLS's but decays at the same rate 1/xi.  A faster rate needs rho_k -> oo (divergent product).
+    """
+
+
+@claim(
+    "ch4.rate.remark-faster-rate.corrected",
+    **SEC,
+    label="remark after Corollary 4.1",
+    equations=("(4.19)", "(4.20)"),
+    kind="remark",
+    form="asymptotic",
+    statement="Corrected: if prod beta_k = oo (rho_k -> oo), the bound of (4.19) is o(1/xi(k, N)); with a convergent "
+    "product it is only smaller by the factor 1/prod beta_k.",
+    corrects="ch4.rate.remark-faster-rate",
+    checks=[Fuzzed(R_FAST_C[f], FAM_IN, examples=4) for f in ("harmonic", "constant")],
+)
+def check_remark_faster_rate_corrected(ctx: Any) -> Any:
+    """The rate gain needs a divergent product.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    Exact limits for beta_k = 1 + 1/k and constant gamma > 1.
+
+    Trust
+    -----
+    sympy exact limits
+    """

@@ -1,0 +1,378 @@
+"""Chapter 4, section 4.5.2: Definition 4, Lemma 2 (4.18) with its proof, Theorem 5 (4.19) with its
+constant M and proof chain, Corollary 4.1 (4.20) for gamma = 1 and gamma > 1 with its proof, and the
+remarks that follow.
+
+``O(.)`` statements are decided in the finite-k form with the explicit constants the proofs give
+(M = ||P_0^{-1} theta~_0|| / alpha, K = N + 1), in exact rational arithmetic; the rates of
+Corollary 4.1 are also fitted over a long run with a confidence interval; the sums and products
+the proofs evaluate are proved with sympy and z3.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import flint
+
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.maths.spectra import lam_max, lam_min
+from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.thesis.common.problems import (
+    M_sum,
+    Q,
+    given_data,
+    guarded,
+    outer,
+    problem,
+    problems,
+    rho_seq,
+    s_l,
+    sqn,
+    vrf_errors,
+    worst,
+    xi,
+)
+
+SEC = {"chapter": 4, "section": "4.5.2"}
+
+# ---- Theorem 5 -------------------------------------------------------------------------------------------------------
+PE = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="any")
+
+
+@guarded
+def _thm5(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+    rho = rho_seq(pr.betas)
+    errs, _ = vrf_errors(pr)
+    M2 = sqn(pr.P0inv * errs[0]) / (pr.alpha * pr.alpha)  # M = ||P_0^{-1} theta~_0|| / alpha, squared
+    items = []
+    for k, e in enumerate(errs):
+        x = xi(k, pr.N)
+        if x < 1:
+            continue  # the bound is M / 0 = oo for k < N + 1 (K = N + 1 in the O-statement)
+        sl = s_l(x, rho, pr.N)
+        rhs = M2 / (sl * sl)
+        lhs = sqn(e)
+        items.append((rhs - lhs, lhs, rhs, {"k": k}))
+    return worst(items)
+
+
+R_T5 = Relation(
+    "4.19-with-M",
+    "for k >= N + 1: ||theta~_k||^2 <= M^2 / (sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)})^2, M = ||P_0^{-1} theta~_0|| / alpha",
+    _thm5,
+    trust="exact rational arithmetic",
+)
+
+
+@claim(
+    "ch4.rate.thm5",
+    **SEC,
+    label="Theorem 5",
+    equations=("(4.19)",),
+    kind="theorem",
+    form="asymptotic",
+    statement="Under the assumptions and notation of Theorem 4, ||theta~_k|| ~ O(1 / sum_{i=0}^{xi(k,N)-1} "
+    "rho_{i(N+1)}) (4.19) [proof: with M = ||P_0^{-1} theta~_0|| / alpha].",
+    reading="O(.) as defined in section 4.2 (exists M, K with a_k <= M b_k for k >= K), checked with the printed "
+    "M and K = N + 1 (the bound is infinite before).",
+    uses=("ch4.convergence.thm4", "ch4.rate.lemma2", "ch4.rate.thm5.proof.lemma2-bound", "ch4.rate.thm5.proof.chain"),
+    checks=[
+        Given(R_T5, given_data(60, "crf"), "the given cyclic sequence, beta_k = 2, 60 steps"),
+        Given(R_T5, given_data(60, "rls"), "the given cyclic sequence, beta_k = 1, 60 steps"),
+        Fuzzed(R_T5, PE),
+    ],
+)
+def check_thm5(ctx: Any) -> Any:
+    """Theorem 5 (4.19) with its constant M.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
+
+    Notes
+    -----
+    The printed M works although the printed chain has a false link (ch4.rate.thm5.proof.chain): the corrected chain gives ||theta~_k|| <= ||P_0^{-1} theta~_0|| / (lambda_min(P_0^{-1}) + alpha s_l) <= M / s_l.
+    """
+
+
+def _lemma2_bound(printed: bool):
+    @guarded
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+        rho = rho_seq(pr.betas)
+        lmin0 = lam_min(pr.P0inv)
+        items = []
+        for k in range(pr.K):
+            if printed:  # sum_{i=0}^k rho_i phi_k^T phi_k, as printed
+                Mk = outer(pr.phis[k]) * sum((rho[i] for i in range(k + 1)), Q(0))
+            else:
+                Mk = M_sum(pr, rho, k)
+            lhs = lmin0 + pr.alpha * s_l(xi(k, pr.N), rho, pr.N)
+            rhs = lam_min(pr.P0inv + Mk)
+            items.append((rhs - lhs, lhs, rhs, {"k": k}))
+        return worst(items)
+
+    return fn
+
+
+R_LB = Relation(
+    "lemma2-bound-as-printed",
+    "lambda_min(P_0^{-1}) + alpha sum_{i<xi(k,N)} rho_{i(N+1)} <= lambda_min(P_0^{-1} + sum_{i=0}^k rho_i phi_k^T phi_k)",
+    _lemma2_bound(True),
+)
+
+R_LBC = Relation(
+    "lemma2-bound-phi_i",
+    "lambda_min(P_0^{-1}) + alpha sum_{i<xi(k,N)} rho_{i(N+1)} <= lambda_min(P_0^{-1} + sum_{i=0}^k rho_i phi_i^T phi_i)",
+    _lemma2_bound(False),
+)
+
+
+@claim(
+    "ch4.rate.thm5.proof.lemma2-bound",
+    **SEC,
+    label="Theorem 5 (proof)",
+    equations=("(4.18)",),
+    kind="proof step",
+    form="inequality",
+    statement="From Lemma 2, for all k >= 0, lambda_min(P_0^{-1}) + alpha sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= "
+    "lambda_min(P_0^{-1} + sum_{i=0}^k rho_i phi_k^T phi_k).",
+    uses=("ch4.rate.lemma2",),
+    checks=[Fuzzed(R_LB, PE)],
+)
+def check_thm5_proof_lemma2_bound(ctx: Any) -> Any:
+    """The Lemma-2 bound in the proof of Theorem 5.
+
+    Statement
+    ---------
+    As printed: phi_k inside the sum over i.
+
+    Checks
+    ------
+    Arb eigenvalues of exact matrices on fuzzed persistent data.
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+
+    Notes
+    -----
+    With phi_k the sum is (sum_i rho_i) phi_k^T phi_k, of rank p: for p < n its lambda_min does not grow. The index must be phi_i (then it is Lemma 2 with a_i = rho_i and Weyl's inequality).
+    """
+
+
+@claim(
+    "ch4.rate.thm5.proof.lemma2-bound.corrected",
+    **SEC,
+    label="Theorem 5 (proof)",
+    equations=("(4.18)",),
+    kind="proof step",
+    form="inequality",
+    statement="Corrected: lambda_min(P_0^{-1}) + alpha sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= lambda_min(P_0^{-1} + "
+    "sum_{i=0}^k rho_i phi_i^T phi_i).",
+    corrects="ch4.rate.thm5.proof.lemma2-bound",
+    checks=[Fuzzed(R_LBC, PE)],
+)
+def check_thm5_proof_lemma2_bound_corrected(ctx: Any) -> Any:
+    """The bound with phi_i.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    Fuzzed.
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    """
+
+
+def _t5chain(link: str):
+    @guarded
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
+        rho = rho_seq(pr.betas)
+        errs, Ps = vrf_errors(pr)
+        c = sqn(pr.P0inv * errs[0])  # ||P_0^{-1} theta~_0||^2
+        lmin0 = lam_min(pr.P0inv)
+        items = []
+        for k in range(1, pr.K + 1):
+            sl = s_l(xi(k, pr.N), rho, pr.N)
+            den = lmin0 + pr.alpha * sl  # lambda_min(P_0^{-1}) (1 + alpha/lambda_min(P_0^{-1}) sum) = ...
+            lminPk = lam_min(Ps[k].inv())
+            if link == "link1":  # ||theta~_k|| <= ||P_k|| ||P_0^{-1} theta~_0||   (squares)
+                lhs, rhs = sqn(errs[k]), lam_max(Ps[k]) ** 2 * c
+            elif link == "link2":  # ||P_k|| ||.|| <= ||.|| / lambda_min(P_k^{-1})
+                lhs, rhs = lam_max(Ps[k]) ** 2 * c, c / lminPk**2
+            elif link == "link3-le":  # ||.|| / lambda_min(P_k^{-1}) <= ||.|| / (lambda_min(P_0^{-1}) + alpha s_l)
+                lhs, rhs = c / lminPk**2, c / den**2
+            elif link == "link3-eq":
+                lhs, rhs = c / lminPk**2, c / den**2
+                items.append((-abs(lhs - rhs) if not lhs == rhs else Q(0), lhs, rhs, {"k": k}))
+                continue
+            elif link == "link4":  # ||.|| / (lambda_min(P_0^{-1}) + alpha s_l) <= M / s_l
+                if xi(k, pr.N) < 1:
+                    continue
+                lhs, rhs = c / den**2, c / (pr.alpha * sl) ** 2
+            elif link == "c1":  # ||theta~_k|| <= ||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1} + M_{k-1})
+                lhs, rhs = sqn(errs[k]), c / lam_min(pr.P0inv + M_sum(pr, rho, k - 1)) ** 2
+            else:  # "c2": lambda_min(P_0^{-1} + M_{k-1}) >= lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)}
+                lhs, rhs = den, lam_min(pr.P0inv + M_sum(pr, rho, k - 1))
+            items.append((rhs - lhs, lhs, rhs, {"k": k}))
+        return worst(items)
+
+    return fn
+
+
+R_T5C = {
+    k: Relation(f"thm5-chain.{k}", t, _t5chain(k))
+    for k, t in (
+        ("link1", "||theta~_k|| <= ||P_k|| ||P_0^{-1} theta~_0||"),
+        ("link2", "||P_k|| ||P_0^{-1} theta~_0|| <= ||P_0^{-1} theta~_0|| / lambda_min(P_k^{-1})"),
+        (
+            "link3-eq",
+            "||P_0^{-1} theta~_0|| / lambda_min(P_k^{-1}) = ||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1}) (1 + alpha / "
+            "lambda_min(P_0^{-1}) sum_{i<xi(k,N)} rho_{i(N+1)})^{-1} (as printed, '=')",
+        ),
+        ("link3-le", "the same read as '<='"),
+        ("link4", "... <= M (sum_{i<xi(k,N)} rho_{i(N+1)})^{-1}, M = ||P_0^{-1} theta~_0|| / alpha (xi >= 1)"),
+        ("c1", "||theta~_k|| <= ||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i)"),
+        ("c2", "lambda_min(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) >= lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)}"),
+    )
+}
+
+
+@claim(
+    "ch4.rate.thm5.proof.chain",
+    **SEC,
+    label="Theorem 5 (proof)",
+    equations=("(4.19)",),
+    kind="proof step",
+    form="inequality",
+    statement="||theta~_k|| <= ||P_k|| ||P_0^{-1} theta~_0|| <= ||P_0^{-1} theta~_0|| / lambda_min ||P_k^{-1}|| = "
+    "(||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1})) (1 + (alpha / lambda_min(P_0^{-1})) sum_{i=0}^{xi(k,N)-1} "
+    "rho_{i(N+1)})^{-1} <= M (sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)})^{-1}.",
+    reading="'lambda_min ||P_k^{-1}||' is read as lambda_min(P_k^{-1}).",
+    uses=("ch4.rate.thm5.proof.lemma2-bound",),
+    checks=[
+        Given(
+            R_T5C["link3-le"],
+            {"P0": [[1]], "theta0": [0], "theta": [1], "phis": [[[1]], [[1]]], "N": 0, "alpha": 1, "betas": [10, 10]},
+            "n = p = 1, phi_k = 1, beta_k = 10, N = 0, alpha = 1, theta~_0 = -1",
+            instance=False,
+        ),
+        *[Fuzzed(R_T5C[k], PE) for k in ("link1", "link2", "link3-eq", "link3-le", "link4")],
+    ],
+)
+def check_thm5_proof_chain(ctx: Any) -> Any:
+    """The chain of the proof of Theorem 5, link by link.
+
+    Statement
+    ---------
+    As printed (the third link as the equality printed and, weaker, as '<=').
+
+    Checks
+    ------
+    Each link on fuzzed persistent data, beta_k >= 1 of every kind; Arb eigenvalues of exact matrices.
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+
+    Notes
+    -----
+    lambda_min(P_k^{-1}) = lambda_min(P_0^{-1} + M_{k-1}) / rho_{k-1}: with forgetting P_k does not shrink, so the third link fails even as '<='.  The first link silently drops 1/rho_{k-1} (theta~_k = rho_{k-1}^{-1} P_k P_0^{-1} theta~_0); keeping it, the chain closes: see the corrected form.
+    """
+
+
+@claim(
+    "ch4.rate.thm5.proof.chain.corrected",
+    **SEC,
+    label="Theorem 5 (proof)",
+    equations=("(4.19)",),
+    kind="proof step",
+    form="inequality",
+    statement="Corrected: ||theta~_k|| <= ||(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i)^{-1}|| ||P_0^{-1} theta~_0|| "
+    "= ||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta~_0|| / "
+    "(lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)}) <= M / s_{l,xi(k,N)}.",
+    corrects="ch4.rate.thm5.proof.chain",
+    checks=[Fuzzed(R_T5C[k], PE) for k in ("c1", "c2", "link4")],
+)
+def check_thm5_proof_chain_corrected(ctx: Any) -> Any:
+    """The chain with 1/rho_{k-1} kept.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    Each link, fuzzed.
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    """
+
+
+# ---- Definition 4 ---------------------------------------------------------------------------------------------------------
+@guarded
+def _def4(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    pr = problem(inputs, need_pd=False, persistent=True)
+    items = []
+    for j in range(pr.K - pr.N):
+        W = flint.fmpq_mat(pr.n, pr.n)
+        for i in range(pr.N + 1):
+            W = W + outer(pr.phis[i + j])
+        lm = lam_max(W)
+        items.append((lm - pr.alpha, pr.alpha, lm, {"j": j}))
+    return worst(items)
+
+
+R_D4 = Relation(
+    "4.17-beta>=alpha>0",
+    "for a persistent sequence, every window has lambda_max(sum_{i=0}^N S_{i+j}) >= alpha > 0, so the upper bound "
+    "(4.17) lies in (0, oo) or is oo",
+    _def4,
+)
+
+
+@claim(
+    "ch4.rate.definition4",
+    **SEC,
+    label="Definition 4",
+    equations=("(4.16)", "(4.17)"),
+    kind="definition",
+    form="well-formed",
+    statement="Let (S_i) in N^n be persistent with lower bound alpha and window N. Then the upper bound beta in "
+    "(0, oo) or beta = oo of (S_i) is beta = sup_j lambda_max(sum_{i=0}^N S_{i+j}) (4.17).",
+    checks=[Fuzzed(R_D4, problems(n=(1, 3), p=(1, 2), length=(1, 12), window=(0, 4), ys=False))],
+)
+def check_definition4(ctx: Any) -> Any:
+    """Definition 4: the upper bound is positive.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    On fuzzed persistent data, every window's lambda_max is at least alpha (Arb eigenvalues of exact matrices).
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    """

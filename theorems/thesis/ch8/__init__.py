@@ -1,0 +1,1 @@
+"""Chapter 8: sequential-cost gradient descent. No claims yet."""

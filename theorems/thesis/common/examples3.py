@@ -1,0 +1,234 @@
+"""Shared helpers."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from theorems.engine.claims import Measure, Relation
+from theorems.thesis.common import behaviour as bh
+from theorems.thesis.common.bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E, value
+from theorems.thesis.common.checks import hypotheses_on
+
+Q = Fraction
+
+P0 = sp.Symbol("P0", real=True)
+
+P0_VALUE = Q(100)  # "Let lambda = 0.999, P_0 = 100, and theta_0 = 0" (P_0 = 100 I)
+
+MRLS_EX = (*MRLS_HA, ("(3.16) sigma(alpha) <= P_0", SIGMA_A <= P0), ("(3.16) P_0 <= sigma(0)", P0 <= SIGMA_0))
+
+EFRA_EX = (*EFRA_H, ("(3.8) sigma <= P_0", SIGMA_E <= P0), ("(3.8) P_0 <= nu", P0 <= NU))
+
+SETS = {
+    "3.45": {"alpha": Q("0.99998"), "gamma": Q("1.001"), "delta": Q("1e-7"), "beta": Q("0.001")},
+    "3.46": {"alpha": Q("0.999998"), "gamma": Q("1.001"), "delta": Q(1), "beta": Q("0.001")},
+    "3.49": {"alpha": Q("0.375"), "gamma": Q("0.001"), "delta": Q("0.05"), "beta": Q("1.2525")},
+    "3.50": {"alpha": Q("0.991"), "gamma": Q("1.001"), "delta": Q("0.00001"), "beta": Q("0.001")},
+    "3.53": {"alpha": Q("0.375"), "gamma": Q("0.001"), "delta": Q("0.05"), "beta": Q("1.2525")},
+    "3.54": {"alpha": Q("0.991"), "gamma": Q("1.001"), "delta": Q(1), "beta": Q("0.001")},
+}
+
+
+def printed_hypotheses(ctx: Any, algo: str, eq: str, label: str) -> Any:
+    """Each hypothesis of the theorem the ``algo`` parameters (``eq``) invoke, on the printed numbers."""
+    hyps, variables = (MRLS_EX, (*MRLS_VA, P0)) if algo == "MRLS" else (EFRA_EX, (*EFRA_V, P0))
+    yield from hypotheses_on(ctx, hyps, variables, {**SETS[eq], "P0": P0_VALUE}, what=f"({eq}) with P_0 = 100")
+
+
+# ---- the first step from P_0 = 100 I ------------------------------------------------------------------
+def first_step_relation(algo: str):
+    def fn(b: Any, inp: Any) -> Measure:
+        g, be, d, p0 = (b.num(inp[k]) for k in ("gamma", "beta", "delta", "P0"))
+        # a direction orthogonal to phi(0) (n = 4 >= 2): the phi-terms of (3.10)/(3.18) vanish on it
+        if algo == "MRLS":
+            v = g * p0 + be - d * p0 * p0
+            lo = value(b, SIGMA_A, {k: b.num(inp[k]) for k in ("gamma", "beta", "delta", "alpha")})
+        else:
+            v = (1 + g) * p0 + be - d * p0 * p0
+            lo = value(b, SIGMA_E, {k: b.num(inp[k]) for k in ("gamma", "beta", "delta", "alpha")})
+        return Measure(
+            margin=v - lo, test=">=0", quantities={"v^T P_1 v (v orthogonal to phi(0), |v| = 1)": v, "lower bound": lo}
+        )
+
+    return fn
+
+
+R_FIRST_M = Relation(
+    "first-step-mrls",
+    "P_1 >= sigma(alpha) I from P_0 = 100 I (3.18), on a direction orthogonal to phi(0)",
+    first_step_relation("MRLS"),
+)
+
+R_FIRST_E = Relation(
+    "first-step-efra",
+    "P_1 >= sigma I from P_0 = 100 I (3.10), on a direction orthogonal to phi(0)",
+    first_step_relation("EFRA"),
+)
+
+Q = Fraction
+
+LAMBDA = Q("0.999")  # "Let lambda = 0.999" in all three examples
+
+
+def default_criterion() -> dict[str, Fraction]:
+    from estimators.systems import ReconvergenceCriterion
+
+    c = ReconvergenceCriterion()
+    return {"threshold": Q(str(c.threshold)), "hold": Q(int(c.hold))}
+
+
+CRIT = default_criterion()
+
+EX2_CHANGE_PLUS_BAND = 50_000 + 25_000 + 10  # quick horizon of Example 2: the band's upper end plus the hold
+
+
+def criterion_of(inputs: Mapping[str, Any]) -> Any:
+    from estimators.systems import ReconvergenceCriterion
+
+    return ReconvergenceCriterion(threshold=float(inputs["threshold"]), hold=int(inputs["hold"]))
+
+
+def criterion_text() -> str:
+    from estimators.systems import ReconvergenceCriterion
+
+    return ReconvergenceCriterion(float(CRIT["threshold"]), int(CRIT["hold"])).describe()
+
+
+def segments_of(run: bh.SimRun, crit: Any) -> list[tuple[Any, ...]]:
+    """Per seed: the criterion's Convergence of each segment (initial, then after each change)."""
+    return [crit(run.errors[:, b], run.changes) for b in range(len(run.seeds))]
+
+
+def steps_of(c: Any, cap: int) -> int:
+    return cap if c.steps is None else int(c.steps)
+
+
+def norm_true(run: bh.SimRun) -> np.ndarray:
+    return np.linalg.norm(run.theta_true, axis=-1)[:, None]  # (K+1, 1)
+
+
+def scenario_horizon(ctx: Any, name: str, quick: int | None = None, full: int | None = None) -> int:
+    from estimators.scenarios import scenario
+
+    K = full if full is not None else scenario(name).horizon
+    return quick if (quick is not None and ctx.budget.short_horizons) else K
+
+
+def scenario_inputs(ctx: Any, name: str, horizon: int, **params: Any) -> dict[str, Any]:
+    return {"seeds": list(bh.seeds_for(ctx, name)), "horizon": horizon, **params}
+
+
+def budget_note(ctx: Any, name: str, horizon: int) -> dict[str, Any]:
+    from estimators.scenarios import scenario
+
+    full = scenario(name).horizon
+    out: dict[str, Any] = {"criterion": criterion_text()}
+    if horizon < full:
+        out["budget_note"] = (
+            f"quick budget: horizon shortened from the scenario's {full} to {horizon} samples; standard and "
+            "deep run the full horizon"
+        )
+    return out
+
+
+# ---- relations -------------------------------------------------------------------------------
+def rho_ratio(runs: Mapping[str, bh.SimRun], a: str, ref: str = "rls") -> np.ndarray:
+    A, R = runs[a], runs[ref]
+    nt = norm_true(R)
+    d = np.linalg.norm(A.theta - R.theta, axis=-1) / nt
+    e = R.errors
+    return np.sqrt(np.mean(d**2, axis=0)) / np.sqrt(np.mean(e**2, axis=0))
+
+
+def similar_to_rls(a: str):
+    def per_seed(runs, inputs):
+        rho = rho_ratio(runs, a)
+        return 1.0 - rho, {f"rho ({a} vs rls), per seed": [round(float(v), 4) for v in rho]}
+
+    return per_seed
+
+
+def within_bounds(key: str, lo_label: str, hi_label: str, k_from: int):
+    """Every eigenvalue of P_k (k >= k_from) within [lo, hi], relative margin plus rounding allowance."""
+
+    def per_seed(runs, inputs):
+        r = runs[key]
+        lo, hi = r.bounds[lo_label], r.bounds[hi_label]
+        tol = bh.rounding_allowance(r.P0.shape[0])
+        mn = np.min(r.eig_min[k_from:], axis=0)
+        mx = np.max(r.eig_max[k_from:], axis=0)
+        m = np.minimum(mn / lo - 1.0, 1.0 - mx / hi) + tol
+        return m, {
+            f"{lo_label}": lo,
+            f"{hi_label}": hi,
+            "smallest eigenvalue observed": float(np.min(mn)),
+            "largest eigenvalue observed": float(np.max(mx)),
+            "rounding allowance (relative)": tol,
+            "P_0": f"{r.P0[0, 0]:.17g} I",
+        }
+
+    return per_seed
+
+
+# ---- declarations ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ScenarioRuns:
+    """Evidence source: behaviour relations measured on simulated runs of a scenario.
+
+    ``runs`` are ``(seed relation, inputs(ctx))`` pairs (:mod:`theorems.thesis.common.behaviour`).
+    ``printed = (scenario, keys, refer)``: the claim is about the thesis's printed configuration;
+    configurations that break their theorem's hypotheses give ``inapplicable`` evidence and the
+    relations are then not evaluated.
+    """
+
+    runs: Sequence[tuple[bh.SeedRelation, Any]]
+    printed: tuple[str, Sequence[str], Sequence[str]] | None = None
+
+    @property
+    def relations(self) -> tuple[Any, ...]:
+        return tuple(sr.relation for sr, _ in self.runs)
+
+    def evidence(self, ctx: Any) -> Any:
+        if self.printed is not None:
+            evs = list(bh.printed_configuration(ctx, self.printed[0], self.printed[1], refer=self.printed[2]))
+            if evs:
+                yield from evs
+                return
+        for sr, make_inputs in self.runs:
+            inputs = make_inputs(ctx)
+            yield bh.evidence(ctx, sr, inputs, details=budget_note(ctx, sr.scenario, int(inputs["horizon"])))
+
+
+def std_inputs(name: str, **params: Any):
+    """inputs(ctx) for scenario ``name`` at its horizon with the default criterion and ``params``."""
+
+    def make(ctx: Any) -> dict[str, Any]:
+        return scenario_inputs(ctx, name, scenario_horizon(ctx, name), **CRIT, **params)
+
+    return make
+
+
+def ex2_inputs(**params: Any):
+    """inputs(ctx) for Example 2: its horizon, shortened in the quick budget (see EX2_CHANGE_PLUS_BAND)."""
+
+    def make(ctx: Any) -> dict[str, Any]:
+        return scenario_inputs(
+            ctx, "example2", scenario_horizon(ctx, "example2", quick=EX2_CHANGE_PLUS_BAND), **CRIT, **params
+        )
+
+    return make
+
+
+RHO = "rho = RMS_j ||theta^{A}_j - theta^RLS_j|| / RMS_j ||theta^RLS_j - theta^true_j|| over the whole run (j = 0..K)"
+
+SEEDS_TEXT = (
+    "Over seeded noise realisations (8 quick, 32 standard, 64 deep) the statement holds when the 95% Wilson "
+    "interval of the fraction of seeds satisfying it lies above 1/2 (what a run typically shows), fails when it "
+    "lies below."
+)
