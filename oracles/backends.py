@@ -67,10 +67,16 @@ __all__ = [
     "SingularError",
     "UndecidableError",
     "parse_exact",
+    "is_native",
 ]
 
 _RATIONAL = re.compile(r"^\s*([+-]?\d+)\s*/\s*(\d+)\s*$")
 _DECIMAL = re.compile(r"^\s*[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\s*$")
+
+
+def is_native(x: Any) -> bool:
+    """Whether ``x`` is a backend-native matrix (an ``arb_mat``, ``fmpq_mat`` or mpmath matrix)."""
+    return isinstance(x, flint.arb_mat | flint.fmpq_mat | mpmath.matrices.matrices._matrix)
 
 
 class SingularError(ArithmeticError):

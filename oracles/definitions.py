@@ -57,8 +57,8 @@ import numpy as np
 
 from estimators.errors import InputError, ShapeError, SingularMatrixError
 
-from .backends import Backend, ExactBackend, resolve
-from .reference._base import StepParam, _is_native, as_entries, positive, spd, to_matrix, to_scalar, to_vector
+from .backends import Backend, ExactBackend, is_native, resolve
+from .reference._base import StepParam, as_entries, positive, spd, to_matrix, to_scalar, to_vector
 
 __all__ = [
     "Minimum",
@@ -158,7 +158,7 @@ class Minimisers:
             raise NotImplementedError
         b = self.backend
         with b.scope():
-            th = theta if _is_native(theta) else to_vector(b, theta, "theta")
+            th = theta if is_native(theta) else to_vector(b, theta, "theta")
             return self._cost(j, th)
 
     def __repr__(self) -> str:
@@ -613,7 +613,7 @@ def sgd_costs(
                 return b.eye(p)
             if callable(w):
                 w = w(k, i)
-            if _is_native(w) or np.ndim(np.asarray(w, dtype=object)) == 2:
+            if is_native(w) or np.ndim(np.asarray(w, dtype=object)) == 2:
                 return to_matrix(b, w, "weights", (p, p))
             return b.scale(to_scalar(b, w, "weights"), b.eye(p))
 

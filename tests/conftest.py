@@ -25,6 +25,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--deep", action="store_true", help="run deep fuzz budgets and long horizons")
+    parser.addoption(
+        "--update-golden",
+        action="store_true",
+        help="rewrite tests/golden/verdicts.json from this run's verdicts (tests/test_verdicts.py)",
+    )
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -17,7 +17,6 @@ from fractions import Fraction
 from typing import Any, ClassVar
 
 import flint
-import mpmath
 import numpy as np
 
 from estimators._base import Schedule
@@ -29,7 +28,7 @@ from estimators.errors import (
     ShapeError,
 )
 
-from ..backends import Backend, resolve
+from ..backends import Backend, is_native, resolve
 
 __all__ = ["Reference", "StepParam", "as_entries", "to_matrix", "to_vector", "to_scalar", "spd"]
 
@@ -37,10 +36,6 @@ __all__ = ["Reference", "StepParam", "as_entries", "to_matrix", "to_vector", "to
 SYMMETRY_TOL = Fraction(1, 10**10)
 
 State = dict[str, Any]
-
-
-def _is_native(x: Any) -> bool:
-    return isinstance(x, flint.arb_mat | flint.fmpq_mat | mpmath.matrices.matrices._matrix)
 
 
 def _native_entries(x: Any) -> np.ndarray:
@@ -57,7 +52,7 @@ def _native_entries(x: Any) -> np.ndarray:
 
 def as_entries(x: Any, name: str) -> np.ndarray:
     """An object array of the entries of ``x`` (numbers, strings, backend numbers), shape kept."""
-    if _is_native(x):
+    if is_native(x):
         return _native_entries(x)
     if isinstance(x, np.ndarray) and x.dtype.kind in "fiu":
         if x.dtype.kind == "f" and not np.all(np.isfinite(x)):
@@ -179,11 +174,11 @@ class StepParam:
             else:
                 self._seq = self._sequence(value)
             return
-        if callable(value) and not isinstance(value, np.ndarray) and not _is_native(value):
+        if callable(value) and not isinstance(value, np.ndarray) and not is_native(value):
             self._fun = value
             return
         vdim = 0 if kind == "scalar" else 2
-        ndim = 2 if _is_native(value) else np.ndim(np.asarray(value, dtype=object)) if not isinstance(value, str) else 0
+        ndim = 2 if is_native(value) else np.ndim(np.asarray(value, dtype=object)) if not isinstance(value, str) else 0
         if ndim == vdim:
             self._const = self._convert(value, name)
         elif ndim == vdim + 1:
@@ -205,7 +200,7 @@ class StepParam:
         return x
 
     def _sequence(self, values: Any) -> list[Any]:
-        if _is_native(values):
+        if is_native(values):
             raise ShapeError(self.name, "a sequence of per-step values", "a single matrix")
         return [self._convert(v, self.name) for v in values]
 
@@ -397,36 +392,4 @@ class Reference:
         return f"{type(self).__name__}(n={self._n}, k={self._k}, backend={self.backend!r})"
 
 
-# -- shared algebra ---------------------------------------------------------------------------
-def gain_update(b: Backend, L: Any, phi: Any, e: Any, C: Any) -> tuple[Any, Any]:
-    """The RLS measurement update: ``(L phi^T S^{-1} e, L - L phi^T S^{-1} phi L)``, ``S = C + phi L phi^T``.
-
-    ``C`` is a backend scalar (times ``I_p``) or a ``(p, p)`` matrix.  For p = 1 the correction is
-    the outer product of ``L phi^T`` with itself over the scalar ``S`` (exactly symmetric); for
-    p >= 2 the result is replaced by its symmetric part (exact in rationals, an enclosure for balls).
-    """
-    phiT = b.T(phi)
-    G = b.mul(L, phiT)  # (n, p)
-    S = b.mul(phi, G)  # (p, p)
-    p = b.shape(phi)[0]
-    if p == 1:
-        c = b.entry(C, 0, 0) if _is_native(C) else C
-        s = b.entry(S, 0, 0) + c
-        inv_s = b.div(1, s)
-        dtheta = b.smul(b.entry(e, 0, 0) * inv_s, G)
-        Pn = b.sub(L, b.smul(inv_s, b.mul(G, b.T(G))))
-        return dtheta, Pn
-    if _is_native(C):
-        S = b.add(S, C)
-    else:
-        S = b.add(S, b.scale(C, b.eye(p)))
-    X = b.solve(b.sym(S), b.T(G))  # S^{-1} phi L   (p, n)
-    Se = b.solve(b.sym(S), e)
-    dtheta = b.mul(G, Se)
-    Pn = b.sym(b.sub(L, b.mul(G, X)))
-    return dtheta, Pn
-
-
-def residual(b: Backend, phi: Any, y: Any, theta: Any) -> Any:
-    """A-priori residual ``y_k - phi_k theta_k`` as a ``(p, 1)`` matrix."""
-    return b.sub(y, b.mul(phi, theta))
+# -- shared algebra: the recursions are written once in oracles.recursions ----------------------

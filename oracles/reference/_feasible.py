@@ -40,8 +40,9 @@ def convert(b: Backend, a: Backend, x: Any) -> Any:
 
 def convert_matrix(b: Backend, a: Backend, M: Any) -> Any:
     """A matrix (native to ``b``, or any 2-D input) as a matrix of backend ``a``."""
-    from ._base import _is_native, to_matrix
+    from ..backends import is_native
+    from ._base import to_matrix
 
-    if not _is_native(M):
+    if not is_native(M):
         M = to_matrix(b, M, "P0")
     return M if a is b else a.matrix([[a.num(b.to_fraction(x)) for x in row] for row in b.rows(M)])

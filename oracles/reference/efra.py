@@ -7,7 +7,8 @@ from typing import Any
 from estimators.errors import InfeasibleParametersError, InputError
 
 from ..backends import Backend, resolve
-from ._base import Reference, State, residual, to_scalar
+from ..recursions import efra_step
+from ._base import Reference, State, to_scalar
 from ._feasible import convert, convert_matrix, decide
 
 __all__ = ["EFRA", "bounds", "feasibility", "violations"]
@@ -140,22 +141,19 @@ class EFRA(Reference):
                         "; ".join(h for _, h in bad),
                         hypothesis=bad[0][1],
                     )
-            self._I = b.eye(self._n)
 
     def _step(self, state: State, phi: Any, y: Any, k: int) -> tuple[State, dict[str, Any]]:
         b = self.backend
-        theta, P = state["theta"], state["P"]
-        e = residual(b, phi, y, theta)
-        G = b.mul(P, b.T(phi))  # P_k phi_k^T
-        s = 1 + b.entry(b.mul(phi, G), 0, 0)
-        c = b.div(self.alpha, s)
-        theta_n = b.add(theta, b.scale(c * b.entry(e, 0, 0), G))
-        if self.form == "outer":
-            corr = b.mul(G, b.T(G))  # P_k phi^T phi P_k
-        else:
-            corr = b.smul(b.entry(b.mul(phi, b.T(phi)), 0, 0), b.mul(P, P))  # ||phi||^2 P_k^2
-        Pn = b.add(
-            b.sub(b.scale(1 + self.gamma, P), b.scale(c, corr)),
-            b.sub(b.scale(self.beta, self._I), b.scale(self.delta, b.mul(P, P))),
+        theta_n, Pn, e = efra_step(
+            b,
+            state["theta"],
+            state["P"],
+            phi,
+            y,
+            alpha=self.alpha,
+            gamma=self.gamma,
+            beta=self.beta,
+            delta=self.delta,
+            form=self.form,
         )
-        return {"theta": theta_n, "P": b.sym(Pn)}, {"residual": b.vector(e)}
+        return {"theta": theta_n, "P": Pn}, {"residual": b.vector(e)}

@@ -54,7 +54,8 @@ from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRan
 from estimators.forgetting import ForgettingLaw
 
 from ..backends import Backend, MpmathBackend, SingularError, UndecidableError
-from ._base import Reference, State, StepParam, gain_update, positive, residual, to_scalar
+from ..recursions import gain_update, residual
+from ._base import Reference, State, StepParam, positive, to_scalar
 from .forgetting import ReferenceLaw, as_reference_law
 
 __all__ = ["MatrixForgetting", "VDF", "VRDF", "MatrixRule", "IllDefinedRuleError", "as_reference_rule"]

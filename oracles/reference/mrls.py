@@ -7,7 +7,8 @@ from typing import Any
 from estimators.errors import InfeasibleParametersError
 
 from ..backends import Backend, resolve
-from ._base import Reference, State, StepParam, positive, residual, to_scalar
+from ..recursions import mrls_step
+from ._base import Reference, State, StepParam, positive, to_scalar
 from ._feasible import convert, convert_matrix, decide
 
 __all__ = ["MRLS", "alpha_bar", "sigma", "feasibility", "violations"]
@@ -144,26 +145,21 @@ class MRLS(Reference):
                         "; ".join(h for _, h in bad),
                         hypothesis=bad[0][1],
                     )
-            self._I = b.eye(self._n)
 
     def _step(self, state: State, phi: Any, y: Any, k: int) -> tuple[State, dict[str, Any]]:
         b = self.backend
-        theta, P = state["theta"], state["P"]
         eps, eta = self._eps.at(k), self._eta.at(k)
-        e = residual(b, phi, y, theta)
-        G = b.mul(P, b.T(phi))  # (n, p)
-        p = b.shape(phi)[0]
-        S = b.add(b.scale(eps, b.eye(p)), b.mul(phi, G))
-        if p == 1:
-            inv_s = b.div(b.num(1), b.entry(S, 0, 0))
-            theta_n = b.add(theta, b.scale(eta * inv_s * b.entry(e, 0, 0), G))
-            corr = b.scale(inv_s, b.mul(G, b.T(G)))
-        else:
-            S = b.sym(S)
-            theta_n = b.add(theta, b.scale(eta, b.mul(G, b.solve(S, e))))
-            corr = b.mul(G, b.solve(S, b.T(G)))
-        Pn = b.add(
-            b.sub(b.scale(self.gamma, P), b.scale(self.alpha, corr)),
-            b.sub(b.scale(self.beta, self._I), b.scale(self.delta, b.mul(P, P))),
+        theta_n, Pn, e = mrls_step(
+            b,
+            state["theta"],
+            state["P"],
+            phi,
+            y,
+            alpha=self.alpha,
+            gamma=self.gamma,
+            beta=self.beta,
+            delta=self.delta,
+            eps=eps,
+            eta=eta,
         )
-        return {"theta": theta_n, "P": b.sym(Pn)}, {"residual": b.vector(e), "eps": eps, "eta": eta}
+        return {"theta": theta_n, "P": Pn}, {"residual": b.vector(e), "eps": eps, "eta": eta}

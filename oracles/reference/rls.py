@@ -7,7 +7,8 @@ from typing import Any
 from estimators.forgetting import ForgettingLaw
 
 from ..backends import Backend
-from ._base import Reference, State, StepParam, gain_update, in_interval, positive, residual, to_scalar
+from ..recursions import crf_a_priori, gain_update, residual
+from ._base import Reference, State, StepParam, in_interval, positive, to_scalar
 from .forgetting import ReferenceLaw, as_reference_law
 
 __all__ = ["RLS", "CRF", "VRF"]
@@ -47,14 +48,11 @@ class CRF(Reference):
         with b.scope():
             self.lam = to_scalar(b, lam, "lam")
             in_interval(b, self.lam, "lam", 0, 1, low_closed=False, high_closed=True, what="forgetting factor")
-            self._inv_lam = b.div(b.num(1), self.lam)
 
     def _step(self, state: State, phi: Any, y: Any, k: int) -> tuple[State, dict[str, Any]]:
         b = self.backend
-        theta, P = state["theta"], state["P"]
-        e = residual(b, phi, y, theta)
-        dtheta, Pn = gain_update(b, P, phi, e, self.lam)
-        return {"theta": b.add(theta, dtheta), "P": b.smul(self._inv_lam, Pn)}, {"residual": b.vector(e)}
+        theta_n, Pn, e = crf_a_priori(b, state["theta"], state["P"], phi, y, lam=self.lam)
+        return {"theta": theta_n, "P": Pn}, {"residual": b.vector(e)}
 
 
 class RLS(CRF):

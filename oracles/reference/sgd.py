@@ -9,8 +9,8 @@ import numpy as np
 from estimators._base import Schedule
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError
 
-from ..backends import Backend, UndecidableError
-from ._base import Reference, State, StepParam, _is_native, as_entries, positive, to_matrix, to_scalar
+from ..backends import Backend, UndecidableError, is_native
+from ._base import Reference, State, StepParam, as_entries, positive, to_matrix, to_scalar
 
 __all__ = ["SGD", "InverseLambdaMax", "StepRule", "window_matrices"]
 
@@ -138,7 +138,7 @@ class SGD(Reference):
 
     def _weight(self, w: Any, name: str) -> Any:
         b = self.backend
-        a = as_entries(w, name) if not _is_native(w) else None
+        a = as_entries(w, name) if not is_native(w) else None
         if a is not None and a.ndim == 0:
             x = to_scalar(b, w, name)
             positive(b, x, name, "weight")
@@ -155,7 +155,7 @@ class SGD(Reference):
             return b.eye(p)
         if callable(w):
             w = self._weight(w(k, i), "weights_k")
-        if _is_native(w):
+        if is_native(w):
             if b.shape(w) != (p, p):
                 raise ShapeError("weights", f"({p}, {p}) weights matching phi", f"shape {b.shape(w)} at k={k}, i={i}")
             return w

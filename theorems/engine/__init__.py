@@ -13,6 +13,8 @@ rigorously), :mod:`~theorems.engine.fuzz` (searching for refutations),
 from theorems.engine.budget import BUDGETS, Budget, Context, Tier
 from theorems.engine.claims import (
     REGISTRY,
+    TEMPLATE,
+    TEMPLATE_SECTIONS,
     Claim,
     ClaimError,
     EvidenceSource,
@@ -21,6 +23,7 @@ from theorems.engine.claims import (
     Registry,
     Relation,
     claim,
+    claim_modules,
     load_all,
     relation,
 )
@@ -39,6 +42,9 @@ __all__ = [
     "Registry",
     "REGISTRY",
     "load_all",
+    "claim_modules",
+    "TEMPLATE",
+    "TEMPLATE_SECTIONS",
     "Evidence",
     "Witness",
     "VERDICTS",

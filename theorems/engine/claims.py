@@ -88,6 +88,7 @@ __all__ = [
     "KINDS",
     "FORMS",
     "TEMPLATE",
+    "TEMPLATE_SECTIONS",
     "Ref",
     "Claim",
     "Measure",
@@ -100,6 +101,7 @@ __all__ = [
     "origin_path",
     "relation",
     "load_all",
+    "claim_modules",
 ]
 
 KINDS = ("theorem", "lemma", "proposition", "corollary", "proof step", "example", "remark", "definition")
@@ -139,6 +141,9 @@ Notes
 -----
 Typos and findings.
 """
+
+#: the sections of :data:`TEMPLATE`, in their order (Statement, Checks and Trust are required)
+TEMPLATE_SECTIONS = ("Statement", "Reading", "Checks", "Trust", "Notes")
 
 _ID = re.compile(r"^ch\d+(\.[a-z0-9][a-z0-9-]*)+$")
 

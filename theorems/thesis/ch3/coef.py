@@ -79,9 +79,18 @@ STEP_II_SUFF = Statement(
 def check_step_ii(ctx: Any) -> Any:
     """Step ii) and the sign of beta.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     z3 and fuzz, both directions.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
+    (or exact rationals where stated).
 
     Notes
     -----
@@ -111,9 +120,18 @@ STEP_II_C = Statement(
 def check_step_ii_corrected(ctx: Any) -> Any:
     """The sign of beta in (3.42).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     sympy identity (x^2 - y^2 > 0 and x y > 0 under the hypotheses), fuzz.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
+    (or exact rationals where stated).
     """
 
 
@@ -135,9 +153,18 @@ STEP_III = [
 def check_step_iii(ctx: Any) -> Any:
     """(3.41)-(3.42) solve sigma(0) = x, sigma(alpha) = y.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     z3 (equalities with the root as a variable); fuzz decided in exact rationals (the radicands are perfect squares).
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
+    (or exact rationals where stated).
     """
 
 
@@ -165,9 +192,18 @@ STEP_V = Statement(
 def check_step_v(ctx: Any) -> Any:
     """Step v) against the theorem's hypotheses.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Search (hypothesis, z3 models).
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
+    (or exact rationals where stated).
 
     Notes
     -----
@@ -206,9 +242,18 @@ STEP_V_C = [
 def check_step_v_corrected(ctx: Any) -> Any:
     """Step v) with the missing checks.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     z3 and exact fuzz.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
+    (or exact rationals where stated).
     """
 
 
@@ -241,7 +286,16 @@ NOT_ALWAYS = Statement(
 def check_not_always_successful(ctx: Any) -> Any:
     """The text's own caveat, by an instance.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     z3 over all alpha, fuzz.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
+    (or exact rationals where stated).
     """

@@ -82,6 +82,10 @@ def rls_case(draw: Any) -> dict[str, Any]:
 def check_minimiser(ctx: Any):
     """Theorem 3.1 (RLS): the recursion equals the minimiser of (3.1).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Fuzz with every case decided in exact rationals: (3.3)-(3.4) from theta_0, P_0 against the normal equations of
@@ -122,10 +126,18 @@ R_MONO = Relation("nonincreasing", "P_k <= P_{k-1} (3.4)", _monotone, trust="Arb
 def check_monotone(ctx: Any):
     """The remark after Theorem 3.1 (RLS) on the monotonicity of P_k.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     lambda = 1: fuzz of P_{k-1} - P_k >= 0.  lambda < 1: the instance phi = 0, lambda = 1/2, where P_1 = 2 P_0 (exact)
     is decided as a failure of monotonicity, which is what "not necessarily nonincreasing" asserts (negated relation).
+
+    Trust
+    -----
+    Exact rational arithmetic (flint fmpq): N fuzzed cases and one exact instance; supported, not proved.
     """
     strat = st.tuples(st.integers(1, 3), st.integers(1, 2)).flatmap(
         lambda t: st.fixed_dictionaries(

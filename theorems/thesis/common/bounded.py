@@ -122,7 +122,7 @@ def num(b: Any, v: Any) -> Any:
     return b.num(v)
 
 
-# ---- matrix recursions as printed, over a number backend -----------------------------------------
+# ---- matrices over a number backend (the recursions themselves are in oracles.recursions) ----------
 def mat(b: Any, rows: Any) -> Any:
     """Backend matrix from nested lists of exact numbers."""
     return b.matrix([[b.num(v) for v in r] for r in rows])
@@ -136,23 +136,6 @@ def lam_min(b: Any, A: Any) -> Any:
 
 def lam_max(b: Any, A: Any) -> Any:
     return -lam_min(b, b.scale(-1, A))
-
-
-def gain_term(b: Any, Pm: Any, ph: Any, e: Any) -> Any:
-    """G = P phi^T [e I + phi P phi^T]^{-1} phi P  (3.31), e a backend scalar."""
-    p = b.shape(ph)[0]
-    PphT = b.mul(Pm, b.T(ph))
-    S = b.add(b.scale(e, b.eye(p)), b.mul(ph, PphT))
-    return b.mul(PphT, b.solve(S, b.T(PphT)))
-
-
-def mrls_P(b: Any, Pm: Any, ph: Any, e: Any, g: Any, a: Any, be: Any, d: Any) -> Any:
-    """(3.18) P_{k+1} = gamma P - alpha P phi^T [eps I + phi P phi^T]^{-1} phi P + beta I - delta P^2."""
-    n = b.shape(Pm)[0]
-    Gm = gain_term(b, Pm, ph, e)
-    out = b.sub(b.scale(g, Pm), b.scale(a, Gm))
-    out = b.add(out, b.scale(be, b.eye(n)))
-    return b.sub(out, b.scale(d, b.mul(Pm, Pm)))
 
 
 def hyp_failure(b: Any, hyps: Any, env: dict[str, Any]) -> str | None:

@@ -19,6 +19,8 @@ from typing import Any
 
 import flint
 
+from oracles import recursions as R
+from oracles.backends import ExactBackend
 from theorems.engine.claims import Measure
 from theorems.maths.spectra import is_psd, qmat, qvec, sqnorm
 
@@ -165,30 +167,23 @@ def guarded(fn: Callable[..., Measure]) -> Callable[..., Measure]:
     return wrap
 
 
-# ---- the printed recursions ---------------------------------------------------------------------
+# ---- the printed recursions, in exact rationals (written once in oracles.recursions) -------------
+EXACT = ExactBackend()
+
+
 def rls_step(P: flint.fmpq_mat, phi: flint.fmpq_mat) -> flint.fmpq_mat:
-    """(2.15)/(2.18) with ``I_p`` (the print has ``I_n``): ``P - P phi^T (I + phi P phi^T)^{-1} phi P``."""
-    p = phi.nrows()
-    PpT = P * phi.transpose()
-    return P - PpT * (eye(p) + phi * PpT).inv() * PpT.transpose()
+    """(2.15)/(2.18) with ``I_p``: :func:`oracles.recursions.rls_covariance` in exact rationals."""
+    return R.rls_covariance(EXACT, P, phi)
 
 
 def crf_step(theta: Any, P: Any, phi: Any, y: Any, lam: flint.fmpq) -> tuple[Any, Any]:
-    """Proposition 1: (4.3) ``P_{k+1} = P/lam - P phi^T (lam I_p + phi P phi^T)^{-1} phi P / lam``, then (4.2)."""
-    p = phi.nrows()
-    PpT = P * phi.transpose()
-    Pn = (P - PpT * (lam * eye(p) + phi * PpT).inv() * PpT.transpose()) * (1 / lam)
-    return theta + Pn * phi.transpose() * (y - phi * theta), Pn
+    """Proposition 1 (4.2)-(4.3) as printed: :func:`oracles.recursions.crf_proposition1`, exactly."""
+    return R.crf_proposition1(EXACT, theta, P, phi, y, lam=EXACT.num(lam))
 
 
 def vrf_step(theta: Any, P: Any, phi: Any, y: Any, beta: flint.fmpq) -> tuple[Any, Any]:
-    """Theorem 3: (4.13) ``L = beta P``; (4.12) ``P_{k+1} = L - L phi^T (I_p + phi L phi^T)^{-1} phi L``;
-    (4.11) ``theta_{k+1} = theta_k + P_{k+1} phi^T (y - phi theta_k)``."""
-    p = phi.nrows()
-    L = P * beta
-    LpT = L * phi.transpose()
-    Pn = L - LpT * (eye(p) + phi * LpT).inv() * LpT.transpose()
-    return theta + Pn * phi.transpose() * (y - phi * theta), Pn
+    """Theorem 3 (4.11)-(4.13) as printed: :func:`oracles.recursions.vrf_theorem3`, exactly."""
+    return R.vrf_theorem3(EXACT, theta, P, phi, y, beta=EXACT.num(beta))
 
 
 def vrf_run(pr: Problem, K: int | None = None) -> tuple[list[Any], list[Any]]:

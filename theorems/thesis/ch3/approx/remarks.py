@@ -183,9 +183,17 @@ RLS_LIMIT = [
 def check_rls_limit(ctx: Any) -> Any:
     """The MRLS map at the limit point is the RLS map.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     sympy identities, fuzz.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
     """
 
 
@@ -231,9 +239,17 @@ CHOICE = [
 def check_eps_eta_choice(ctx: Any) -> Any:
     """Which eps_k, eta_k turn MRLS into (3.38)-(3.39).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     sympy, and search for counterexamples.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
 
     Notes
     -----
@@ -273,9 +289,17 @@ CHOICE_C = [
 def check_eps_eta_choice_corrected(ctx: Any) -> Any:
     """The choice that does give (3.38)-(3.39).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     sympy identities, fuzz.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
     """
 
 
@@ -319,7 +343,15 @@ DIFF = [
 def check_3_39_vs_3_4(ctx: Any) -> Any:
     """(3.39) against (3.4).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     sympy identity, z3 bound, fuzz.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
     """

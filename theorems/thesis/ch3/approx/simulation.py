@@ -94,16 +94,20 @@ APPROX_2 = bh.seed_relation(
 def check_examples_3_38(ctx: Any) -> Any:
     """(3.38)-(3.39) against (3.3)-(3.4) on the examples' data.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Simulation on Examples 1 and 2.
-
-    Notes
-    -----
-    No example of the thesis runs (3.38)-(3.39): the examples run MRLS (3.45), (3.46), (3.50), (3.54); 'Section VIII' is Example 2 in the paper's numbering while the conclusions cite 'Section VII' for the approximation.
 
     Trust
     -----
     float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
     over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
+
+    Notes
+    -----
+    No example of the thesis runs (3.38)-(3.39): the examples run MRLS (3.45), (3.46), (3.50), (3.54); 'Section VIII' is Example 2 in the paper's numbering while the conclusions cite 'Section VII' for the approximation.
     """

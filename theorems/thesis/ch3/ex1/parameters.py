@@ -34,9 +34,17 @@ from theorems.thesis.common.examples3 import (
 def check_params_3_45(ctx: Any) -> Any:
     """The MRLS parameters (3.45) of Example 1 against the hypotheses of Theorem 3.1 (MRLS).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Each hypothesis decided on the printed numbers (exact rationals or Arb).
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield from printed_hypotheses(ctx, "MRLS", "3.45", "Example 1")
 
@@ -55,9 +63,17 @@ def check_params_3_45(ctx: Any) -> Any:
 def check_params_3_46(ctx: Any) -> Any:
     """The MRLS parameters (3.46) of Example 1 against the hypotheses of Theorem 3.1 (MRLS).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Each hypothesis decided on the printed numbers (exact rationals or Arb).
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield from printed_hypotheses(ctx, "MRLS", "3.46", "Example 1")
 
@@ -90,9 +106,17 @@ R_SIGMA_ALPHA_3_45 = printed_relation(
 def check_sigma_alpha_3_45(ctx: Any) -> Any:
     """sigma(alpha) computed from (3.14) for (3.45), compared at the 1 significant digits printed (0.001).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Arb enclosure of (3.14) from the exact printed parameters.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -113,9 +137,17 @@ R_SIGMA0_3_45 = printed_relation("sigma(0)-printed", "1.011e4", _sigma_fn(SIGMA_
 def check_sigma0_3_45(ctx: Any) -> Any:
     """sigma(0) computed from (3.14) for (3.45), compared at the 4 significant digits printed (1.011e4).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Arb enclosure of (3.14) from the exact printed parameters.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -139,9 +171,17 @@ R_SIGMA0_3_45_CORRECTED = printed_relation(
 def check_sigma0_3_45_corrected(ctx: Any) -> Any:
     """sigma(0) computed from (3.14) for (3.45), compared at the 4 significant digits printed (1.000e4).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Arb enclosure of (3.14) from the exact printed parameters.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -164,9 +204,17 @@ R_SIGMA_ALPHA_3_46 = printed_relation(
 def check_sigma_alpha_3_46(ctx: Any) -> Any:
     """sigma(alpha) computed from (3.14) for (3.46), compared at the 1 significant digits printed (0.001).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Arb enclosure of (3.14) from the exact printed parameters.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -187,9 +235,17 @@ R_SIGMA0_3_46 = printed_relation("sigma(0)-printed", "0.0321", _sigma_fn(SIGMA_0
 def check_sigma0_3_46(ctx: Any) -> Any:
     """sigma(0) computed from (3.14) for (3.46), compared at the 3 significant digits printed (0.0321).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Arb enclosure of (3.14) from the exact printed parameters.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -208,7 +264,15 @@ def check_sigma0_3_46(ctx: Any) -> Any:
 def check_mrls_3_46_covariance(ctx: Any) -> Any:
     """The first covariance update of Example 1 from the printed P_0 = 100 I with (3.46).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """

@@ -95,6 +95,10 @@ SIM_345 = bh.seed_relation(
 def check_sim_similarity_3_45(ctx: Any) -> Any:
     """Example 1, (3.45): RLS and MRLS estimates compared.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Simulation over seeds (theorems.thesis.common.behaviour).
@@ -134,6 +138,10 @@ SIM_346 = bh.seed_relation(
 def check_sim_difference_3_46(ctx: Any) -> Any:
     """Example 1, (3.46) as printed.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     The hypotheses of the printed run; simulation if they hold.
@@ -167,6 +175,10 @@ SIM_346S = bh.seed_relation(
 )
 def check_sim_difference_3_46_at_sigma0(ctx: Any) -> Any:
     """Example 1, (3.46) from P_0 = sigma(0) I.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -203,6 +215,10 @@ B_345 = bh.seed_relation(
 def check_sim_bounds_3_45(ctx: Any) -> Any:
     """Example 1, (3.45): the MRLS covariance bounds observed along the runs.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Eigenvalues of the simulated P_k.
@@ -237,6 +253,10 @@ B_346 = bh.seed_relation(
 )
 def check_sim_bounds_3_46_at_sigma0(ctx: Any) -> Any:
     """Example 1, (3.46) from P_0 = sigma(0) I: the bounds observed.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------

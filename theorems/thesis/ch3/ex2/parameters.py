@@ -31,9 +31,17 @@ from theorems.thesis.common.examples3 import (
 def check_params_3_49(ctx: Any) -> Any:
     """The EFRA parameters (3.49) of Example 2 against the hypotheses of Theorem 3.1 (EFRA).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Each hypothesis decided on the printed numbers (exact rationals or Arb).
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield from printed_hypotheses(ctx, "EFRA", "3.49", "Example 2")
 
@@ -52,9 +60,17 @@ def check_params_3_49(ctx: Any) -> Any:
 def check_params_3_50(ctx: Any) -> Any:
     """The MRLS parameters (3.50) of Example 2 against the hypotheses of Theorem 3.1 (MRLS).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Each hypothesis decided on the printed numbers (exact rationals or Arb).
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield from printed_hypotheses(ctx, "MRLS", "3.50", "Example 2")
 
@@ -74,7 +90,15 @@ def check_params_3_50(ctx: Any) -> Any:
 def check_efra_covariance(ctx: Any) -> Any:
     """The first covariance update of Example 2 from the printed P_0 = 100 I with (3.49).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """

@@ -186,6 +186,10 @@ QUICK = bh.seed_relation(
 def check_sim_quick_convergence(ctx: Any) -> Any:
     """Example 2: initial convergence of RLS and MRLS.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     One deterministic simulation.
@@ -235,6 +239,10 @@ def _sensitivity(ctx: Any) -> dict[str, Any]:
 )
 def check_sim_reconvergence_20000(ctx: Any):
     """Example 2: 'reconverge to the new values after approximately 20,000 steps'.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -289,6 +297,10 @@ WITHIN = bh.seed_relation(
 def check_sim_reconvergence_20000_corrected(ctx: Any) -> Any:
     """Example 2: reconvergence within 20,000 steps at the printed precision.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     One deterministic simulation, four thresholds.
@@ -329,6 +341,10 @@ NOCONV = bh.seed_relation(
 def check_sim_efra_no_convergence(ctx: Any) -> Any:
     """Example 2, EFRA as printed.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     The hypotheses of the printed run; simulation if they hold.
@@ -361,6 +377,10 @@ NOCONV_NU = bh.seed_relation(
 )
 def check_sim_efra_no_convergence_at_nu(ctx: Any) -> Any:
     """Example 2, EFRA from P_0 = nu I.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -396,6 +416,10 @@ B_350 = bh.seed_relation(
 def check_sim_bounds_3_50(ctx: Any) -> Any:
     """Example 2: the MRLS covariance bounds observed.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Eigenvalues of the simulated P_k.
@@ -429,6 +453,10 @@ B_349 = bh.seed_relation(
 )
 def check_sim_bounds_3_49_at_nu(ctx: Any) -> Any:
     """Example 2: the EFRA covariance bounds observed (variant).
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------

@@ -34,9 +34,17 @@ from theorems.thesis.common.examples3 import (
 def check_params_3_53(ctx: Any) -> Any:
     """The EFRA parameters (3.53) of Example 3 against the hypotheses of Theorem 3.1 (EFRA).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Each hypothesis decided on the printed numbers (exact rationals or Arb).
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield from printed_hypotheses(ctx, "EFRA", "3.53", "Example 3")
 
@@ -55,9 +63,17 @@ def check_params_3_53(ctx: Any) -> Any:
 def check_params_3_54(ctx: Any) -> Any:
     """The MRLS parameters (3.54) of Example 3 against the hypotheses of Theorem 3.1 (MRLS).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Each hypothesis decided on the printed numbers (exact rationals or Arb).
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield from printed_hypotheses(ctx, "MRLS", "3.54", "Example 3")
 
@@ -77,9 +93,17 @@ def check_params_3_54(ctx: Any) -> Any:
 def check_efra_covariance(ctx: Any) -> Any:
     """The first covariance update of Example 3 from the printed P_0 = 100 I with (3.53).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -98,9 +122,17 @@ def check_efra_covariance(ctx: Any) -> Any:
 def check_mrls_covariance(ctx: Any) -> Any:
     """The first covariance update of Example 3 from the printed P_0 = 100 I with (3.54).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
 
 
@@ -141,8 +173,16 @@ R_SWITCH = Relation(
 def check_loss_step(ctx: Any):
     """Figure 3.4's caption against (3.52) and the text ('u suddenly loses persistency at k = 5000').
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     The switch step of the input (3.52), computed from its definition.
+
+    Trust
+    -----
+    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
     """
     yield check_given(ctx, R_SWITCH, {"horizon": Fraction(20000), "caption_step": Fraction(10000)}, what="(3.52)")

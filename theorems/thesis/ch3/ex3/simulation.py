@@ -224,6 +224,10 @@ HOLD_LONG = bh.seed_relation(
 def check_sim_mrls_holds_estimates_long_at_sigma0(ctx: Any):
     """Example 3, MRLS variant: the estimates kept near their converged values, long horizon.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Simulation over seeds to 100,000 samples (60,000 in the quick budget).
@@ -266,6 +270,10 @@ RLS_COV = bh.seed_relation(
 def check_sim_rls_covariance_diverges(ctx: Any) -> Any:
     """Example 3: the RLS covariance after the loss of persistency.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Simulation over seeds.
@@ -299,6 +307,10 @@ RLS_EST = bh.seed_relation(
 )
 def check_sim_rls_estimates_diverge(ctx: Any) -> Any:
     """Example 3: the RLS estimates after the loss of persistency.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -339,6 +351,10 @@ NODIV = bh.seed_relation(
 def check_sim_no_divergence(ctx: Any) -> Any:
     """Example 3, EFRA and MRLS as printed.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     The hypotheses of the printed runs; simulation if they hold.
@@ -372,6 +388,10 @@ NODIV_V = bh.seed_relation(
 )
 def check_sim_no_divergence_variants(ctx: Any) -> Any:
     """Example 3, EFRA and MRLS variants after the loss of persistency.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -411,6 +431,10 @@ ZERO = bh.seed_relation(
 def check_sim_mrls_close_to_zero(ctx: Any) -> Any:
     """Example 3, MRLS as printed.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     The hypotheses of the printed run; simulation if they hold.
@@ -444,6 +468,10 @@ ZERO_V = bh.seed_relation(
 )
 def check_sim_mrls_close_to_zero_at_sigma0(ctx: Any) -> Any:
     """Example 3, MRLS variant: the size of the covariance.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -479,6 +507,10 @@ LAG = bh.seed_relation(
 def check_sim_mrls_lag_at_sigma0(ctx: Any) -> Any:
     """Example 3, MRLS variant: the initial convergence lags.
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Simulation over seeds.
@@ -512,6 +544,10 @@ HOLD = bh.seed_relation(
 )
 def check_sim_mrls_holds_estimates_at_sigma0(ctx: Any) -> Any:
     """Example 3, MRLS variant: the estimates kept near their converged values.
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------
@@ -548,6 +584,10 @@ B_353 = bh.seed_relation(
 def check_sim_bounds_3_53_at_nu(ctx: Any) -> Any:
     """Example 3: the EFRA covariance bounds observed (variant).
 
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
     Checks
     ------
     Eigenvalues of the simulated P_k.
@@ -582,6 +622,10 @@ B_354 = bh.seed_relation(
 )
 def check_sim_bounds_3_54_at_sigma0(ctx: Any) -> Any:
     """Example 3: the MRLS covariance bounds observed (variant).
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
 
     Checks
     ------

@@ -15,6 +15,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.recursions import gain_term, mrls_covariance
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.maths.symbolic import Statement
@@ -22,12 +23,10 @@ from theorems.thesis.common.bounded import (
     MRLS_HA,
     SIGMA_0,
     SIGMA_A,
-    gain_term,
     hyp_failure,
     lam_max,
     lam_min,
     mat,
-    mrls_P,
     mrls_params,
     sigma_bounds_rational,
     value,
@@ -53,7 +52,7 @@ def _schur(b: Any, inp: Any) -> Measure:
     Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
     if not lam_min(b, Pm) >= 0:
         return Measure(outside="P_k positive semidefinite")
-    Gm = gain_term(b, Pm, ph, e)
+    Gm = gain_term(b, Pm, ph, eps=e)
     m = lam_min(b, b.sub(Pm, Gm))
     return Measure(
         margin=m,
@@ -67,7 +66,7 @@ def _gain_psd(b: Any, inp: Any) -> Measure:
     Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
     if not lam_min(b, Pm) >= 0:
         return Measure(outside="P_k positive semidefinite")
-    Gm = gain_term(b, Pm, ph, e)
+    Gm = gain_term(b, Pm, ph, eps=e)
     m = lam_min(b, Gm)
     return Measure(margin=m, test=">=0", quantities={"lambda_min(G)": m}, scale=abs(float(lam_max(b, Pm).mid())) or 1.0)
 
@@ -132,7 +131,9 @@ def _upper(require_psd: bool):
         S_ = b.add(b.scale(e, b.eye(p)), b.mul(b.mul(ph, Pm), b.T(ph)))
         if not abs(lam_min(b, S_)) > 0 and p == 1:
             return Measure(outside="eps I + phi P phi^T invertible")
-        Pn = mrls_P(b, Pm, ph, e, env["gamma"], env["alpha"], env["beta"], env["delta"])
+        Pn = mrls_covariance(
+            b, Pm, ph, eps=e, alpha=env["alpha"], gamma=env["gamma"], beta=env["beta"], delta=env["delta"]
+        )
         m = s0 - lam_max(b, Pn)
         return Measure(
             margin=m,
@@ -271,7 +272,9 @@ def _band_case_rel(kind: str):
                 return Measure(outside="P_{k-1} positive definite")
         elif not within(b, sa, s0, Pm):
             return Measure(outside="sigma(alpha) I <= P_{k-1} <= sigma(0) I")
-        Pn = mrls_P(b, Pm, ph, e, env["gamma"], env["alpha"], env["beta"], env["delta"])
+        Pn = mrls_covariance(
+            b, Pm, ph, eps=e, alpha=env["alpha"], gamma=env["gamma"], beta=env["beta"], delta=env["delta"]
+        )
         fP = _f_of(b, env, Pm)
         if kind == "3.34":
             m = lam_min(b, b.sub(Pn, fP))
@@ -364,7 +367,16 @@ def _bounds(b: Any, inp: Any) -> Measure:
     worst = None
     q: dict[str, Any] = {"sigma(alpha)": sa, "sigma(0)": s0}
     for k, (ph_rows, e) in enumerate(zip(inp["phis"], inp["epss"]), start=1):
-        Pm = mrls_P(b, Pm, mat(b, ph_rows), b.num(e), env["gamma"], env["alpha"], env["beta"], env["delta"])
+        Pm = mrls_covariance(
+            b,
+            Pm,
+            mat(b, ph_rows),
+            eps=b.num(e),
+            alpha=env["alpha"],
+            gamma=env["gamma"],
+            beta=env["beta"],
+            delta=env["delta"],
+        )
         lo, hi = lam_min(b, Pm), lam_max(b, Pm)
         m = (lo - sa).min(s0 - hi)
         if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints

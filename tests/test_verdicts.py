@@ -1,0 +1,76 @@
+"""Every registered claim, run at the quick budget: its verdict is pinned by a golden file.
+
+One run of ``load_all()`` at the quick budget (seed 0) for the whole module; then
+
+* each claim's verdict (and its own verdict before its uses are taken into account) must equal the
+  one recorded in ``tests/golden/verdicts.json`` -- a changed verdict fails with the list of changes;
+* no claim is ``error`` or ``unchecked``, and every piece of evidence states its trust;
+* every ``corrects`` target is refuted (a corrected form corrects something the print gets wrong);
+* every witness the run wrote replays (``ltf replay`` recomputes it and the refutation stands).
+
+Regenerate the golden file after a deliberate change, and say why in the commit::
+
+    .venv/bin/python -m pytest tests/test_verdicts.py --update-golden
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from theorems.engine import load_all, run_claims
+from theorems.engine.witness import replay
+
+GOLDEN = Path(__file__).parent / "golden" / "verdicts.json"
+REG = load_all()
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    return run_claims(list(REG), budget="quick", seed=0, witness_dir=tmp_path_factory.mktemp("witnesses"))
+
+
+def verdicts_of(report) -> dict[str, str]:
+    return {r.claim.id: r.verdict for r in report.results}
+
+
+def test_every_verdict_equals_the_golden_file(report, request):
+    now = verdicts_of(report)
+    if request.config.getoption("--update-golden"):
+        GOLDEN.write_text(json.dumps(dict(sorted(now.items())), indent=1) + "\n")
+        pytest.skip(f"wrote {GOLDEN} ({len(now)} claims)")
+    golden = json.loads(GOLDEN.read_text())
+    changes = [
+        f"{cid}: {golden.get(cid, '(new)')} -> {now.get(cid, '(gone)')}"
+        for cid in sorted(set(golden) | set(now))
+        if golden.get(cid) != now.get(cid)
+    ]
+    assert not changes, "verdicts changed (regenerate with --update-golden if deliberate):\n" + "\n".join(changes)
+
+
+def test_no_claim_is_an_error_or_unchecked(report):
+    bad = [(r.claim.id, r.verdict, r.errors) for r in report.results if r.verdict in ("error", "unchecked")]
+    assert not bad
+    for r in report.results:
+        assert r.evidence, r.claim.id
+        for e in r.evidence:
+            assert e.trusts, (r.claim.id, e.summary)
+
+
+def test_every_corrected_form_corrects_a_refuted_claim(report):
+    v = verdicts_of(report)
+    wrong = [(c.id, c.corrects, v[c.corrects]) for c in REG if c.corrects and v[c.corrects] != "refuted"]
+    assert not wrong
+
+
+def test_every_witness_replays(report):
+    paths = [w for r in report.results for w in r.witnesses]
+    assert paths, "the quick run refutes something"
+    failures = []
+    for w in paths:
+        res = replay(w, REG)
+        if not res.stands:
+            failures.append(f"{w}: {res.message}")
+    assert not failures
