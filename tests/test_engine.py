@@ -129,7 +129,8 @@ def test_a_refuted_proof_step_gives_its_theorem_a_proof_gap(run):
     _, rep, _ = run
     assert rep.get("ch0.toy.step").verdict == "refuted"
     t = rep.get("ch0.toy.theorem")
-    assert t.verdict == "proved" and t.proof_gap == ("ch0.toy.step",)
+    # its own evidence proves it, but a claim is no stronger than what it uses
+    assert t.own_verdict == "proved" and t.verdict == "supported" and t.proof_gap == ("ch0.toy.step",)
     assert to_json(rep)["summary"]["proof_gaps"] >= 1
 
 
@@ -279,3 +280,187 @@ def test_huge_exact_rationals_are_reported_as_rounded_decimals():
     text = to_str(big, 20)
     assert text.startswith("3.333333333333333333") and text.endswith("e+5999")
     assert abs(parse_exact(text) / big - 1) < Fraction(1, 10**18)
+
+
+# ---- the soundness rules: hypotheses, unjustified, ill-formed, roll-up, variants --------------------
+def _rules_registry() -> Registry:
+    from theorems.engine.claims import Measure, Relation, hypothesis
+    from theorems.thesis.common.checks import Fuzzed
+
+    reg = Registry()
+    common = dict(chapter=0, section="0.2", label="Rules", registry=reg)
+
+    def square_ge(b, inputs):  # x^2 >= x: false on (0, 1), true on [1, oo)
+        v = b.num(inputs["x"])
+        return Measure(margin=v * v - v, test=">=0")
+
+    R_SQ = Relation("square-ge", "x^2 >= x", square_ge)
+
+    @hypothesis("x >= 1", "the claim is about x >= 1")
+    def at_least_one(b, inputs):
+        return Measure(margin=b.num(inputs["x"]) - 1, test=">=0")
+
+    anywhere = st.fixed_dictionaries({"x": S.interval(0, 4)})
+
+    @claim(
+        "ch0.rules.hyp",
+        kind="lemma",
+        form="inequality",
+        statement="x >= 1 implies x^2 >= x",
+        hypotheses=[at_least_one],
+        checks=[Fuzzed(R_SQ, anywhere)],
+        **common,
+    )
+    def _hyp(ctx):
+        """Rules."""
+
+    @claim(
+        "ch0.rules.nohyp",
+        kind="lemma",
+        form="inequality",
+        statement="x^2 >= x on (0, 4)",
+        checks=[Fuzzed(R_SQ, anywhere)],
+        **common,
+    )
+    def _nohyp(ctx):
+        """Rules."""
+
+    def shape(b, inputs):
+        return Measure(margin=b.num(int(inputs["n"]) - 1), test="==0")
+
+    R_SHAPE = Relation("conformable", "cols = rows", shape)
+
+    @claim(
+        "ch0.rules.formula",
+        kind="definition",
+        form="well-formed",
+        statement="A phi is defined",
+        checks=[Fuzzed(R_SHAPE, st.fixed_dictionaries({"n": st.integers(1, 3)}))],
+        **common,
+    )
+    def _formula(ctx):
+        """Rules."""
+
+    @claim(
+        "ch0.rules.rests",
+        kind="theorem",
+        form="inequality",
+        statement="a bound on A phi",
+        uses=("ch0.rules.formula",),
+        checks=[Fuzzed(R_SQ, st.fixed_dictionaries({"x": S.interval(1, 4)}))],
+        **common,
+    )
+    def _rests(ctx):
+        """Rules."""
+
+    def one_minus_x(b, inputs):  # the justification "x^2 <= x" of a true display x^2 >= 0
+        v = b.num(inputs["x"])
+        return Measure(margin=v - v * v, test=">=0")
+
+    R_J = Relation("termwise", "x^2 <= x termwise", one_minus_x)
+
+    def square_nonneg(b, inputs):
+        v = b.num(inputs["x"])
+        return Measure(margin=v * v, test=">=0")
+
+    R_D = Relation("display", "x^2 >= 0", square_nonneg)
+
+    @claim(
+        "ch0.rules.unjustified",
+        kind="proof step",
+        form="inequality",
+        statement="x^2 >= 0 since x^2 <= x",
+        checks=[Fuzzed(R_D, anywhere), Fuzzed(R_J, anywhere, role="justification")],
+        **common,
+    )
+    def _unjustified(ctx):
+        """Rules."""
+
+    @claim(
+        "ch0.rules.capped",
+        kind="theorem",
+        form="inequality",
+        statement="uses a supported step",
+        uses=("ch0.rules.hyp",),
+        **common,
+    )
+    def _capped(ctx):
+        """Rules."""
+        yield checks.given(ctx, R_SQ, {"x": 2}, what="x = 2", statement=R_SQ.name)
+
+    @claim(
+        "ch0.rules.variant",
+        kind="example",
+        form="inequality",
+        statement="x^2 >= x for a threshold we chose",
+        variant="a threshold the thesis does not print",
+        checks=[Fuzzed(R_SQ, anywhere)],
+        **common,
+    )
+    def _variant(ctx):
+        """Rules."""
+
+    return reg
+
+
+@pytest.fixture(scope="module")
+def rules(tmp_path_factory):
+    reg = _rules_registry()
+    wd = tmp_path_factory.mktemp("witnesses-rules")
+    return reg, run_claims(list(reg), budget="quick", seed=0, witness_dir=wd)
+
+
+def test_a_witness_satisfies_the_claims_hypotheses(rules):
+    _, rep = rules
+    assert rep.get("ch0.rules.hyp").verdict == "supported"  # no counterexample with x >= 1
+    assert rep.get("ch0.rules.nohyp").verdict == "refuted"  # the same relation fails on (0, 1)
+
+
+def test_replay_refuses_a_witness_edited_to_leave_the_hypotheses(rules, tmp_path):
+    reg, rep = rules
+    from theorems.engine.witness import hypotheses_broken
+
+    (w,) = rep.get("ch0.rules.nohyp").witnesses
+    raw = json.loads(open(w).read())
+    raw["claim"] = "ch0.rules.hyp"  # the same relation, but under the hypothesis x >= 1
+    edited = tmp_path / "edited.json"
+    edited.write_text(json.dumps(raw))
+    res = replay(edited, reg)
+    assert not res.stands and "outside hypothesis x >= 1" in res.message
+    assert hypotheses_broken(reg.get("ch0.rules.hyp"), raw["relation"], read_witness(edited)[1]) == ["x >= 1"]
+
+
+def test_a_formula_that_does_not_typecheck_is_ill_formed_and_so_is_what_rests_on_it(rules):
+    _, rep = rules
+    f, r = rep.get("ch0.rules.formula"), rep.get("ch0.rules.rests")
+    assert f.verdict == f.own_verdict == "ill-formed" and f.finding
+    assert r.verdict == "ill-formed" and r.rests_on == ("ch0.rules.formula",) and r.own_verdict == "supported"
+    assert not r.finding  # the finding is the formula, not each claim resting on it
+
+
+def test_a_true_display_with_a_failing_justification_is_unjustified(rules):
+    _, rep = rules
+    u = rep.get("ch0.rules.unjustified")
+    assert u.verdict == "unjustified" and u.finding
+    assert any(e.role == "justification" and e.verdict == "refuted" for e in u.evidence)
+
+
+def test_a_claim_is_no_stronger_than_what_it_uses(rules):
+    _, rep = rules
+    c = rep.get("ch0.rules.capped")
+    assert c.own_verdict == "certified" and c.verdict == "supported"  # it uses a supported claim
+
+
+def test_a_variant_may_fail_but_is_never_a_finding(rules):
+    _, rep = rules
+    v = rep.get("ch0.rules.variant")
+    assert v.verdict == "refuted" and not v.finding
+    doc = to_json(rep)
+    assert doc["summary"]["variants"]["refuted"] == 1
+    assert "ch0.rules.variant" not in {r.claim.id for r in rep.findings()}
+    assert doc["summary"]["findings"]["refuted"] == sum(1 for r in rep.findings() if r.verdict == "refuted")
+
+
+def test_unjustified_without_statement_evidence_is_an_error():
+    ev = Evidence("fuzz", "fails", "j", trusts=("t",), statement="j", role="justification", witness=None)
+    assert claim_verdict([ev])[0] == "error"

@@ -5,8 +5,10 @@ One run of ``load_all()`` at the quick budget (seed 0) for the whole module; the
 * each claim's verdict (and its own verdict before its uses are taken into account) must equal the
   one recorded in ``tests/golden/verdicts.json`` -- a changed verdict fails with the list of changes;
 * no claim is ``error`` or ``unchecked``, and every piece of evidence states its trust;
-* every ``corrects`` target is refuted (a corrected form corrects something the print gets wrong);
-* every witness the run wrote replays (``ltf replay`` recomputes it and the refutation stands).
+* every ``corrects`` target is a finding -- refuted, unjustified or ill-formed (a corrected form
+  corrects something the print gets wrong);
+* every witness the run wrote satisfies its claim's hypotheses and replays (``ltf replay``
+  recomputes it and the refutation stands).
 
 Regenerate the golden file after a deliberate change, and say why in the commit::
 
@@ -21,6 +23,7 @@ from pathlib import Path
 import pytest
 
 from theorems.engine import load_all, run_claims
+from theorems.engine.evidence import FINDINGS
 from theorems.engine.witness import replay
 
 GOLDEN = Path(__file__).parent / "golden" / "verdicts.json"
@@ -59,10 +62,24 @@ def test_no_claim_is_an_error_or_unchecked(report):
             assert e.trusts, (r.claim.id, e.summary)
 
 
-def test_every_corrected_form_corrects_a_refuted_claim(report):
+def test_every_corrected_form_corrects_a_finding(report):
+    # a corrected form corrects what the print gets wrong: a refuted, unjustified or ill-formed claim
     v = verdicts_of(report)
-    wrong = [(c.id, c.corrects, v[c.corrects]) for c in REG if c.corrects and v[c.corrects] != "refuted"]
+    wrong = [(c.id, c.corrects, v[c.corrects]) for c in REG if c.corrects and v[c.corrects] not in FINDINGS]
     assert not wrong
+
+
+def test_every_witness_satisfies_its_claims_hypotheses(report):
+    from theorems.engine.witness import hypotheses_broken, read_witness
+
+    outside = []
+    for r in report.results:
+        for w in r.witnesses:
+            raw, inputs = read_witness(w)
+            broken = hypotheses_broken(r.claim, raw["relation"], inputs)
+            if broken:
+                outside.append(f"{w}: outside {broken}")
+    assert not outside
 
 
 def test_every_witness_replays(report):

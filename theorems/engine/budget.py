@@ -17,8 +17,10 @@ name -- so a custom budget states which tier's sizes it uses.
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import IntEnum
+from typing import Any
 
 import numpy as np
 
@@ -106,6 +108,13 @@ class Context:
     seed: int = 0
     claim_id: str = ""
     notes: list[str] = field(default_factory=list)
+    #: the claim's relations, guarded by its hypotheses (see :meth:`guarded`)
+    relations: Mapping[str, Any] = field(default_factory=dict)
+
+    def guarded(self, rel: Any) -> Any:
+        """The claim's own version of ``rel``: preceded by the claim's hypotheses (an input outside them
+        is outside, never a counterexample).  A relation the claim did not declare is returned as is."""
+        return self.relations.get(getattr(rel, "name", None), rel)
 
     def seed_for(self, key: str) -> int:
         """A 32-bit seed derived from the run's seed and ``key`` (stable across runs and machines)."""

@@ -80,7 +80,7 @@ import inspect
 import pkgutil
 import re
 from collections.abc import Callable, Iterable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, Protocol, runtime_checkable
 
@@ -97,6 +97,10 @@ __all__ = [
     "REGISTRY",
     "ClaimError",
     "EvidenceSource",
+    "Hypothesis",
+    "hypothesis",
+    "hypothesis_holds",
+    "guarded_relation",
     "claim",
     "origin_path",
     "relation",
@@ -215,6 +219,67 @@ def relation(name: str, text: str, *, trust: str | None = None, numeric: str = "
     return wrap
 
 
+@dataclass(frozen=True)
+class Hypothesis:
+    """A named hypothesis of a claim: ``fn(backend, inputs)`` returns a :class:`Measure` whose margin
+    passes its test exactly when the hypothesis holds (or a bool for a structural condition).
+
+    ``relations`` names the relations it constrains (all of the claim's when empty).  A witness must
+    satisfy every hypothesis *certainly* (a ball that cannot decide counts as outside).
+    """
+
+    name: str
+    text: str
+    fn: Callable[[Any, Mapping[str, Any]], Any]
+    relations: tuple[str, ...] = ()
+
+    def applies_to(self, relation_name: str) -> bool:
+        return not self.relations or relation_name in self.relations
+
+
+def hypothesis(name: str, text: str, *, relations: Iterable[str] = ()) -> Callable:
+    """Decorator: turn ``fn(backend, inputs) -> Measure | bool`` into a :class:`Hypothesis`."""
+
+    def wrap(fn: Callable[[Any, Mapping[str, Any]], Any]) -> Hypothesis:
+        return Hypothesis(name, text, fn, tuple(relations))
+
+    return wrap
+
+
+def hypothesis_holds(h: Hypothesis, b: Any, inputs: Mapping[str, Any]) -> bool:
+    """Whether ``h`` certainly holds on ``inputs`` in backend ``b`` (raises
+    :class:`~oracles.backends.UndecidableError` when a ball cannot decide, so precision is raised)."""
+    from theorems.engine.numeric import hypothesis_status
+
+    m = h.fn(b, inputs)
+    if isinstance(m, bool):
+        return m
+    if m.outside:
+        return False
+    return hypothesis_status(m.margin, m.test)
+
+
+def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
+    """``rel`` preceded by the hypotheses that apply to it: an input that breaks one is outside."""
+    hs = tuple(h for h in hyps if h.applies_to(rel.name))
+    if not hs:
+        return rel
+    inner = rel.fn
+
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        for h in hs:
+            try:
+                ok = hypothesis_holds(h, b, inputs)
+            except (KeyError, IndexError, TypeError, ValueError) as exc:  # inputs of another shape
+                return Measure(outside=f"{h.name} (cannot be evaluated: {type(exc).__name__})")
+            if not ok:
+                return Measure(outside=h.name)
+        return inner(b, inputs)
+
+    fn.__name__ = getattr(inner, "__name__", rel.name)
+    return replace(rel, fn=fn)
+
+
 CheckFn = Callable[[Any], Iterable[Any] | None]
 
 
@@ -258,6 +323,14 @@ class Claim:
     origin: str = ""
     #: the declarative evidence sources, run by :meth:`evidence` before the body
     sources: tuple[Any, ...] = ()
+    #: the hypotheses every witness of the claim must satisfy (enforced on its relations)
+    hypotheses: tuple[Hypothesis, ...] = ()
+    #: non-empty for a labelled variant: what it changes (a configuration, horizon, threshold or
+    #: criterion the thesis does not print); a variant's failure is never a finding
+    variant: str = ""
+    #: results the claim refers to without resting on them (an example's numbers checked against a
+    #: theorem's hypotheses refer to the theorem; they do not use its conclusion)
+    about: tuple[str, ...] = ()
 
     @property
     def doc(self) -> str:
@@ -282,6 +355,9 @@ class Claim:
             "uses": list(self.uses),
             "corrects": self.corrects,
             "relations": {name: r.text for name, r in self.relations.items()},
+            "hypotheses": [{"name": h.name, "text": h.text} for h in self.hypotheses],
+            "variant": self.variant,
+            "about": list(self.about),
             "origin": self.origin,
         }
 
@@ -345,7 +421,7 @@ class Registry:
         """``(claim, missing id)`` for every ``uses``/``corrects`` that names no registered claim."""
         out = []
         for c in self:
-            for u in (*c.uses, *((c.corrects,) if c.corrects else ())):
+            for u in (*c.uses, *((c.corrects,) if c.corrects else ()), *c.about):
                 if u not in self._claims:
                     out.append((c.id, u))
         return out
@@ -371,6 +447,9 @@ def claim(
     reading: str = "",
     relations: Iterable[Relation] | Mapping[str, Relation] = (),
     checks: Iterable[EvidenceSource] = (),
+    hypotheses: Iterable[Hypothesis] = (),
+    variant: str = "",
+    about: Iterable[str] = (),
     registry: Registry | None = None,
 ) -> Callable[[CheckFn], CheckFn]:
     """Declare a claim on its check function and register it (see the module docstring).
@@ -387,6 +466,14 @@ def claim(
         Relations the body decides (those of ``checks`` are added).
     checks : iterable of EvidenceSource
         Declarative evidence, run in order before the body.
+    hypotheses : iterable of Hypothesis
+        Every hypothesis of the claim, of the result it belongs to and of the definitions it
+        invokes, as predicates on its relations' inputs: a case outside them is discarded by the
+        fuzzer, and ``ltf replay`` refuses a witness outside them.
+    variant : str
+        Non-empty for a labelled variant (what it changes with respect to the thesis).
+    about : iterable of str
+        Ids the claim refers to without resting on them (not rolled up).
     registry : Registry, optional
         Where to register (default :data:`REGISTRY`).
 
@@ -415,6 +502,14 @@ def claim(
             if r.name in rels and rels[r.name].text != r.text:
                 raise ClaimError(f"claim {id}: two different relations named {r.name!r}")
             rels.setdefault(r.name, r)
+    hyps = tuple(hypotheses)
+    for h in hyps:
+        if not isinstance(h, Hypothesis):
+            raise ClaimError(f"claim {id}: hypotheses= item {h!r} is not a Hypothesis")
+        unknown = [r for r in h.relations if r not in rels]
+        if unknown:
+            raise ClaimError(f"claim {id}: hypothesis {h.name!r} names unknown relations {unknown}")
+    rels = {name: guarded_relation(r, hyps) for name, r in rels.items()}
     reg = REGISTRY if registry is None else registry
 
     def wrap(fn: CheckFn) -> CheckFn:
@@ -434,6 +529,9 @@ def claim(
                 relations=rels,
                 origin=where,
                 sources=sources,
+                hypotheses=hyps,
+                variant=" ".join(variant.split()),
+                about=tuple(about),
             )
         )
         return fn

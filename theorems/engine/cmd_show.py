@@ -31,6 +31,12 @@ def main(args: argparse.Namespace) -> int:
         print(f"  uses: {', '.join(c.uses)}")
     if c.corrects:
         print(f"  corrects: {c.corrects}")
+    if c.about:
+        print(f"  about (referred to, not used): {', '.join(c.about)}")
+    if c.variant:
+        print(f"  labelled variant (not the thesis; never a finding): {c.variant}")
+    for h in c.hypotheses:
+        print(f"  hypothesis {h.name}: {h.text}")
     users = [o.id for o in reg if c.id in o.uses]
     if users:
         print(f"  used by: {', '.join(users)}")

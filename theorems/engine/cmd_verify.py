@@ -10,7 +10,7 @@ from theorems.engine.evidence import VERDICTS
 
 __all__ = ["add_arguments", "main"]
 
-FAIL_ON = (*VERDICTS, "proof-gap")
+FAIL_ON = (*VERDICTS, "proof-gap", "finding")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -25,7 +25,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--fail-on",
         metavar="VERDICTS",
         default="",
-        help=f"comma-separated verdicts that make the exit status 1 (of {', '.join(FAIL_ON)})",
+        help="comma-separated headline verdicts of the thesis's claims (labelled variants excluded) that make the exit "
+        f"status 1 (of {', '.join(FAIL_ON)}; 'finding': any claim refuted, unjustified or ill-formed as printed)",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -89,8 +90,18 @@ def main(args: argparse.Namespace) -> int:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(text, encoding="utf-8")
         counts = ", ".join(f"{v}: {n}" for v, n in sorted(rep.by_verdict().items()))
-        print(f"ltf verify: {len(rep.results)} claims ({counts}) in {rep.elapsed:.1f} s -> {args.out}", file=sys.stderr)
+        var = rep.by_verdict(variants=True)
+        extra = f"; variants: {', '.join(f'{v}: {n}' for v, n in sorted(var.items()))}" if var else ""
+        print(
+            f"ltf verify: {len(rep.results)} claims ({counts}{extra}) in {rep.elapsed:.1f} s -> {args.out}",
+            file=sys.stderr,
+        )
     else:
         sys.stdout.write(text)
-    hit = {r.verdict for r in rep.results} | ({"proof-gap"} if any(r.proof_gap for r in rep.results) else set())
+    thesis = [r for r in rep.results if not r.claim.variant]
+    hit = {r.verdict for r in thesis}
+    if any(r.proof_gap for r in thesis):
+        hit.add("proof-gap")
+    if rep.findings():
+        hit.add("finding")
     return 1 if hit & fail_on else 0

@@ -83,6 +83,7 @@ def fuzz(
     on the seed and the claim only, never on the machine's load.
     """
     t0 = time.perf_counter()
+    rel = ctx.guarded(rel)  # the claim's hypotheses come first
     n_examples = int(examples if examples is not None else ctx.budget.examples)
     key = statement or rel.name
     stats = {"holds": 0, "consistent": 0, "undecided": 0, "outside": 0}
@@ -213,6 +214,7 @@ def check_given(
     the relation's hypotheses gives ``inapplicable`` naming the hypothesis.
     """
     t0 = time.perf_counter()
+    rel = ctx.guarded(rel)  # the claim's hypotheses come first
     d = decide(rel, inputs, start_prec=256, max_prec=max_prec, try_exact=True)
     method = "exact" if d.backend == "exact" else "certified"
     trusts = (

@@ -5,13 +5,21 @@ JSON schema (documented in the README, checked by the tests)::
     {"schema": "ltf-report/1",
      "run": {"budget", "seed", "started", "elapsed", "tool"},
      "claims": [{"id", "ref": {"chapter", "section", "label", "equations": [...]},
-                 "kind", "form", "statement", "reading", "uses", "corrects",
-                 "verdict", "proof_gap": [...], "errors": [...], "requested", "elapsed",
+                 "kind", "form", "statement", "reading", "uses", "corrects", "about", "origin",
+                 "hypotheses": [{"name", "text"}], "variant",
+                 "verdict", "own_verdict", "rests_on": [...], "finding",
+                 "proof_gap": [...], "errors": [...], "requested", "elapsed",
                  "evidence": [{"method", "verdict", "outcome", "summary", "scope", "trusts",
-                               "statement", "elapsed", ["hypothesis", "cases", "best_target",
-                               "confidence", "details", "witness"]}],
+                               "statement", "role", "elapsed", ["hypothesis", "cases",
+                               "best_target", "confidence", "details", "witness"]}],
                  "witness": null | {"file", "relation", "text", "test", "margin", "radius"}}],
-     "summary": {"total", "verdicts": {verdict: count}, "proof_gaps", "witnesses", "elapsed"}}
+     "summary": {"total", "verdicts": {verdict: count}, "variants": {verdict: count},
+                 "findings": {verdict: count}, "proof_gaps", "witnesses", "elapsed"}}
+
+``verdict`` is the headline verdict (the claim's own evidence with the claims it uses taken into
+account), ``own_verdict`` the verdict of its own evidence; ``summary.verdicts`` counts the thesis's
+claims, ``summary.variants`` the labelled variants (never findings), ``summary.findings`` the
+claims refuted, unjustified or ill-formed as printed.
 """
 
 from __future__ import annotations
@@ -20,7 +28,7 @@ import json
 import xml.etree.ElementTree as ET
 from typing import Any
 
-from theorems.engine.evidence import VERDICTS
+from theorems.engine.evidence import FINDINGS, VERDICTS
 from theorems.engine.run import ClaimResult, Report
 
 __all__ = ["to_json", "render", "FORMATS", "verdict_label"]
@@ -54,7 +62,14 @@ def claim_json(r: ClaimResult) -> dict[str, Any]:
         "reading": c.reading,
         "uses": list(c.uses),
         "corrects": c.corrects,
+        "about": list(c.about),
+        "origin": c.origin,
+        "hypotheses": [{"name": h.name, "text": h.text} for h in c.hypotheses],
+        "variant": c.variant,
         "verdict": r.verdict,
+        "own_verdict": r.own_verdict,
+        "rests_on": list(r.rests_on),
+        "finding": r.finding,
         "proof_gap": list(r.proof_gap),
         "errors": list(r.errors),
         "requested": r.requested,
@@ -69,6 +84,11 @@ def to_json(rep: Report) -> dict[str, Any]:
 
     counts = {v: 0 for v in VERDICTS}
     counts.update(rep.by_verdict())
+    variants = {v: 0 for v in VERDICTS}
+    variants.update(rep.by_verdict(variants=True))
+    findings = {v: 0 for v in FINDINGS}
+    for r in rep.findings():
+        findings[r.verdict] += 1
     return {
         "schema": "ltf-report/1",
         "run": {
@@ -82,6 +102,8 @@ def to_json(rep: Report) -> dict[str, Any]:
         "summary": {
             "total": len(rep.results),
             "verdicts": counts,
+            "variants": variants,
+            "findings": findings,
             "proof_gaps": sum(1 for r in rep.results if r.proof_gap),
             "witnesses": sum(1 for r in rep.results if _witness(r)),
             "elapsed": round(rep.elapsed, 3),
@@ -91,8 +113,15 @@ def to_json(rep: Report) -> dict[str, Any]:
 
 def verdict_label(r: ClaimResult) -> str:
     v = r.verdict
+    below = [x for x in r.rests_on if x != r.claim.id]
+    if below:
+        v += " (rests on " + ", ".join(below) + ")"
+    elif r.own_verdict and r.own_verdict != r.verdict:
+        v += f" (own: {r.own_verdict})"
     if r.proof_gap:
         v += " (proof gap)"
+    if r.claim.variant:
+        v += " [variant]"
     return v
 
 
@@ -109,10 +138,10 @@ def _detail(r: ClaimResult) -> str:
     if r.errors:
         return r.errors[0]
     if r.proof_gap:
-        return "refuted step(s): " + ", ".join(r.proof_gap)
+        return "refuted or unjustified step(s): " + ", ".join(r.proof_gap)
     for e in r.evidence:
         if e.verdict in ("refuted", "inapplicable"):
-            return e.summary
+            return ("justification: " if e.role == "justification" else "") + e.summary
     for e in r.evidence:
         if e.verdict == r.verdict:
             return e.summary
@@ -130,8 +159,15 @@ def render_md(rep: Report) -> str:
         "| verdict | count |",
         "|---|---|",
     ]
-    for v, n in sorted(rep.by_verdict().items()):
+    for v, n in sorted(rep.by_verdict().items(), key=lambda x: VERDICTS.index(x[0])):
         lines.append(f"| {v} | {n} |")
+    var = rep.by_verdict(variants=True)
+    if var:
+        lines += [
+            "",
+            "Labelled variants (not the thesis; never findings): " + ", ".join(f"{v}: {n}" for v, n in var.items()),
+        ]
+    lines += ["", f"Findings about the thesis (refuted, unjustified, ill-formed as printed): {len(rep.findings())}"]
     lines += ["", "| id | label | equations | verdict | methods | detail |", "|---|---|---|---|---|---|"]
     for r in rep.results:
         c = r.claim
@@ -158,7 +194,7 @@ def render_junit(rep: Report) -> str:
         "testsuite",
         name="ltf verify",
         tests=str(len(rep.results)),
-        failures=str(sum(r.verdict == "refuted" for r in rep.results)),
+        failures=str(sum(r.verdict in FINDINGS and not r.claim.variant for r in rep.results)),
         errors=str(sum(r.verdict == "error" for r in rep.results)),
         skipped=str(sum(r.verdict in ("unchecked", "inapplicable") for r in rep.results)),
         time=f"{rep.elapsed:.3f}",
@@ -168,8 +204,8 @@ def render_junit(rep: Report) -> str:
             suite, "testcase", classname=f"chapter{r.claim.ref.chapter}", name=r.claim.id, time=f"{r.elapsed:.3f}"
         )
         msg = f"{verdict_label(r)}: {_detail(r)}"
-        if r.verdict == "refuted":
-            f = ET.SubElement(case, "failure", message=msg[:500], type="refuted")
+        if r.verdict in FINDINGS and not r.claim.variant:
+            f = ET.SubElement(case, "failure", message=msg[:500], type=r.verdict)
             w = _witness(r)
             f.text = json.dumps(w) if w else ""
         elif r.verdict == "error":
@@ -187,7 +223,9 @@ _STYLE = {
     "proved": "bold green",
     "certified": "green",
     "supported": "cyan",
+    "unjustified": "bold yellow",
     "refuted": "bold red",
+    "ill-formed": "red",
     "inapplicable": "yellow",
     "unchecked": "magenta",
     "error": "bold magenta",
@@ -220,8 +258,11 @@ def render_table(rep: Report, console: Any = None) -> str:
         record=True, file=io.StringIO(), width=console.width if console is not None else 200, force_terminal=False
     )
     cons.print(t)
-    counts = ", ".join(f"{v}: {n}" for v, n in sorted(rep.by_verdict().items()))
+    counts = ", ".join(f"{v}: {n}" for v, n in sorted(rep.by_verdict().items(), key=lambda x: VERDICTS.index(x[0])))
     cons.print(f"{len(rep.results)} claims -- {counts}")
+    var = rep.by_verdict(variants=True)
+    if var:
+        cons.print("labelled variants (never findings): " + ", ".join(f"{v}: {n}" for v, n in var.items()))
     return cons.export_text()
 
 

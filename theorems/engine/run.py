@@ -18,7 +18,7 @@ from typing import Any
 
 from theorems.engine.budget import Budget, Context, budget_named
 from theorems.engine.claims import Claim, Registry
-from theorems.engine.evidence import Evidence, claim_verdict, proof_gaps
+from theorems.engine.evidence import FINDINGS, Evidence, claim_verdict, proof_gaps, roll_up
 from theorems.engine.witness import write_witness
 
 __all__ = ["ClaimResult", "Report", "run_claims", "run_registry"]
@@ -33,6 +33,16 @@ class ClaimResult:
     proof_gap: tuple[str, ...] = ()
     elapsed: float = 0.0
     requested: bool = True
+    #: the verdict of the claim's own evidence, before the claims it uses are taken into account
+    own_verdict: str = ""
+    #: for an ``ill-formed`` headline: the ill-formed claims it rests on
+    rests_on: tuple[str, ...] = ()
+
+    @property
+    def finding(self) -> bool:
+        """Whether this is a finding about the thesis: refuted, unjustified or ill-formed as printed
+        (a labelled variant's failure never is)."""
+        return self.verdict == self.own_verdict and self.verdict in FINDINGS and not self.claim.variant
 
     @property
     def witnesses(self) -> list[str]:
@@ -47,11 +57,17 @@ class Report:
     elapsed: float
     started: str
 
-    def by_verdict(self) -> dict[str, int]:
+    def by_verdict(self, *, variants: bool = False) -> dict[str, int]:
+        """Headline verdict counts of the thesis's claims (``variants=True``: of the labelled variants)."""
         out: dict[str, int] = {}
         for r in self.results:
-            out[r.verdict] = out.get(r.verdict, 0) + 1
+            if bool(r.claim.variant) == variants:
+                out[r.verdict] = out.get(r.verdict, 0) + 1
         return out
+
+    def findings(self) -> list[ClaimResult]:
+        """The findings about the thesis: claims refuted, unjustified or ill-formed as printed."""
+        return [r for r in self.results if r.finding]
 
     def get(self, claim_id: str) -> ClaimResult:
         for r in self.results:
@@ -76,7 +92,7 @@ def _run_one(claim: Claim, ctx: Context, witness_dir: Path | None) -> ClaimResul
         errors.append(f"check raised {tb}")
         errors.append("".join(traceback.format_tb(exc.__traceback__)[-3:]).strip())
     if not errors:
-        verdict, why = claim_verdict(evs)
+        verdict, why = claim_verdict(evs, form=claim.form)
         errors.extend(why)
     else:
         verdict = "error"
@@ -88,7 +104,7 @@ def _run_one(claim: Claim, ctx: Context, witness_dir: Path | None) -> ClaimResul
                 seen[ev.witness.relation] = n + 1
                 path = write_witness(ev.witness, witness_dir, index=n)
                 evs[i] = ev.with_witness_path(str(path))
-    return ClaimResult(claim, verdict, tuple(evs), tuple(errors), (), time.perf_counter() - t0)
+    return ClaimResult(claim, verdict, tuple(evs), tuple(errors), (), time.perf_counter() - t0, own_verdict=verdict)
 
 
 def run_claims(
@@ -111,14 +127,16 @@ def run_claims(
     for c in claims:
         if progress is not None:
             progress(c, None)
-        ctx = Context(budget=b, seed=int(seed), claim_id=c.id)
+        ctx = Context(budget=b, seed=int(seed), claim_id=c.id, relations=c.relations)
         r = _run_one(c, ctx, wd)
         r = replace(r, requested=c.id in req)
         results.append(r)
         if progress is not None:
             progress(c, r)
-    verdicts = {r.claim.id: r.verdict for r in results}
-    gaps = proof_gaps(verdicts, {r.claim.id: r.claim.uses for r in results})
+    uses = {r.claim.id: r.claim.uses for r in results}
+    heads = roll_up({r.claim.id: r.own_verdict for r in results}, uses)
+    results = [replace(r, verdict=heads[r.claim.id][0], rests_on=heads[r.claim.id][1]) for r in results]
+    gaps = proof_gaps({r.claim.id: r.verdict for r in results}, uses)
     results = [replace(r, proof_gap=tuple(gaps.get(r.claim.id, ()))) for r in results]
     return Report(tuple(results), b.name, int(seed), time.perf_counter() - t0, started)
 

@@ -23,11 +23,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from theorems.engine.claims import Registry
+from theorems.engine.claims import Measure, Registry, Relation
 from theorems.engine.evidence import Witness
 from theorems.engine.numeric import Decision, decide, exact_inputs
 
-__all__ = ["WitnessError", "write_witness", "read_witness", "replay", "ReplayResult", "MAX_BYTES"]
+__all__ = [
+    "WitnessError",
+    "write_witness",
+    "read_witness",
+    "replay",
+    "ReplayResult",
+    "hypotheses_broken",
+    "MAX_BYTES",
+]
 
 MAX_BYTES = 4 * 1024 * 1024
 _KEYS_REQUIRED = {"schema", "claim", "relation", "inputs", "test", "margin"}
@@ -139,7 +147,7 @@ def replay(path: str | Path, registry: Registry, *, max_prec: int = 8192) -> Rep
         msg = f"refutation stands: {rel.text} fails ({d.test}), margin {d.margin} +/- {d.radius} [{d.backend}]"
         return ReplayResult(True, cid, rel.name, d, msg)
     if d.status == "outside":
-        msg = f"refutation does not stand: the inputs break hypothesis {d.outside}"
+        msg = f"refutation does not stand: outside hypothesis {d.outside}"
     elif d.status == "holds":
         msg = f"refutation does not stand: {rel.text} holds, margin {d.margin}"
     elif d.status == "consistent":
@@ -147,6 +155,26 @@ def replay(path: str | Path, registry: Registry, *, max_prec: int = 8192) -> Rep
     else:
         msg = f"refutation not confirmed: undecided at {d.precision_bits} bits (margin {d.margin} +/- {d.radius})"
     return ReplayResult(False, cid, rel.name, d, msg)
+
+
+def hypotheses_broken(claim: Any, relation: str, inputs: Mapping[str, Any], *, max_prec: int = 4096) -> list[str]:
+    """The names of the claim's hypotheses (those applying to ``relation``) that ``inputs`` do not
+    certainly satisfy -- empty for a witness that stands on inputs the thesis allows."""
+    out = []
+    for h in claim.hypotheses:
+        if not h.applies_to(relation):
+            continue
+
+        def fn(b: Any, inp: Mapping[str, Any], h: Any = h) -> Measure:
+            m = h.fn(b, inp)
+            if isinstance(m, bool):
+                return Measure(margin=b.num(1 if m else -1), test=">0")
+            return m
+
+        d = decide(Relation(h.name, h.text, fn), inputs, start_prec=256, max_prec=max_prec, try_exact=True)
+        if d.status != "holds":
+            out.append(h.name)
+    return out
 
 
 def stored_summary(raw: Mapping[str, Any]) -> str:

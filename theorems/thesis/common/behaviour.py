@@ -435,7 +435,7 @@ def evidence(
     horizon = int(inputs["horizon"])
     conf = inputs.get("confidence", CONFIDENCE)
     full = {"confidence": conf, **inputs}
-    d = decide(sr.relation, full, start_prec=128, max_prec=128, try_exact=False)
+    d = decide(ctx.guarded(sr.relation), full, start_prec=128, max_prec=128, try_exact=False)
     m, ok, _ = sr.margins(full)
     quantities = dict(d.quantities)
     if not quantities:  # an inconclusive decision carries none: take them from the measure itself

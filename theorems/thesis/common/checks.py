@@ -155,7 +155,7 @@ def prove_and_fuzz(
     """
     from dataclasses import replace
 
-    rel = stmt.relation()
+    rel = ctx.guarded(stmt.relation())
     yield fuzz(ctx, rel, strategy, statement=stmt.name, try_exact=try_exact, examples=examples)
     if not prove:
         return
@@ -282,6 +282,7 @@ class Given:
     inputs: Mapping[str, Any]
     what: str = ""
     instance: bool = True
+    role: str = "statement"
 
     @property
     def relations(self) -> tuple[Relation, ...]:
@@ -289,26 +290,31 @@ class Given:
 
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         ev = given(ctx, self.relation, self.inputs, what=self.what)
-        yield instance(ev) if self.instance else ev
+        ev = instance(ev) if self.instance else ev
+        yield replace(ev, role=self.role) if self.role != ev.role else ev
 
 
 @dataclass(frozen=True)
 class Fuzzed:
     """Search ``relation`` for a refutation over ``strategy`` (:func:`theorems.engine.fuzz.fuzz`).
 
-    ``examples`` (an int, or a function of the context) overrides the budget's case count; the other
-    options are those of :func:`~theorems.engine.fuzz.fuzz`.  The candidates evaluated shrinking a
+    ``examples`` (an int, or a function of the context) overrides the budget's case count;
+    ``role="justification"`` marks a relation that decides the argument given for the display rather
+    than the display (its failure makes a true display ``unjustified``); the other options are those
+    of :func:`~theorems.engine.fuzz.fuzz`.  The candidates evaluated shrinking a
     counterexample is the budget's ``shrink_steps`` unless given.
     """
 
     relation: Relation
     strategy: Any
     options: Mapping[str, Any] = field(default_factory=dict)
+    role: str = "statement"
 
-    def __init__(self, relation: Relation, strategy: Any, **options: Any):
+    def __init__(self, relation: Relation, strategy: Any, *, role: str = "statement", **options: Any):
         object.__setattr__(self, "relation", relation)
         object.__setattr__(self, "strategy", strategy)
         object.__setattr__(self, "options", dict(options))
+        object.__setattr__(self, "role", role)
 
     @property
     def relations(self) -> tuple[Relation, ...]:
@@ -319,7 +325,8 @@ class Fuzzed:
         if callable(opts.get("examples")):
             opts["examples"] = opts["examples"](ctx)
         opts.setdefault("shrink_steps", ctx.budget.shrink_steps)
-        yield fuzz(ctx, self.relation, self.strategy, statement=self.relation.name, **opts)
+        ev = fuzz(ctx, self.relation, self.strategy, statement=self.relation.name, **opts)
+        yield replace(ev, role=self.role) if self.role != ev.role else ev
 
 
 @dataclass(frozen=True)
