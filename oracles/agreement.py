@@ -351,17 +351,25 @@ def _rho(phi: np.ndarray, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
     return _nrm(r)
 
 
-def _local_gain(g, u, nL, nphi, nG, nK, nSi, nC0, e, rho, thn):
+def _eta(u: float) -> float:
+    """The smallest positive (subnormal) number of the format with unit roundoff ``u``: the
+    absolute error a rounding can add on top of ``u |x|`` (underflow)."""
+    return {2.0**-11: 2.0**-24, 2.0**-24: 2.0**-149, 2.0**-113: 2.0**-16494}.get(u, 2.0**-1074)
+
+
+def _local_gain(g, u, nL, nphi, nG, nK, nSi, nC0, e, rho, thn, eta_m=0.0):
     """Local rounding errors of the measurement update ``K = G S^{-1}``, ``G = L phi^T``,
     ``S = C_0 + phi G``, correction ``K G^T`` and ``theta + K e`` (A2), from the sizes of the
     intermediate quantities (so a ``phi`` with components along small eigenvalues of ``L``, whose
-    ``L phi^T`` cancels, is accounted for).  Returns ``(l_correction, l_theta)``."""
-    dG = g * nL * nphi
-    dS = g * (nphi * nG + nC0) + nphi * dG
-    dK = nSi * (dG + nK * dS) + g * nK
-    l_corr = dK * nG + nK * dG + g * nK * nG
+    ``L phi^T`` cancels, is accounted for).  ``eta_m`` is the absolute error underflow can add to
+    an entry over the chain of roundings (``m max(n, p)`` times the format's smallest number).
+    Returns ``(l_correction, l_theta)``."""
+    dG = g * nL * nphi + eta_m
+    dS = g * (nphi * nG + nC0) + nphi * dG + eta_m
+    dK = nSi * (dG + nK * dS) + g * nK + eta_m
+    l_corr = dK * nG + nK * dG + g * nK * nG + eta_m
     ne = _nrm(e)
-    l_theta = dK * ne + nK * g * rho + g * nK * ne + u * _nrm(thn)
+    l_theta = dK * ne + nK * (g * rho + eta_m) + g * nK * ne + u * _nrm(thn) + eta_m
     return l_corr, l_theta
 
 
@@ -390,10 +398,64 @@ def _lin_riccati(th, P, phi, y, Bm, Qinv, u, m_extra, theorem7=None) -> _Lin:
     thn = th + np.einsum("knp,kp->kn", K, e)
     nB2 = np.linalg.norm(Bm, ord=2, axis=(-2, -1)) ** 2
     nQi = np.full(k, math.sqrt(p)) if Qinv is None else _fro(Qinv)
-    l_P, l_theta = _local_gain(g, u, _fro(L), _fro(phi), _fro(G), _fro(K), _fro(Sinv), nQi, e, _rho(phi, y, th), thn)
+    eta_m = m * max(n, p) * _eta(u)
+    l_P, l_theta = _local_gain(
+        g, u, _fro(L), _fro(phi), _fro(G), _fro(K), _fro(Sinv), nQi, e, _rho(phi, y, th), thn, eta_m
+    )
     l_P = l_P + g * (nB2 * _fro(P) + 2.0 * _fro(L))
     aux = {"kappa_S": _cond(S)}
+    form = m_extra.get("formulation")
+    if form:
+        d_theta, d_P, aux["loss"] = _formulation_terms(form, g, P, L, phi, G, K, F, S, Bm, Qinv, e, l_P)
+        l_theta, l_P = l_theta + d_theta, l_P + d_P
     return _Lin(J, l_theta, l_P, aux=aux)
+
+
+def _formulation_terms(form, g, P, L, phi, G, K, F, S, Bm, Qinv, e, l_P):
+    """Extra local errors ``(d_theta, d_P)`` of a weaker textbook formulation of the Riccati step
+    (:mod:`oracles.formulations`), added to those of the stable evaluation, and the predicted
+    loss ``(local tolerance with / without)`` per step.
+
+    * ``conventional`` -- ``theta' = theta + P' phi^T W e`` with the computed ``P'`` (``W = Q`` or
+      ``I``): the local error ``E_P`` of ``P'`` (bounded by ``l_P``, which holds the cancellation
+      ``gamma ||L||`` of the subtraction ``L - K G^T``) reaches theta as ``E_P phi^T W e``, plus
+      the rounding of the product: ``d_theta = l_P ||phi^T W e|| + gamma ||P'|| ||phi|| ||W e||``.
+    * ``joseph`` -- ``P' = F L F^T + K C K^T``: first order in the gain error it is insensitive
+      (the derivative in ``K`` vanishes at the optimal gain), but forming ``F = I - K phi`` rounds
+      at ``gamma (sqrt(n) + ||K|| ||phi||)`` and the products at the size of their factors:
+      ``d_P = gamma (||F||^2 ||L|| + 2 (sqrt(n) + ||K|| ||phi||) ||L F^T|| + ||K||^2 ||C||)``.
+    * ``information`` -- ``R' = B^{-T} R B^{-1} + phi^T W phi``, ``P' = R'^{-1}``: the rounding
+      ``gamma (||B^{-1}||^2 ||R|| + ||phi||^2 ||W||)`` of ``R'`` maps to ``P'`` through
+      ``dP = -P' dR P'`` (a factor ``||P'||_2^2``) and the inversion adds ``gamma kappa(P')
+      ||P'||``; theta then as in the conventional form with this ``d_P``.
+    """
+    k, n = P.shape[0], P.shape[-1]
+    p = phi.shape[1]
+    W = None if Qinv is None else np.linalg.inv(Qinv)
+    We = e if W is None else np.einsum("kpq,kq->kp", W, e)
+    phiTWe = np.einsum("kpn,kp->kn", phi, We)
+    Pn = L - K @ _T(G)
+    Pn = 0.5 * (Pn + _T(Pn))
+    nPn, nphi = _fro(Pn), _fro(phi)
+    d_theta = np.zeros(k)
+    d_P = np.zeros(k)
+    if form == "conventional":
+        d_theta = l_P * _nrm(phiTWe) + g * nPn * nphi * _nrm(We)
+    elif form == "joseph":
+        nK = _fro(K)
+        C = np.broadcast_to(np.eye(p), (k, p, p)) if Qinv is None else Qinv
+        d_P = g * (_fro(F) ** 2 * _fro(L) + 2.0 * (math.sqrt(n) + nK * nphi) * _fro(L @ _T(F)) + nK * nK * _fro(C))
+    elif form == "information":
+        Binv = np.linalg.inv(Bm)
+        R = np.linalg.inv(P)
+        nW = math.sqrt(p) if W is None else _fro(W)
+        n2 = np.linalg.norm(Pn, ord=2, axis=(-2, -1))
+        d_P = n2 * n2 * g * (np.linalg.norm(Binv, ord=2, axis=(-2, -1)) ** 2 * _fro(R) + nphi * nphi * nW)
+        d_P = d_P + g * _cond(Pn) * nPn
+        d_theta = (l_P + d_P) * _nrm(phiTWe) + g * nPn * nphi * _nrm(We)
+    else:
+        raise ValueError(f"formulation: no model for {form!r}")
+    return d_theta, d_P, (d_theta, d_P)
 
 
 def _lin_efra(th, P, phi, y, prm, u, m_extra) -> _Lin:
@@ -494,10 +556,12 @@ def _data_chunk(data: StepData, ref: ExactTrajectory, k0: int, k1: int):
     return th, P, data.phis[k0:k1], data.ys[k0:k1]
 
 
-def _lin_chunk(data: StepData, ref: ExactTrajectory, k0: int, k1: int, u: float, inp: int) -> _Lin:
+def _lin_chunk(
+    data: StepData, ref: ExactTrajectory, k0: int, k1: int, u: float, inp: int, formulation: str | None = None
+) -> _Lin:
     th, P, phi, y = _data_chunk(data, ref, k0, k1)
     alg = data.algorithm
-    m_extra = {"input": inp, "scalarB": data.scalar_B}
+    m_extra = {"input": inp, "scalarB": data.scalar_B, "formulation": formulation}
     if alg in ("rls", "crf", "vrf", "matrix"):
         assert data.B is not None and P is not None
         Qinv = None if data.Qinv is None else data.Qinv[k0:k1]
@@ -739,6 +803,7 @@ def predict(
     u: float,
     *,
     until: int | None = None,
+    formulation: str | None = None,
 ) -> Prediction:
     """Predict per-step tolerances for a candidate with unit roundoff ``u`` (see module docstring).
 
@@ -752,6 +817,9 @@ def predict(
         The candidate's unit roundoff.
     until : int, optional
         Predict only steps ``0..until`` (default: the whole trajectory).
+    formulation : str, optional
+        A weaker textbook formulation of :mod:`oracles.formulations` (Riccati family): its own
+        local errors are added to those of the stable evaluation (:func:`_formulation_terms`).
 
     Returns
     -------
@@ -775,6 +843,10 @@ def predict(
     if has_P:
         assert ref.P is not None
         Y[n:N1, n:N1] = np.eye(n * n) * (u_in * float(_fro(ref.P[0]))) ** 2
+        if formulation == "information":  # P_0 -> R_0 = P_0^{-1} -> P_0 again: two inversions
+            with np.errstate(all="ignore"):
+                r0 = 2.0 * float(_gamma(2 * n + 2 + inp, u)) * float(_cond(ref.P[0])) * float(_fro(ref.P[0]))
+            Y[n:N1, n:N1] += np.eye(n * n) * (r0 if math.isfinite(r0) else 0.0) ** 2
     if band:
         assert ref.P is not None
         A0 = np.linalg.inv(ref.P[0])
@@ -826,7 +898,7 @@ def predict(
         for k0 in range(0, K_lin, _CHUNK):
             k1 = min(K_lin, k0 + _CHUNK)
             try:
-                lin = _lin_chunk(data, ref, k0, k1, u, inp)
+                lin = _lin_chunk(data, ref, k0, k1, u, inp, formulation)
                 t7x = _theorem7_extend(lin, data, ref, k0, k1, u, inp, t7) if band else None
             except (np.linalg.LinAlgError, ValueError, FloatingPointError):
                 tol_theta[k0 + 1 :] = np.inf

@@ -23,11 +23,48 @@ from estimators import matrix as FM
 
 from . import agreement as A
 from .cases import Case, feasible, needs_replay, solve_reference
+from .formulations import formulations_for
 
-__all__ = ["Trace", "Outcome", "run_candidate", "evaluate", "decide", "STATUSES", "FAILURE_KINDS", "FAILURE_SCHEMA"]
+_TINY = float(np.finfo(float).tiny)
+
+__all__ = [
+    "Trace",
+    "Outcome",
+    "Weakness",
+    "run_candidate",
+    "evaluate",
+    "decide",
+    "verdict_of",
+    "STATUSES",
+    "VERDICTS",
+    "FAILURE_KINDS",
+    "FAILURE_SCHEMA",
+]
 
 
-STATUSES = ("pass", "fail", "beyond-precision", "out-of-range", "diverged", "ill-posed", "refused", "undecidable")
+STATUSES = (
+    "pass",
+    "fail",
+    "weakness",
+    "beyond-precision",
+    "out-of-range",
+    "diverged",
+    "ill-posed",
+    "refused",
+    "undecidable",
+    "unsupported",
+)
+#: The verdict tiers (Wycheproof's valid / acceptable / invalid, and two for cases not judged).
+VERDICTS = ("conforms", "conforms-with-weaknesses", "fails", "out-of-range", "unsupported")
+_TIER = {"fail": "fails", "weakness": "conforms-with-weaknesses", "out-of-range": "out-of-range"}
+_TIER["unsupported"] = "unsupported"
+
+
+def verdict_of(status: str) -> str:
+    """The tier of a case status: ``fail`` fails, ``weakness`` conforms with weaknesses,
+    ``out-of-range`` and ``unsupported`` are their own tiers, every other status conforms (the
+    states checked agree; later ones are beyond precision, diverged, ill-posed or undecidable)."""
+    return _TIER.get(status, "conforms")
 FAILURE_KINDS = (
     "construction",
     "refused",
@@ -69,6 +106,9 @@ class Trace:
         by the factory (step -1).
     problems : list of (int, str, str)
         ``(step, kind, message)``: shape, protocol, mutated-input and non-finite findings.
+    dtypes : list of str
+        The types of ``theta_0`` and ``P_0`` as the candidate returned them (a mixed-precision
+        candidate is held to the less precise one).
     """
 
     theta: np.ndarray
@@ -79,6 +119,12 @@ class Trace:
     error: tuple[int, str, str] | None = None
     exception: BaseException | None = None
     problems: list[tuple[int, str, str]] = field(default_factory=list)
+    dtypes: list[str] = field(default_factory=list)
+
+    @property
+    def mixed_precision(self) -> bool:
+        """Whether ``theta`` and ``P`` came in different floating-point types."""
+        return len(set(self.dtypes)) > 1
 
     def extra_array(self, name: str) -> np.ndarray | None:
         """The extra as a float array (first axis the step), or ``None`` if any step lacks it."""
@@ -123,6 +169,7 @@ def run_candidate(factory: Callable[..., Any], case: Case, *, u: float | None = 
         except Exception as exc:  # noqa: BLE001
             return Trace(empty, None, {}, u or A.U64, 0, (-1, type(exc).__name__, str(exc)[:500]), exc)
         thetas, Ps = [], []
+        dtypes: list[str] = []
         extras: dict[str, list] = {}
         problems: list[tuple[int, str, str]] = []
 
@@ -132,16 +179,20 @@ def run_candidate(factory: Callable[..., Any], case: Case, *, u: float | None = 
             if th is None:
                 problems.append((k, "shape" if "shape" in (msg or "") else "protocol", msg or ""))
                 return False
-            if u is None:
-                u = A.unit_roundoff(dt)
             thetas.append(th)
+            dts = [dt]
             if has_P:
-                P, msg, _ = _read(est, "P", (n, n))
+                P, msg, dtP = _read(est, "P", (n, n))
                 if P is None:
                     problems.append((k, "shape" if "shape" in (msg or "") else "protocol", msg or ""))
                     thetas.pop()
                     return False
                 Ps.append(P)
+                dts.append(dtP)
+            if k == 0:
+                dtypes.extend(str(d) for d in dts)
+                if u is None:  # the working precision is that of the least precise state (mixed precision)
+                    u = max(A.unit_roundoff(d) for d in dts)
             bad = not np.all(np.isfinite(thetas[-1])) or (has_P and not np.all(np.isfinite(Ps[-1])))
             if bad:
                 problems.append((k, "non-finite", f"theta_{k} or P_{k} is not finite"))
@@ -181,10 +232,42 @@ def run_candidate(factory: Callable[..., Any], case: Case, *, u: float | None = 
         m = th.shape[0]
         if P is not None and P.shape[0] != m:
             P = P[:m]
-        return Trace(th, P, extras, u or A.U64, min(done, max(m - 1, 0)), error, exc_obj, problems)
+        return Trace(th, P, extras, u or A.U64, min(done, max(m - 1, 0)), error, exc_obj, problems, dtypes)
 
 
 # -- evaluating one case -------------------------------------------------------------------------------
+@dataclass
+class Weakness:
+    """A correct formulation that is numerically weaker in a regime (tier ``conforms-with-weaknesses``).
+
+    Attributes
+    ----------
+    formulation, title : str
+        The formulation of :mod:`oracles.formulations` the trace matches and how textbooks print it.
+    regime : str
+        The step and the size of the quantity that makes it lose digits there.
+    digits_lost : float
+        Observed: ``log10`` of the largest error over the stable tolerance.
+    predicted_digits : float
+        The formulation's model: ``log10`` of the largest ratio of its tolerance to the stable one.
+    stable : str
+        The stable formulation to use instead.
+    step : int
+        The state where the loss is largest.
+    """
+
+    formulation: str
+    title: str
+    regime: str
+    digits_lost: float
+    predicted_digits: float
+    stable: str
+    step: int = 0
+
+    def to_json(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
 @dataclass
 class Outcome:
     """The result of one case.
@@ -219,10 +302,21 @@ class Outcome:
     notes: list[str] = field(default_factory=list)
     elapsed: float = 0.0
     reference: str = ""
+    weakness: Weakness | None = None
+    stable_failure: str = ""
+    cause: str = ""
+    cause_detail: str = ""
+    trace: Trace | None = field(default=None, repr=False, compare=False)
+    ref: Any = field(default=None, repr=False, compare=False)
 
     @property
     def failed(self) -> bool:
         return self.status == "fail"
+
+    @property
+    def verdict(self) -> str:
+        """The tier of :data:`VERDICTS` this outcome belongs to."""
+        return verdict_of(self.status)
 
 
 def _fail(kind: str, step: int | None, msg: str, **kw: Any) -> Outcome:
@@ -232,7 +326,7 @@ def _fail(kind: str, step: int | None, msg: str, **kw: Any) -> Outcome:
 def _in_range(x: np.ndarray, u: float) -> bool:
     """Whether a state is well inside the float range of the candidate's precision: below the
     square root of its largest number (a step forms products of two state-sized quantities)."""
-    top = {2.0**-11: 65504.0, 2.0**-24: float(np.finfo(np.float32).max)}.get(u, float(np.finfo(float).max))
+    top = _format_max(u)
     with np.errstate(all="ignore"):
         return bool(np.all(np.isfinite(x)) and np.max(np.abs(x), initial=0.0) < math.sqrt(top) * 1e-3)
 
@@ -256,17 +350,47 @@ def evaluate(
     u: float | None = None,
     tolerance_scale: float = 1.0,
     max_prec: int = 16384,
+    weaknesses: bool = True,
 ) -> Outcome:
     """Run a candidate and the reference on one case and decide it (see the module docstring)."""
     t0 = time.perf_counter()
     tr = run_candidate(factory, case, u=u)
-    out = decide(tr, case, tolerance_scale, max_prec)
+    out = decide(tr, case, tolerance_scale, max_prec, weaknesses=weaknesses)
     out.elapsed = time.perf_counter() - t0
     out.u = tr.u
     return out
 
 
-def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
+def decide(tr: Trace, case: Case, scale: float = 1.0, max_prec: int = 16384, *, weaknesses: bool = True) -> Outcome:
+    """Decide a candidate's trace against the certified reference (see :mod:`oracles.campaign`).
+
+    The states are first held to the tolerance of the stable evaluation; a trace that fails there
+    is held to the tolerance of each weaker textbook formulation of :mod:`oracles.formulations`
+    (with ``weaknesses``), and one within such a tolerance is ``weakness`` (tier
+    ``conforms-with-weaknesses``) with the formulation, its regime and the digits it lost.
+    """
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        return _decide(tr, case, scale, max_prec, weaknesses)
+
+
+def _scaled(pred: A.Prediction, scale: float) -> A.Prediction:
+    if scale == 1.0:
+        return pred
+    return A.Prediction(
+        pred.u,
+        pred.tol_theta * scale,
+        None if pred.tol_P is None else pred.tol_P * scale,
+        pred.valid,
+        pred.loewner,
+        pred.kappa_P,
+        pred.band_R,
+        pred.kappa_S,
+        pred.reason,
+    )
+
+
+def _decide(tr: Trace, case: Case, scale: float, max_prec: int, weaknesses: bool) -> Outcome:
     alg = case.algorithm
     n = case.n
     if tr.error is not None and tr.error[0] == -1:
@@ -292,7 +416,7 @@ def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
             return _fail("protocol", 0, f"the candidate did not report the extra {rep!r} at every step (shape {want})")
         arr = arr.reshape(want)
         K_ref = K_c
-        if stopped and K_c < case.steps and tr.theta.shape[0] == K_c + 1:
+        if stopped and K_c < case.steps and tr.theta.shape[0] >= K_c + 1:
             # the step the candidate could not complete: its rate / matrix from the law / rule on the
             # candidate's own trajectory, to decide whether stopping there was legitimate
             extra = _law_or_rule_value(case, tr, K_c)
@@ -309,19 +433,97 @@ def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
             return Outcome("undecidable", message=rr.note[:300])
         return Outcome("fail", "reference", None, f"the reference failed: {rr.note[:300]}")
     assert rr.prediction is not None and rr.exact is not None and rr.data is not None
-    pred = rr.prediction
-    if scale != 1.0:
-        pred = A.Prediction(
-            pred.u,
-            pred.tol_theta * scale,
-            None if pred.tol_P is None else pred.tol_P * scale,
-            pred.valid,
-            pred.loewner,
-            pred.kappa_P,
-            pred.band_R,
-            pred.kappa_S,
-            pred.reason,
-        )
+    out = _judge(tr, case, rr, _scaled(rr.prediction, scale), scale)
+    if out.failed and weaknesses and out.kind in WEAK_KINDS:
+        weak = _weakest_explanation(tr, case, rr, out, scale)
+        if weak is not None:
+            out = weak
+    out.trace, out.ref = tr, rr
+    return out
+
+
+#: Failure kinds a weaker formulation can explain (beyond the stable tolerance, or stopping early).
+WEAK_KINDS = ("theta", "P", "non-finite", "exception")
+
+
+def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: float) -> Outcome | None:
+    """The outcome under the weakest-losing formulation of :mod:`oracles.formulations` whose
+    tolerance the trace meets (``None`` if none does)."""
+    best: tuple[float, Any, Outcome, A.Prediction] | None = None
+    for form in formulations_for(case.algorithm):
+        try:
+            pf = A.predict(rr.data, rr.exact, tr.u, formulation=form.name).certified(rr.exact)
+        except (np.linalg.LinAlgError, ValueError, FloatingPointError):
+            continue
+        pf = _scaled(pf, scale)
+        o = _judge(tr, case, rr, pf, scale)
+        if o.failed:
+            continue
+        k = max(1, min(o.checked, pf.tol_theta.shape[0]))
+        with np.errstate(all="ignore"):
+            rt = pf.tol_theta[:k] / np.maximum(rr.prediction.tol_theta[:k] * scale, _TINY)
+            loss = float(np.nanmax(np.where(np.isfinite(rt), rt, 1.0)))
+        if best is None or loss < best[0]:
+            best = (loss, form, o, pf)
+    if best is None:
+        return None
+    loss, form, o, pf = best
+    ag = out.agreement
+    k_bad = out.step if out.step is not None else 0
+    observed = math.log10(out.max_ratio) if out.max_ratio > 1 and math.isfinite(out.max_ratio) else 0.0
+    if ag is not None and ag.checked:
+        r = ag.ratio[: max(o.checked, 1)]
+        r = r[np.isfinite(r)]
+        if r.size and float(r.max()) > 1:
+            observed = math.log10(float(r.max()))
+            k_bad = int(np.flatnonzero(ag.ratio == r.max())[0])
+    w = Weakness(
+        form.name,
+        form.title,
+        _regime_text(form.name, rr, k_bad),
+        round(observed, 2),
+        round(math.log10(max(loss, 1.0)), 2),
+        form.stable,
+        k_bad,
+    )
+    o.status = "weakness"
+    o.weakness = w
+    o.message = (
+        f"{form.name} formulation: {observed:.1f} digits beyond the stable tolerance at state {k_bad} "
+        f"(the formulation's model allows {w.predicted_digits:.1f}); {w.regime}; stable: {form.stable}"
+    )
+    o.stable_failure = out.message
+    return o
+
+
+def _regime_text(name: str, rr: Any, k: int) -> str:
+    """The size of the quantity that makes formulation ``name`` lose digits at state ``k``."""
+    ex, data = rr.exact, rr.data
+    j = max(0, min(k - 1, data.steps - 1, ex.steps - 1))
+    if data.steps == 0 or ex.P is None or data.B is None:
+        return "at the initial state"
+    P, B, phi = ex.P[j], data.B[j], data.phis[j]
+    L = B @ P @ B.T
+    with np.errstate(all="ignore"):
+        G = L @ phi.T
+        C = np.eye(phi.shape[0]) if data.Qinv is None else data.Qinv[j]
+        S = C + phi @ G
+        K = G @ np.linalg.pinv(S)
+        Pn = ex.P[j + 1] if j + 1 <= ex.steps else L - K @ G.T
+        if name == "conventional":
+            r = np.linalg.norm(L) / max(np.linalg.norm(Pn), _TINY)
+            return f"step {j}: the covariance contracts by ||L_k|| / ||P_(k+1)|| = {r:.3g}"
+        if name == "joseph":
+            F = np.eye(P.shape[0]) - K @ phi
+            return f"step {j}: ||I - K_k phi_k|| = {np.linalg.norm(F, 2):.3g}"
+        return f"step {j}: kappa(P_(k+1)) = {np.linalg.cond(Pn):.3g}"
+
+
+def _judge(tr: Trace, case: Case, rr: Any, pred: A.Prediction, scale: float) -> Outcome:
+    """Decide a trace against a reference run under one prediction (stable or a formulation's)."""
+    alg = case.algorithm
+    n = case.n
+    K_c = tr.updates
     ex = rr.exact
     notes: list[str] = []
     until = rr.stopped_at
@@ -347,9 +549,25 @@ def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
                 break
             if mine is None:
                 ill_steps.append(k)
-    ag = A.compare(tr.theta, tr.P, ex, pred, until=until)
-    # problems reported during the run
     probs = sorted(tr.problems, key=lambda t: t[0])
+    # the candidate stopped: an exception or non-finite numbers (states from there on are not compared)
+    stop_state = None
+    stop_msg = ""
+    if tr.error is not None:
+        stop_state, stop_msg = tr.error[0] + 1, f"update at step {tr.error[0]} raised {tr.error[1]}: {tr.error[2]}"
+    for k, kind, msg in probs:
+        if kind == "non-finite" and (stop_state is None or k < stop_state):
+            stop_state, stop_msg = k, msg
+    cmp_until = until
+    if stop_state is not None and stop_state >= 1:
+        cmp_until = stop_state - 1 if cmp_until is None else min(cmp_until, stop_state - 1)
+    # states the candidate's format cannot represent: out of range, not compared
+    range_state = _first_unrepresentable(ex, tr.u, min(tr.theta.shape[0], ex.steps + 1))
+    if range_state is not None:
+        cmp_until = range_state - 1 if cmp_until is None else min(cmp_until, range_state - 1)
+    if stop_state == 0:
+        cmp_until = -1  # nothing to compare: the initial state is not finite
+    ag = A.compare(tr.theta, tr.P, ex, pred, until=cmp_until)
     structural = [pb for pb in probs if pb[1] in ("shape", "protocol", "mutated-input")]
     findings: list[tuple[int, int, Outcome]] = []  # (state index, priority, outcome)
     if ag.verdict == "fail":
@@ -391,20 +609,14 @@ def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
         findings.append((k, 1, _fail(kind, k, msg + "; " + ctx, error=err, tolerance=tol)))
     for k, kind, msg in structural:
         findings.append((k + 1 if kind == "mutated-input" else k, 0, _fail(kind, k, msg)))
-    # the candidate stopped: an exception or non-finite numbers
-    stop_state = None
-    stop_msg = ""
-    if tr.error is not None:
-        stop_state, stop_msg = tr.error[0] + 1, f"update at step {tr.error[0]} raised {tr.error[1]}: {tr.error[2]}"
-    for k, kind, msg in probs:
-        if kind == "non-finite" and (stop_state is None or k < stop_state):
-            stop_state, stop_msg = k, msg
     legit_stop = ""
     if stop_state is not None:
         ks = min(stop_state, ex.steps)
         if ks >= pred.verifiable_steps:
             legit_stop = "beyond-precision"
-        elif not _in_range(ex.theta[ks], tr.u) or (ex.P is not None and not _in_range(ex.P[ks], tr.u)):
+        elif (range_state is not None and ks >= range_state) or not _in_range(ex.theta[ks], tr.u):
+            legit_stop = "out-of-range"
+        elif ex.P is not None and not _in_range(ex.P[ks], tr.u):
             legit_stop = "out-of-range"
         elif ex.P is not None:
             with np.errstate(all="ignore"):
@@ -445,6 +657,12 @@ def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
         status, message = "ill-posed", notes[-1]
     elif legit_stop:
         status, message = legit_stop, stop_msg + f" ({legit_stop} at state {stop_state})"
+    elif range_state is not None:
+        status = "out-of-range"
+        message = (
+            f"the exact state {range_state} is outside the range of {A.precision_name(tr.u)}; "
+            f"states 0..{range_state - 1} agree"
+        )
     elif ag.verdict == "beyond-precision":
         status, message = "beyond-precision", ag.reason
     return Outcome(
@@ -456,6 +674,22 @@ def decide(tr: Trace, case: Case, scale: float, max_prec: int) -> Outcome:
         notes=notes,
         reference=f"{rr.backend}" + (f" {rr.prec} bits" if rr.prec else ""),
     )
+
+
+def _format_max(u: float) -> float:
+    return {2.0**-11: 65504.0, 2.0**-24: float(np.finfo(np.float32).max)}.get(u, float(np.finfo(float).max))
+
+
+def _first_unrepresentable(ex: A.ExactTrajectory, u: float, upto: int) -> int | None:
+    """First state ``k < upto`` of the reference with an entry beyond the largest number of the
+    candidate's format (a correct candidate cannot hold it), or ``None``."""
+    top = _format_max(u)
+    with np.errstate(all="ignore"):
+        big = ~np.all(np.abs(ex.theta[:upto]) <= top, axis=-1)
+        if ex.P is not None:
+            big |= ~np.all(np.abs(ex.P[:upto]) <= top, axis=(-2, -1))
+    bad = np.flatnonzero(big)
+    return int(bad[0]) if bad.size else None
 
 
 def _law_or_rule_value(case: Case, tr: Trace, k: int) -> np.ndarray | None:
@@ -506,7 +740,8 @@ def _check_extras(tr: Trace, case: Case, rr: Any, upto: int, scale: float = 1.0)
 
         e = _residuals_exact(th, phis, ys)
         rho = np.abs(ys) + np.einsum("kpn,kn->kp", np.abs(phis), np.abs(th))
-        tol = (float(_gamma(case.n + 2, u)) * rho + 2 * u * np.abs(e)) * scale
+        eta = (case.n + 2) * A._eta(u)  # underflow: a tiny residual may round to zero in a short format
+        tol = (float(_gamma(case.n + 2, u)) * rho + 2 * u * np.abs(e) + eta) * scale
         bad = np.flatnonzero(np.any(np.abs(res.reshape(K, -1) - e) > tol, axis=-1))
         if bad.size:
             k = int(bad[0])
