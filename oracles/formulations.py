@@ -14,14 +14,16 @@ Notation of the Riccati family (RLS, CRF, VRF, matrix forgetting): ``L_k = B_k P
 (CRF: ``P_k / lam``), ``C_k = Q_k^{-1}`` (``I_p`` unless weighted), ``S_k = C_k + phi_k L_k
 phi_k^T``, ``K_k = L_k phi_k^T S_k^{-1}``, ``F_k = I - K_k phi_k``.
 
-A leaf module (numbers only): :mod:`oracles.agreement` imports it.
+A leaf module (numpy only): :mod:`oracles.agreement` imports it; :func:`run` re-runs a formulation in
+binary64 so a diagnosis can tell which one a trace follows.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
-__all__ = ["Formulation", "FORMULATIONS", "STABLE", "formulations_for", "formulation"]
+__all__ = ["Formulation", "FORMULATIONS", "STABLE", "formulations_for", "formulation", "run"]
 
 
 @dataclass(frozen=True)
@@ -81,8 +83,7 @@ FORMULATIONS: tuple[Formulation, ...] = (
         "large and small eigenvalues of P_k); the products F_k L_k F_k^T round at the size ||F_k||^2 ||L_k|| "
         "of their terms, not of the result",
         "log10(||F_k||_F^2 ||L_k||_F / ||P_{k+1}||_F)",
-        "P_{k+1} = L_k - K_k (phi_k L_k) symmetrised (its rounding is at the size of L_k), or a "
-        "square-root update",
+        "P_{k+1} = L_k - K_k (phi_k L_k) symmetrised (its rounding is at the size of L_k), or a square-root update",
     ),
     Formulation(
         "information",
@@ -108,3 +109,63 @@ def formulation(name: str) -> Formulation:
         if f.name == name:
             return f
     raise KeyError(f"formulation: expected one of {[f.name for f in FORMULATIONS]}, found {name!r}")
+
+
+def run(
+    name: str,
+    theta0: Any,
+    P0: Any,
+    phis: Any,
+    ys: Any,
+    B: Any,
+    Qinv: Any = None,
+    *,
+    steps: int | None = None,
+) -> tuple[Any, Any]:
+    """``(theta, P)`` of formulation ``name`` run in binary64 (states ``0..steps``), to tell which
+    formulation a trace follows; ``"stable"`` is the a-priori gain form the base model assumes.
+
+    ``B`` holds the forgetting matrices ``B_k`` (CRF: ``lam^{-1/2} I``), ``Qinv`` the inverse
+    weights (``None``: ``I``).
+    """
+    import numpy as np
+
+    phis, ys, B = np.asarray(phis, float), np.asarray(ys, float), np.asarray(B, float)
+    K = phis.shape[0] if steps is None else min(int(steps), phis.shape[0], B.shape[0])
+    theta = np.array(theta0, dtype=float)
+    P = np.array(P0, dtype=float)
+    n = theta.shape[0]
+    R = np.linalg.inv(P) if name == "information" else None
+    ths, Ps = [theta.copy()], [P.copy() if R is None else np.linalg.inv(R)]
+    with np.errstate(all="ignore"):
+        for k in range(K):
+            phi, y = phis[k], ys[k]
+            p = phi.shape[0]
+            C = np.eye(p) if Qinv is None else np.asarray(Qinv[k], float)
+            W = np.eye(p) if Qinv is None else np.linalg.inv(C)
+            Bk = B[k]
+            e = y - phi @ theta
+            if name == "information":
+                Bi = np.linalg.inv(Bk)
+                R = Bi.T @ R @ Bi + phi.T @ W @ phi
+                P = np.linalg.inv(R)
+                theta = theta + P @ (phi.T @ (W @ e))
+            else:
+                L = Bk @ P @ Bk.T
+                G = L @ phi.T
+                S = C + phi @ G
+                if name == "conventional":
+                    P = L - G @ np.linalg.solve(S, phi @ L)
+                    theta = theta + P @ (phi.T @ (W @ e))
+                else:
+                    Kg = np.linalg.solve(S, G.T).T
+                    theta = theta + Kg @ e
+                    if name == "joseph":
+                        F = np.eye(n) - Kg @ phi
+                        P = F @ L @ F.T + Kg @ C @ Kg.T
+                    else:
+                        P = L - Kg @ G.T
+                        P = 0.5 * (P + P.T)
+            ths.append(theta.copy())
+            Ps.append(P.copy())
+    return np.array(ths), np.array(Ps)

@@ -58,6 +58,7 @@ spectrum.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -69,6 +70,7 @@ from . import exact_strategies as exact
 __all__ = [
     "exact",
     "pd_matrices",
+    "initial_covariances",
     "condition_numbers",
     "orthogonal_matrices",
     "regressors",
@@ -428,8 +430,36 @@ def efra_parameters(draw: st.DrawFn, region: str | None = None) -> ParameterSet:
     return ParameterSet(vals, region, bad, aim)
 
 
+def _power_of_two_in(lo: float, hi: float) -> float:
+    """A power of two in ``[lo, hi]`` (the one nearest the geometric mean), or the one nearest ``lo``."""
+    mid = math.sqrt(lo * hi)
+    j = math.floor(math.log2(mid))
+    for c in (2.0**j, 2.0 ** (j + 1), 2.0 ** (j - 1)):
+        if lo <= c <= hi:
+            return c
+    return 2.0 ** math.ceil(math.log2(lo))
+
+
 @st.composite
-def _spd_in(draw: st.DrawFn, n: int, lo: float, hi: float, region: str) -> np.ndarray:
+def initial_covariances(draw: st.DrawFn, n: int, kind: str = "any", *, max_cond: float = 1e12) -> np.ndarray:
+    """``P_0`` of a profile (:mod:`oracles.profiles`): ``"any"`` (:func:`pd_matrices`),
+    ``"scaled-identity"`` (``2^j I``, ``j`` in ``[-20, 20]``: ``c`` and ``1/c`` exact) or
+    ``"diagonal"`` (positive entries spread over up to ``max_cond``, off-diagonal exactly 0)."""
+    if kind == "scaled-identity":
+        return 2.0 ** draw(st.integers(-20, 20)) * np.eye(n)
+    if kind == "diagonal":
+        lo = draw(st.floats(-6.0, 6.0).map(lambda u: float(10.0**u)))
+        cond = draw(condition_numbers(max_cond))
+        t = draw(st.lists(st.floats(0.0, 1.0), min_size=n, max_size=n))
+        d = np.array([lo * cond**x for x in t])
+        if n > 1:
+            d[0], d[-1] = lo, lo * cond
+        return np.diag(d)
+    return draw(pd_matrices(n, max_cond=max_cond))
+
+
+@st.composite
+def _spd_in(draw: st.DrawFn, n: int, lo: float, hi: float, region: str, rotate: bool = True) -> np.ndarray:
     """SPD with eigenvalues in ``[lo, hi]`` (often exactly at the ends), or one just outside."""
     eig = []
     for _ in range(n):
@@ -439,6 +469,8 @@ def _spd_in(draw: st.DrawFn, n: int, lo: float, hi: float, region: str) -> np.nd
         s = 10.0 ** -draw(st.floats(1.0, 9.0))
         i = draw(st.integers(0, n - 1))
         eig[i] = lo * (1.0 - s) if draw(st.booleans()) else hi * (1.0 + s)
+    if not rotate:
+        return np.diag(np.array(eig, dtype=float))
     Q = draw(orthogonal_matrices(n))
     P = (Q * np.array(eig)) @ Q.T
     return 0.5 * (P + P.T)
@@ -743,6 +775,7 @@ def cases(
     rules: bool = True,
     scenarios: bool = True,
     mode: str | None = None,
+    profile: Any = None,
 ) -> Any:
     """A :class:`oracles.cases.Case` for ``algorithm`` reaching where implementations break.
 
@@ -760,27 +793,45 @@ def cases(
     short horizon and the first kind of each choice.
 
     ``mode`` fixes the kind of case (one of :func:`case_modes`); by default it is drawn first.
+    A ``profile`` (:class:`oracles.profiles.Profile`) restricts ``n``, ``p``, ``P_0`` and
+    ``theta_0`` (``"scaled-identity"``: ``2^j I``; ``"diagonal"``; ``"zero"``); a scenario or an
+    exactly singular problem outside it is replaced by a generic case.
     """
     from .cases import Case
 
     alg = algorithm
     labels: list[str] = []
+    P0_kind = getattr(profile, "P0", "any")
+    theta0_kind = getattr(profile, "theta0", "any")
+    if profile is not None:
+        n = (max(n[0], profile.n[0]), min(n[1], profile.n[1]))
+        p = (max(p[0], profile.p[0]), min(p[1], profile.p[1]))
+        if n[0] > n[1] or p[0] > p[1]:
+            n, p = profile.n, profile.p
     if mode is None:
         mode = draw(st.sampled_from(_modes(alg, laws, rules, scenarios)))
+    base = {"vrf": "schedule", "matrix": "sequence"}.get(alg, "generic")
     if mode == "scenario":
-        return draw(scenario_problems(alg, horizon=(max(1, length[0]), max(2, length[1])), laws=laws))
+        c = draw(scenario_problems(alg, horizon=(max(1, length[0]), max(2, length[1])), laws=laws))
+        if profile is None or not profile.contains(c):
+            return c
+        mode = base
     if mode == "singular-R":
         sp = draw(singular_R_problems())
         lab = ["singular-R" if min(sp["ranks"]) < sp["theta0"].shape[0] else "dyadic-R"]
-        return Case(alg, sp["theta0"], sp["P0"], sp["phis"], sp["ys"], {"B": sp["B"], "Q": None}, tuple(lab))
+        c = Case(alg, sp["theta0"], sp["P0"], sp["phis"], sp["ys"], {"B": sp["B"], "Q": None}, tuple(lab))
+        if profile is None or not profile.contains(c):
+            return c
+        mode = base
     long = (
         bool(long_horizon)
         and alg in LONG_ALGORITHMS
         and mode in ("generic", "schedule")
         and draw(st.integers(0, long_every - 1)) == long_every - 1
     )
-    nn = draw(st.integers(*n)) if not long else draw(st.integers(n[0], min(3, n[1])))
-    pp = 1 if alg == "efra" else (draw(st.integers(*p)) if not long else draw(st.integers(p[0], min(2, p[1]))))
+    nn = draw(st.integers(*n)) if not long else draw(st.integers(n[0], max(n[0], min(3, n[1]))))
+    p_long = (p[0], max(p[0], min(2, p[1])))
+    pp = 1 if alg == "efra" else (draw(st.integers(*p)) if not long else draw(st.integers(*p_long)))
     if long:
         K = draw(st.integers(min(long_horizon, 1000), long_horizon))
     else:  # half of the horizons in the upper half of the range, where errors have accumulated
@@ -800,11 +851,14 @@ def cases(
         labels.append("switch")
     sigma = draw(st.one_of(st.just(0.0), _log_uniform(1e-6, 1.0)))
     ys = np.einsum("kpn,kn->kp", phis, thetas) + sigma * th_scale * rng.standard_normal((K, pp))
-    theta0 = draw(st.one_of(st.just(np.zeros(nn)), st.just(rng.standard_normal(nn) * th_scale)))
+    if theta0_kind == "zero":
+        theta0 = np.zeros(nn)
+    else:
+        theta0 = draw(st.one_of(st.just(np.zeros(nn)), st.just(rng.standard_normal(nn) * th_scale)))
     params: dict[str, Any] = {}
     P0: np.ndarray | None
     if alg in ("rls", "crf", "vrf", "matrix"):
-        P0 = draw(pd_matrices(nn, max_cond=max_cond if not long else 1e6))
+        P0 = draw(initial_covariances(nn, P0_kind, max_cond=max_cond if not long else 1e6))
         cond = float(np.linalg.cond(P0))
         labels.append(f"kappa~1e{int(np.log10(max(cond, 1.0)))}")
     if alg == "crf":
@@ -841,13 +895,18 @@ def cases(
                 _sigma(0.0, v["gamma"], v["beta"], v["delta"]),
             )
         ok_bounds = bool(np.isfinite(lo_b) and np.isfinite(hi_b) and 0 < lo_b <= hi_b < 1e150)
-        if ok_bounds and draw(st.integers(0, 3)) > 0:
+        if ok_bounds and draw(st.integers(0, 3)) > 0 and P0_kind == "scaled-identity":
+            c = _power_of_two_in(float(lo_b), float(hi_b))
+            P0 = c * np.eye(nn)
+            if not lo_b <= c <= hi_b:
+                labels.append("P0-outside")
+        elif ok_bounds and draw(st.integers(0, 3)) > 0:
             reg_p0 = "outside" if draw(st.integers(0, 4)) == 0 else "inside"
-            P0 = draw(_spd_in(nn, float(lo_b), float(hi_b), reg_p0))
+            P0 = draw(_spd_in(nn, float(lo_b), float(hi_b), reg_p0, rotate=P0_kind == "any"))
             if reg_p0 == "outside":
                 labels.append("P0-outside")
         else:
-            P0 = draw(pd_matrices(nn, max_cond=1e6))
+            P0 = draw(initial_covariances(nn, P0_kind, max_cond=1e6))
             labels.append("P0-free")
         if alg == "mrls":
             if draw(st.booleans()):

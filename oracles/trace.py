@@ -65,6 +65,8 @@ def verdict_of(status: str) -> str:
     ``out-of-range`` and ``unsupported`` are their own tiers, every other status conforms (the
     states checked agree; later ones are beyond precision, diverged, ill-posed or undecidable)."""
     return _TIER.get(status, "conforms")
+
+
 FAILURE_KINDS = (
     "construction",
     "refused",
@@ -447,9 +449,16 @@ WEAK_KINDS = ("theta", "P", "non-finite", "exception")
 
 
 def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: float) -> Outcome | None:
-    """The outcome under the weakest-losing formulation of :mod:`oracles.formulations` whose
-    tolerance the trace meets (``None`` if none does)."""
-    best: tuple[float, Any, Outcome, A.Prediction] | None = None
+    """The outcome under the formulation of :mod:`oracles.formulations` that explains the trace
+    (``None`` if none does).
+
+    A formulation qualifies when the trace meets its tolerance.  Among those, the one whose own
+    binary64 run (:func:`oracles.formulations.run`) is closest to the trace is the one the
+    implementation follows (a tie, e.g. for a binary32 trace that every binary64 run is close to,
+    goes to a formulation that checks the failing state, then to the tightest tolerance there).
+    """
+    k_fail = out.step if out.step is not None else 0
+    cands: list[tuple[float, bool, float, Any, Outcome]] = []
     for form in formulations_for(case.algorithm):
         try:
             pf = A.predict(rr.data, rr.exact, tr.u, formulation=form.name).certified(rr.exact)
@@ -459,20 +468,20 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
         o = _judge(tr, case, rr, pf, scale)
         if o.failed:
             continue
-        k = max(1, min(o.checked, pf.tol_theta.shape[0]))
-        with np.errstate(all="ignore"):
-            rt = pf.tol_theta[:k] / np.maximum(rr.prediction.tol_theta[:k] * scale, _TINY)
-            loss = float(np.nanmax(np.where(np.isfinite(rt), rt, 1.0)))
-        if best is None or loss < best[0]:
-            best = (loss, form, o, pf)
-    if best is None:
+        k = min(k_fail, pf.tol_theta.shape[0] - 1)
+        tight = float(pf.tol_theta[k]) / max(float(rr.prediction.tol_theta[k]) * scale, _TINY)
+        cands.append((_distance_to_run(tr, case, rr, form.name, k_fail), o.checked > k_fail, tight, form, o))
+    if not cands:
         return None
-    loss, form, o, pf = best
+    best_d = min(c[0] for c in cands)
+    near = [c for c in cands if c[0] <= 2.0 * best_d + 1.0]
+    near.sort(key=lambda c: (not c[1], c[2], c[0]))
+    _, _, tight, form, o = near[0]
     ag = out.agreement
-    k_bad = out.step if out.step is not None else 0
+    k_bad = k_fail
     observed = math.log10(out.max_ratio) if out.max_ratio > 1 and math.isfinite(out.max_ratio) else 0.0
     if ag is not None and ag.checked:
-        r = ag.ratio[: max(o.checked, 1)]
+        r = ag.ratio[: max(o.checked, k_fail + 1)]
         r = r[np.isfinite(r)]
         if r.size and float(r.max()) > 1:
             observed = math.log10(float(r.max()))
@@ -482,7 +491,7 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
         form.title,
         _regime_text(form.name, rr, k_bad),
         round(observed, 2),
-        round(math.log10(max(loss, 1.0)), 2),
+        round(math.log10(max(tight, 1.0)), 2),
         form.stable,
         k_bad,
     )
@@ -490,10 +499,35 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
     o.weakness = w
     o.message = (
         f"{form.name} formulation: {observed:.1f} digits beyond the stable tolerance at state {k_bad} "
-        f"(the formulation's model allows {w.predicted_digits:.1f}); {w.regime}; stable: {form.stable}"
+        f"(its model allows {w.predicted_digits:.1f} there); {w.regime}; stable: {form.stable}"
     )
     o.stable_failure = out.message
     return o
+
+
+def _distance_to_run(tr: Trace, case: Case, rr: Any, name: str, k_fail: int) -> float:
+    """Largest distance of the trace to formulation ``name``'s binary64 run, in stable tolerances,
+    over states ``1..k_fail+8``."""
+    from .formulations import run
+
+    data, pred = rr.data, rr.prediction
+    if data.B is None or case.P0 is None or tr.P is None:
+        return math.inf
+    m = min(tr.theta.shape[0], tr.P.shape[0], data.steps + 1, k_fail + 9)
+    if m < 2:
+        return math.inf
+    try:
+        th, P = run(name, case.theta0, case.P0, data.phis, data.ys, data.B, data.Qinv, steps=m - 1)
+    except (np.linalg.LinAlgError, ValueError):
+        return math.inf
+    m = min(m, th.shape[0])
+    with np.errstate(all="ignore"):
+        d = np.linalg.norm(tr.theta[1:m] - th[1:m], axis=-1) / np.maximum(pred.tol_theta[1:m], _TINY)
+        if pred.tol_P is not None:
+            dp = np.linalg.norm((tr.P[1:m] - P[1:m]).reshape(m - 1, -1), axis=-1)
+            d = np.maximum(d, dp / np.maximum(pred.tol_P[1:m], _TINY))
+    d = d[np.isfinite(d)]
+    return float(d.max()) if d.size else math.inf
 
 
 def _regime_text(name: str, rr: Any, k: int) -> str:
