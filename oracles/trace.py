@@ -458,7 +458,7 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
     goes to a formulation that checks the failing state, then to the tightest tolerance there).
     """
     k_fail = out.step if out.step is not None else 0
-    cands: list[tuple[float, bool, float, Any, Outcome]] = []
+    cands: list[tuple[float, bool, float, Any, Outcome, A.Prediction]] = []
     for form in formulations_for(case.algorithm):
         try:
             pf = A.predict(rr.data, rr.exact, tr.u, formulation=form.name).certified(rr.exact)
@@ -470,13 +470,13 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
             continue
         k = min(k_fail, pf.tol_theta.shape[0] - 1)
         tight = float(pf.tol_theta[k]) / max(float(rr.prediction.tol_theta[k]) * scale, _TINY)
-        cands.append((_distance_to_run(tr, case, rr, form.name, k_fail), o.checked > k_fail, tight, form, o))
+        cands.append((_distance_to_run(tr, case, rr, form.name, k_fail), o.checked > k_fail, tight, form, o, pf))
     if not cands:
         return None
     best_d = min(c[0] for c in cands)
     near = [c for c in cands if c[0] <= 2.0 * best_d + 1.0]
     near.sort(key=lambda c: (not c[1], c[2], c[0]))
-    _, _, tight, form, o = near[0]
+    _, _, tight, form, o, pf = near[0]
     ag = out.agreement
     k_bad = k_fail
     observed = math.log10(out.max_ratio) if out.max_ratio > 1 and math.isfinite(out.max_ratio) else 0.0
@@ -486,6 +486,10 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
         if r.size and float(r.max()) > 1:
             observed = math.log10(float(r.max()))
             k_bad = int(np.flatnonzero(ag.ratio == r.max())[0])
+    kb = min(k_bad, pf.tol_theta.shape[0] - 1)
+    tight = float(pf.tol_theta[kb]) / max(float(rr.prediction.tol_theta[kb]) * scale, _TINY)
+    if pf.tol_P is not None and rr.prediction.tol_P is not None:
+        tight = max(tight, float(pf.tol_P[kb]) / max(float(rr.prediction.tol_P[kb]) * scale, _TINY))
     w = Weakness(
         form.name,
         form.title,
