@@ -381,7 +381,9 @@ class _Bucket:
 
     def add(self, case: Case, out: Outcome, detail: str) -> None:
         self.count += 1
-        r = out.max_ratio if out.failed or out.weakness is not None else 0.0
+        r = out.max_ratio if out.failed else 0.0
+        if out.weakness is not None:
+            r = 10.0**out.weakness.digits_lost
         if out.failed and out.error is not None and out.tolerance:
             r = max(r, out.error / out.tolerance if out.tolerance > 0 else math.inf)
         if out.kind in ("non-finite", "exception") and not r:

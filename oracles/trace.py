@@ -474,7 +474,7 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
     if not cands:
         return None
     best_d = min(c[0] for c in cands)
-    near = [c for c in cands if c[0] <= 2.0 * best_d + 1.0]
+    near = [c for c in cands if c[0] <= 2.0 * best_d + 1e-3]
     near.sort(key=lambda c: (not c[1], c[2], c[0]))
     _, _, tight, form, o, pf = near[0]
     ag = out.agreement
