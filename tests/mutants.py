@@ -254,9 +254,10 @@ class Mutant:
     algorithm: str
     factory: Callable[..., Any]
     bug: str
+    cause: str = ""  # the cause oracles.causes names for it (most severe group)
 
 
-MUTANTS: list[Mutant] = [
+_MUTANTS: list[Mutant] = [
     Mutant("gain-sign", "crf", lambda th, P, lam: GainSign(th, P, lam), "wrong sign in the gain"),
     Mutant("lam-twice", "crf", lambda th, P, lam: LamTwice(th, P, lam), "lam applied twice"),
     Mutant("lam-missing", "crf", lambda th, P, lam: LamMissing(th, P, lam), "lam not applied"),
@@ -302,6 +303,31 @@ MUTANTS: list[Mutant] = [
         "SGD gradient missing a window term",
     ),
 ]
+
+#: The cause of oracles.causes each mutant is diagnosed as.
+CAUSES = {
+    "gain-sign": "gain-sign",
+    "lam-twice": "lambda-twice",
+    "lam-missing": "missing-lambda",
+    "no-symmetrisation": "asymmetric-P",
+    "first-row-only": "skipped-rows",
+    "a-posteriori-residual": "a-posteriori-residual",
+    "float32-residual": "precision-lower-than-declared",
+    "lam-float32": "parameter-rounded",
+    "beta-after": "forgetting-after-update",
+    "beta-index": "rate-index-shifted",
+    "gain-with-Pk": "old-P-in-gain",
+    "law-divisor": "window-divisor",
+    "efra-no-beta-I": "missing-term",
+    "efra-no-delta-P2": "missing-term",
+    "mrls-no-delta-P2": "missing-term",
+    "mrls-eps-eta": "swapped-parameters",
+    "no-Pi-term": "missing-term",
+    "vdf-not-inverted": "inverted-lambda",
+    "sgd-window-term": "missing-term",
+}
+
+MUTANTS: list[Mutant] = [Mutant(m.name, m.algorithm, m.factory, m.bug, CAUSES[m.name]) for m in _MUTANTS]
 
 CORRECT: dict[str, Callable[..., Any]] = {
     "rls": lambda th, P: E.RLS(th, P),

@@ -25,8 +25,8 @@ ESCAPE: dict[str, float] = {}
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_the_projects_estimators_pass(algorithm):
     report = oracles.check(CORRECT[algorithm], algorithm, cases=40, seed=11, long_horizon=1000)
-    assert report.passed, report.summary()
-    assert report.cases == 40 and sum(report.statuses.values()) == 40
+    assert report.passed and report.verdict == "conforms", report.summary()
+    assert 25 <= report.cases <= 40 and sum(report.statuses.values()) == report.cases  # distinct cases
     assert report.statuses["pass"] >= 10
     assert report.ratios.size and float(report.ratios.max()) < 1.0
     json.dumps(report.to_json())  # the report serialises
@@ -35,8 +35,12 @@ def test_the_projects_estimators_pass(algorithm):
 @pytest.mark.parametrize("mutant", MUTANTS, ids=[m.name for m in MUTANTS])
 def test_every_mutant_is_found_at_the_default_budget(mutant):
     report = oracles.check(mutant.factory, mutant.algorithm)  # default cases, seed, reach
-    assert not report.passed, f"{mutant.name} ({mutant.bug}) survived: {report.summary()}"
-    f = report.failures[0]
+    assert not report.passed and report.verdict == "fails", f"{mutant.name} ({mutant.bug}) survived: {report.summary()}"
+    # the most severe group names the defect (a catalogued cause, never 'unknown')
+    g = report.groups[0]
+    assert g.verdict == "fails" and g.cause == mutant.cause, report.summary()
+    assert all(x.cause != "unknown" for x in report.groups if x.cases > 1), report.summary()
+    f = g.failure
     assert f.case.steps <= max(1, (f.step or 0) + 1) or f.kind in ("residual", "law", "rule", "beta")
     # the minimal case replays from its JSON: the mutant still fails, the correct estimator passes
     data = json.loads(json.dumps(f.to_json()))
@@ -129,6 +133,98 @@ def test_efra_refusing_infeasible_parameters_passes_refusing_feasible_ones_fails
     assert not bad.passed and bad.failures[0].kind == "refused"
 
 
+class Conventional:
+    """(4.2)-(4.3) exactly as printed: P_{k+1} first, then theta_{k+1} = theta_k + P_{k+1} phi^T e."""
+
+    def __init__(self, theta0, P0, lam, dtype=np.float64):
+        self.dtype = dtype
+        self.theta = np.array(theta0, dtype=dtype)
+        self.P = np.array(P0, dtype=dtype)
+        self.lam = dtype(lam)
+
+    def update(self, phi, y):
+        phi, y = np.asarray(phi, self.dtype), np.asarray(y, self.dtype)
+        P, lam = self.P, self.lam
+        S = lam * np.eye(phi.shape[0], dtype=self.dtype) + phi @ P @ phi.T
+        Pn = (P - P @ phi.T @ np.linalg.solve(S, phi @ P)) / lam
+        self.theta = self.theta + Pn @ phi.T @ (y - phi @ self.theta)
+        self.P = Pn
+        return {}
+
+
+def test_the_conventional_form_is_a_weakness_not_a_failure():
+    # seed 1 drew phi = 2.5e7, P_0 = 7.5e-6, lam = 1: (4.3) cancels there and loses ~4 digits
+    report = oracles.check(lambda th, P, lam: Conventional(th, P, lam), "crf", cases=100, seed=1)
+    assert report.passed and report.verdict == "conforms-with-weaknesses", report.summary()
+    weak = {g.cause for g in report.weaknesses}
+    assert "conventional" in weak
+    g = next(g for g in report.weaknesses if g.cause == "conventional" and g.digits_lost >= 2)
+    w = g.failure.outcome.weakness
+    assert "contracts" in w.regime and "a-priori gain" in w.stable and w.predicted_digits >= w.digits_lost
+    # held to the stable tolerance only, the same implementation fails: the weakness is real
+    strict = oracles.check(lambda th, P, lam: Conventional(th, P, lam), "crf", cases=100, seed=1, weaknesses=False)
+    assert not strict.passed
+
+
+def test_the_conventional_form_in_float32_conforms_and_its_overflow_is_out_of_range():
+    fac = lambda th, P, lam: Conventional(th, P, lam, np.float32)  # noqa: E731
+    report = oracles.check(fac, "crf", cases=100, seed=1)
+    assert report.passed, report.summary()
+    # lam = 0.5 and phi = 0: P_k = 2^k P_0 leaves the binary32 range at k ~ 128
+    case = Case("crf", np.zeros(1), np.eye(1), np.zeros((140, 1, 1)), np.zeros((140, 1)), {"lam": 0.5})
+    out = evaluate(fac, case)
+    assert out.status == "out-of-range" and out.verdict == "out-of-range", out.message
+
+
+def test_a_mixed_precision_candidate_is_held_to_its_least_precise_state():
+    class Mixed(Conventional):
+        def update(self, phi, y):
+            super().update(phi, y)
+            self.P = self.P.astype(np.float32)
+            return {}
+
+    fac = lambda th, P, lam: Mixed(th, P, lam)  # noqa: E731
+    case = Case("crf", np.ones(2), np.eye(2), np.ones((3, 1, 2)), np.ones((3, 1)), {"lam": 0.9})
+    from oracles.trace import run_candidate
+
+    tr = run_candidate(fac, case)
+    assert tr.u == 2.0**-53 and not tr.mixed_precision  # P_0 as given (float64)
+    bad = oracles.check(fac, "crf", cases=30, seed=3, precision="binary64", long_horizon=0)
+    assert not bad.passed
+    assert "precision-lower-than-declared" in {g.cause for g in bad.groups}, bad.summary()
+
+
+def test_failures_are_grouped_by_cause_and_regime_with_severity():
+    m = next(m for m in MUTANTS if m.name == "lam-missing")
+    report = oracles.check(m.factory, "crf", cases=60, seed=4)
+    assert len(report.groups) >= 2 and all(g.cases >= 1 for g in report.groups)
+    assert sum(g.cases for g in report.groups if g.verdict == "fails") == report.verdicts["fails"]
+    keys = [(g.verdict, g.cause, g.regime) for g in report.groups]
+    assert len(keys) == len(set(keys))
+    sev = [g.severity for g in report.groups if g.verdict == "fails"]
+    assert sev == sorted(sev, reverse=True)  # most severe first
+    data = json.loads(json.dumps(report.to_json()))
+    assert data["groups"][0]["cause"] == report.groups[0].cause and data["verdict"] == "fails"
+
+
+def test_profiles_restrict_the_cases():
+    seen = []
+
+    def factory(theta0, P0, lam):
+        seen.append((theta0.copy(), P0.copy()))
+        return E.CRF(theta0, P0, lam)
+
+    report = oracles.check(factory, "crf", cases=30, seed=2, n=2, p=1, P0="scaled-identity", theta0="zero")
+    assert report.passed, report.summary()
+    for th, P in seen:
+        assert th.shape == (2,) and not th.any()
+        c = P[0, 0]
+        assert np.array_equal(P, c * np.eye(2)) and np.frexp(c)[0] == 0.5  # 2^j: c and 1/c exact
+    with pytest.raises(InputError) as e:
+        oracles.check(factory, "crf", P0="lower-triangular")
+    assert e.value.argument == "P0"
+
+
 def test_a_float32_implementation_is_held_to_binary32_and_fails_as_binary64():
     from test_agreement import Float32CRF
 
@@ -144,6 +240,7 @@ def test_the_campaign_is_reproducible_from_its_seed():
     a = oracles.check(m.factory, "vrf", cases=50, seed=9)
     b = oracles.check(m.factory, "vrf", cases=50, seed=9)
     assert a.cases == b.cases and [f.case.key for f in a.failures] == [f.case.key for f in b.failures]
+    assert [(g.cause, g.regime, g.cases) for g in a.groups] == [(g.cause, g.regime, g.cases) for g in b.groups]
 
 
 def test_a_failure_is_saved_and_replayed_from_its_file(tmp_path):
@@ -152,6 +249,7 @@ def test_a_failure_is_saved_and_replayed_from_its_file(tmp_path):
     path = f.save(tmp_path / "failure.json")
     case, info = load_failure(path)
     assert info["kind"] == f.kind and info["step"] == f.step and info["precision"] == "binary64"
+    assert info["cause"] == "lambda-twice" and info["verdict"] == "fails"
     assert np.array_equal(case.phis, f.case.phis) and np.array_equal(case.P0, f.case.P0)
     assert case.params["lam"] == f.case.params["lam"]
     assert replay(m.factory, path).failed and not replay(CORRECT["crf"], path).failed

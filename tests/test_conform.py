@@ -73,15 +73,77 @@ def test_traces_of_a_correct_implementation_pass_and_of_a_buggy_one_fail(vectors
     assert any(r["status"] == "fail" and r["kind"] in ("P", "theta") for r in rows)
 
 
-def test_a_binary32_trace_is_held_to_binary32(vectors, tmp_path):
+def test_a_binary32_trace_is_held_to_binary32_vectors(tmp_path):
+    v32 = tmp_path / "v32"
+    assert ltf(["conform", "vectors", "--algorithm", "crf", "--count", "6", "--seed", "3", "--out", str(v32)]) == 0
+    assert ltf(["conform", "vectors", "--algorithm", "crf", "--count", "6", "--seed", "3", "--out", str(v32),
+                "--precision", "binary32"]) == 0  # fmt: skip
+    fac = lambda th, P, lam: Float32CRF(th, P, lam)  # noqa: E731
+    paths = traces(v32, tmp_path / "f32", fac, precision="binary32")
+    assert ltf(["conform", "check", *map(str, paths), "--vectors", str(v32)]) == 0
+
+
+def test_the_required_precision_comes_from_the_vectors(vectors, tmp_path, capsys):
+    # a binary32 trace against binary64 vectors fails, whatever tolerance it would have liked
     fac = lambda th, P, lam: Float32CRF(th, P, lam)  # noqa: E731
     paths = traces(vectors, tmp_path / "f32", fac, precision="binary32")
-    assert ltf(["conform", "check", *map(str, paths), "--vectors", str(vectors)]) == 0
-    for p in paths:  # the same numbers declared binary64
-        obj = json.loads(p.read_text())
-        obj["precision"] = "binary64"
-        p.write_text(json.dumps(obj))
-    assert ltf(["conform", "check", *map(str, paths), "--vectors", str(vectors)]) == 1
+    assert ltf(["conform", "check", *map(str, paths), "--vectors", str(vectors), "--format", "json"]) == 1
+    rows = json.loads(capsys.readouterr().out)["traces"]
+    assert all(r["verdict"] == "fails" and r["cause"] == "precision-lower-than-declared" for r in rows)
+    # a trace off by 0.5 that declares binary16 does not pass either
+    good = traces(vectors, tmp_path / "good", CORRECT["crf"])
+    obj = json.loads(good[0].read_text())
+    obj["precision"] = "binary16"
+    obj["theta"] = [[x + 0.5 for x in th] for th in obj["theta"]]
+    good[0].write_text(json.dumps(obj))
+    assert ltf(["conform", "check", str(good[0]), "--vectors", str(vectors)]) == 1
+
+
+def test_vectors_hold_no_duplicate_cases_and_follow_the_profile(tmp_path):
+    d = tmp_path / "v"
+    args = ["--count", "12", "--seed", "5", "--n", "1-2", "--p", "1", "--P0", "scaled-identity", "--theta0", "zero"]
+    assert ltf(["conform", "vectors", "--algorithm", "crf", "--out", str(d), *args]) == 0
+    keys = set()
+    for f in sorted(d.glob("crf-*.json")):
+        case = case_from_json(read_json(f), str(f))
+        keys.add(case.key)
+        assert case.n <= 2 and case.p == 1 and not case.theta0.any()
+        assert np.array_equal(case.P0, case.P0[0, 0] * np.eye(case.n)) and np.frexp(case.P0[0, 0])[0] == 0.5
+    assert len(keys) == len(list(d.glob("crf-*.json"))) == 12
+
+
+def test_non_finite_states_in_any_json_spelling_are_judged(tmp_path, capsys):
+    # lam = 1e-6 and no excitation: P_k = 1e6^k P_0 leaves binary64 at k ~ 52; a correct
+    # implementation's trace holds NaN/Infinity there, written as null or as strings
+    from oracles.cases import Case, case_to_json
+
+    d = tmp_path / "v"
+    d.mkdir()
+    case = Case("crf", np.zeros(1), np.eye(1), np.zeros((60, 1, 1)), np.zeros((60, 1)), {"lam": 1e-6})
+    obj = case_to_json(case)
+    obj["id"] = "overflow"
+    obj["expected"] = {"precision": "binary64"}
+    (d / "overflow.json").write_text(json.dumps(obj))
+    P = [1e6**k if 1e6**k < 1.7e308 else float("inf") for k in range(61)]
+    for spelling in (None, "inf", "nan"):
+        P_txt = [[[p if p != float("inf") else spelling]] for p in P]
+        tr = {"schema": "ltf-trace/1", "case": "overflow", "theta": [[0.0]] * 61, "P": P_txt}
+        (tmp_path / "t.json").write_text(json.dumps(tr))
+        assert ltf(["conform", "check", str(tmp_path / "t.json"), "--vectors", str(d), "--format", "json"]) == 0
+        row = json.loads(capsys.readouterr().out)["traces"][0]
+        assert row["verdict"] == "out-of-range", row
+
+
+def test_unsupported_cases_are_neither_passed_nor_failed(vectors, tmp_path, capsys):
+    good = traces(vectors, tmp_path / "good", CORRECT["crf"])
+    obj = json.loads(good[0].read_text())
+    (tmp_path / "u.json").write_text(json.dumps({"schema": "ltf-trace/1", "case": obj["case"], "unsupported": "p>1"}))
+    assert ltf(["conform", "check", str(tmp_path / "u.json"), "--vectors", str(vectors), "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["traces"][0]["verdict"] == "unsupported"
+    # cases outside a declared profile are unsupported, whatever the trace holds
+    assert ltf(["conform", "check", *map(str, good), "--vectors", str(vectors), "--n", "9", "--format", "json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["traces"]
+    assert all(r["verdict"] == "unsupported" for r in rows)
 
 
 def _one_trace(vectors, tmp_path):
