@@ -464,7 +464,10 @@ def _shrink(factory: Callable[..., Any], b: _Bucket, kw: dict[str, Any], budget:
     def same(c: Case) -> Outcome | None:
         nonlocal tries
         tries += 1
-        o = _evaluate(factory, c, kw)
+        try:
+            o = _evaluate(factory, c, kw)
+        except (ValueError, ArithmeticError):  # a simplified case the reference refuses (P_0 not definite)
+            return None
         k = _key(c, o)
         return o if (k[0], k[1]) == want else None
 

@@ -279,7 +279,7 @@ def _trace_checks(tr: Any, case: Case, rr: Any, out: Any, k_fail: int) -> tuple[
     lower = [v for v in (A.PRECISIONS["binary32"], A.PRECISIONS["binary16"]) if v > tr.u]
     for u2 in lower:
         o2 = _rejudge(tr, case, rr, u2)
-        if o2 is not None and not o2.failed:
+        if o2 is not None and not o2.failed and o2.checked > k_fail:  # it checks the failing state
             mixed = f"; theta and P are {' and '.join(tr.dtypes)}" if tr.mixed_precision else ""
             return (
                 "precision-lower-than-declared",

@@ -170,6 +170,10 @@ def run_candidate(factory: Callable[..., Any], case: Case, *, u: float | None = 
             est = factory(*args, **kw)
         except Exception as exc:  # noqa: BLE001
             return Trace(empty, None, {}, u or A.U64, 0, (-1, type(exc).__name__, str(exc)[:500]), exc)
+        try:  # an implementation whose public API has no covariance: theta is checked alone
+            has_P = has_P and getattr(est, "P", None) is not None
+        except Exception:  # noqa: BLE001 - reading P raised: reported below as a protocol problem
+            pass
         thetas, Ps = [], []
         dtypes: list[str] = []
         extras: dict[str, list] = {}

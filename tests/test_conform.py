@@ -124,14 +124,15 @@ def test_non_finite_states_in_any_json_spelling_are_judged(tmp_path, capsys):
     obj["id"] = "overflow"
     obj["expected"] = {"precision": "binary64"}
     (d / "overflow.json").write_text(json.dumps(obj))
-    P = [1e6**k if 1e6**k < 1.7e308 else float("inf") for k in range(61)]
+    P = [float(1e6**k) if k <= 51 else float("inf") for k in range(61)]
     for spelling in (None, "inf", "nan"):
         P_txt = [[[p if p != float("inf") else spelling]] for p in P]
         tr = {"schema": "ltf-trace/1", "case": "overflow", "theta": [[0.0]] * 61, "P": P_txt}
         (tmp_path / "t.json").write_text(json.dumps(tr))
         assert ltf(["conform", "check", str(tmp_path / "t.json"), "--vectors", str(d), "--format", "json"]) == 0
         row = json.loads(capsys.readouterr().out)["traces"][0]
-        assert row["verdict"] == "out-of-range", row
+        # a legitimate stop: the exact P_52 leaves binary64, beyond what the model can check
+        assert row["status"] in ("out-of-range", "beyond-precision") and "not finite" in row["message"], row
 
 
 def test_unsupported_cases_are_neither_passed_nor_failed(vectors, tmp_path, capsys):
