@@ -108,6 +108,39 @@ def campaign(cases: int, seed: int) -> dict:
     return out
 
 
+class Conventional:
+    """(4.2)-(4.3) exactly as printed: P_{k+1} first, then theta_{k+1} = theta_k + P_{k+1} phi^T e."""
+
+    def __init__(self, theta0, P0, lam, dtype=np.float64):
+        self.dtype = dtype
+        self.theta, self.P, self.lam = np.array(theta0, dtype), np.array(P0, dtype), dtype(lam)
+
+    def update(self, phi, y):
+        phi, y = np.asarray(phi, self.dtype), np.asarray(y, self.dtype)
+        P, lam = self.P, self.lam
+        S = lam * np.eye(phi.shape[0], dtype=self.dtype) + phi @ P @ phi.T
+        self.P = (P - P @ phi.T @ np.linalg.solve(S, phi @ P)) / lam
+        self.theta = self.theta + self.P @ phi.T @ (y - phi @ self.theta)
+        return {}
+
+
+def textbook(cases: int, seed: int) -> dict:
+    """The conventional (4.2)-(4.3) CRF in binary64 and in binary32 (declared): no case fails."""
+    out = {}
+    print(f"\n{'textbook CRF':22} {'cases':>6} {'s':>6}  verdicts; weakness groups (digits lost)")
+    for name, dt, prec in (
+        ("conventional binary64", np.float64, None),
+        ("conventional binary32", np.float32, "binary32"),
+    ):
+        fac = lambda th, P, lam, dt=dt: Conventional(th, P, lam, dt)  # noqa: E731
+        r = oracles.check(fac, "crf", cases=cases, seed=seed, precision=prec)
+        v = ", ".join(f"{k} {n}" for k, n in r.verdicts.items())
+        w = "; ".join(f"{g.cause} [{g.regime}] {g.digits_lost:.1f}" for g in r.groups[:8])
+        print(f"{name:22} {r.cases:6d} {r.elapsed:6.1f}  {v}; {w}", flush=True)
+        out[name] = {"passed": r.passed, "cases": r.cases, "verdicts": dict(r.verdicts), "groups": w}
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=300, help="cases per algorithm for the false-alarm campaign")
@@ -115,8 +148,10 @@ def main() -> None:
     ap.add_argument("--json", type=Path, help="also write the results here")
     ap.add_argument("--skip-mutants", action="store_true")
     ap.add_argument("--skip-campaign", action="store_true")
+    ap.add_argument("--textbook", type=int, default=0, help="cases for each textbook CRF (0: skip)")
     a = ap.parse_args()
     res = {
+        "textbook": textbook(a.textbook, a.seed) if a.textbook else {},
         "mutants": [] if a.skip_mutants else mutants(),
         "campaign": {} if a.skip_campaign else campaign(a.cases, a.seed),
     }
