@@ -23,7 +23,7 @@ from estimators import matrix as FM
 
 from . import agreement as A
 from .cases import Case, feasible, needs_replay, solve_reference
-from .formulations import formulations_for
+from .formulations import formulations_for, run
 
 _TINY = float(np.finfo(float).tiny)
 
@@ -516,8 +516,6 @@ def _weakest_explanation(tr: Trace, case: Case, rr: Any, out: Outcome, scale: fl
 def _distance_to_run(tr: Trace, case: Case, rr: Any, name: str, k_fail: int) -> float:
     """Largest distance of the trace to formulation ``name``'s binary64 run, in stable tolerances,
     over states ``1..k_fail+8``."""
-    from .formulations import run
-
     data, pred = rr.data, rr.prediction
     if data.B is None or case.P0 is None or tr.P is None:
         return math.inf
