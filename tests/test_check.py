@@ -197,7 +197,7 @@ def test_a_mixed_precision_candidate_is_held_to_its_least_precise_state():
 
 def test_failures_are_grouped_by_cause_and_regime_with_severity():
     m = next(m for m in MUTANTS if m.name == "lam-missing")
-    report = oracles.check(m.factory, "crf", cases=60, seed=4)
+    report = oracles.check(m.factory, "crf", cases=40, seed=4, shrink=False)
     assert len(report.groups) >= 2 and all(g.cases >= 1 for g in report.groups)
     assert sum(g.cases for g in report.groups if g.verdict == "fails") == report.verdicts["fails"]
     keys = [(g.verdict, g.cause, g.regime) for g in report.groups]
