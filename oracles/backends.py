@@ -70,8 +70,12 @@ __all__ = [
     "is_native",
 ]
 
-_RATIONAL = re.compile(r"^\s*([+-]?\d+)\s*/\s*(\d+)\s*$")
-_DECIMAL = re.compile(r"^\s*[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\s*$")
+_RATIONAL = re.compile(r"^\s*([+-]?[0-9]+)\s*/\s*([0-9]+)\s*$", re.ASCII)
+_DECIMAL = re.compile(r"^\s*[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE]([+-]?[0-9]+))?\s*$", re.ASCII)
+#: Longest number string parse_exact reads (characters) and largest decimal exponent: checked before
+#: any arithmetic, so "1e100000000" is refused at once instead of building a 10^8-digit integer.
+MAX_NUMBER_STRING = 100_000
+MAX_DECIMAL_EXPONENT = 10_000
 
 
 def is_native(x: Any) -> bool:
@@ -167,15 +171,21 @@ def parse_exact(x: Any) -> Fraction:
             raise ValueError(f"a ball with nonzero radius has no exact value: {x!r}")
         return _mpf_fraction(x.mid())
     if isinstance(x, str):
+        if len(x) > MAX_NUMBER_STRING:
+            raise ValueError(f"number string of {len(x)} characters (the limit is {MAX_NUMBER_STRING})")
         m = _RATIONAL.match(x)
         if m:
             q = int(m.group(2))
             if q == 0:
-                raise ValueError(f"zero denominator in {x!r}")
+                raise ValueError(f"zero denominator in {x[:40]!r}")
             return Fraction(int(m.group(1)), q)
-        if _DECIMAL.match(x):
+        m = _DECIMAL.match(x)
+        if m:
+            e = (m.group(4) or "0").lstrip("+-").lstrip("0") or "0"
+            if len(e) > 6 or int(e) > MAX_DECIMAL_EXPONENT:
+                raise ValueError(f"number {x[:40]!r}: decimal exponent beyond +-{MAX_DECIMAL_EXPONENT}")
             return Fraction(x.strip())
-        raise ValueError(f"not a decimal or rational number: {x!r}")
+        raise ValueError(f"not a decimal or rational number: {x[:40]!r}")
     raise ValueError(f"cannot read {type(x).__name__} {x!r} as an exact number")
 
 

@@ -204,8 +204,13 @@ def _write_atomic(path: Path, text: str) -> None:
 
 # -- traces ------------------------------------------------------------------------------------------
 def _round_to(q: Fraction, dtype: Any) -> float:
-    """Nearest value of ``dtype`` to ``q`` (correctly rounded, returned as a float64)."""
-    f64 = float(q)
+    """Nearest value of ``dtype`` to ``q`` (correctly rounded, returned as a float64); beyond the
+    format's range it rounds to an infinity, as IEEE 754 rounding does (``1e400`` in binary64 is
+    ``inf``, judged like any other non-finite state)."""
+    try:
+        f64 = float(q)
+    except OverflowError:
+        return math.inf if q > 0 else -math.inf
     if dtype == np.float64 or not math.isfinite(f64):
         return f64
     f = np.asarray(f64, dtype=dtype)
@@ -612,8 +617,11 @@ def _cmd_check(args: argparse.Namespace) -> int:
                 out = check_trace(
                     obj, case, path=str(tp), required=required, profile=profile, weaknesses=not args.strict
                 )
-        except CaseFormatError as exc:
-            rows.append({"trace": str(tp), "status": "error", "message": str(exc).replace(str(tp), tp.name)})
+        except (CaseFormatError, InputError) as exc:  # a bad trace, or a case file whose numbers break a range
+            msg = str(exc).replace(str(tp), tp.name)
+            if isinstance(exc, InputError) and not isinstance(exc, CaseFormatError):
+                msg = f"case {obj.get('case')!r}: {msg}"
+            rows.append({"trace": str(tp), "status": "error", "message": msg})
             worst = max(worst, 2)
             continue
         row = {

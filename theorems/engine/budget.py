@@ -1,15 +1,18 @@
 """Budgets: how hard the checks work, as typed fields; and the :class:`Context` a check receives.
 
 =========  ========  ===========  =============  ============  =========================================
-budget     fuzz      z3 timeout   simulations    shrinking     use
+budget     fuzz      z3 rlimit    simulations    shrinking     use
 =========  ========  ===========  =============  ============  =========================================
-quick      40 cases  10 s         8 seeds (1)    100 steps     ``ltf verify --budget quick`` (CI)
-standard   400       60 s         32 seeds       1000 steps    default
-deep       4000      300 s        64 seeds (2)   5000 steps    long fuzzing (hours)
+quick      40 cases  2e7          8 seeds (1)    100 steps     ``ltf verify --budget quick`` (CI)
+standard   400       1e8          32 seeds       1000 steps    default
+deep       4000      5e8          64 seeds (2)   5000 steps    long fuzzing (hours)
 =========  ========  ===========  =============  ============  =========================================
 
 (1) ``short_horizons``: a claim may shorten a scenario's horizon and says so in its evidence;
-(2) ``cross_checks``: plus high-precision cross-checks of simulations.  Every size a check picks
+(2) ``cross_checks``: plus high-precision cross-checks of simulations.  Every limit is a count
+(cases, z3 resource units, seeds, shrink candidates), never a time, so a verdict and its witness
+depend on the seed and the claim only; z3 also has a wall-clock safety net far beyond its resource
+limit.  Every size a check picks
 per budget goes through :meth:`Budget.scaled`, which reads the budget's ``tier`` -- a field, never its
 name -- so a custom budget states which tier's sizes it uses.
 """
@@ -48,7 +51,10 @@ class Budget:
     examples : int
         Fuzzed cases per relation (a check may scale its own count with :meth:`scaled`).
     z3_timeout_ms : int
-        Time limit of one z3 proof.
+        Wall-clock safety net of one z3 check (far beyond ``z3_rlimit``; it should never be reached).
+    z3_rlimit : int
+        Resource limit of one z3 check (z3's deterministic step count: the outcome of a proof does
+        not depend on the machine's load).
     seeds : int
         Noise realisations of a simulated behaviour.
     shrink_steps : int
@@ -64,6 +70,7 @@ class Budget:
     tier: Tier
     examples: int
     z3_timeout_ms: int
+    z3_rlimit: int = 20_000_000
     seeds: int = 8
     shrink_steps: int = 100
     short_horizons: bool = False
@@ -72,7 +79,7 @@ class Budget:
     def __post_init__(self) -> None:
         if not isinstance(self.tier, Tier):
             raise TypeError(f"Budget.tier: expected a Tier, found {self.tier!r}")
-        for f in ("examples", "z3_timeout_ms", "seeds", "shrink_steps"):
+        for f in ("examples", "z3_timeout_ms", "z3_rlimit", "seeds", "shrink_steps"):
             v = getattr(self, f)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"Budget.{f}: expected a positive integer, found {v!r}")
@@ -84,10 +91,27 @@ class Budget:
 
 
 BUDGETS: dict[str, Budget] = {
-    "quick": Budget("quick", Tier.QUICK, examples=40, z3_timeout_ms=10_000, seeds=8, short_horizons=True),
-    "standard": Budget("standard", Tier.STANDARD, examples=400, z3_timeout_ms=60_000, seeds=32, shrink_steps=1000),
+    "quick": Budget(
+        "quick", Tier.QUICK, examples=40, z3_timeout_ms=120_000, z3_rlimit=20_000_000, seeds=8, short_horizons=True
+    ),
+    "standard": Budget(
+        "standard",
+        Tier.STANDARD,
+        examples=400,
+        z3_timeout_ms=600_000,
+        z3_rlimit=100_000_000,
+        seeds=32,
+        shrink_steps=1000,
+    ),
     "deep": Budget(
-        "deep", Tier.DEEP, examples=4000, z3_timeout_ms=300_000, seeds=64, shrink_steps=5000, cross_checks=True
+        "deep",
+        Tier.DEEP,
+        examples=4000,
+        z3_timeout_ms=3_000_000,
+        z3_rlimit=500_000_000,
+        seeds=64,
+        shrink_steps=5000,
+        cross_checks=True,
     ),
 }
 

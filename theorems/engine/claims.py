@@ -202,6 +202,9 @@ class Relation:
     trust: str = "Arb ball arithmetic from exact inputs"
     #: whether the relation needs a real backend ("arb"/"exact"/"mpmath") or runs in float64
     numeric: Literal["backend", "float"] = "backend"
+    #: ``limits(inputs) -> reason | None``: resource bounds on inputs read from a file (a simulation's
+    #: horizon and seeds within the claim's largest budget), checked by replay before any work
+    limits: Callable[[Mapping[str, Any]], str | None] | None = None
 
     def __call__(self, b: Any, inputs: Mapping[str, Any]) -> Measure:
         return self.fn(b, inputs)

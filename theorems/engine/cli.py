@@ -45,12 +45,34 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one subcommand.  Bad input -- a file or an argument that breaks its rules (a typed
+    ``ValueError`` of the project naming the file and field) -- is one line on standard error and exit
+    status 2, never a traceback; an interrupt is exit status 130."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "command", None):
         parser.print_help()
         return 2
-    return int(importlib.import_module(args._module).main(args) or 0)
+    try:
+        return int(importlib.import_module(args._module).main(args) or 0)
+    except KeyboardInterrupt:
+        print(f"ltf {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except _input_errors() as exc:
+        print(f"ltf {args.command}: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # `ltf ... | head`
+        sys.stderr.close()
+        return 0
+
+
+def _input_errors() -> tuple[type[BaseException], ...]:
+    """The typed errors that mean bad input (not a bug)."""
+    from estimators.errors import InputError
+    from oracles.files import CaseFormatError
+    from theorems.engine.witness import WitnessError
+
+    return (InputError, CaseFormatError, WitnessError, OSError)
 
 
 if __name__ == "__main__":  # pragma: no cover

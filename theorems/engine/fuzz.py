@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping
+from fractions import Fraction
 from typing import Any
 
 from hypothesis import HealthCheck, Phase, given, seed, settings, target
@@ -28,7 +29,7 @@ from theorems.engine.claims import Relation
 from theorems.engine.evidence import Evidence, Witness
 from theorems.engine.numeric import decide, input_strings
 
-__all__ = ["fuzz", "check_given", "witness_from"]
+__all__ = ["fuzz", "shrink", "check_given", "witness_from"]
 
 
 class _Found(Exception):
@@ -59,6 +60,135 @@ def witness_from(
     )
 
 
+def _size(v: Any) -> int:
+    """A complexity of exact inputs: bits of numerators and denominators, plus one per leaf."""
+    if isinstance(v, list | tuple):
+        return 1 + sum(_size(x) for x in v)
+    if isinstance(v, Mapping):
+        return sum(_size(x) for x in v.values())
+    if isinstance(v, bool):
+        return 1
+    if isinstance(v, int):
+        return 1 + abs(v).bit_length()
+    if isinstance(v, Fraction):
+        return 1 + abs(v.numerator).bit_length() + v.denominator.bit_length()
+    return 1
+
+
+def _simpler_numbers(q: Any) -> list[Any]:
+    """Candidates for one exact number, simplest first, each strictly simpler than ``q``."""
+    if isinstance(q, bool) or not isinstance(q, int | Fraction):
+        return []
+    f = Fraction(q)
+    cands: list[Fraction] = [Fraction(0), Fraction(1), Fraction(-1)]
+    cands += [Fraction(math.trunc(f)), Fraction(round(f))]
+    for d in (2, 4, 16, 256, 2**16):
+        cands.append(f.limit_denominator(d))
+    if f.denominator == 1 and abs(f.numerator) > 1:
+        cands.append(Fraction(f.numerator // 2))
+    out: list[Any] = []
+    seen: set[Fraction] = set()
+    for c in cands:
+        if c == f or c in seen or _size(c) >= _size(f):
+            continue
+        seen.add(c)
+        out.append(int(c) if isinstance(q, int) and c.denominator == 1 else c)
+    return out
+
+
+def _paths(v: Any, prefix: tuple = ()) -> list[tuple]:
+    if isinstance(v, Mapping):
+        return [p for k in sorted(v, key=str) for p in _paths(v[k], (*prefix, k))]
+    if isinstance(v, list | tuple):
+        return [p for i, x in enumerate(v) for p in _paths(x, (*prefix, i))]
+    return [prefix]
+
+
+def _get(v: Any, path: tuple) -> Any:
+    for k in path:
+        v = v[k]
+    return v
+
+
+def _set(v: Any, path: tuple, x: Any) -> Any:
+    if not path:
+        return x
+    k, rest = path[0], path[1:]
+    if isinstance(v, Mapping):
+        out = dict(v)
+        out[k] = _set(v[k], rest, x)
+        return out
+    out_l = list(v)
+    out_l[k] = _set(v[k], rest, x)
+    return out_l
+
+
+def _truncations(inputs: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """Drop the last element of every top-level list of the same length at once (sequences of data
+    that go together: regressors, measurements, rates), longest lengths first."""
+    lengths = sorted({len(v) for v in inputs.values() if isinstance(v, list) and len(v) > 1}, reverse=True)
+    out = []
+    for n in lengths:
+        out.append({k: (v[:-1] if isinstance(v, list) and len(v) == n else v) for k, v in inputs.items()})
+    return out
+
+
+def shrink(
+    rel: Relation,
+    inputs: Mapping[str, Any],
+    *,
+    steps: int | None,
+    start_prec: int = 128,
+    max_prec: int = 1024,
+    try_exact: bool = False,
+) -> tuple[dict[str, Any], int]:
+    """A simpler input on which ``rel`` still certainly fails, found greedily and deterministically.
+
+    Moves, in a fixed order: shorten the sequences that go together, then simplify each number
+    (to 0, +-1, its integer part, a nearby rational with a small denominator); a move is kept when the
+    relation still certainly fails (inside the relation's and the claim's hypotheses -- an input
+    outside them is never a witness) and the input is strictly simpler.  At most ``steps`` candidates
+    are decided (unbounded when ``None``).  Returns ``(input, candidates decided)``.
+    """
+    cur = dict(inputs)
+    calls = 0
+
+    def fails(c: Mapping[str, Any]) -> bool:
+        nonlocal calls
+        calls += 1
+        try:
+            d = decide(rel, c, start_prec=start_prec, max_prec=max_prec, try_exact=try_exact)
+        except (ArithmeticError, ValueError, TypeError, KeyError, IndexError):
+            return False
+        return d.status == "fails"
+
+    def budget_left() -> bool:
+        return steps is None or calls < steps
+
+    improved = True
+    while improved and budget_left():
+        improved = False
+        for cand in _truncations(cur):
+            if not budget_left():
+                break
+            if _size(cand) < _size(cur) and fails(cand):
+                cur, improved = cand, True
+                break
+        if improved:
+            continue
+        for path in _paths(cur):
+            if not budget_left():
+                break
+            for x in _simpler_numbers(_get(cur, path)):
+                if not budget_left():
+                    break
+                cand = _set(cur, path, x)
+                if fails(cand):
+                    cur, improved = cand, True
+                    break
+    return cur, calls
+
+
 def fuzz(
     ctx: Any,
     rel: Relation,
@@ -77,10 +207,10 @@ def fuzz(
     Returns ``Evidence(method="fuzz")``: ``holds`` with the number of decided cases and the best
     (smallest) slack found, or ``fails`` with a certified, shrunk witness.
 
-    ``shrink_steps`` bounds the number of candidates evaluated while shrinking a counterexample
-    (default: unbounded): once they are spent, the last failing input found is the witness (it is
-    re-decided at high precision like any other).  A count, not a time, so that the witness depends
-    on the seed and the claim only, never on the machine's load.
+    ``shrink_steps`` bounds the number of candidates :func:`shrink` decides while simplifying a
+    counterexample (default: unbounded); the simplest failing input found is the witness (re-decided
+    at high precision like any other).  Search and shrinking are deterministic: the witness depends on
+    the seed and the claim only, never on the machine's load or the process.
     """
     t0 = time.perf_counter()
     rel = ctx.guarded(rel)  # the claim's hypotheses come first
@@ -90,8 +220,6 @@ def fuzz(
     best = [math.inf]
     best_inputs: list[Any] = [None]
     outside_names: dict[str, int] = {}
-    first_fail: list[int] = []  # candidates evaluated since the first failure
-    last_fail: list[Any] = [None]
 
     @settings(
         max_examples=n_examples,
@@ -100,25 +228,21 @@ def fuzz(
         derandomize=False,
         report_multiple_bugs=False,
         suppress_health_check=list(HealthCheck),
-        phases=(Phase.explicit, Phase.generate, Phase.target, Phase.shrink),
+        # no Phase.shrink: hypothesis's shrinker takes a different path from run to run (the same seed
+        # gave different witnesses in different processes); the witness is shrunk by shrink() below,
+        # a deterministic function of the failing input and the relation
+        phases=(Phase.explicit, Phase.generate, Phase.target),
         print_blob=False,
     )
     @seed(ctx.seed_for(f"{ctx.claim_id}:{key}"))
     @given(strategy)
     def run(inputs: Mapping[str, Any]) -> None:
-        if first_fail:
-            first_fail[0] += 1
-            if shrink_steps is not None and first_fail[0] > shrink_steps:
-                return  # shrink budget spent: no further candidate counts as failing
         d = decide(rel, inputs, start_prec=start_prec, max_prec=max_prec, try_exact=try_exact)
         if d.status == "outside":
             stats["outside"] += 1
             outside_names[d.outside or "?"] = outside_names.get(d.outside or "?", 0) + 1
             return
         if d.status == "fails":
-            if not first_fail:
-                first_fail.append(0)
-            last_fail[0] = dict(inputs)
             raise _Found(dict(inputs))
         if d.status == "undecided":
             stats["undecided"] += 1
@@ -139,10 +263,13 @@ def fuzz(
             run()
     except _Found as exc:
         found = exc.inputs
-    except Flaky:  # the final replay "passed" because the shrink budget was spent
-        if last_fail[0] is None or shrink_steps is None:
-            raise
-        found = last_fail[0]
+    except Flaky:  # a failure that did not reproduce on hypothesis's replay: take no chances
+        found = None
+    shrink_calls = 0
+    if found is not None:
+        found, shrink_calls = shrink(
+            rel, found, steps=shrink_steps, start_prec=start_prec, max_prec=max_prec, try_exact=try_exact
+        )
     elapsed = time.perf_counter() - t0
     trusts = (
         f"hypothesis: {n_examples} generated cases (seeded), target steering to the smallest slack",
@@ -153,7 +280,12 @@ def fuzz(
     if outside_names:
         details["outside_hypotheses"] = outside_names
     if found is not None:
-        w = witness_from(ctx.claim_id, rel, found, found_by=f"hypothesis search (seed {ctx.seed}), shrunk")
+        w = witness_from(
+            ctx.claim_id,
+            rel,
+            found,
+            found_by=f"hypothesis search (seed {ctx.seed}), shrunk deterministically ({shrink_calls} candidates)",
+        )
         if w is not None:
             return Evidence(
                 "fuzz",

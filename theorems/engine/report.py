@@ -31,7 +31,7 @@ from typing import Any
 from theorems.engine.evidence import FINDINGS, VERDICTS
 from theorems.engine.run import ClaimResult, Report
 
-__all__ = ["to_json", "render", "FORMATS", "verdict_label"]
+__all__ = ["to_json", "render", "FORMATS", "verdict_label", "profile", "profile_text"]
 
 FORMATS = ("table", "md", "json", "junit")
 
@@ -107,8 +107,50 @@ def to_json(rep: Report) -> dict[str, Any]:
             "proof_gaps": sum(1 for r in rep.results if r.proof_gap),
             "witnesses": sum(1 for r in rep.results if _witness(r)),
             "elapsed": round(rep.elapsed, 3),
+            "profile": profile(rep),
         },
     }
+
+
+def profile(rep: Report, top: int = 10) -> dict[str, Any]:
+    """Where the time went: the ``top`` slowest claims and the total per evidence method (seconds of
+    the processes that ran the checks; with workers they add up to more than the wall time)."""
+    methods: dict[str, float] = {}
+    for r in rep.results:
+        for e in r.evidence:
+            methods[e.method] = methods.get(e.method, 0.0) + e.elapsed
+    slow = sorted(rep.results, key=lambda r: -r.elapsed)[:top]
+    return {
+        "check_seconds": round(sum(r.elapsed for r in rep.results), 3),
+        "wall_seconds": round(rep.elapsed, 3),
+        "methods": {m: round(t, 3) for m, t in sorted(methods.items(), key=lambda x: -x[1])},
+        "slowest": [
+            {
+                "id": r.claim.id,
+                "seconds": round(r.elapsed, 3),
+                "methods": {
+                    m: round(sum(e.elapsed for e in r.evidence if e.method == m), 3)
+                    for m in dict.fromkeys(e.method for e in r.evidence)
+                },
+            }
+            for r in slow
+        ],
+    }
+
+
+def profile_text(rep: Report, top: int = 10) -> str:
+    """The profile as lines of text (``ltf verify --profile``)."""
+    p = profile(rep, top)
+    lines = [f"profile: {p['check_seconds']:.1f} s of checks in {p['wall_seconds']:.1f} s wall"]
+    lines.append("  by method: " + ", ".join(f"{m} {t:.1f} s" for m, t in p["methods"].items()))
+    lines.append(f"  the {len(p['slowest'])} slowest claims:")
+    for c in p["slowest"]:
+        lines.append(
+            f"    {c['seconds']:8.2f} s  {c['id']}  ("
+            + ", ".join(f"{m} {t:.2f}" for m, t in c["methods"].items())
+            + ")"
+        )
+    return "\n".join(lines)
 
 
 def verdict_label(r: ClaimResult) -> str:

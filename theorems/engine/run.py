@@ -3,8 +3,20 @@
 Budgets and the :class:`~theorems.engine.budget.Context` every check receives are in
 :mod:`theorems.engine.budget`.  :func:`run_claims` runs the checks of the selected claims
 (:meth:`~theorems.engine.claims.Claim.evidence`: the declared sources, then the body), decides each
-verdict from its evidence (:mod:`theorems.engine.evidence`), writes the witnesses of refutations
-and finds the proof gaps.
+verdict from its evidence (:mod:`theorems.engine.evidence`), rolls the verdicts up over ``uses``,
+finds the proof gaps and writes the witnesses of refutations.
+
+Where the checks run
+--------------------
+``jobs=1`` (the default) runs them in this process; ``jobs=N`` in ``N`` worker processes (forked
+from this one, so they start with every claim module loaded); ``scheduler="tcp://host:port"`` on a
+Dask distributed cluster (the extra ``distributed``; every worker needs the package installed).  A
+claim's evidence depends only on the seed and the claim -- never on the process it ran in, the other
+claims that ran there, the machine's load or the time -- so the report is the same whichever way the
+checks ran, up to the timings.  Workers return their evidence; the witness files are written here,
+at the end, atomically (each file written under a temporary name and renamed), with a manifest of the
+run (``manifest.json``); witness files the same claims left from an earlier run are removed, so a
+rerun never replays a stale refutation.
 """
 
 from __future__ import annotations
@@ -19,7 +31,7 @@ from typing import Any
 from theorems.engine.budget import Budget, Context, budget_named
 from theorems.engine.claims import Claim, Registry
 from theorems.engine.evidence import FINDINGS, Evidence, claim_verdict, proof_gaps, roll_up
-from theorems.engine.witness import write_witness
+from theorems.engine.witness import atomic_write, witness_file_prefix, write_witness
 
 __all__ = ["ClaimResult", "Report", "run_claims", "run_registry"]
 
@@ -76,8 +88,10 @@ class Report:
         raise KeyError(claim_id)
 
 
-def _run_one(claim: Claim, ctx: Context, witness_dir: Path | None) -> ClaimResult:
+def run_claim(claim: Claim, budget: Budget, seed: int) -> ClaimResult:
+    """Run one claim's check and decide its own verdict (no witness is written, no roll-up)."""
     t0 = time.perf_counter()
+    ctx = Context(budget=budget, seed=int(seed), claim_id=claim.id, relations=claim.relations)
     errors: list[str] = []
     evs: list[Evidence] = []
     try:
@@ -96,15 +110,148 @@ def _run_one(claim: Claim, ctx: Context, witness_dir: Path | None) -> ClaimResul
         errors.extend(why)
     else:
         verdict = "error"
-    if witness_dir is not None:
+    return ClaimResult(claim, verdict, tuple(evs), tuple(errors), (), time.perf_counter() - t0, own_verdict=verdict)
+
+
+# -- running in other processes ------------------------------------------------------------------------
+def _payload(r: ClaimResult) -> tuple[str, tuple[Evidence, ...], tuple[str, ...], float]:
+    """What a worker sends back: everything but the claim (which the coordinator has)."""
+    return (r.verdict, r.evidence, r.errors, r.elapsed)
+
+
+def work(claim_id: str, budget: Budget, seed: int) -> tuple[str, tuple[Evidence, ...], tuple[str, ...], float]:
+    """Worker side: run one registered claim by id (loading the claim modules if needed)."""
+    import warnings
+
+    from theorems.engine.claims import load_all
+
+    with warnings.catch_warnings():
+        # a Dask worker's own threads use the random module while a check draws: hypothesis notices the
+        # global state move and warns, but no check uses that state (they draw from seeded generators)
+        warnings.filterwarnings("ignore", message="Do not use the `random` module inside strategies")
+        return _payload(run_claim(load_all().get(claim_id), budget, seed))
+
+
+def _worker_signals() -> None:
+    """Workers leave interrupts to the coordinator (SIGINT ignored: a terminal's Ctrl-C reaches the
+    whole process group) and die at once on the SIGTERM with which it terminates them (the handler
+    a forked worker inherits from the coordinator is replaced by the default)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _results_in_processes(
+    claims: list[Claim], budget: Budget, seed: int, jobs: int, progress: Callable[[Claim, Any], None] | None
+) -> dict[str, tuple[str, tuple[Evidence, ...], tuple[str, ...], float]]:
+    import multiprocessing as mp
+
+    from theorems.engine.claims import REGISTRY
+
+    foreign = [c.id for c in claims if c.id not in REGISTRY or REGISTRY.get(c.id) is not c]
+    if foreign:
+        raise ValueError(f"jobs > 1 runs registered claims only (not registered: {foreign[:3]})")
+    by_id = {c.id: c for c in claims}
+    out: dict[str, Any] = {}
+    pool = mp.get_context("fork").Pool(processes=jobs, initializer=_worker_signals, maxtasksperchild=None)
+    try:
+        pending = {cid: pool.apply_async(work, (cid, budget, seed)) for cid in by_id}
+        while pending:
+            done = [cid for cid, f in pending.items() if f.ready()]
+            for cid in done:
+                out[cid] = pending.pop(cid).get()
+                if progress is not None:
+                    progress(by_id[cid], out[cid])
+            if not done:
+                next(iter(pending.values())).wait(0.2)  # short waits: an interrupt is seen at once
+        pool.close()
+    except BaseException:
+        pool.terminate()  # an interrupt or an error: stop every worker now
+        raise
+    finally:
+        pool.join()
+    return out
+
+
+def _results_on_cluster(
+    claims: list[Claim], budget: Budget, seed: int, scheduler: Any, progress: Callable[[Claim, Any], None] | None
+) -> dict[str, tuple[str, tuple[Evidence, ...], tuple[str, ...], float]]:
+    try:
+        from distributed import Client, as_completed
+    except ImportError:  # pragma: no cover - the extra is not installed
+        raise ValueError(
+            "--scheduler needs the extra 'distributed': pip install 'learning-to-forget[distributed]'"
+        ) from None
+    client = scheduler if isinstance(scheduler, Client) else Client(scheduler, timeout="30s")
+    try:
+        by_id = {c.id: c for c in claims}
+        futures = {
+            client.submit(work, cid, budget, seed, key=f"ltf-{seed}-{budget.name}-{cid}", pure=False): cid
+            for cid in by_id
+        }
+        out: dict[str, Any] = {}
+        for fut in as_completed(futures):
+            cid = futures[fut]
+            out[cid] = fut.result()
+            if progress is not None:
+                progress(by_id[cid], out[cid])
+        return out
+    finally:
+        if not isinstance(scheduler, Client):
+            client.close()
+
+
+# -- witnesses -----------------------------------------------------------------------------------------
+def _write_witnesses(
+    results: list[ClaimResult], wd: Path, *, budget: Budget, seed: int, started: str
+) -> list[ClaimResult]:
+    """Write the run's witnesses atomically, with a manifest; return the results with witness paths."""
+    import hashlib
+    import json
+
+    wd.mkdir(parents=True, exist_ok=True)
+    entries = []
+    out = []
+    written: set[Path] = set()
+    for r in results:
+        evs = list(r.evidence)
         seen: dict[str, int] = {}
         for i, ev in enumerate(evs):
-            if ev.witness is not None:
-                n = seen.get(ev.witness.relation, 0)
-                seen[ev.witness.relation] = n + 1
-                path = write_witness(ev.witness, witness_dir, index=n)
-                evs[i] = ev.with_witness_path(str(path))
-    return ClaimResult(claim, verdict, tuple(evs), tuple(errors), (), time.perf_counter() - t0, own_verdict=verdict)
+            if ev.witness is None:
+                continue
+            n = seen.get(ev.witness.relation, 0)
+            seen[ev.witness.relation] = n + 1
+            path = write_witness(ev.witness, wd, index=n)  # atomic: a temporary file renamed
+            written.add(path.resolve())
+            evs[i] = ev.with_witness_path(str(path))
+            entries.append(
+                {
+                    "file": path.name,
+                    "claim": r.claim.id,
+                    "relation": ev.witness.relation,
+                    "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                }
+            )
+        out.append(replace(r, evidence=tuple(evs)))
+    # witness files of these claims left by an earlier run are stale: remove them
+    for r in results:
+        for old in wd.glob(witness_file_prefix(r.claim.id) + "*.json"):
+            if old.resolve() in written:
+                continue
+            try:  # the prefix of ch3.x.y also matches ch3.x.y.corrected: remove only this claim's files
+                if json.loads(old.read_text(encoding="utf-8")).get("claim") == r.claim.id:
+                    old.unlink(missing_ok=True)
+            except (OSError, ValueError, AttributeError):
+                continue
+    manifest = {
+        "schema": "ltf-witness-manifest/1",
+        "run": {"budget": budget.name, "seed": int(seed), "started": started},
+        "claims": [r.claim.id for r in results],
+        "witnesses": entries,
+    }
+    atomic_write(wd / "manifest.json", json.dumps(manifest, indent=2) + "\n")
+    return out
 
 
 def run_claims(
@@ -115,29 +262,82 @@ def run_claims(
     witness_dir: str | Path | None = "witnesses",
     requested: Iterable[str] | None = None,
     progress: Callable[[Claim, ClaimResult | None], None] | None = None,
+    jobs: int = 1,
+    scheduler: Any = None,
 ) -> Report:
-    """Run every claim's check, decide verdicts and proof gaps; return a :class:`Report`."""
+    """Run every claim's check, decide verdicts, roll them up and find proof gaps; write the witnesses.
+
+    Parameters
+    ----------
+    claims : iterable of Claim
+    budget : Budget or str
+    seed : int
+        Every random choice derives from it and the claim id.
+    witness_dir : path or None
+        Where the witnesses (and ``manifest.json``) go; ``None`` writes none.
+    requested : iterable of str, optional
+        The ids asked for (the others were added as what they use).
+    progress : callable, optional
+        ``progress(claim, None)`` before a claim runs in this process and ``progress(claim, result)``
+        after it (with workers, only after).
+    jobs : int
+        Worker processes (1: run here).
+    scheduler : str or distributed.Client, optional
+        A Dask scheduler address (or client): run the claims on that cluster.
+
+    Returns
+    -------
+    Report
+        The same whatever ``jobs`` or ``scheduler`` (up to the timings).
+    """
     b = budget_named(budget) if isinstance(budget, str) else budget
+    if int(jobs) < 1:
+        raise ValueError(f"jobs: expected a positive number of worker processes, found {jobs}")
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     t0 = time.perf_counter()
     claims = list(claims)
     req = set(requested) if requested is not None else {c.id for c in claims}
     wd = Path(witness_dir) if witness_dir is not None else None
     results: list[ClaimResult] = []
-    for c in claims:
-        if progress is not None:
-            progress(c, None)
-        ctx = Context(budget=b, seed=int(seed), claim_id=c.id, relations=c.relations)
-        r = _run_one(c, ctx, wd)
-        r = replace(r, requested=c.id in req)
-        results.append(r)
-        if progress is not None:
-            progress(c, r)
+    if scheduler is not None or int(jobs) > 1:
+
+        def report_progress(c: Claim, payload: Any) -> None:
+            if progress is not None:
+                progress(c, ClaimResult(c, payload[0], payload[1], payload[2], (), payload[3], own_verdict=payload[0]))
+
+        if scheduler is not None:
+            payloads = _results_on_cluster(claims, b, int(seed), scheduler, report_progress)
+        else:
+            payloads = _results_in_processes(claims, b, int(seed), int(jobs), report_progress)
+        for c in claims:
+            v, evs, errs, el = payloads[c.id]
+            results.append(ClaimResult(c, v, evs, errs, (), el, requested=c.id in req, own_verdict=v))
+    else:
+        for c in claims:
+            if progress is not None:
+                progress(c, None)
+            r = replace(run_claim(c, b, int(seed)), requested=c.id in req)
+            results.append(r)
+            if progress is not None:
+                progress(c, r)
     uses = {r.claim.id: r.claim.uses for r in results}
     heads = roll_up({r.claim.id: r.own_verdict for r in results}, uses)
     results = [replace(r, verdict=heads[r.claim.id][0], rests_on=heads[r.claim.id][1]) for r in results]
     gaps = proof_gaps({r.claim.id: r.verdict for r in results}, uses)
     results = [replace(r, proof_gap=tuple(gaps.get(r.claim.id, ()))) for r in results]
+    if wd is not None:
+        import signal
+        import threading
+
+        main_thread = threading.current_thread() is threading.main_thread()
+        sigs = {signal.SIGINT, signal.SIGTERM}
+        if main_thread:  # an interrupt waits until the witness folder is whole again
+            signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
+        try:
+            results = _write_witnesses(results, wd, budget=b, seed=int(seed), started=started)
+        finally:
+            if main_thread:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, sigs)
     return Report(tuple(results), b.name, int(seed), time.perf_counter() - t0, started)
 
 

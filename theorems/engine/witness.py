@@ -20,6 +20,7 @@ import json
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +30,8 @@ from theorems.engine.numeric import Decision, decide, exact_inputs
 
 __all__ = [
     "WitnessError",
+    "atomic_write",
+    "witness_file_prefix",
     "write_witness",
     "read_witness",
     "replay",
@@ -52,13 +55,44 @@ def _safe_name(s: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]", "_", s)
 
 
+def atomic_write(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, flushed to disk, then
+    renamed over ``path`` -- an interrupted or failed write (a full disk) leaves the old file intact.
+
+    Raises
+    ------
+    OSError
+        The folder is not writable or the disk is full (the temporary file is removed).
+    """
+    import os
+    import tempfile
+
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def witness_file_prefix(claim_id: str) -> str:
+    """The start of the names of a claim's witness files (``<claim>.``)."""
+    return _safe_name(claim_id) + "."
+
+
 def write_witness(w: Witness, directory: str | Path, *, index: int = 0) -> Path:
-    """Write ``w`` as ``<claim>.<relation>[.<index>].json`` in ``directory`` (created); return the path."""
+    """Write ``w`` as ``<claim>.<relation>[.<index>].json`` in ``directory`` (created), atomically;
+    return the path."""
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     suffix = f".{index}" if index else ""
-    path = d / f"{_safe_name(w.claim)}.{_safe_name(w.relation)}{suffix}.json"
-    path.write_text(json.dumps(w.as_dict(), indent=2, sort_keys=False) + "\n", encoding="utf-8")
+    path = d / f"{witness_file_prefix(w.claim)}{_safe_name(w.relation)}{suffix}.json"
+    atomic_write(path, json.dumps(w.as_dict(), indent=2, sort_keys=False) + "\n")
     return path
 
 
@@ -81,17 +115,12 @@ def _check_value(v: Any, where: str, depth: int = 0) -> Any:
 
 def read_witness(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
     """Parse a witness file: (raw fields, exact inputs).  Raises :class:`WitnessError`."""
-    p = Path(path)
-    try:
-        size = p.stat().st_size
-    except OSError as exc:
-        raise WitnessError(f"{path}: {exc.strerror}") from None
-    if size > MAX_BYTES:
-        raise WitnessError(f"{path}: {size} bytes, more than {MAX_BYTES}")
-    try:
-        raw = json.loads(p.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise WitnessError(f"{path}: not UTF-8 JSON ({exc})") from None
+    from oracles.files import CaseFormatError, read_json
+
+    try:  # a regular file, size- and depth-limited, ASCII numbers with bounded exponents, no duplicates
+        raw = read_json(path, MAX_BYTES, max_depth=8)
+    except CaseFormatError as exc:
+        raise WitnessError(str(exc)) from None
     if not isinstance(raw, dict):
         raise WitnessError(f"{path}: top level must be an object")
     keys = set(raw)
@@ -105,6 +134,9 @@ def read_witness(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
         raise WitnessError(f"{path}: schema {raw['schema']!r}, expected 'ltf-witness/1'")
     for k in ("claim", "relation", "test", "margin"):
         if not isinstance(raw[k], str):
+            raise WitnessError(f"{path}: {k} must be a string")
+    for k in ("text", "radius", "backend", "found_by"):
+        if k in raw and not isinstance(raw[k], str):
             raise WitnessError(f"{path}: {k} must be a string")
     if not _ID.match(raw["claim"]):
         raise WitnessError(f"{path}: claim {raw['claim']!r} is not a claim id")
@@ -139,11 +171,19 @@ def replay(path: str | Path, registry: Registry, *, max_prec: int = 8192) -> Rep
     rel = claim.relations.get(raw["relation"])
     if rel is None:
         raise WitnessError(f"{path}: claim {cid} has no relation {raw['relation']!r} (has {sorted(claim.relations)})")
+    if rel.limits is not None:  # e.g. a simulation's horizon and seeds within the claim's largest budget
+        why = rel.limits(inputs)
+        if why:
+            raise WitnessError(f"{path}: inputs: {why}")
     try:
         d = decide(rel, inputs, start_prec=256, max_prec=max_prec, try_exact=True, refine_equalities=True)
     except (KeyError, TypeError, IndexError) as exc:
         raise WitnessError(f"{path}: inputs do not fit relation {rel.name}: {type(exc).__name__}: {exc}") from None
     if d.status == "fails":
+        mismatch = _stored_mismatch(raw, d)
+        if mismatch:
+            msg = f"refutation not accepted: the relation fails, but {mismatch}"
+            return ReplayResult(False, cid, rel.name, d, msg)
         msg = f"refutation stands: {rel.text} fails ({d.test}), margin {d.margin} +/- {d.radius} [{d.backend}]"
         return ReplayResult(True, cid, rel.name, d, msg)
     if d.status == "outside":
@@ -155,6 +195,28 @@ def replay(path: str | Path, registry: Registry, *, max_prec: int = 8192) -> Rep
     else:
         msg = f"refutation not confirmed: undecided at {d.precision_bits} bits (margin {d.margin} +/- {d.radius})"
     return ReplayResult(False, cid, rel.name, d, msg)
+
+
+def _stored_mismatch(raw: Mapping[str, Any], d: Decision) -> str:
+    """How the file's stored test and margin disagree with the recomputed ones ('' when they agree)."""
+    from oracles.backends import parse_exact
+
+    if raw["test"] != d.test:
+        return f"the file's test {raw['test']!r} is not the relation's {d.test!r}"
+    try:
+        stored, now = parse_exact(raw["margin"].strip()), parse_exact(str(d.margin).strip())
+    except (ValueError, ArithmeticError):
+        return f"the file's margin {raw['margin'][:60]!r} is not a number"
+    tol = (
+        abs(now) * Fraction(1, 10**30) + parse_exact(str(d.radius))
+        if str(d.radius) not in ("", "0")
+        else abs(now) * Fraction(1, 10**30)
+    )
+    if abs(stored - now) > tol:
+        return (
+            f"the file's margin {raw['margin'][:60]} differs from the recomputed {str(d.margin)[:60]} (edited or stale)"
+        )
+    return ""
 
 
 def hypotheses_broken(claim: Any, relation: str, inputs: Mapping[str, Any], *, max_prec: int = 4096) -> list[str]:

@@ -12,7 +12,9 @@ Translation rules (every one stated in the evidence's trust base):
 
 The query is ``hypotheses and definitions and not goal``: ``unsat`` proves the statement; a model
 is a counterexample *candidate* that is re-decided with Arb balls before it becomes a witness;
-``unknown`` (including a timeout) is inconclusive, never a proof.
+``unknown`` (including a spent resource limit) is inconclusive, never a proof.  Each check has a
+resource limit (``rlimit``, a count of z3's own steps, so the outcome does not depend on the
+machine's load) and a far larger wall-clock limit as a safety net against a hang.
 """
 
 from __future__ import annotations
@@ -122,9 +124,15 @@ class Z3Result:
     elapsed: float
 
 
-def _solver(timeout_ms: int) -> Any:
+#: default resource limit of one z3 check (deterministic, unlike a time limit); the largest check of
+#: the thesis's claims used under 10^6 units when this was set
+DEFAULT_RLIMIT = 20_000_000
+
+
+def _solver(timeout_ms: int, rlimit: int | None) -> Any:
     s = z3.SolverFor("QF_NRA")
-    s.set("timeout", int(timeout_ms))
+    s.set("rlimit", int(DEFAULT_RLIMIT if rlimit is None else rlimit))
+    s.set("timeout", int(timeout_ms))  # a safety net against a hang, far beyond the resource limit
     return s
 
 
@@ -136,28 +144,28 @@ def _value(v: Any) -> Fraction:
     return Fraction(str(v))
 
 
-def _check(premises: list[Any], negated: Any, timeout_ms: int) -> tuple[Any, Any]:
-    s = _solver(timeout_ms)
+def _check(premises: list[Any], negated: Any, timeout_ms: int, rlimit: int | None = None) -> tuple[Any, Any]:
+    s = _solver(timeout_ms, rlimit)
     s.add(*premises)
     s.add(negated)
     r = s.check()
     return r, (s.model() if r == z3.sat else None)
 
 
-def z3_run(stmt: Statement, *, timeout_ms: int) -> Z3Result:
+def z3_run(stmt: Statement, *, timeout_ms: int, rlimit: int | None = None) -> Z3Result:
     """Prove ``stmt`` with z3 (see the module docstring); return the raw result."""
     t0 = time.perf_counter()
     hyps, goal, t = to_z3(stmt)
     # guards, in order of creation: each from the hypotheses before its formula and earlier defs
     for idx, g, text, ndefs in t.guards:
         prem = hyps[:idx] + [d for (j, d) in t.defs[:ndefs] if j <= idx]
-        r, _ = _check(prem, z3.Not(g), timeout_ms)
+        r, _ = _check(prem, z3.Not(g), timeout_ms, rlimit)
         if r != z3.unsat:
             return Z3Result(
                 "guard", None, f"guard {text} not proved from the preceding hypotheses ({r})", time.perf_counter() - t0
             )
     premises = hyps + [d for _, d in t.defs]
-    r, m = _check(premises, z3.Not(goal), timeout_ms)
+    r, m = _check(premises, z3.Not(goal), timeout_ms, rlimit)
     el = time.perf_counter() - t0
     if r == z3.unsat:
         return Z3Result("proved", None, "unsat", el)
@@ -167,15 +175,18 @@ def z3_run(stmt: Statement, *, timeout_ms: int) -> Z3Result:
     return Z3Result("unknown", None, f"unknown ({r})", el)
 
 
-def z3_prove(stmt: Statement, *, timeout_ms: int) -> tuple[Evidence, dict[str, Fraction] | None]:
+def z3_prove(
+    stmt: Statement, *, timeout_ms: int, rlimit: int | None = None
+) -> tuple[Evidence, dict[str, Fraction] | None]:
     """Evidence from z3 on ``stmt``, and a counterexample candidate (exact inputs) if z3 found one.
 
     The candidate is *not* a refutation: the caller re-decides it with
     :func:`theorems.engine.numeric.decide` and only a certified failure becomes a witness.
     """
-    res = z3_run(stmt, timeout_ms=timeout_ms)
+    res = z3_run(stmt, timeout_ms=timeout_ms, rlimit=rlimit)
+    rl = DEFAULT_RLIMIT if rlimit is None else rlimit
     trusts = (
-        f"z3 {z3.get_version_string()} QF_NRA (nlsat), timeout {timeout_ms} ms",
+        f"z3 {z3.get_version_string()} QF_NRA (nlsat), resource limit {rl} (wall-clock safety net {timeout_ms} ms)",
         "every division and square root guarded by a proved side condition",
     )
     hyp = stmt.hypothesis_text()
@@ -187,7 +198,7 @@ def z3_prove(stmt: Statement, *, timeout_ms: int) -> tuple[Evidence, dict[str, F
             scope="universal",
             trusts=trusts,
             statement=stmt.name,
-            details={"timeout_ms": timeout_ms},
+            details={"rlimit": rl},
             elapsed=res.elapsed,
         )
         return ev, None
@@ -203,7 +214,7 @@ def z3_prove(stmt: Statement, *, timeout_ms: int) -> tuple[Evidence, dict[str, F
         scope="universal",
         trusts=trusts,
         statement=stmt.name,
-        details={"timeout_ms": timeout_ms, "status": res.status},
+        details={"rlimit": rl, "status": res.status},
         elapsed=res.elapsed,
     )
     return ev, res.model

@@ -32,7 +32,8 @@ _REL_TEXT = {"<": "<", "<=": "<=", ">": ">", ">=": ">=", "==": "="}
 
 def sqrt_atoms(expr: sp.Basic) -> list[sp.Pow]:
     """Square roots ``E**(1/2)`` (and ``E**(-1/2)`` bases) in ``expr``, innermost first."""
-    found = [a for a in expr.atoms(sp.Pow) if a.exp.is_Rational and a.exp.q == 2]
+    # sorted: a set's order depends on the process's hash seed, and the names _r0, _r1 ... follow it
+    found = sorted((a for a in expr.atoms(sp.Pow) if a.exp.is_Rational and a.exp.q == 2), key=sp.default_sort_key)
     roots = []
     for a in found:
         r = sp.sqrt(a.base)

@@ -349,8 +349,29 @@ class SeedRelation:
             "Wilson interval in Arb balls"
         )
         object.__setattr__(
-            self, "relation", Relation(self.name, self.text, self._measure, trust=trust, numeric="float")
+            self,
+            "relation",
+            Relation(self.name, self.text, self._measure, trust=trust, numeric="float", limits=self._limits),
         )
+
+    def _limits(self, inputs: Mapping[str, Any]) -> str | None:
+        """A witness read from a file stays within the largest budget: the longest horizon of the
+        thesis's scenarios (a long run of one example may reach another's horizon) and the deep
+        budget's seeds."""
+        from estimators.scenarios import SCENARIOS
+        from theorems.engine.budget import BUDGETS
+
+        try:
+            K = int(Fraction(inputs["horizon"]))
+            n = len(inputs["seeds"])
+        except (KeyError, TypeError, ValueError) as exc:
+            return f"horizon and seeds are required ({type(exc).__name__})"
+        top = max(sc.horizon for sc in SCENARIOS.values())
+        if not 1 <= K <= top:
+            return f"horizon {K} outside 1..{top} (scenario {self.scenario!r})"
+        if not 1 <= n <= BUDGETS["deep"].seeds:
+            return f"{n} seeds outside 1..{BUDGETS['deep'].seeds} (the deep budget's)"
+        return None
 
     def runs(self, inputs: Mapping[str, Any]) -> dict[str, SimRun]:
         seeds = tuple(int(s) for s in inputs["seeds"])

@@ -164,7 +164,7 @@ def prove_and_fuzz(
         yield replace(ev, scope="lemma") if lemma else ev
         if ev.outcome == "holds":
             return
-    ev, model = z3_prove(stmt, timeout_ms=ctx.budget.z3_timeout_ms)
+    ev, model = z3_prove(stmt, timeout_ms=ctx.budget.z3_timeout_ms, rlimit=ctx.budget.z3_rlimit)
     yield replace(ev, scope="lemma") if lemma else ev
     if model is not None:
         w = witness_from(ctx.claim_id, rel, model, found_by="z3 model of the negation, re-decided with Arb")
