@@ -58,6 +58,7 @@ __all__ = [
     "unparse",
     "evaluate",
     "evaluate_arb",
+    "evaluate_number",
     "to_sympy",
     "variables",
     "polynomial",
@@ -752,6 +753,27 @@ def evaluate_arb(e: Expr, env: dict[str, Any], *, limits: Limits = LIMITS) -> fl
     except NotRational:
         pass
     return _ev_arb(e, env, limits)
+
+
+def evaluate_number(e: Expr, env: dict[str, Any], *, limits: Limits = LIMITS, prec: int = 128) -> Fraction:
+    """The exact value of ``e`` when it is rational and decidable: :func:`evaluate`, else Arb at
+    ``prec`` and ``4 prec`` bits, accepted only if the ball is exact (e.g. ``ceil`` of an
+    irrational).  Raises :class:`NotRational` otherwise."""
+    try:
+        return evaluate(e, env, limits=limits)
+    except NotRational:
+        pass
+    for bits in (prec, 4 * prec):
+        with flint.ctx.workprec(bits):
+            try:
+                v = _ev_arb(e, env, limits)
+            except ArithmeticError:
+                continue
+            if v.is_exact():
+                man, exp = v.mid().man_exp()
+                man, exp = int(man), int(exp)
+                return Fraction(man * 2**exp) if exp >= 0 else Fraction(man, 2**-exp)
+    raise NotRational(f"{unparse(e)} is not decided as a rational number")
 
 
 def _ev_arb(e: Expr, env: dict[str, Any], lim: Limits) -> flint.arb:

@@ -44,6 +44,7 @@ __all__ = [
     "trace",
     "is_symmetric",
     "is_psd",
+    "is_pd",
     "loewner_ge",
     "lambda_min_bounds",
     "nullspace",
@@ -128,6 +129,22 @@ def is_psd(A: QMat) -> bool:
                 return False
             continue
         if d < 0:
+            return False
+        for i in range(j + 1, n):
+            f = M[i][j] / d
+            if f:
+                for c in range(j + 1, n):
+                    M[i][c] -= f * M[j][c]
+    return True
+
+
+def is_pd(A: QMat) -> bool:
+    """``A > 0`` (symmetric ``A``), decided exactly by LDL^T with positive pivots."""
+    M = [list(r) for r in A]
+    n = len(M)
+    for j in range(n):
+        d = M[j][j]
+        if d <= 0:
             return False
         for i in range(j + 1, n):
             f = M[i][j] / d

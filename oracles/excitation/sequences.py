@@ -147,8 +147,17 @@ class Pattern:
         return [L.eye(self.n)]
 
     def _rpow(self, i: int) -> L.QMat:
+        """``R^i``: consecutive powers are cached; a far power is computed by squaring."""
         assert self.R is not None
         pw = self._rpowers
+        if i >= len(pw) + 64:
+            out, base, e = L.eye(self.n), self.R, i
+            while e:
+                if e & 1:
+                    out = L.matmul(out, base)
+                base = L.matmul(base, base)
+                e >>= 1
+            return out
         while len(pw) <= i:
             pw.append(L.matmul(pw[-1], self.R))
         return pw[i]

@@ -590,18 +590,30 @@ def _const_value(e: G.Expr) -> Fraction | None:
 def mono_le(g: Mono, f: Mono) -> bool:
     """Proof that ``g(k) <= f(k)`` for every real ``k >= 0`` (``False``: not proved).
 
-    Two rules: with equal ``r`` and ``p`` the ratio ``g/f = (c_g/c_f) ((k+a_f)/(k+a_g))^p`` is
-    monotone between its values at ``0`` and ``inf``; otherwise, if ``r_g <= r_f``, ``p_f <= p_g``
-    and ``p_f a_g <= p_g a_f`` the ratio is nonincreasing (its log-derivative
-    ``-p_g/(k+a_g) + p_f/(k+a_f) + log(r_g/r_f) <= 0``) and ``g(0) <= f(0)`` suffices.
+    Rules, each sufficient:
+
+    1. equal ``r`` and ``p``: the ratio ``g/f = (c_g/c_f) ((k+a_f)/(k+a_g))^p`` is monotone
+       between its values at ``0`` and ``inf``, both ``<= 1``;
+    2. ``r_g <= r_f``, ``p_f <= p_g`` and ``p_f a_g <= p_g a_f``: the ratio is nonincreasing (its
+       log-derivative ``-p_g/(k+a_g) + p_f/(k+a_f) + log(r_g/r_f) <= 0``) and ``g(0) <= f(0)``;
+    3. ``r_g <= r_f``, ``p_g >= p_f >= 0``, ``a_g >= max(1, a_f)`` and ``c_g <= c_f``:
+       ``(k+a_g)^(-p_g) <= (k+a_g)^(-p_f) <= (k+a_f)^(-p_f)`` since ``k + a_g >= 1``;
+    4. ``g`` nonincreasing, ``f`` nondecreasing and ``g(0) <= f(0)``.
     """
     with flint.ctx.workprec(PREC):
         if g.r == f.r and g.p == f.p:
             ratio0 = (g.c.arb() / f.c.arb()) * (arb_of(f.a) / arb_of(g.a)) ** arb_of(g.p)
             ratio_inf = g.c.arb() / f.c.arb()
-            return bool(ratio0 <= 1 and ratio_inf <= 1)
+            if bool(ratio0 <= 1 and ratio_inf <= 1):
+                return True
         if g.r <= f.r and f.p <= g.p and f.p * g.a <= g.p * f.a:
-            return bool(g.at0().arb() <= f.at0().arb())
+            if bool(g.at0().arb() <= f.at0().arb()):
+                return True
+        if g.r <= f.r and g.p >= f.p >= 0 and g.a >= max(Fraction(1), f.a):
+            if bool(g.c.arb() <= f.c.arb()):
+                return True
+        if g.nonincreasing and f.nondecreasing and bool(g.at0().arb() <= f.at0().arb()):
+            return True
     return False
 
 
