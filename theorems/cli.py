@@ -22,6 +22,10 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "replay": ("theorems.cmd_replay", "recompute a refutation witness; exit 0 iff it stands"),
     "strd": ("oracles.strd", "NIST StRD linear regression: LRE of the reference RLS and of float64"),
     "conform": ("oracles.conform", "conformance test vectors and trace checking for implementations in any language"),
+    "excitation": (
+        "oracles.excitation.cli",
+        "chapter 7: PE, GPE, WPE, MEOP certificates; generate and check counterexamples",
+    ),
 }
 
 

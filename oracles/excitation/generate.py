@@ -138,15 +138,19 @@ def _directions(rng: np.random.Generator, n: int, T: int) -> list[tuple[Fraction
             return [tuple(Fraction(int(v)) for v in row) for row in V]
 
 
+_SKEW = (Fraction(1, 2), Fraction(1, 3), Fraction(2), Fraction(3), Fraction(-1, 2), Fraction(-2), Fraction(0))
+
+
 def _orthogonal(rng: np.random.Generator, n: int) -> L.QMat:
+    """A rational orthogonal matrix (Cayley transform of a seeded skew matrix) with no column along
+    a coordinate axis (the skew entries avoid +-1, which give quarter turns for n = 2)."""
+    if n == 1:
+        return L.eye(1)
     while True:
-        skew = [int(v) for v in rng.integers(-2, 3, size=n * (n - 1) // 2)]
-        if n == 1 or any(skew):
-            return L.cayley(skew, n) if n > 1 else L.eye(1)
-
-
-def _poly_text(c2: Fraction, c1: Fraction, c0: Fraction) -> str:
-    return f"{_q(c2)}*m^2 + {_q(c1)}*m + {_q(c0)}"
+        skew = [_SKEW[int(i)] for i in rng.integers(0, len(_SKEW), size=n * (n - 1) // 2)]
+        Q = L.cayley(skew, n)
+        if all(sum(1 for i in range(n) if Q[i][j] != 0) >= 2 for j in range(n)):
+            return Q
 
 
 def build(
@@ -212,7 +216,7 @@ def build(
             Fraction(1),
         )
         used.update(growth=str(g), decay=_q(p))
-        at = G.parse(_poly_text(Fraction(g, 2), Fraction(g, 2) + 1, Fraction(0)), variables=("m",))
+        at = G.parse("m*(m + 3)/2" if g == 1 else f"{g}*m*(m + 1)/2 + m", variables=("m",))
         w = G.parse("1" if p == 0 else f"(m + 1)^(-{_q(p)})", variables=("m",))
         pat = Pattern.vector([1]) if n == 1 else Pattern.vectors_(_directions(rng, n, n))
         t = Term("pulse", w, pat, at=at)

@@ -297,8 +297,13 @@ def bip_start_text(bip: dict[str, Any], f: Family) -> str:
         assert t.at is not None
         e = _subst(t.at, "m", G.const(bip["every"]) * G.var("m"))
         return f"{G.unparse(e)} for m >= 1, 0 for m = 0"
-    base = bip_start_text(bip["of"], f)
-    return f"({base}) at m -> 2^m - 1"
+    base = bip["of"]
+    if base["kind"] == "uniform":
+        return f"{base['length']}*(2^m - 1)"
+    t = f.terms[base["term"]]
+    assert t.at is not None
+    e = _subst(t.at, "m", G.const(base["every"]) * (G.Bin("^", G.const(2), G.var("m")) - G.const(1)))
+    return f"{G.unparse(e)} for m >= 1, 0 for m = 0"
 
 
 def _subst(e: G.Expr, name: str, by: G.Expr) -> G.Expr:
@@ -623,8 +628,8 @@ class Kernel:
         for info, G_t in zip(infos, bounds):
             ok, rule = SR.le(lower, G_t)
             if not ok:
-                raise _Fail(f"lower = {lower.text()} is not proved below term {info.index}'s bound {G_t.text()}")
-            details.append(f"term {info.index}: sum over W_m >= {G_t.text()} x period sum ({rule})")
+                raise _Fail(f"lower = {lower.text('m')} is not proved below term {info.index}'s bound {G_t.text('m')}")
+            details.append(f"term {info.index}: sum over W_m >= {G_t.text('m')} x period sum ({rule})")
         trust = {"symbolic", "exact-period", "arb"}
         need_inf = cert.cls in ("MEOP", "OP") or bip["kind"] == "dyadic"
         inf = None

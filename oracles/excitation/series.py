@@ -244,17 +244,17 @@ class Mono:
         f = max(Fraction(1), b / self.a) if upper else min(Fraction(1), b / self.a)
         return Mono.make(self.c * f, self.a, self.p - 1, self.r)
 
-    def text(self) -> str:
+    def text(self, name: str = "k") -> str:
         parts = []
         ct = self.c.text()
         if ct != "1":
             parts.append(ct if "/" not in ct or "*" in ct else f"({ct})")
         if self.p == -1:
-            parts.append(f"(k + {_qtext(self.a)})")
+            parts.append(f"({name} + {_qtext(self.a)})")
         elif self.p != 0:
-            parts.append(f"(k + {_qtext(self.a)})^({_qtext(-self.p)})")
+            parts.append(f"({name} + {_qtext(self.a)})^({_qtext(-self.p)})")
         if self.r != 1:
-            parts.append(f"{_qtext(self.r, True)}^k")
+            parts.append(f"{_qtext(self.r, True)}^{name}")
         return "*".join(parts) if parts else "1"
 
     def expr(self, name: str = "k") -> G.Expr:
@@ -415,8 +415,8 @@ class MonoSum:
             return ex, "exact (geometric series)"
         return upper_fraction(self.sum_arb(k0)), "Arb (Hurwitz zeta / Lerch transcendent)"
 
-    def text(self) -> str:
-        return " + ".join(t.text() for t in self.terms) if self.terms else "0"
+    def text(self, name: str = "k") -> str:
+        return " + ".join(t.text(name) for t in self.terms) if self.terms else "0"
 
     def expr(self, name: str = "k") -> G.Expr:
         if not self.terms:

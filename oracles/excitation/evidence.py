@@ -1,0 +1,288 @@
+"""Evidence on a finite prefix ``S_0..S_{K-1}``: what the definitions look like on the data, never a proof.
+
+Every class of chapter 7 is a property of the infinite sequence, so a prefix can only give
+evidence.  :func:`evidence` computes, exactly (or with Arb for irrational values):
+
+==========  =================================================================================================
+``PE``      per window length ``N + 1``: the certified lower bound of ``min_j lambda_min(sum_{i=0}^N S_{j+i})``
+            over the whole prefix and over its second half (a bound that decays with the position is the
+            signature of a non-PE sequence)
+``GPE-1``   per ``k``: the shortest ``N_k`` with a positive-definite window inside the prefix
+``GPE-2``   per ``k``: a certified lower bound of ``lambda_min`` of the longest window ``k..K-1`` and the
+            partial sums of these bounds
+``WPE``     the windows of Theorem 11's construction (7.16) for a threshold ``eps`` and the greedy
+            windows of Theorem 12's proof (each window the shortest reaching ``eps I``), with their sums
+``7.15``    certified lower bounds of ``lambda_min(sum_{k<=n} S_k)`` at ``n = 2^i - 1``
+==========  =================================================================================================
+
+Each record is ``{"class", "kind", "data", "trust": "evidence"}``; :func:`verify_records` (used by
+the checker) re-verifies every stated bound exactly and reports it as *evidence verified*, which
+never establishes a ``has``/``lacks`` entry.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+import flint
+import numpy as np
+
+from ..backends import parse_exact
+from . import linalg as L
+from .sequences import ExcitationFormatError, Family, Prefix
+
+__all__ = ["evidence", "verify_records", "lam_lower", "ge", "greedy_windows", "theorem11_windows"]
+
+
+def _q(x: Fraction) -> str:
+    """Text of a rational lower bound, shortened (rounded down) when it has more than 60 bits."""
+    if max(x.numerator.bit_length(), x.denominator.bit_length()) > 60:
+        s = 10**12
+        x = Fraction((x * s).__floor__(), s)
+    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
+
+def ge(W: Any, alpha: Fraction) -> bool:
+    """``W >= alpha I``: exactly for rational ``W``; for Arb ``W``, certified ``W - alpha I > 0``
+    (a tie on balls counts as not shown)."""
+    if isinstance(W, flint.arb_mat):
+        return L.arb_ge(W, alpha) is True
+    return L.loewner_ge(W, alpha)
+
+
+def lam_lower(W: Any) -> Fraction:
+    """A certified rational lower bound of ``lambda_min(W)`` (0 when none positive is shown)."""
+    if not isinstance(W, flint.arb_mat):
+        lo, _ = L.lambda_min_bounds(W)
+        return max(lo, Fraction(0))
+    F = np.array([[float(W[i, j].mid()) for j in range(W.ncols())] for i in range(W.nrows())])
+    est = float(np.linalg.eigvalsh(0.5 * (F + F.T))[0])
+    if est <= 0:
+        return Fraction(0)
+    c = L.short_rational_below(est * (1 - 1e-9))
+    for _ in range(40):
+        if c > 0 and L.arb_ge(W, c) is True:
+            return c
+        c = c / 2
+    return Fraction(0)
+
+
+def _lam_max_upper(W: Any) -> Fraction:
+    if isinstance(W, flint.arb_mat):
+        F = np.array([[float(W[i, j].mid()) for j in range(W.ncols())] for i in range(W.nrows())])
+        est = float(np.linalg.eigvalsh(0.5 * (F + F.T))[-1])
+        c = Fraction(est * (1 + 1e-9) + 1e-300)
+        for _ in range(60):
+            cI = L.to_arb(L.scale(c, L.eye(W.nrows())))
+            if L.arb_ge(cI - W, 0) is True:
+                return c
+            c *= 2
+        raise ArithmeticError("no certified upper bound of lambda_max")
+    lo, _ = L.lambda_min_bounds(L.scale(-1, W))
+    return -lo
+
+
+def _cum(pre: Prefix) -> list[Any]:
+    from .kernel import _add
+
+    out: list[Any] = [L.zeros(pre.n)]
+    for M in pre.mats:
+        out.append(_add(out[-1], M))
+    return out
+
+
+def _win(cum: list[Any], a: int, b: int) -> Any:
+    from .kernel import _sub
+
+    return _sub(cum[b + 1], cum[a])
+
+
+def greedy_windows(pre: Prefix, eps: Fraction) -> list[tuple[int, int]]:
+    """Consecutive windows from 0, each the shortest whose sum is ``>= eps I`` (the last, which
+    does not reach it, is left out)."""
+    cum = _cum(pre)
+    out = []
+    a = 0
+    for b in range(pre.K):
+        if ge(_win(cum, a, b), eps):
+            out.append((a, b))
+            a = b + 1
+    return out
+
+
+def theorem11_windows(pre: Prefix, eps: Fraction) -> list[tuple[int, int]]:
+    """The windows of Theorem 11's proof (7.16) on the prefix: ``U_0 = 0..m_0`` with ``m_0`` the
+    first index where ``h_m = lambda_min(sum_{j<=m} S_j) >= eps``; then ``U_{k+1} = E+1..m_{k+1}``
+    with ``E = max U_k`` and ``m_{k+1} = max(M, E + 1)``, ``M`` the first ``m`` with
+    ``h_m >= lambda_max(sum_{j<=E} S_j) + eps`` (certified bounds of ``h`` from below and of
+    ``lambda_max`` from above, so every window is a valid (7.16) window)."""
+    cum = _cum(pre)
+    h = [lam_lower(cum[m + 1]) for m in range(pre.K)]
+    out = []
+    m0 = next((m for m in range(pre.K) if h[m] >= eps), None)
+    if m0 is None:
+        return out
+    out.append((0, m0))
+    E = m0
+    while True:
+        target = _lam_max_upper(cum[E + 1]) + eps
+        M = next((m for m in range(E + 1, pre.K) if h[m] >= target), None)
+        if M is None:
+            return out
+        m_next = max(M, E + 1)
+        out.append((E + 1, m_next))
+        E = m_next
+
+
+def evidence(
+    seq: Family | Prefix, *, K: int = 200, eps: Fraction | None = None, max_N: int = 16
+) -> list[dict[str, Any]]:
+    """Evidence records for every class on a prefix (a family's first ``K`` terms)."""
+    pre = seq.prefix(K) if isinstance(seq, Family) else seq
+    K = pre.K
+    cum = _cum(pre)
+    recs: list[dict[str, Any]] = []
+    # PE: window lengths
+    rows = []
+    for N in sorted({0, 1, 2, 3, 5, 8, max_N} & set(range(0, max(1, K // 2)))):
+        lows = [lam_lower(_win(cum, j, j + N)) for j in range(0, K - N)]
+        half = lows[len(lows) // 2 :]
+        rows.append([N, _q(min(lows)), _q(min(half)) if half else _q(min(lows))])
+    recs.append(
+        _rec(
+            "PE",
+            "window-minima",
+            {"K": K, "columns": ["N", "min over all windows", "min over the second half"], "rows": rows},
+        )
+    )
+    # GPE-1: shortest positive-definite window from each k
+    Nk: list[int | None] = []
+    for k in range(min(K, 64)):
+        found = None
+        for e in range(k, K):
+            if lam_lower(_win(cum, k, e)) > 0:
+                found = e - k
+                break
+        Nk.append(found)
+    recs.append(_rec("GPE-1", "shortest-windows", {"K": K, "N_k": Nk}))
+    # GPE-2: tails inside the prefix
+    al = [lam_lower(_win(cum, k, K - 1)) for k in range(0, K, max(1, K // 32))]
+    recs.append(_rec("GPE-2", "tail-minima", {"K": K, "step": max(1, K // 32), "alpha": [_q(a) for a in al]}))
+    # (7.15): partial sums
+    rows = []
+    n = 1
+    while n <= K:
+        rows.append([n - 1, _q(lam_lower(cum[n]))])
+        n *= 2
+    if rows[-1][0] != K - 1:
+        rows.append([K - 1, _q(lam_lower(cum[K]))])
+    recs.append(_rec("7.15", "partial-sums", {"K": K, "rows": rows}))
+    # WPE / MEOP: the constructions' windows
+    if eps is None:
+        total = lam_lower(cum[K])
+        eps = _nice(total / 8) if total > 0 else Fraction(0)
+    if eps > 0:
+        g = greedy_windows(pre, eps)
+        t11 = theorem11_windows(pre, eps)
+        recs.append(_rec("WPE", "greedy-windows", {"K": K, "eps": _q(eps), "windows": [list(w) for w in g]}))
+        recs.append(_rec("WPE", "theorem11-windows", {"K": K, "eps": _q(eps), "windows": [list(w) for w in t11]}))
+    return recs
+
+
+def _nice(q: Fraction) -> Fraction:
+    if q <= 0:
+        return q
+    e = 0
+    while q * 10**e < 1:
+        e += 1
+    return Fraction(int(q * 10**e * 100) or 1, 100 * 10**e)
+
+
+def _rec(cls: str, kind: str, data: dict[str, Any]) -> dict[str, Any]:
+    return {"class": cls, "kind": kind, "trust": "evidence", "data": data}
+
+
+def verify_records(seq: Family | Prefix, records: Any, path: str) -> list[Any]:
+    """Re-verify evidence records (every stated bound, exactly); returns checker entries."""
+    from .certificates import Entry
+
+    if not isinstance(records, list) or len(records) > 64:
+        raise ExcitationFormatError(path, "expected a list of at most 64 evidence records")
+    out = []
+    cache: dict[int, tuple[Prefix, list[Any]]] = {}
+
+    def prefix(K: int) -> tuple[Prefix, list[Any]]:
+        if K not in cache:
+            if isinstance(seq, Prefix):
+                if K > seq.K:
+                    raise ExcitationFormatError(path, f"a record uses K = {K} beyond the prefix's {seq.K} terms")
+                pre = Prefix(seq.n, seq.mats[:K])
+            else:
+                if K > 5000:
+                    raise ExcitationFormatError(path, "K beyond 5000")
+                pre = seq.prefix(K)
+            cache[K] = (pre, _cum(pre))
+        return cache[K]
+
+    for i, r in enumerate(records):
+        rp = f"{path}[{i}]"
+        if not isinstance(r, dict) or set(r) != {"class", "kind", "trust", "data"} or r["trust"] != "evidence":
+            raise ExcitationFormatError(rp, "expected {class, kind, trust: evidence, data}")
+        d = r["data"]
+        if not isinstance(d, dict) or not isinstance(d.get("K"), int) or isinstance(d.get("K"), bool) or d["K"] < 1:
+            raise ExcitationFormatError(f"{rp}.data.K", "expected a positive integer")
+        pre, cum = prefix(d["K"])
+        try:
+            ok, why = _verify_one(r["kind"], d, pre, cum)
+        except (KeyError, TypeError, ValueError, IndexError) as exc:
+            raise ExcitationFormatError(f"{rp}.data", f"malformed: {exc}") from None
+        label = f"{r['class']}/{r['kind']}"
+        reason = f"evidence on {pre.K} terms verified (not a proof)" if ok else why
+        out.append(Entry("evid.", label, ok, reason, ("exact",)))
+    return out
+
+
+def _verify_one(kind: str, d: dict[str, Any], pre: Prefix, cum: list[Any]) -> tuple[bool, str]:
+    K = pre.K
+    if kind == "window-minima":
+        for N, a_all, a_half in d["rows"]:
+            N = int(N)
+            a_all, a_half = parse_exact(a_all), parse_exact(a_half)
+            for j in range(0, K - N):
+                if not ge(_win(cum, j, j + N), a_all):
+                    return False, f"window {j}..{j + N} is not >= {a_all} I"
+            for j in range((K - N) // 2, K - N):
+                if not ge(_win(cum, j, j + N), a_half):
+                    return False, f"window {j}..{j + N} is not >= {a_half} I"
+        return True, ""
+    if kind == "shortest-windows":
+        for k, N in enumerate(d["N_k"]):
+            if N is None:
+                continue
+            if lam_lower(_win(cum, k, k + int(N))) <= 0:
+                return False, f"the window {k}..{k + N} is not shown positive definite"
+        return True, ""
+    if kind == "tail-minima":
+        step = int(d["step"])
+        for i, a in enumerate(d["alpha"]):
+            if not ge(_win(cum, i * step, K - 1), parse_exact(a)):
+                return False, f"the tail {i * step}..{K - 1} is not >= {a} I"
+        return True, ""
+    if kind == "partial-sums":
+        for n, a in d["rows"]:
+            if not ge(cum[int(n) + 1], parse_exact(a)):
+                return False, f"sum_(k<={n}) S_k is not >= {a} I"
+        return True, ""
+    if kind in ("greedy-windows", "theorem11-windows", "theorem12-groups"):
+        eps = parse_exact(d["eps"])
+        prev = -1
+        for a, b in d["windows"]:
+            a, b = int(a), int(b)
+            if a != prev + 1 or b < a or b >= K:
+                return False, f"the windows are not consecutive from 0 (at {a}..{b})"
+            if not ge(_win(cum, a, b), eps):
+                return False, f"the window {a}..{b} is not >= {eps} I"
+            prev = b
+        return True, ""
+    raise ValueError(f"unknown evidence kind {kind!r}")
