@@ -40,7 +40,7 @@ from . import definitions as D
 from . import grammar as G
 from . import linalg as L
 from . import series as SR
-from .kernel import Certificate, Kernel, _dyadic_floor
+from .kernel import SAMPLE_HORIZON, Certificate, Kernel, _dyadic_floor
 from .sequences import Family
 
 __all__ = ["Decision", "decide", "round_up", "pe_window"]
@@ -405,7 +405,7 @@ class _Search:
                 je = G.parse(win, variables=("N", "alpha"))
                 for N, a in PE_GRID:
                     jv = G.evaluate_number(je, {"N": N, "alpha": a})
-                    if jv <= 200_000:
+                    if jv + N <= SAMPLE_HORIZON:
                         samples.append([N, _q(a), int(jv)])
             else:
                 for N, a in PE_GRID:

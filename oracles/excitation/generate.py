@@ -183,7 +183,7 @@ def build(
             p = _param(
                 params,
                 "decay",
-                Fraction(int(rng.choice([1, 2, 3, 4])), 4) or Fraction(1),
+                Fraction(int(rng.choice([2, 3, 4])), 4),
                 Fraction(0),
                 Fraction(1),
                 strict_lo=True,

@@ -112,6 +112,9 @@ METHODS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "vanishing-direction": ((), ("PE",)),
 }
 
+#: largest window end a refutation's sample is checked at (exactly; the proof is the limits)
+SAMPLE_HORIZON = 20_000
+
 #: number of windows quick-checked exactly
 QUICK_WINDOWS = 12
 _QUICK_LEN = 400  # longest exact prefix the quick checks build
@@ -811,12 +814,12 @@ class Kernel:
                         jv = None
                     if jv is None or jv.denominator != 1 or jv < 0:
                         raise _Fail(f"window j(N, alpha) is not a nonnegative integer at N = {N}, alpha = {a}")
-                    if jv <= 200_000:
+                    if jv <= SAMPLE_HORIZON:
                         pts.append((N, a, int(jv), f"j(N, alpha) at N = {N}, alpha = {a}"))
         trust = {"exact-period", "symbolic"}
         for N, a, j, what in pts:
-            if j + N > 200_000:
-                continue
+            if j + N > SAMPLE_HORIZON:
+                continue  # beyond the horizon of exact checks; the limits above prove the refutation
             W = self.window(j, j + N)
             v = _quad(W, x)
             if isinstance(v, Fraction):

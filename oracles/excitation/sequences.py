@@ -143,23 +143,18 @@ class Pattern:
         return out
 
     @cached_property
-    def _rpowers(self) -> list[L.QMat]:
-        return [L.eye(self.n)]
-
-    def _rpow(self, i: int) -> L.QMat:
-        """``R^i``: consecutive powers are cached; a far power is computed by squaring."""
+    def _flint(self) -> tuple[flint.fmpq_mat, flint.fmpq_mat, list[flint.fmpq_mat]]:
         assert self.R is not None
-        pw = self._rpowers
-        if i >= len(pw) + 64:
-            out, base, e = L.eye(self.n), self.R, i
-            while e:
-                if e & 1:
-                    out = L.matmul(out, base)
-                base = L.matmul(base, base)
-                e >>= 1
-            return out
+        R = _fq(self.R)
+        return R, _fq(self.mats[0]), [_fq(L.eye(self.n))]
+
+    def _rpow(self, i: int) -> flint.fmpq_mat:
+        """``R^i`` (flint): consecutive powers are cached up to 4096, a far one is a flint power."""
+        R, _, pw = self._flint
+        if i >= len(pw) + 64 or i > 4096:
+            return R**i
         while len(pw) <= i:
-            pw.append(L.matmul(pw[-1], self.R))
+            pw.append(pw[-1] * R)
         return pw[i]
 
     def at(self, i: int) -> L.QMat:
@@ -170,7 +165,7 @@ class Pattern:
             return self.mats[i % len(self.mats)]
         if self.kind == "rotation":
             Ri = self._rpow(i)
-            return L.matmul(L.matmul(Ri, self.mats[0]), L.transpose(Ri))
+            return _qm(Ri * self._flint[1] * Ri.transpose())
         d = [G.evaluate(e, {self.index: i}) for e in self.dirs]
         return L.outer(d)
 
@@ -244,6 +239,14 @@ class Pattern:
         return Pattern(
             "direction", dirs=tuple(G.parse(x, variables=(index,)) if isinstance(x, str) else x for x in d), index=index
         )
+
+
+def _fq(A: L.QMat) -> flint.fmpq_mat:
+    return flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator) for x in r] for r in A])
+
+
+def _qm(M: flint.fmpq_mat) -> L.QMat:
+    return tuple(tuple(Fraction(int(M[i, j].p), int(M[i, j].q)) for j in range(M.ncols())) for i in range(M.nrows()))
 
 
 # -- terms --------------------------------------------------------------------------------------------
