@@ -206,7 +206,7 @@ def check_document(obj: Any, path: str = "file") -> CheckReport:
             for e in verify_records(seq, obj["evidence"], f"{path}: evidence"):
                 rep.entries.append(e)
     except ExcitationFormatError as exc:
-        rep.malformed = str(exc)
+        rep.malformed = str(exc) if str(exc).startswith(path) else f"{path}: {exc}"
     except CaseFormatError as exc:  # pragma: no cover - read_json errors come through check_file
         rep.malformed = str(exc)
     return rep

@@ -122,6 +122,32 @@ class Const:
                 v *= arb_of(b) ** arb_of(e)
             return v
 
+    def le(self, other: Const) -> bool:
+        """``self <= other``, decided exactly: with ``D`` the common denominator of the exponents of
+        ``self / other = q prod b_i^e_i``, compare ``q^D prod b_i^(e_i D)`` with 1 (integer powers);
+        Arb only when those integers would be huge (then a tie is not decided: ``False``)."""
+        if self.q == 0:
+            return True
+        if other.q == 0:
+            return False
+        r = self * other.pow(Fraction(-1))
+        if not r.powers:
+            return r.q <= 1
+        D = 1
+        for _, e in r.powers:
+            D = D * e.denominator // math.gcd(D, e.denominator)
+        bits = D * max(r.q.numerator.bit_length(), r.q.denominator.bit_length()) + sum(
+            abs(e.numerator) * D // e.denominator * max(b.numerator.bit_length(), b.denominator.bit_length())
+            for b, e in r.powers
+        )
+        if bits <= 200_000:
+            v = r.q**D
+            for b, e in r.powers:
+                v *= b ** int(e * D)
+            return v <= 1
+        with flint.ctx.workprec(PREC):
+            return bool(r.arb() <= 1)
+
     def lower(self) -> Fraction:
         return self.q if not self.powers else lower_fraction(self.arb())
 
@@ -600,20 +626,16 @@ def mono_le(g: Mono, f: Mono) -> bool:
        ``(k+a_g)^(-p_g) <= (k+a_g)^(-p_f) <= (k+a_f)^(-p_f)`` since ``k + a_g >= 1``;
     4. ``g`` nonincreasing, ``f`` nondecreasing and ``g(0) <= f(0)``.
     """
-    with flint.ctx.workprec(PREC):
-        if g.r == f.r and g.p == f.p:
-            ratio0 = (g.c.arb() / f.c.arb()) * (arb_of(f.a) / arb_of(g.a)) ** arb_of(g.p)
-            ratio_inf = g.c.arb() / f.c.arb()
-            if bool(ratio0 <= 1 and ratio_inf <= 1):
-                return True
-        if g.r <= f.r and f.p <= g.p and f.p * g.a <= g.p * f.a:
-            if bool(g.at0().arb() <= f.at0().arb()):
-                return True
-        if g.r <= f.r and g.p >= f.p >= 0 and g.a >= max(Fraction(1), f.a):
-            if bool(g.c.arb() <= f.c.arb()):
-                return True
-        if g.nonincreasing and f.nondecreasing and bool(g.at0().arb() <= f.at0().arb()):
+    if g.r == f.r and g.p == f.p:
+        # sup of the ratio: its value at infinity (c_g / c_f) or at 0 (c_g (a_f / a_g)^p / c_f)
+        if g.c.le(f.c) and (g.c * _cpow(f.a / g.a, g.p)).le(f.c):
             return True
+    if g.r <= f.r and f.p <= g.p and f.p * g.a <= g.p * f.a and g.at0().le(f.at0()):
+        return True
+    if g.r <= f.r and g.p >= f.p >= 0 and g.a >= max(Fraction(1), f.a) and g.c.le(f.c):
+        return True
+    if g.nonincreasing and f.nondecreasing and g.at0().le(f.at0()):
+        return True
     return False
 
 
