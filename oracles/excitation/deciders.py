@@ -47,7 +47,7 @@ __all__ = ["Decision", "decide", "round_up", "pe_window"]
 
 #: grid of (N, alpha) at which a PE refutation's windows are searched
 PE_GRID = ((0, Fraction(1, 2)), (2, Fraction(1, 4)), (8, Fraction(1, 10)))
-PE_SEARCH = 20_000
+PE_SEARCH = 4_000
 
 
 @dataclass
@@ -536,26 +536,45 @@ def _lt(w: Any, q: Fraction) -> bool:
 
 
 def pe_window(f: Family, x: tuple[Fraction, ...]) -> str | None:
-    """A closed form ``j(N, alpha)`` of a window where PE fails along ``x``, for the simplest
-    families: one smooth term with a single decaying monomial bound ``c (k+a)^(-p)`` (``p > 0``)
-    on its share, no pulses: ``j = r ceil((c (N+1) / (alpha |x|^2))^(1/p))``; or one pulse term at
-    quadratic positions (then ``j = p(m*) + 1`` with ``m*`` the first gap of ``N + 1`` zeros)."""
+    """A closed form ``j(N, alpha)`` of a window ``j..j+N`` where PE fails along ``x``.
+
+    Smooth terms only: the share of term ``t`` in ``x^T S_i x`` is at most ``u_t(floor(i/r_t))``,
+    a sum of nonincreasing monomials; with ``M`` monomials in all, the window's sum is below
+    ``alpha |x|^2`` once each monomial is below ``eps = alpha |x|^2 / (M (N+1))`` at
+    ``floor(j/r_t)``: for ``c (i+a)^(-p) rho^i`` with ``p > 0`` that is
+    ``i >= ceil((c M (N+1) / (alpha |x|^2))^(1/p))``, with ``p = 0 < 1 - rho`` (Bernoulli's
+    ``rho^-i >= 1 + i (1/rho - 1)``) ``i >= ceil(c M (N+1) / (alpha |x|^2 (1/rho - 1)))``; ``j`` is the
+    largest of them (rational closed forms: no tie of a ``log`` at an integer to decide).
+    One pulse term at quadratic positions and nothing else: ``j = p(m*) + 1`` with ``m*`` the first
+    gap of ``N + 1`` zeros.  Otherwise ``None`` (the decider searches windows instead).
+    """
     qbs = AN.quad_bounds(f, x)
     live = [(info, qb) for info, qb in zip(AN.term_info(f), qbs) if not qb.zero]
-    if len(live) != 1:
-        return None
-    info, qb = live[0]
-    t = info.term
     nx = sum((v * v for v in x), Fraction(0))
-    if t.kind == "smooth" and qb.upper is not None and len(qb.upper.terms) == 1:
-        mono = qb.upper.terms[0]
-        c = mono.c.exact()
-        if c is None or mono.r != 1 or mono.p <= 0 or mono.p.denominator > 8:
-            return None
-        inner = f"({_q(c)}*(N + 1)/({_q(nx)}*alpha))^({_q(1 / mono.p)})"
-        return f"{t.repeat}*ceil({inner})" if t.repeat != 1 else f"ceil({inner})"
-    if t.kind == "pulse" and info.degree == 2:
-        p = t.positions
+    if live and all(info.kind == "smooth" for info, _ in live):
+        monos = []
+        for info, qb in live:
+            if qb.upper is None or not qb.upper.nonincreasing or not qb.upper.decays:
+                return None
+            monos += [(info.term.repeat, m) for m in qb.upper.terms]
+        M = len(monos)
+        parts = []
+        for r, mono in monos:
+            c = mono.c.upper()
+            scale = f"{_q(c * M)}*(N + 1)/({_q(nx)}*alpha)"
+            if mono.p > 0:
+                if mono.p.denominator > 8:
+                    return None
+                i = f"ceil(({scale})^({_q(1 / mono.p)}))"
+            elif mono.r < 1:
+                # Bernoulli: rho^-i >= 1 + i (1/rho - 1), so rho^i < eps/c once i >= c/(eps (1/rho - 1))
+                i = f"ceil(({scale})/{_q(1 / mono.r - 1)})"
+            else:
+                return None
+            parts.append(i if r == 1 else f"{r}*({i})")
+        return parts[0] if len(parts) == 1 else "max(" + ", ".join(parts) + ")"
+    if len(live) == 1 and live[0][0].kind == "pulse" and live[0][0].degree == 2:
+        p = live[0][0].term.positions
         # gap after pulse m: p(m+1) - p(m) - 1 = 2 c2 m + c2 + c1 - 1
         a1, a0 = 2 * p[2], p[2] + p[1] - 1
         ms = f"max(0, ceil((N + 1 - {_q(a0)})/{_q(a1)}))"

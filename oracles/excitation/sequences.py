@@ -431,9 +431,19 @@ class Family:
         return self._S(k, None)
 
     def prefix(self, K: int) -> Prefix:
-        """``S_0..S_{K-1}``."""
+        """``S_0..S_{K-1}`` (the last few prefixes computed are cached)."""
         if K > 200_000:
             raise ValueError(f"prefix length {K} beyond 200000")
+        for fam, pre in _PREFIXES:
+            if fam == self and pre.K >= K:
+                return pre if pre.K == K else Prefix(self.n, pre.mats[:K], name=self.name)
+        pre = self._prefix(K)
+        if K <= 5000:
+            _PREFIXES.insert(0, (self, pre))
+            del _PREFIXES[8:]
+        return pre
+
+    def _prefix(self, K: int) -> Prefix:
         cache: dict[int, dict[int, int]] = {}
         for t in self.terms:
             if t.kind == "pulse":
@@ -552,6 +562,9 @@ class Family:
 
 
 Sequence_ = Family | Prefix
+
+#: the last prefixes computed, most recent first (a family is immutable, so a prefix is reusable)
+_PREFIXES: list[tuple[Family, Prefix]] = []
 
 
 # -- validation and JSON -----------------------------------------------------------------------------
