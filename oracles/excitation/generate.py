@@ -44,7 +44,7 @@ from .consequence import consequence
 from .deciders import Decision, decide
 from .sequences import Family, Pattern, Term, validate
 
-__all__ = ["Generated", "GenerationError", "generate", "FAMILIES", "level_of", "separable_pairs", "PARAMS"]
+__all__ = ["Generated", "GenerationError", "generate", "build", "FAMILIES", "level_of", "separable_pairs", "PARAMS"]
 
 FAMILIES: dict[int, tuple[str, ...]] = {
     5: ("periodic", "rotation"),
