@@ -43,8 +43,17 @@ def test_every_separable_pair_is_generated_and_checked(generated, n, has, lacks)
     rep = check_document(doc, "generated")
     assert rep.exit_code == 0, rep.text()
     # the file carries its consequence for RLS, checked too
-    assert doc["consequence"]["kind"] == ("GAS" if LEVEL[has] >= 4 else "not GAS")
+    cons = doc["consequence"]
+    assert cons["kind"] == ("GAS" if LEVEL[has] >= 4 else "not GAS")
     assert any(e.cls == "consequence" and e.ok for e in rep.entries)
+    # (7.9)-(7.10) in exact/Arb agrees with the covariance-form reference RLS (7.7)-(7.8)
+    assert cons["reference_rls_agrees"]
+    if cons["kind"] == "not GAS":  # the error stays above the proved bound at every step computed
+        assert cons["trajectory_above_bound"]
+    else:  # lambda_min of the partial sums grows: the certificate's bound never exceeds the certified value
+        rows = cons["lambda_min_growth"]["rows"]
+        assert all(float(b) <= float(c) * (1 + 1e-9) for _, b, c in rows if c != "-")
+        assert float(rows[-1][1]) > float(rows[0][1])
 
 
 @pytest.mark.parametrize("n, has, lacks", PAIRS, ids=[f"n{n}-{a}-not-{b}" for n, a, b in PAIRS])

@@ -49,8 +49,13 @@ def _dec(x: Any, digits: int = 12) -> str:
 def error_trajectory(
     family: Family, theta0: tuple[Fraction, ...], K: int, *, P0: L.QMat | None = None
 ) -> tuple[list[Any], str]:
-    """``|theta~_k|^2`` for ``k = 0..K`` by (7.9)-(7.10), exact if every ``S_k`` is rational,
-    else in Arb (``PREC = 256`` bits).  Returns the values and the backend name."""
+    """``|theta~_k|^2`` for ``k = 0..K``.
+
+    Exact rationals when every ``S_k`` is rational: the recursion (7.9)-(7.10) step by step.
+    Otherwise Arb (``PREC = 256`` bits): its solution (7.11)-(7.12),
+    ``theta~_k = (P_0^{-1} + sum_{i<k} S_i)^{-1} P_0^{-1} theta~_0``, solved afresh at every ``k``
+    (iterating (7.9) on balls would widen them by the wrapping effect of each solve).  Returns the
+    values and the backend name."""
     n = family.n
     P0 = P0 or L.eye(n)
     pre = family.prefix(K)
@@ -58,14 +63,20 @@ def error_trajectory(
     b = ExactBackend() if exact else ArbBackend(prec=_PREC)
     out = []
     with b.scope():
-        Pinv = b.inv(b.matrix([[b.num(x) for x in r] for r in P0]))
-        th = b.matrix([[b.num(v)] for v in theta0])
+        Pinv0 = b.inv(b.matrix([[b.num(x) for x in r] for r in P0]))
+        th0 = b.matrix([[b.num(v)] for v in theta0])
+        th = th0
         out.append(_sq(b, th))
+        Pinv = Pinv0
+        rhs = b.mul(Pinv0, th0)
         for M in pre.mats:
             Sm = b.matrix([[b.num(x) for x in r] for r in M]) if not isinstance(M, flint.arb_mat) else M
-            Pn = b.add(Pinv, Sm)
-            th = b.solve(Pn, b.mul(Pinv, th))  # (7.9): theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k
-            Pinv = Pn  # (7.10)
+            Pn = b.add(Pinv, Sm)  # (7.10)
+            if exact:
+                th = b.solve(Pn, b.mul(Pinv, th))  # (7.9): theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k
+            else:
+                th = b.solve(Pn, rhs)  # (7.11)-(7.12)
+            Pinv = Pn
             out.append(_sq(b, th))
     return out, b.name
 

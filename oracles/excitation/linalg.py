@@ -191,6 +191,9 @@ def lambda_min_bounds(A: QMat) -> tuple[Fraction, Fraction]:
     if all(v == 0 for v in x):
         x = [Fraction(int(i == 0)) for i in range(n)]
     hi = quad(A, x) / sum((v * v for v in x), Fraction(0))
+    simple = Fraction(est).limit_denominator(10**6)  # an exact simple eigenvalue (1, 1/2, ...) verifies
+    if simple <= hi and loewner_ge(A, simple):
+        return simple, hi
     scale_ = max(abs(est), float(np.max(np.abs(F))) * 1e-15, 1e-300)
     gap = scale_ * 1e-9
     lo = short_rational_below(est - gap)

@@ -470,7 +470,8 @@ class Family:
                 wi = i
             else:
                 i, wi = k, k // t.repeat
-            w = t.weight_at(wi)
+            with flint.ctx.workprec(PREFIX_PREC):
+                w = t.weight_at(wi)
             assert t.pattern is not None
             if isinstance(w, Fraction):
                 if w == 0:
@@ -502,7 +503,8 @@ class Family:
             if i is None:
                 continue
             wi = i if t.kind == "pulse" else k // t.repeat
-            w = t.weight_at(wi)
+            with flint.ctx.workprec(PREFIX_PREC):
+                w = t.weight_at(wi)
             assert t.pattern is not None
             for d, v in t.pattern.factors(i):
                 pieces.append((w * d if isinstance(w, Fraction) else w * SR.arb_of(d), v))
