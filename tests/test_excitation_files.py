@@ -150,6 +150,15 @@ def test_a_too_small_sum_bound_is_rejected(gpe2_doc):
     assert "below the proved bound" in failing(_edit(gpe2_doc, "7.15", shrink))["7.15"]
 
 
+def test_a_misstated_closed_form_is_rejected(wpe_doc, gpe2_doc):
+    d = copy.deepcopy(wpe_doc)
+    d["certificates"]["WPE"]["data"]["bip"]["start"] = "m^2"
+    assert "the stated start" in failing(d)["WPE"]
+    d = copy.deepcopy(gpe2_doc)
+    d["certificates"]["GPE-2"]["data"]["divergence"] = "obvious"
+    assert "the stated divergence" in failing(d)["GPE-2"]
+
+
 def test_a_misstated_trust_is_rejected(gpe2_doc):
     d = copy.deepcopy(gpe2_doc)
     d["certificates"]["7.15"]["trust"] = ["symbolic"]

@@ -59,7 +59,8 @@ def test_pulses_with_growing_gaps_are_wpe_not_pe():
     assert [int(M[0][0]) for M in f.prefix(15).mats] == [1, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 1]
     d = decide(f)
     assert d.has == ALL_BUT_PE and d.lacks == ["PE"]
-    assert d.certificates["WPE"].data["bip"] == {"kind": "pulse-aligned", "term": 0, "every": 1}
+    bip = d.certificates["WPE"].data["bip"]
+    assert (bip["kind"], bip["every"], bip["start"]) == ("pulse-aligned", 1, "m*(m + 3)/2 for m >= 1, 0 for m = 0")
     # PE fails: for every N and alpha the window after the (N+1)-th gap is all zeros
     assert d.certificates["PE"].data["window"].startswith("1/2*(max(0, ceil((N + 1 - 1)/1)))^2")
 

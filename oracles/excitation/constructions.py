@@ -93,7 +93,8 @@ def theorem12(wpe: Certificate, *, cls: str = "MEOP") -> Certificate:
         fl = _dyadic_floor(lower)
         if fl is None:
             raise ValueError(f"the lower bound {lower.text()} has no monomial c (m+a)^(-p), p <= 1, to group")
-        data["bip"] = {"kind": "dyadic", "of": wpe.data["bip"]}
+        data["bip"] = {"kind": "dyadic", "of": {k: v for k, v in wpe.data["bip"].items() if k != "start"}}
+        data.pop("divergence", None)
         data["inf"] = _q(_round_down(mu * fl))
         note = "Theorem 12 (closed form): the WPE windows grouped dyadically, as Oresme groups 1/k"
     return Certificate(cls, True, "bip", data, note=note)

@@ -40,7 +40,7 @@ from . import definitions as D
 from . import grammar as G
 from . import linalg as L
 from . import series as SR
-from .kernel import SAMPLE_HORIZON, Certificate, Kernel, _dyadic_floor
+from .kernel import SAMPLE_HORIZON, Certificate, Kernel, _bip, _dyadic_floor, bip_start_text, divergence_text
 from .sequences import Family
 
 __all__ = ["Decision", "decide", "round_up", "pe_window"]
@@ -294,7 +294,9 @@ class _Search:
         g = self.common_lower(bounds)
         if g is None:
             return None
+        bip["start"] = bip_start_text(_bip(bip, "bip", self.f), self.f)
         data = {"bip": bip, "terms": [i.index for i in infos], "mu": _q(mu), "lower": g.to_json()}
+        data["divergence"] = divergence_text(g, "m")
         return Certificate("WPE", True, "bip", data)
 
     def meop(self) -> None:
@@ -318,7 +320,11 @@ class _Search:
                 if fl is None:
                     self.out.undecided.setdefault(cls, "the WPE lower bound has no p-series witness for grouping")
                     continue
-                data = dict(w.data, bip={"kind": "dyadic", "of": w.data["bip"]}, inf=_q(round_down(mu * fl, 12)))
+                base = {k: v for k, v in w.data["bip"].items() if k != "start"}
+                bip = {"kind": "dyadic", "of": base}
+                bip["start"] = bip_start_text(_bip(bip, "bip", self.f), self.f)
+                data = dict(w.data, bip=bip, inf=_q(round_down(mu * fl, 12)))
+                data.pop("divergence", None)
             self.accept(
                 Certificate(cls, True, "bip", data, note="Theorem 12 / Corollary 4: windows grouped dyadically")
             )
@@ -378,6 +384,8 @@ class _Search:
             g = self.common_lower(bounds)
             if mu is not None and g is not None:
                 data = {"terms": [i.index for i in terms], "T": T, "mu": _q(mu), "lower": g.to_json()}
+                data["N_k"] = f"{T}*(k + 1) - 1" if T > 1 else "k"
+                data["divergence"] = divergence_text(g, "k")
                 if self.accept(Certificate("GPE-2", True, "growing-windows", data)):
                     return
         self.out.undecided.setdefault("GPE-2", "no weighted-summable direction and no growing windows found")

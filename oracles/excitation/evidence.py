@@ -11,7 +11,9 @@ evidence.  :func:`evidence` computes, exactly (or with Arb for irrational values
 ``GPE-2``   per ``k``: a certified lower bound of ``lambda_min`` of the longest window ``k..K-1`` and the
             partial sums of these bounds
 ``WPE``     the windows of Theorem 11's construction (7.16) for a threshold ``eps`` and the greedy
-            windows of Theorem 12's proof (each window the shortest reaching ``eps I``), with their sums
+            windows (each the shortest reaching ``eps I``)
+``MEOP``    Theorem 12's greedy grouping of the BIP of windows of ``n`` steps (as printed when its first
+            window is positive definite, else corrected), each group reaching the threshold
 ``7.15``    certified lower bounds of ``lambda_min(sum_{k<=n} S_k)`` at ``n = 2^i - 1``
 ==========  =================================================================================================
 
@@ -187,6 +189,20 @@ def evidence(
         t11 = theorem11_windows(pre, eps)
         recs.append(_rec("WPE", "greedy-windows", {"K": K, "eps": _q(eps), "windows": [list(w) for w in g]}))
         recs.append(_rec("WPE", "theorem11-windows", {"K": K, "eps": _q(eps), "windows": [list(w) for w in t11]}))
+    # MEOP: Theorem 12's grouping of a WPE BIP (windows of n steps), threshold the first positive bound
+    from .constructions import theorem12_groups
+
+    Lw = pre.n
+    base = [(a, a + Lw - 1) for a in range(0, K - Lw + 1, Lw)]
+    lams = [lam_lower(_win(cum, a, b)) for a, b in base]
+    for printed in (True, False):
+        groups, thr = theorem12_groups(lams, printed=printed)
+        if thr > 0 and groups:
+            wins = [[base[i][0], base[j][1]] for i, j in groups]
+            kind = "theorem12-groups"
+            data = {"K": K, "eps": _q(thr), "printed": printed, "base_length": Lw, "windows": wins}
+            recs.append(_rec("MEOP", kind, data))
+            break
     return recs
 
 

@@ -12,7 +12,9 @@ Levels of the hierarchy ``PE => WPE <=> MEOP <=> (7.15) => GPE-2 => GPE-1`` and 
 level  has / lacks                  families (parameters)
 =====  ===========================  ==========================================================================
 5      PE                           ``periodic``: a constant weight on a cycle of spanning directions
-                                    (``period``); ``rotation`` (n >= 2): ``R^k e e^T R^-k``, ``R`` rational
+                                    (``period``); ``rotation`` (n >= 2): ``R^k e e^T R^-k``, ``R`` the
+                                    rational Cayley transform of a skew matrix (``rotation=t`` for n = 2:
+                                    ``cos = (1 - t^2)/(1 + t^2)``; ``a,b,c`` for n = 3)
 4      WPE, not PE                  ``decay``: ``(k+1)^(-p)``, ``0 < p <= 1`` (``decay``), on a cycle of
                                     directions; ``pulses``: pulses at ``g m(m+1)/2 + m`` (``growth`` g; g = 1
                                     is the thesis's ``1, 0, 1, 0, 0, 1, ...``) with weights ``(m+1)^(-p)``,
@@ -54,7 +56,7 @@ FAMILIES: dict[int, tuple[str, ...]] = {
     1: ("finite",),
 }
 
-PARAMS = ("family", "decay", "growth", "repeat", "ratio", "period", "support", "steps")
+PARAMS = ("family", "decay", "growth", "repeat", "ratio", "period", "support", "rotation", "steps")
 
 
 class GenerationError(ValueError):
@@ -172,7 +174,20 @@ def build(
     if kind in ("rotation", "rotation-decay"):
         if n < 2:
             raise GenerationError(f"the {kind} family needs n >= 2")
-        R = _orthogonal(rng, n)
+        if "rotation" in params:
+            try:
+                skew = [Fraction(v) for v in params["rotation"].split(",")]
+            except (ValueError, ZeroDivisionError):
+                raise GenerationError(f"--param rotation={params['rotation']}: expected rationals a,b,...") from None
+            if len(skew) != n * (n - 1) // 2 or not any(skew) or any(abs(v) > 1000 for v in skew):
+                raise GenerationError(
+                    f"--param rotation: {n * (n - 1) // 2} rationals (the skew matrix of the Cayley transform), "
+                    "not all 0"
+                )
+            R = L.cayley(skew, n)
+            used["rotation"] = params["rotation"]
+        else:
+            R = _orthogonal(rng, n)
         if R == L.eye(n):
             R = L.cayley([1] + [0] * (n * (n - 1) // 2 - 1), n)
         e = tuple(Fraction(int(i == 0)) for i in range(n))

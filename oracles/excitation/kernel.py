@@ -92,6 +92,7 @@ __all__ = [
     "bip_windows",
     "bip_start_text",
     "QUICK_WINDOWS",
+    "divergence_text",
 ]
 
 TRUSTS = ("symbolic", "exact-period", "exact", "arb", "implication")
@@ -298,14 +299,16 @@ def bip_start_text(bip: dict[str, Any], f: Family) -> str:
     if bip["kind"] == "pulse-aligned":
         t = f.terms[bip["term"]]
         assert t.at is not None
-        e = _subst(t.at, "m", G.const(bip["every"]) * G.var("m"))
+        q = bip["every"]
+        e = t.at if q == 1 else _subst(t.at, "m", G.const(q) * G.var("m"))
         return f"{G.unparse(e)} for m >= 1, 0 for m = 0"
     base = bip["of"]
     if base["kind"] == "uniform":
         return f"{base['length']}*(2^m - 1)"
     t = f.terms[base["term"]]
     assert t.at is not None
-    e = _subst(t.at, "m", G.const(base["every"]) * (G.Bin("^", G.const(2), G.var("m")) - G.const(1)))
+    two_m = G.Bin("^", G.const(2), G.var("m")) - G.const(1)
+    e = _subst(t.at, "m", two_m if base["every"] == 1 else G.const(base["every"]) * two_m)
     return f"{G.unparse(e)} for m >= 1, 0 for m = 0"
 
 
@@ -582,10 +585,12 @@ class Kernel:
             A = L.add(A, info.block)
         if not L.loewner_ge(A, mu):
             raise _Fail(f"the period sums do not reach mu I with mu = {mu}")
-        w = lower.divergence_witness()
-        if w is None:
+        _check_stated(d, "N_k", f"{T}*(k + 1) - 1" if T > 1 else "k", p)
+        div = divergence_text(lower, "k")
+        if div is None:
             raise _Fail(f"sum_k lower(k) converges for lower = {lower.text()}")
-        details.append(f"sum_k alpha_k = inf: alpha_k >= mu {w.text()} (p-series comparison)")
+        _check_stated(d, "divergence", div, p)
+        details.append(div)
         for k in range(QUICK_WINDOWS):
             e = (T + 1) * k + T - 1
             if e >= _QUICK_LEN:
@@ -623,6 +628,7 @@ class Kernel:
         lower = _monosum(d, "lower", p)
         if mu <= 0:
             raise _Fail("mu must be positive")
+        _check_stated(d["bip"], "start", bip_start_text(bip, f), f"{p}.bip")
         base = bip["of"] if bip["kind"] == "dyadic" else bip
         A, bounds = self._bip_lower_bounds(base, infos, p)
         if not L.loewner_ge(A, mu):
@@ -657,10 +663,11 @@ class Kernel:
                 raise _Fail(f"inf = {inf} exceeds the proved bound {bound}")
             details.append(f"inf_m g_m >= {inf}")
         if not need_inf:
-            w = lower.divergence_witness()
-            if w is None:
-                raise _Fail(f"sum_m lower(m) converges for lower = {lower.text()}")
-            details.append(f"sum_m alpha_m = inf: alpha_m >= mu {w.text()} (p-series comparison)")
+            div = divergence_text(lower, "m")
+            if div is None:
+                raise _Fail(f"sum_m lower(m) converges for lower = {lower.text('m')}")
+            _check_stated(d, "divergence", div, p)
+            details.append(div)
         # quick check on the first windows
         for m, (a, b) in enumerate(bip_windows(bip, f, QUICK_WINDOWS, limit=_QUICK_LEN)):
             want: Any = inf if (bip["kind"] == "dyadic" or cert.cls in ("MEOP", "OP")) else ("arb", mu, lower, m)
@@ -850,6 +857,28 @@ class Kernel:
             bad = not L.loewner_ge(W, lo)
         if bad:
             raise _Fail(f"quick check failed at {what}: the window sum is not >= {float(lo):.6g} I (a kernel bug)")
+
+
+def divergence_text(lower: SR.MonoSum, var: str) -> str | None:
+    """The p-series comparison proving ``sum lower = inf`` (``None`` if the series converges)."""
+    w = lower.divergence_witness()
+    if w is None:
+        return None
+    if w.r > 1:
+        why = f"geometric growth {_q(w.r)}^{var}"
+    else:
+        why = f"p-series with p = {_q(w.p)} <= 1"
+    return f"sum_{var} lower({var}) >= sum_{var} {w.text(var)} = inf ({why})"
+
+
+def _check_stated(d: dict[str, Any], key: str, want: str | None, path: str) -> None:
+    """A stated closed form (``start``, ``divergence``) must be the one the kernel derives."""
+    if key not in d:
+        return
+    if not isinstance(d[key], str):
+        raise ExcitationFormatError(f"{path}.{key}", "expected a text")
+    if d[key] != want:
+        raise _Fail(f"the stated {key} {d[key]!r} is not the derived {want!r}")
 
 
 def _dyadic_floor(lower: SR.MonoSum) -> Fraction | None:
