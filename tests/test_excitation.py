@@ -125,3 +125,13 @@ def test_generation_errors_are_one_line_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "PE => WPE" in err
     assert not (tmp_path / "x.json").exists()
+
+
+def test_the_readme_example_runs():
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    start = text.index("```python\nfrom oracles.excitation import generate")
+    code = text[start + len("```python\n") : text.index("```", start + 10)]
+    assert len(code.strip().splitlines()) <= 10
+    exec(compile(code, "README.md", "exec"), {"print": lambda *a, **k: None})
