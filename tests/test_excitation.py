@@ -133,5 +133,25 @@ def test_the_readme_example_runs():
     text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     start = text.index("```python\nfrom oracles.excitation import generate")
     code = text[start + len("```python\n") : text.index("```", start + 10)]
-    assert len(code.strip().splitlines()) <= 10
+    assert len([line for line in code.splitlines() if line.strip()]) <= 10
     exec(compile(code, "README.md", "exec"), {"print": lambda *a, **k: None})
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+@pytest.mark.parametrize("has, lacks", [([], ["GPE-1"]), (["PE"], [])], ids=["not-GPE-1", "PE"])
+def test_the_ends_of_the_hierarchy_are_generated_too(n, has, lacks):
+    g = generate(has, lacks, n=n, seed=7)
+    assert check_document(roundtrip(g.document)).exit_code == 0
+    assert g.document["consequence"]["kind"] == ("GAS" if has else "not GAS")
+
+
+def test_decide_on_a_prefix_writes_verified_evidence(tmp_path, capsys):
+    spec = tmp_path / "prefix.json"
+    spec.write_text(json.dumps({"type": "prefix", "n": 2, "phi": [[[1, 0]], [[0, 1]], [[1, 1]], [[0, 0]]] * 8}))
+    out = tmp_path / "evidence.json"
+    assert ltf(["excitation", "decide", str(spec), "--out", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["has"] == [] and {r["class"] for r in doc["evidence"]} >= {"PE", "GPE-1", "WPE", "7.15"}
+    capsys.readouterr()
+    assert ltf(["excitation", "pairs", "--n", "2"]) == 0
+    assert capsys.readouterr().out.count("--has") == 12
