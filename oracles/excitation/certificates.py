@@ -198,7 +198,12 @@ def check_document(obj: Any, path: str = "file") -> CheckReport:
         if "consequence" in obj:
             from .consequence import verify_consequence
 
-            ok, reason, details = verify_consequence(seq, obj["consequence"], kernel, f"{path}: consequence")
+            try:
+                ok, reason, details = verify_consequence(seq, obj["consequence"], kernel, f"{path}: consequence")
+            except ExcitationFormatError:
+                raise
+            except (ArithmeticError, ValueError) as exc:
+                ok, reason, details = False, f"evaluating the sequence failed: {exc}", []
             rep.entries.append(Entry("check", "consequence", ok, reason, (), details))
         if "evidence" in obj:
             from .evidence import verify_records

@@ -39,7 +39,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--lacks", action="append", default=[], metavar="CLASS")
     g.add_argument("--n", type=int, default=1, help="dimension (default 1)")
     g.add_argument("--seed", type=int, default=0)
-    g.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="family parameters (see docs)")
+    g.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="family, decay, growth, repeat, ratio, period, support, rotation, steps (oracles.excitation.generate)",
+    )
     g.add_argument("--out", type=Path, required=True)
     g.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
     g.add_argument("--steps", type=int, default=48, help="steps of the RLS consequence (default 48)")
@@ -169,12 +175,15 @@ def _decide(args: argparse.Namespace) -> int:
         seq = _load_sequence(args.spec, args.max_bytes)
     except CaseFormatError as exc:
         return _err(str(exc))
-    if isinstance(seq, Family):
-        dec = decide(seq)
-        extra = {"consequence": consequence(seq, dec.certificates, K=args.steps)}
-        doc = document(seq, dec.certificates, undecided=dec.undecided, extra=extra)
-        return _finish(doc, args.out, args.plot)
-    doc = document(seq, {}, has=[], lacks=[], extra={"evidence": evidence(seq)})
+    try:
+        if isinstance(seq, Family):
+            dec = decide(seq)
+            extra = {"consequence": consequence(seq, dec.certificates, K=args.steps)}
+            doc = document(seq, dec.certificates, undecided=dec.undecided, extra=extra)
+            return _finish(doc, args.out, args.plot)
+        doc = document(seq, {}, has=[], lacks=[], extra={"evidence": evidence(seq)})
+    except (ArithmeticError, ValueError) as exc:
+        return _err(f"{args.spec}: evaluating the sequence failed: {exc}")
     return _finish(doc, args.out, None)
 
 

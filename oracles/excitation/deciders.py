@@ -593,13 +593,20 @@ def pe_window(f: Family, x: tuple[Fraction, ...]) -> str | None:
 def decide(family: Family) -> Decision:
     """Classify ``family`` for every class of chapter 7 that applies (see the module docstring)."""
     s = _Search(family)
-    s.gpe1()
-    s.summable()
-    s.wpe()
-    s.meop()
-    s.c715()
-    s.gpe2()
-    s.pe()
+    steps = (
+        (s.gpe1, "GPE-1"),
+        (s.summable, "7.15"),
+        (s.wpe, "WPE"),
+        (s.meop, "MEOP"),
+        (s.c715, "7.15"),
+        (s.gpe2, "GPE-2"),
+        (s.pe, "PE"),
+    )
+    for step, cls in steps:
+        try:
+            step()
+        except (ArithmeticError, ValueError) as exc:  # the sequence could not be evaluated far out
+            s.out.undecided.setdefault(cls, f"evaluating the sequence failed: {type(exc).__name__}: {exc}")
     if s.lacks("GPE-1"):
         for cls in D.classes_for(family.n):
             if cls not in s.out.certificates:
@@ -614,4 +621,13 @@ def decide(family: Family) -> Decision:
         if cls not in s.out.certificates:
             s.out.undecided.setdefault(cls, "no certificate found")
     s.out.undecided = {c: r for c, r in s.out.undecided.items() if c not in s.out.certificates}
+    unbounded = [i for i in s.info if i.kind != "initial" and i.lower is None]
+    if unbounded and s.out.undecided:
+        why = "; ".join(
+            f"term {i.index}: the weight {G.unparse(i.term.weight)} has no proved monomial bounds (neither a sum of "
+            "c (k+a)^(-p) r^k nor a rational function positive on [0, inf))"
+            for i in unbounded
+            if i.term.weight is not None
+        )
+        s.out.undecided = {c: f"{r} [{why}]" for c, r in s.out.undecided.items()}
     return s.out

@@ -116,6 +116,9 @@ METHODS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 #: largest window end a refutation's sample is checked at (exactly; the proof is the limits)
 SAMPLE_HORIZON = 20_000
 
+#: deepest nesting of certificates (from-wpe, uniform-meop, ...) the kernel follows
+MAX_NESTING = 8
+
 #: number of windows quick-checked exactly
 QUICK_WINDOWS = 12
 _QUICK_LEN = 400  # longest exact prefix the quick checks build
@@ -339,6 +342,7 @@ class Kernel:
         self._memo: dict[tuple[str, bool], Verdict] = {}
         self._active: set[tuple[str, bool]] = set()
         self._cum: list[Any] | None = None
+        self._depth = 0
 
     # exact prefix and windows -------------------------------------------------------------------------
     def _cumsum(self, upto: int) -> list[Any]:
@@ -375,13 +379,23 @@ class Kernel:
                 raise _Fail(f"method {cert.method} does not refute {cert.cls}")
             if key in self._active and cert.method == "via":
                 raise _Fail("circular 'via' certificates")
+            if self._depth >= MAX_NESTING:
+                raise ExcitationFormatError(path, f"certificates nested deeper than {MAX_NESTING}")
             self._active.add(key)
+            self._depth += 1
             try:
                 trust, details = getattr(self, "_m_" + cert.method.replace("-", "_"))(cert, path)
             finally:
                 self._active.discard(key)
+                self._depth -= 1
         except _Fail as exc:
             return Verdict(False, str(exc))
+        except ExcitationFormatError:
+            raise
+        except (ArithmeticError, ValueError, G.GrammarError) as exc:
+            # evaluating the sequence failed (a weight negative or beyond the bit limit far out, a
+            # comparison undecidable): the certificate is not established
+            return Verdict(False, f"evaluating the sequence failed: {type(exc).__name__}: {exc}")
         trust = frozenset(trust)
         if cert.trust and frozenset(cert.trust) != trust:
             return Verdict(
@@ -452,7 +466,8 @@ class Kernel:
         if alpha > mu * min(caps):
             raise _Fail(f"alpha = {alpha} exceeds mu min_t(B_t c_t) = {mu * min(caps)}")
         for j in range(QUICK_WINDOWS):
-            self._quick(self.window(j, j + N), alpha, f"window {j}..{j + N}")
+            if j + N < _QUICK_LEN:
+                self._quick(self.window(j, j + N), alpha, f"window {j}..{j + N}")
         return trust, details
 
     def _m_uniform_meop(self, cert: Certificate, path: str) -> tuple[set[str], list[str]]:
@@ -472,7 +487,8 @@ class Kernel:
         if not (0 < alpha <= inf):
             raise _Fail(f"alpha = {alpha} must be in (0, inf g] = (0, {inf}]")
         for j in range(QUICK_WINDOWS):
-            self._quick(self.window(j, j + N), alpha, f"window {j}..{j + N}")
+            if j + N < _QUICK_LEN:
+                self._quick(self.window(j, j + N), alpha, f"window {j}..{j + N}")
         return set(v.trust) | {"implication"}, [f"Proposition 7: windows of {N + 1} steps contain some W_m"]
 
     def _m_spanning(self, cert: Certificate, path: str) -> tuple[set[str], list[str]]:
@@ -501,6 +517,8 @@ class Kernel:
             raise _Fail(f"the period sums do not reach mu I with mu = {mu}")
         for k in range(QUICK_WINDOWS):
             e = self._span_end(infos, k)
+            if e >= _QUICK_LEN:
+                break
             W = self.window(k, e)
             ok = L.is_pd(W) if not isinstance(W, flint.arb_mat) else L.arb_ge(W, 0)
             if ok is False:
@@ -762,7 +780,7 @@ class Kernel:
     def _m_annihilated_direction(self, cert: Certificate, path: str) -> tuple[set[str], list[str]]:
         p = f"{path}.data"
         x = _vec(cert.data, "x", p, self.f.n)
-        K = _int(cert.data, "from", p, 0, 10**6)
+        K = _int(cert.data, "from", p, 0, 10**4)
         if not any(x):
             raise _Fail("x must be nonzero")
         trust = {"exact-period"}
@@ -794,8 +812,8 @@ class Kernel:
             raise _Fail("; ".join(n for n in notes if "not" in n))
         nx = sum((v * v for v in x), Fraction(0))
         samples = cert.data.get("samples", [])
-        if not isinstance(samples, list) or len(samples) > 64:
-            raise ExcitationFormatError(f"{p}.samples", "expected a list of at most 64 [N, alpha, j]")
+        if not isinstance(samples, list) or len(samples) > 16:
+            raise ExcitationFormatError(f"{p}.samples", "expected a list of at most 16 [N, alpha, j]")
         pts: list[tuple[int, Fraction, int, str]] = []
         for i, s in enumerate(samples):
             if not isinstance(s, list) or len(s) != 3:
@@ -804,8 +822,8 @@ class Kernel:
                 N, a, j = int(s[0]), parse_exact(s[1]), int(s[2])
             except (TypeError, ValueError):
                 raise ExcitationFormatError(f"{p}.samples[{i}]", "expected [N, alpha, j]") from None
-            if isinstance(s[0], bool) or isinstance(s[2], bool) or not (0 <= N <= 10**4 and 0 <= j <= 10**7 and a > 0):
-                raise ExcitationFormatError(f"{p}.samples[{i}]", "N in 0..10^4, j in 0..10^7, alpha > 0")
+            if isinstance(s[0], bool) or isinstance(s[2], bool) or not (0 <= N <= 1000 and 0 <= j <= 10**7 and a > 0):
+                raise ExcitationFormatError(f"{p}.samples[{i}]", "N in 0..1000, j in 0..10^7, alpha > 0")
             pts.append((N, a, j, f"sample {i}"))
         win = cert.data.get("window")
         if win is not None:
