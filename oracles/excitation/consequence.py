@@ -20,6 +20,11 @@ irrational) and, as an independent cross-check, the covariance-form reference
   beside the certified ``lambda_min`` of the exact partial sums, and the error bound
   ``|theta~_k| <= |P_0^{-1} theta~_0| / (lambda_min(P_0^{-1}) + lambda_min(sum_{i<k} S_i))``
   (Theorem 10), checked against the computed trajectory.
+
+:func:`verify_consequence` (the checker) re-derives the proved part -- the bound of "not GAS"
+from a verified refutation, "GAS" from a verified WPE certificate -- and recomputes the first
+steps of (7.9)-(7.10) against the bound; the trajectories and the growth table are the computed
+illustration of that statement (decimal text), not further claims.
 """
 
 from __future__ import annotations
