@@ -41,7 +41,8 @@ from typing import Any
 
 from ..files import MAX_BYTES, CaseFormatError, read_json
 from . import definitions as D
-from .kernel import Certificate, Kernel, Verdict
+from .evidence import verify_records
+from .kernel import Certificate, Entry, Kernel, Verdict
 from .sequences import ExcitationFormatError, Family, Prefix, from_json
 
 __all__ = [
@@ -68,24 +69,6 @@ _KEYS = {
     "generator",
     "notes",
 }
-
-
-@dataclass
-class Entry:
-    """One checked entry: ``side`` is ``"has"``, ``"lacks"`` or a section name."""
-
-    side: str
-    cls: str
-    ok: bool
-    reason: str
-    trust: tuple[str, ...] = ()
-    details: list[str] = field(default_factory=list)
-
-    def line(self) -> str:
-        status = "established" if self.ok else "NOT established"
-        tr = f" [{', '.join(self.trust)}]" if self.trust else ""
-        why = "" if self.ok else f": {self.reason}"
-        return f"  {self.side:<5} {self.cls:<6} {status}{tr}{why}"
 
 
 @dataclass
@@ -206,8 +189,6 @@ def check_document(obj: Any, path: str = "file") -> CheckReport:
                 ok, reason, details = False, f"evaluating the sequence failed: {exc}", []
             rep.entries.append(Entry("check", "consequence", ok, reason, (), details))
         if "evidence" in obj:
-            from .evidence import verify_records
-
             for e in verify_records(seq, obj["evidence"], f"{path}: evidence"):
                 rep.entries.append(e)
     except ExcitationFormatError as exc:
@@ -251,8 +232,6 @@ def _check_prefix(
                 )
             )
     if "evidence" in obj:
-        from .evidence import verify_records
-
         rep.entries.extend(verify_records(seq, obj["evidence"], f"{path}: evidence"))
     if "consequence" in obj:
         raise ExcitationFormatError(f"{path}: consequence", "a prefix file carries evidence, not a consequence")

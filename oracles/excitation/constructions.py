@@ -38,9 +38,9 @@ from fractions import Fraction
 from typing import Any
 
 from . import series as SR
-from .evidence import greedy_windows, lam_lower, theorem11_windows
 from .kernel import Certificate, _dyadic_floor
 from .sequences import Family, Prefix
+from .windows import cumulative, greedy_windows, lam_lower, theorem11_windows, window_sum
 
 __all__ = [
     "theorem12",
@@ -155,10 +155,8 @@ def c715_from_wpe(wpe: Certificate) -> Certificate:
 
 def window_bounds(pre: Prefix, windows: list[tuple[int, int]]) -> list[Fraction]:
     """Certified lower bounds of ``lambda_min`` of each window's sum."""
-    from .evidence import _cum, _win
-
-    cum = _cum(pre)
-    return [lam_lower(_win(cum, a, b)) for a, b in windows]
+    cum = cumulative(pre)
+    return [lam_lower(window_sum(cum, a, b)) for a, b in windows]
 
 
 def theorem12_groups(lams: list[Fraction], *, printed: bool = True) -> tuple[list[tuple[int, int]], Fraction]:

@@ -27,114 +27,20 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-import flint
-import numpy as np
-
 from ..backends import parse_exact
-from . import linalg as L
+from .constructions import theorem12_groups
+from .kernel import Entry
 from .sequences import ExcitationFormatError, Family, Prefix
+from .windows import cumulative, ge, greedy_windows, lam_lower, q_text, theorem11_windows, window_sum
 
-__all__ = ["evidence", "verify_records", "lam_lower", "ge", "greedy_windows", "theorem11_windows"]
-
-
-def _q(x: Fraction) -> str:
-    """Text of a rational lower bound, shortened (rounded down) when it has more than 60 bits."""
-    if max(x.numerator.bit_length(), x.denominator.bit_length()) > 60:
-        s = 10**12
-        x = Fraction((x * s).__floor__(), s)
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
-
-
-def ge(W: Any, alpha: Fraction) -> bool:
-    """``W >= alpha I``: exactly for rational ``W``; for Arb ``W``, certified ``W - alpha I > 0``
-    (a tie on balls counts as not shown)."""
-    if isinstance(W, flint.arb_mat):
-        return L.arb_ge(W, alpha) is True
-    return L.loewner_ge(W, alpha)
-
-
-def lam_lower(W: Any) -> Fraction:
-    """A certified rational lower bound of ``lambda_min(W)`` (0 when none positive is shown)."""
-    if not isinstance(W, flint.arb_mat):
-        lo, _ = L.lambda_min_bounds(W)
-        return max(lo, Fraction(0))
-    F = np.array([[float(W[i, j].mid()) for j in range(W.ncols())] for i in range(W.nrows())])
-    est = float(np.linalg.eigvalsh(0.5 * (F + F.T))[0])
-    if est <= 0:
-        return Fraction(0)
-    c = L.short_rational_below(est * (1 - 1e-9))
-    for _ in range(40):
-        if c > 0 and L.arb_ge(W, c) is True:
-            return c
-        c = c / 2
-    return Fraction(0)
-
-
-def _lam_max_upper(W: Any) -> Fraction:
-    if isinstance(W, flint.arb_mat):
-        F = np.array([[float(W[i, j].mid()) for j in range(W.ncols())] for i in range(W.nrows())])
-        est = float(np.linalg.eigvalsh(0.5 * (F + F.T))[-1])
-        c = Fraction(est * (1 + 1e-9) + 1e-300)
-        for _ in range(60):
-            cI = L.to_arb(L.scale(c, L.eye(W.nrows())))
-            if L.arb_ge(cI - W, 0) is True:
-                return c
-            c *= 2
-        raise ArithmeticError("no certified upper bound of lambda_max")
-    lo, _ = L.lambda_min_bounds(L.scale(-1, W))
-    return -lo
-
-
-def _cum(pre: Prefix) -> list[Any]:
-    from .kernel import _add
-
-    out: list[Any] = [L.zeros(pre.n)]
-    for M in pre.mats:
-        out.append(_add(out[-1], M))
-    return out
-
-
-def _win(cum: list[Any], a: int, b: int) -> Any:
-    from .kernel import _sub
-
-    return _sub(cum[b + 1], cum[a])
-
-
-def greedy_windows(pre: Prefix, eps: Fraction) -> list[tuple[int, int]]:
-    """Consecutive windows from 0, each the shortest whose sum is ``>= eps I`` (the last, which
-    does not reach it, is left out)."""
-    cum = _cum(pre)
-    out = []
-    a = 0
-    for b in range(pre.K):
-        if ge(_win(cum, a, b), eps):
-            out.append((a, b))
-            a = b + 1
-    return out
-
-
-def theorem11_windows(pre: Prefix, eps: Fraction) -> list[tuple[int, int]]:
-    """The windows of Theorem 11's proof (7.16) on the prefix: ``U_0 = 0..m_0`` with ``m_0`` the
-    first index where ``h_m = lambda_min(sum_{j<=m} S_j) >= eps``; then ``U_{k+1} = E+1..m_{k+1}``
-    with ``E = max U_k`` and ``m_{k+1} = max(M, E + 1)``, ``M`` the first ``m`` with
-    ``h_m >= lambda_max(sum_{j<=E} S_j) + eps`` (certified bounds of ``h`` from below and of
-    ``lambda_max`` from above, so every window is a valid (7.16) window)."""
-    cum = _cum(pre)
-    h = [lam_lower(cum[m + 1]) for m in range(pre.K)]
-    out = []
-    m0 = next((m for m in range(pre.K) if h[m] >= eps), None)
-    if m0 is None:
-        return out
-    out.append((0, m0))
-    E = m0
-    while True:
-        target = _lam_max_upper(cum[E + 1]) + eps
-        M = next((m for m in range(E + 1, pre.K) if h[m] >= target), None)
-        if M is None:
-            return out
-        m_next = max(M, E + 1)
-        out.append((E + 1, m_next))
-        E = m_next
+__all__ = [
+    "evidence",
+    "verify_records",
+    "lam_lower",
+    "ge",
+    "greedy_windows",
+    "theorem11_windows",
+]  # the last four from windows
 
 
 def evidence(
@@ -143,14 +49,14 @@ def evidence(
     """Evidence records for every class on a prefix (a family's first ``K`` terms)."""
     pre = seq.prefix(K) if isinstance(seq, Family) else seq
     K = pre.K
-    cum = _cum(pre)
+    cum = cumulative(pre)
     recs: list[dict[str, Any]] = []
     # PE: window lengths
     rows = []
     for N in sorted({0, 1, 2, 3, 5, 8, max_N} & set(range(0, max(1, K // 2)))):
-        lows = [lam_lower(_win(cum, j, j + N)) for j in range(0, K - N)]
+        lows = [lam_lower(window_sum(cum, j, j + N)) for j in range(0, K - N)]
         half = lows[len(lows) // 2 :]
-        rows.append([N, _q(min(lows)), _q(min(half)) if half else _q(min(lows))])
+        rows.append([N, q_text(min(lows)), q_text(min(half)) if half else q_text(min(lows))])
     recs.append(
         _rec(
             "PE",
@@ -163,22 +69,22 @@ def evidence(
     for k in range(min(K, 64)):
         found = None
         for e in range(k, K):
-            if lam_lower(_win(cum, k, e)) > 0:
+            if lam_lower(window_sum(cum, k, e)) > 0:
                 found = e - k
                 break
         Nk.append(found)
     recs.append(_rec("GPE-1", "shortest-windows", {"K": K, "N_k": Nk}))
     # GPE-2: tails inside the prefix
-    al = [lam_lower(_win(cum, k, K - 1)) for k in range(0, K, max(1, K // 32))]
-    recs.append(_rec("GPE-2", "tail-minima", {"K": K, "step": max(1, K // 32), "alpha": [_q(a) for a in al]}))
+    al = [lam_lower(window_sum(cum, k, K - 1)) for k in range(0, K, max(1, K // 32))]
+    recs.append(_rec("GPE-2", "tail-minima", {"K": K, "step": max(1, K // 32), "alpha": [q_text(a) for a in al]}))
     # (7.15): partial sums
     rows = []
     n = 1
     while n <= K:
-        rows.append([n - 1, _q(lam_lower(cum[n]))])
+        rows.append([n - 1, q_text(lam_lower(cum[n]))])
         n *= 2
     if rows[-1][0] != K - 1:
-        rows.append([K - 1, _q(lam_lower(cum[K]))])
+        rows.append([K - 1, q_text(lam_lower(cum[K]))])
     recs.append(_rec("7.15", "partial-sums", {"K": K, "rows": rows}))
     # WPE / MEOP: the constructions' windows
     if eps is None:
@@ -187,20 +93,18 @@ def evidence(
     if eps > 0:
         g = greedy_windows(pre, eps)
         t11 = theorem11_windows(pre, eps)
-        recs.append(_rec("WPE", "greedy-windows", {"K": K, "eps": _q(eps), "windows": [list(w) for w in g]}))
-        recs.append(_rec("WPE", "theorem11-windows", {"K": K, "eps": _q(eps), "windows": [list(w) for w in t11]}))
+        recs.append(_rec("WPE", "greedy-windows", {"K": K, "eps": q_text(eps), "windows": [list(w) for w in g]}))
+        recs.append(_rec("WPE", "theorem11-windows", {"K": K, "eps": q_text(eps), "windows": [list(w) for w in t11]}))
     # MEOP: Theorem 12's grouping of a WPE BIP (windows of n steps), threshold the first positive bound
-    from .constructions import theorem12_groups
-
     Lw = pre.n
     base = [(a, a + Lw - 1) for a in range(0, K - Lw + 1, Lw)]
-    lams = [lam_lower(_win(cum, a, b)) for a, b in base]
+    lams = [lam_lower(window_sum(cum, a, b)) for a, b in base]
     for printed in (True, False):
         groups, thr = theorem12_groups(lams, printed=printed)
         if thr > 0 and groups:
             wins = [[base[i][0], base[j][1]] for i, j in groups]
             kind = "theorem12-groups"
-            data = {"K": K, "eps": _q(thr), "printed": printed, "base_length": Lw, "windows": wins}
+            data = {"K": K, "eps": q_text(thr), "printed": printed, "base_length": Lw, "windows": wins}
             recs.append(_rec("MEOP", kind, data))
             break
     return recs
@@ -221,8 +125,6 @@ def _rec(cls: str, kind: str, data: dict[str, Any]) -> dict[str, Any]:
 
 def verify_records(seq: Family | Prefix, records: Any, path: str) -> list[Any]:
     """Re-verify evidence records (every stated bound, exactly); returns checker entries."""
-    from .certificates import Entry
-
     if not isinstance(records, list) or len(records) > 64:
         raise ExcitationFormatError(path, "expected a list of at most 64 evidence records")
     out = []
@@ -238,7 +140,7 @@ def verify_records(seq: Family | Prefix, records: Any, path: str) -> list[Any]:
                 if K > 5000:
                     raise ExcitationFormatError(path, "K beyond 5000")
                 pre = seq.prefix(K)
-            cache[K] = (pre, _cum(pre))
+            cache[K] = (pre, cumulative(pre))
         return cache[K]
 
     for i, r in enumerate(records):
@@ -266,23 +168,23 @@ def _verify_one(kind: str, d: dict[str, Any], pre: Prefix, cum: list[Any]) -> tu
             N = int(N)
             a_all, a_half = parse_exact(a_all), parse_exact(a_half)
             for j in range(0, K - N):
-                if not ge(_win(cum, j, j + N), a_all):
+                if not ge(window_sum(cum, j, j + N), a_all):
                     return False, f"window {j}..{j + N} is not >= {a_all} I"
             for j in range((K - N) // 2, K - N):
-                if not ge(_win(cum, j, j + N), a_half):
+                if not ge(window_sum(cum, j, j + N), a_half):
                     return False, f"window {j}..{j + N} is not >= {a_half} I"
         return True, ""
     if kind == "shortest-windows":
         for k, N in enumerate(d["N_k"]):
             if N is None:
                 continue
-            if lam_lower(_win(cum, k, k + int(N))) <= 0:
+            if lam_lower(window_sum(cum, k, k + int(N))) <= 0:
                 return False, f"the window {k}..{k + N} is not shown positive definite"
         return True, ""
     if kind == "tail-minima":
         step = int(d["step"])
         for i, a in enumerate(d["alpha"]):
-            if not ge(_win(cum, i * step, K - 1), parse_exact(a)):
+            if not ge(window_sum(cum, i * step, K - 1), parse_exact(a)):
                 return False, f"the tail {i * step}..{K - 1} is not >= {a} I"
         return True, ""
     if kind == "partial-sums":
@@ -297,7 +199,7 @@ def _verify_one(kind: str, d: dict[str, Any], pre: Prefix, cum: list[Any]) -> tu
             a, b = int(a), int(b)
             if a != prev + 1 or b < a or b >= K:
                 return False, f"the windows are not consecutive from 0 (at {a}..{b})"
-            if not ge(_win(cum, a, b), eps):
+            if not ge(window_sum(cum, a, b), eps):
                 return False, f"the window {a}..{b} is not >= {eps} I"
             prev = b
         return True, ""

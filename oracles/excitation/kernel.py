@@ -85,6 +85,7 @@ from .sequences import ExcitationFormatError, Family
 
 __all__ = [
     "Certificate",
+    "Entry",
     "Verdict",
     "Kernel",
     "METHODS",
@@ -122,6 +123,24 @@ MAX_NESTING = 8
 #: number of windows quick-checked exactly
 QUICK_WINDOWS = 12
 _QUICK_LEN = 400  # longest exact prefix the quick checks build
+
+
+@dataclass
+class Entry:
+    """One checked entry: ``side`` is ``"has"``, ``"lacks"`` or a section name."""
+
+    side: str
+    cls: str
+    ok: bool
+    reason: str
+    trust: tuple[str, ...] = ()
+    details: list[str] = field(default_factory=list)
+
+    def line(self) -> str:
+        status = "established" if self.ok else "NOT established"
+        tr = f" [{', '.join(self.trust)}]" if self.trust else ""
+        why = "" if self.ok else f": {self.reason}"
+        return f"  {self.side:<5} {self.cls:<6} {status}{tr}{why}"
 
 
 @dataclass(frozen=True)
