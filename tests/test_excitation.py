@@ -9,11 +9,11 @@ import copy
 import json
 
 import pytest
-from theorems.engine.cli import main as ltf
 
 from oracles.excitation import check_document, generate, separable_pairs
 from oracles.excitation.certificates import write_document
 from oracles.excitation.definitions import LEVEL
+from theorems.engine.cli import main as ltf
 
 PAIRS = [(n, a, b) for n in (1, 2) for a, b in separable_pairs(n)]
 

@@ -8,12 +8,12 @@ import json
 from fractions import Fraction
 
 import pytest
-from theorems.engine.cli import main as ltf
 
 from oracles.excitation import Kernel, check_document, constructions, decide, document, generate
 from oracles.excitation.certificates import write_document
 from oracles.excitation.evidence import evidence, verify_records
 from oracles.excitation.sequences import Family, Pattern, Prefix
+from theorems.engine.cli import main as ltf
 
 
 def checks(family, certs):

@@ -10,12 +10,12 @@ import time
 from fractions import Fraction
 
 import pytest
-from theorems.engine.cli import main as ltf
 
 from oracles.excitation import check_document, decide, document, generate, grammar
 from oracles.excitation.certificates import write_document
 from oracles.excitation.evidence import evidence
 from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix, from_json
+from theorems.engine.cli import main as ltf
 
 
 def family(weight, **kw):
