@@ -11,7 +11,7 @@ import pytest
 
 from oracles.excitation import Kernel, check_document, constructions, decide, document, generate
 from oracles.excitation.certificates import write_document
-from oracles.excitation.evidence import evidence, verify_records
+from oracles.excitation.prefix_evidence import evidence, verify_records
 from oracles.excitation.sequences import Family, Pattern, Prefix
 from theorems.engine.cli import main as ltf
 

@@ -13,7 +13,7 @@ import pytest
 
 from oracles.excitation import check_document, decide, document, generate, grammar
 from oracles.excitation.certificates import write_document
-from oracles.excitation.evidence import evidence
+from oracles.excitation.prefix_evidence import evidence
 from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix, from_json
 from theorems.engine.cli import main as ltf
 

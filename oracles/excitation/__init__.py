@@ -15,12 +15,12 @@ Modules (one per topic):
   quadratic forms along a direction);
 * :mod:`~oracles.excitation.kernel` -- :class:`Certificate` and the :class:`Kernel` that verifies it;
 * :mod:`~oracles.excitation.deciders` -- :func:`decide`: the search for certificates;
-* :mod:`~oracles.excitation.evidence` -- evidence on prefixes (never a proof);
+* :mod:`~oracles.excitation.prefix_evidence` -- evidence on prefixes (never a proof);
 * :mod:`~oracles.excitation.constructions` -- Theorems 11-12, Corollary 4, Proposition 7 as
   transformations of certificates;
 * :mod:`~oracles.excitation.certificates` -- ``ltf-excitation/1`` files and :func:`check_file`;
-* :mod:`~oracles.excitation.consequence` -- what a classification means for RLS ((7.9)-(7.10));
-* :mod:`~oracles.excitation.generate` -- :func:`generate`: certified counterexamples;
+* :mod:`~oracles.excitation.rls_consequence` -- what a classification means for RLS ((7.9)-(7.10));
+* :mod:`~oracles.excitation.generator` -- :func:`generate`: certified counterexamples;
 * :mod:`~oracles.excitation.plot` -- window diagrams (Figures 7.1-7.4);
 * :mod:`~oracles.excitation.cli` -- ``ltf excitation``.
 
@@ -34,12 +34,12 @@ Example::
 
 from . import constructions, definitions, grammar, series
 from .certificates import SCHEMA, CheckReport, check_document, check_file, document, write_document
-from .consequence import consequence, error_trajectory
 from .deciders import Decision, decide
 from .definitions import CLASSES, LEVEL
-from .evidence import evidence
-from .generate import Generated, GenerationError, generate, separable_pairs
+from .generator import Generated, GenerationError, generate, separable_pairs
 from .kernel import Certificate, Kernel, Verdict
+from .prefix_evidence import evidence
+from .rls_consequence import consequence, error_trajectory
 from .sequences import ExcitationFormatError, Family, Pattern, Prefix, Term, from_json
 
 __all__ = [

@@ -20,7 +20,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from ..cases import Case
-from .generate import FAMILIES, build
+from .generator import FAMILIES, build
 from .sequences import Family
 
 __all__ = ["rls_case", "excitation_cases"]

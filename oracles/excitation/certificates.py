@@ -41,8 +41,8 @@ from typing import Any
 
 from ..files import MAX_BYTES, CaseFormatError, read_json
 from . import definitions as D
-from .evidence import verify_records
 from .kernel import Certificate, Entry, Kernel, Verdict
+from .prefix_evidence import verify_records
 from .sequences import ExcitationFormatError, Family, Prefix, from_json
 
 __all__ = [
@@ -179,7 +179,7 @@ def check_document(obj: Any, path: str = "file") -> CheckReport:
             for cls in names:
                 rep.entries.append(_entry(kernel, side, cls, certs, has, lacks, seq))
         if "consequence" in obj:
-            from .consequence import verify_consequence
+            from .rls_consequence import verify_consequence
 
             try:
                 ok, reason, details = verify_consequence(seq, obj["consequence"], kernel, f"{path}: consequence")

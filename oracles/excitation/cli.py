@@ -44,7 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="family, decay, growth, repeat, ratio, period, support, rotation, steps (oracles.excitation.generate)",
+        help="family, decay, growth, repeat, ratio, period, support, rotation, steps (oracles.excitation.generator)",
     )
     g.add_argument("--out", type=Path, required=True)
     g.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
@@ -97,7 +97,7 @@ def main(args: argparse.Namespace) -> int:
     if cmd == "construct":
         return _construct(args)
     if cmd == "pairs":
-        from .generate import separable_pairs
+        from .generator import separable_pairs
 
         for a, b in separable_pairs(args.n):
             print(f"--has {a} --lacks {b}")
@@ -139,7 +139,7 @@ def _finish(doc: dict[str, Any], out: Path, plot: Path | None) -> int:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from .generate import GenerationError, generate
+    from .generator import GenerationError, generate
 
     try:
         g = generate(
@@ -166,9 +166,9 @@ def _load_sequence(path: Path, max_bytes: int) -> Any:
 
 def _decide(args: argparse.Namespace) -> int:
     from .certificates import document
-    from .consequence import consequence
     from .deciders import decide
-    from .evidence import evidence
+    from .prefix_evidence import evidence
+    from .rls_consequence import consequence
     from .sequences import Family
 
     try:
@@ -199,7 +199,7 @@ def _construct(args: argparse.Namespace) -> int:
     from .sequences import Family
 
     if not isinstance(seq, Family):
-        from .evidence import evidence
+        from .prefix_evidence import evidence
 
         if args.construction != "theorem11":
             return _err(f"{args.file}: on a prefix only theorem11 (windows (7.16)) applies")
@@ -227,7 +227,7 @@ def _construct(args: argparse.Namespace) -> int:
             if new == certs:
                 return _err(f"{args.file}: no PE certificate and no MEOP of constant-length windows")
         else:
-            from .evidence import evidence
+            from .prefix_evidence import evidence
 
             doc = document(seq, certs, has=has, lacks=lacks, extra={"evidence": evidence(seq)})
             return _finish(doc, args.out, None)

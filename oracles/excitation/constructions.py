@@ -2,7 +2,7 @@
 
 Each function takes a certificate (or a prefix) and builds what the proof builds; the result is a
 new certificate that :class:`~oracles.excitation.kernel.Kernel` checks like any other (or, on a
-prefix, evidence that :func:`~oracles.excitation.evidence.verify_records` re-verifies).
+prefix, evidence that :func:`~oracles.excitation.prefix_evidence.verify_records` re-verifies).
 
 Families (closed forms):
 

@@ -103,7 +103,7 @@ def _check_value(v: Any, where: str, depth: int = 0) -> Any:
         if len(v) > 10_000:
             raise WitnessError(f"{where}: list longer than 10000")
         return [_check_value(x, f"{where}[{i}]", depth + 1) for i, x in enumerate(v)]
-    if isinstance(v, str):
+    if type(v) is str:  # a JSON string (a JSON number token is refused: the schema asks for exact strings)
         if len(v) > 20_000:
             raise WitnessError(f"{where}: number string longer than 20000 characters")
         try:
@@ -207,11 +207,11 @@ def _stored_mismatch(raw: Mapping[str, Any], d: Decision) -> str:
         stored, now = parse_exact(raw["margin"].strip()), parse_exact(str(d.margin).strip())
     except (ValueError, ArithmeticError):
         return f"the file's margin {raw['margin'][:60]!r} is not a number"
-    tol = (
-        abs(now) * Fraction(1, 10**30) + parse_exact(str(d.radius))
-        if str(d.radius) not in ("", "0")
-        else abs(now) * Fraction(1, 10**30)
-    )
+    try:  # a ball's radius; float relations (simulations) report their backend there, and re-run exactly
+        radius = parse_exact(str(d.radius).strip())
+    except ValueError:
+        radius = Fraction(0)
+    tol = abs(now) * Fraction(1, 10**30) + radius
     if abs(stored - now) > tol:
         return (
             f"the file's margin {raw['margin'][:60]} differs from the recomputed {str(d.margin)[:60]} (edited or stale)"

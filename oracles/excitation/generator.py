@@ -42,8 +42,8 @@ from . import definitions as D
 from . import grammar as G
 from . import linalg as L
 from .certificates import document
-from .consequence import consequence
 from .deciders import Decision, decide
+from .rls_consequence import consequence
 from .sequences import Family, Pattern, Term, validate
 
 __all__ = ["Generated", "GenerationError", "generate", "build", "FAMILIES", "level_of", "separable_pairs", "PARAMS"]
