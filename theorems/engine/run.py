@@ -132,6 +132,21 @@ def work(claim_id: str, budget: Budget, seed: int) -> tuple[str, tuple[Evidence,
         return _payload(run_claim(load_all().get(claim_id), budget, seed))
 
 
+def work_group(claim_ids: list[str], budget: Budget, seed: int) -> list[tuple[str, Any]]:
+    """Worker side: run the claims of one group in order (claims of one module share their caches --
+    simulated runs, exact data -- when they run in the same process)."""
+    return [(cid, work(cid, budget, seed)) for cid in claim_ids]
+
+
+def _groups(claims: list[Claim]) -> list[list[str]]:
+    """The claims grouped by the file that declares them, largest groups first (a deterministic
+    order; which worker runs a group never changes its claims' evidence)."""
+    by_file: dict[str, list[str]] = {}
+    for c in claims:
+        by_file.setdefault(c.origin.rsplit(":", 1)[0], []).append(c.id)
+    return sorted(by_file.values(), key=lambda g: (-len(g), g[0]))
+
+
 def _worker_signals() -> None:
     """Workers leave interrupts to the coordinator (SIGINT ignored: a terminal's Ctrl-C reaches the
     whole process group) and die at once on the SIGTERM with which it terminates them (the handler
@@ -156,13 +171,14 @@ def _results_in_processes(
     out: dict[str, Any] = {}
     pool = mp.get_context("fork").Pool(processes=jobs, initializer=_worker_signals, maxtasksperchild=None)
     try:
-        pending = {cid: pool.apply_async(work, (cid, budget, seed)) for cid in by_id}
+        pending = {i: pool.apply_async(work_group, (g, budget, seed)) for i, g in enumerate(_groups(claims))}
         while pending:
-            done = [cid for cid, f in pending.items() if f.ready()]
-            for cid in done:
-                out[cid] = pending.pop(cid).get()
-                if progress is not None:
-                    progress(by_id[cid], out[cid])
+            done = [i for i, f in pending.items() if f.ready()]
+            for i in done:
+                for cid, payload in pending.pop(i).get():
+                    out[cid] = payload
+                    if progress is not None:
+                        progress(by_id[cid], payload)
             if not done:
                 next(iter(pending.values())).wait(0.2)  # short waits: an interrupt is seen at once
         pool.close()
