@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import claim
 from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import F, R, alpha, lam, sigma, x, y
+from theorems.thesis.common.bounded import F, R, alpha, declared, lam, sigma, x, y
 from theorems.thesis.common.bounded import beta as B_
 from theorems.thesis.common.bounded import delta as D_
 from theorems.thesis.common.bounded import gamma as G_
@@ -50,34 +50,52 @@ def cases(draw: Any, lam_lo: Fraction = Fraction(1, 2)) -> dict[str, Fraction]:
     return {"lam": la, "x": xv, "y": yv, "alpha": a}
 
 
-STEP_II = Statement(
-    "3.40-necessary",
-    "beta > 0 (3.42) implies x/y < (gamma - 1)/(gamma - alpha - 1) (3.40)",
-    V,
-    (*H, ("beta > 0 (3.42)", BETA > 0), ("gamma - alpha - 1 != 0", (gam - alpha - 1) ** 2 > 0)),
-    rel(x / y, "<", (gam - 1) / (gam - alpha - 1)),
-)
+DEFINED_340 = ("(3.40) defined: gamma - alpha - 1 != 0", (gam - alpha - 1) ** 2 > 0)
+H_340 = (*H, DEFINED_340, ("(3.40)", x / y < (gam - 1) / (gam - alpha - 1)))
 STEP_II_SUFF = Statement(
     "3.40-sufficient",
-    "(3.40) implies beta > 0",
+    "(3.40) implies beta > 0 (3.42)",
     V,
-    (*H, ("gamma - alpha - 1 > 0", gam - alpha - 1 > 0), ("(3.40)", x / y < (gam - 1) / (gam - alpha - 1))),
+    H_340,
     rel(BETA, ">", 0),
 )
+STEP_II_DELTA = Statement(
+    "3.40-delta",
+    "(3.40) implies delta > 0 (3.41)",
+    V,
+    H_340,
+    rel(DELTA, ">", 0),
+)
+
+
+@st.composite
+def cases_340(draw: Any, lam_lo: Fraction = Fraction(1, 4), lam_hi: Fraction = Fraction(1)) -> dict[str, Fraction]:
+    """(lambda, x, y, alpha) inside step ii): alpha < gamma - 1 and x/y < (gamma - 1)/(gamma - 1 - alpha), reaching
+    both ends of (3.40) (x/y near 1 and near its bound) and lambda = 1 excluded (where (3.40) is empty)."""
+    la = draw(S.interval(lam_lo, lam_hi))
+    g = 1 / la
+    a = draw(S.unit()) * min(Fraction(1), g - 1)
+    r = (g - 1) / (g - 1 - a)  # the bound of x/y in (3.40), > 1
+    yv = draw(S.positive(-4, 4))
+    xv = yv * (1 + draw(S.unit()) * (r - 1))
+    return {"lam": la, "x": xv, "y": yv, "alpha": a}
 
 
 @claim(
     "ch3.coef.step-ii",
     **SEC,
-    equations=("(3.40)", "(3.42)"),
+    equations=("(3.40)", "(3.41)", "(3.42)"),
     kind="remark",
     form="inequality",
     statement="ii) Choose alpha in (0, 1) such that x/y < (gamma - 1)/(gamma - alpha - 1) (3.40).",
-    reading="The step's purpose is a positive beta in (3.42) (and delta in (3.41)); checked: (3.40) is necessary and sufficient for beta > 0.",
-    checks=[Proved(STEP_II_SUFF, cases()), Proved(STEP_II, cases())],
+    reading="The step's purpose is coefficients (3.41)-(3.42) with delta > 0 and beta > 0, as Theorem 3.1 (MRLS) "
+    "requires: checked, (3.40) is sufficient for both. (That (3.40) is also necessary is not printed; it is not: "
+    "every alpha >= gamma - 1 gives beta > 0 while failing (3.40) -- see ch3.coef.alpha-near-one.)",
+    hypotheses=list(declared(H)),
+    checks=[Proved(STEP_II_SUFF, cases_340()), Proved(STEP_II_DELTA, cases_340())],
 )
 def check_step_ii(ctx: Any) -> Any:
-    """Step ii) and the sign of beta.
+    """Step ii) gives positive beta and delta.
 
     Statement
     ---------
@@ -85,7 +103,7 @@ def check_step_ii(ctx: Any) -> Any:
 
     Checks
     ------
-    z3 and fuzz, both directions.
+    z3 and fuzz (inside (3.40): alpha < gamma - 1, x/y up to its bound, lambda from 1/4 to 1).
 
     Trust
     -----
@@ -94,7 +112,84 @@ def check_step_ii(ctx: Any) -> Any:
 
     Notes
     -----
-    (3.40) with x > y forces alpha < gamma - 1 = 1/lambda - 1 (tiny for lambda near 1), but every alpha >= gamma - 1 gives beta > 0 too; the examples' alpha = 0.99998, 0.999998, 0.991 with gamma = 1.001 all violate (3.40).
+    An earlier version read the step as "(3.40) is necessary and sufficient for beta > 0" and refuted the necessity.
+    The text prints no necessity, so that reading was ours (rule 5); what the step does exclude -- every
+    alpha >= gamma - 1 = 1/lambda - 1, in particular the alpha ~ 1 that step vi) recommends and that all three
+    examples use -- is the finding ch3.coef.alpha-near-one.
+    """
+
+
+H_NEAR1 = (
+    ("y > 0", y > 0),
+    ("x > y", x > y),
+    ("2/3 <= lam (gamma <= 3/2: the range of Theorem 3.1 (MRLS))", lam >= R(2, 3)),
+    ("lam <= 1", lam <= 1),
+    ("alpha >= 1/2 (every band 'alpha ~ 1' of half-width at most 1/2)", alpha >= R(1, 2)),
+    ("alpha < 1", alpha < 1),
+    DEFINED_340,
+)
+NEAR1 = Statement(
+    "alpha-near-1-passes-3.40",
+    "an alpha ~ 1 passes step ii): x/y < (gamma - 1)/(gamma - alpha - 1) (3.40)",
+    V,
+    H_NEAR1,
+    rel(x / y, "<", (gam - 1) / (gam - alpha - 1)),
+)
+NEAR1_NEVER = Statement(
+    "alpha-near-1-never-passes",
+    "for alpha >= 1/2 and lambda in [2/3, 1], (3.40) fails for every x > y > 0: x/y >= (gamma - 1)/(gamma - alpha - 1)",
+    V,
+    H_NEAR1,
+    rel(x / y, ">=", (gam - 1) / (gam - alpha - 1)),
+)
+
+
+@st.composite
+def near_one(draw: Any) -> dict[str, Fraction]:
+    la = draw(S.interval(Fraction(2, 3), 1, lo_closed=True, hi_closed=True))
+    yv = draw(S.positive(-4, 4))
+    a = draw(S.interval(Fraction(1, 2), 1, lo_closed=True))
+    return {"lam": la, "x": yv * (1 + draw(S.positive(-4, 4))), "y": yv, "alpha": a}
+
+
+@claim(
+    "ch3.coef.alpha-near-one",
+    **SEC,
+    equations=("(3.13)", "(3.40)"),
+    kind="remark",
+    form="inequality",
+    statement="vi) ... To obtain an estimator that mimics RLS but has bounded covariance, choose eps_k = lambda and "
+    "eta_k = 1. If beta is small then alpha_bar ~ 1. In this case, let alpha ~ 1 to most effectively approximate RLS.",
+    reading="The advice is given within the procedure, whose step ii) requires (3.40): 'let alpha ~ 1' presupposes that "
+    "an alpha ~ 1 passes (3.40). Read for every band around 1 of half-width at most 1/2 (alpha >= 1/2) and every "
+    "forgetting factor lambda in [2/3, 1] (gamma = 1/lambda within the range [1, 3/2] of Theorem 3.1 (MRLS)); the "
+    "examples' lambda = 0.999 with alpha = 0.99998, 0.999998, 0.991 are instances.",
+    about=("ch3.coef.step-ii",),
+    hypotheses=list(declared(H_NEAR1)),
+    checks=[Proved(NEAR1, near_one()), Proved(NEAR1_NEVER, near_one())],
+)
+def check_alpha_near_one(ctx: Any) -> Any:
+    """Step vi)'s advice alpha ~ 1 against step ii)'s (3.40).
+
+    Statement
+    ---------
+    As printed (the claim's ``statement`` quotes it).
+
+    Checks
+    ------
+    Search for an alpha ~ 1 that passes (3.40) (fuzz, z3 model of the negation) and a z3 proof that none does:
+    (3.40) with x > y > 0 forces gamma - alpha - 1 > 0, i.e. alpha < 1/lambda - 1 <= 1/2.
+
+    Trust
+    -----
+    Per statement: z3 QF_NRA (inequalities); hypothesis cases decided with Arb balls.
+
+    Notes
+    -----
+    The procedure contradicts itself: for every forgetting factor of Theorem 3.1 (MRLS)'s range, step ii) admits
+    only alpha < 1/lambda - 1 (1.001e-3 at lambda = 0.999), while step vi) recommends alpha ~ 1 and the examples use
+    alpha = 0.99998, 0.999998, 0.991.  What step ii) is meant to secure, beta > 0, holds for every
+    alpha > (gamma - 1)(x - y)/x (ch3.coef.alpha-near-one.corrected).
     """
 
 
@@ -105,20 +200,29 @@ STEP_II_C = Statement(
     H,
     rel(BETA * (x**2 - y**2) / (x * y), "=", alpha * x - (gam - 1) * (x - y)),
 )
+NEAR1_OK = Statement(
+    "alpha-near-1-beta-positive",
+    "alpha >= 1/2 and lambda in [2/3, 1] give alpha x > (gamma - 1)(x - y): beta > 0 (3.42)",
+    V,
+    H_NEAR1,
+    rel(BETA, ">", 0),
+)
 
 
 @claim(
-    "ch3.coef.step-ii.corrected",
+    "ch3.coef.alpha-near-one.corrected",
     **SEC,
     equations=("(3.40)", "(3.42)"),
     kind="remark",
     form="identity",
-    statement="Corrected: choose alpha in (0, 1) with alpha x > (gamma - 1)(x - y) (equivalently beta > 0); (3.40) is this condition only when alpha < gamma - 1.",
-    corrects="ch3.coef.step-ii",
-    checks=[Proved(STEP_II_C, cases())],
+    statement="Corrected: step ii) as 'choose alpha in (0, 1) with alpha x > (gamma - 1)(x - y)' (equivalently beta > 0 "
+    "in (3.42); (3.40) is this condition only when alpha < gamma - 1): it admits the alpha ~ 1 of step vi).",
+    corrects="ch3.coef.alpha-near-one",
+    hypotheses=list(declared(H)),
+    checks=[Proved(STEP_II_C, cases()), Proved(NEAR1_OK, near_one())],
 )
-def check_step_ii_corrected(ctx: Any) -> Any:
-    """The sign of beta in (3.42).
+def check_alpha_near_one_corrected(ctx: Any) -> Any:
+    """The sign of beta in (3.42), and alpha ~ 1 admitted.
 
     Statement
     ---------
@@ -126,7 +230,7 @@ def check_step_ii_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    sympy identity (x^2 - y^2 > 0 and x y > 0 under the hypotheses), fuzz.
+    sympy identity (x^2 - y^2 > 0 and x y > 0 under the hypotheses), z3 for alpha ~ 1, fuzz.
 
     Trust
     -----
@@ -148,6 +252,7 @@ STEP_III = [
     kind="remark",
     form="equality",
     statement="iii) Compute delta (3.41) and beta (3.42); v) ... the coefficients yield an MRLS filter with sigma(0) = x and sigma(alpha) = y.",
+    hypotheses=list(declared(H_BD)),
     checks=[Proved(s, cases(), try_exact=True) for s in STEP_III],
 )
 def check_step_iii(ctx: Any) -> Any:
@@ -168,11 +273,17 @@ def check_step_iii(ctx: Any) -> Any:
     """
 
 
+H_STEP_V = (
+    *H_BD,
+    DEFINED_340,
+    ("(3.40) (step ii)", x / y < (gam - 1) / (gam - alpha - 1)),
+    ("alpha < alpha_bar", alpha < ABAR),
+)
 STEP_V = Statement(
     "step-v-hypotheses",
     "alpha < alpha_bar (3.13) implies the hypotheses gamma < 3/2 and (3.12) of Theorem 3.1 (MRLS)",
     V,
-    (*H_BD, ("alpha < alpha_bar", alpha < ABAR)),
+    H_STEP_V,
     rel(gam + 2 * BETA * DELTA, "<", R(3, 2)),
 )
 
@@ -185,9 +296,12 @@ STEP_V = Statement(
     form="inequality",
     statement="v) If alpha < alpha_bar, then the coefficients gamma, alpha, delta, beta yield an MRLS filter with sigma(0) = x and "
     "sigma(alpha) = y, where sigma(alpha) is defined by (3.14).",
-    reading="'yield an MRLS filter' = satisfy the hypotheses of Theorem 3.1 (MRLS), which also require gamma in [1, 3/2) and (3.12).",
+    reading="'yield an MRLS filter' = satisfy the hypotheses of Theorem 3.1 (MRLS), which also require gamma in [1, 3/2) and "
+    "(3.12); lambda, x > y > 0 as the procedure takes them (lambda a forgetting factor, in (0, 1]) and alpha chosen by "
+    "step ii), i.e. satisfying (3.40).",
     uses=("ch3.coef.step-iii",),
-    checks=[Proved(STEP_V, cases(lam_lo=Fraction(1, 4)))],
+    hypotheses=list(declared(H_STEP_V)),
+    checks=[Proved(STEP_V, cases_340(lam_lo=Fraction(1, 4)))],
 )
 def check_step_v(ctx: Any) -> Any:
     """Step v) against the theorem's hypotheses.
@@ -208,6 +322,7 @@ def check_step_v(ctx: Any) -> Any:
     Notes
     -----
     alpha < alpha_bar does not imply (3.12): lambda <= 2/3 gives gamma >= 3/2, and (3.12) can fail with alpha_bar still above alpha.
+    The witness satisfies step ii)'s (3.40) as well (an earlier witness had lambda = 1, where no alpha passes (3.40)).
     """
 
 
@@ -237,6 +352,7 @@ STEP_V_C = [
     statement="Corrected: if lambda > 2/3, (3.12) holds and alpha < alpha_bar, the coefficients satisfy the hypotheses of Theorem 3.1 "
     "(MRLS) and sigma(0) = x, sigma(alpha) = y.",
     corrects="ch3.coef.step-v",
+    hypotheses=list(declared(H_BD)),
     checks=[Proved(s, cases(lam_lo=Fraction(2, 3)), try_exact=True) for s in STEP_V_C],
 )
 def check_step_v_corrected(ctx: Any) -> Any:
@@ -274,6 +390,7 @@ NOT_ALWAYS = Statement(
     form="existence",
     statement="The procedure is easy to apply but is not guaranteed to be successful in every case.",
     reading="An instance where no alpha in (0, 1) passes step ii): lambda = 1 (any x > y > 0).",
+    hypotheses=list(declared(NOT_ALWAYS.hypotheses)),
     checks=[
         Proved(
             NOT_ALWAYS,

@@ -1,10 +1,14 @@
 """Theorem 3.1 (EFRA), section 3.4: (3.5)-(3.10), statements (i)-(iii), the RLS comparison, (3.11).
 
 (3.10) prints ``P_k phi(k) phi(k)^T P_k`` with ``phi(k)`` in R^{1 x n}: for n >= 2 the product
-``P_k phi(k)`` is not defined.  The only way to give the printed expression a value is to read
-``phi(k) phi(k)^T`` as the 1 x 1 matrix ||phi(k)||^2; the claims marked "as printed" use that
-reading, and the ``.corrected`` claims use ``P_k phi(k)^T phi(k) P_k`` (Goodwin's EFRA, with the
-regressor a row).  For n = 1 the two coincide.
+``P_k phi(k)`` is not defined (``ch3.efra.update-well-formed`` is ``ill-formed``).  The printed
+statements (i)-(iii) rest on it: for n >= 2 they are ``ill-formed (rests on
+ch3.efra.update-well-formed)``, and their own evidence is computed where the print typechecks,
+n = 1.  Their meaningful reading for every n, ``P_k phi(k)^T phi(k) P_k`` (Goodwin's EFRA with the
+regressor a row), is the ``.corrected`` claims.  No printed claim is refuted under the scalar
+reading ``phi(k) phi(k)^T = ||phi(k)||^2`` (a reading the author cannot have meant, since it makes
+(3.10) ignore the direction of the regressor); what that reading does is the labelled variant
+``ch3.efra.bounds-scalar-reading``.
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.maths.symbolic import Statement
 from theorems.thesis.common.bounded import (
@@ -28,7 +32,9 @@ from theorems.thesis.common.bounded import (
     alpha,
     arb_lower,
     arb_upper,
+    band_hypothesis,
     beta,
+    declared,
     delta,
     efra_params,
     gamma,
@@ -102,12 +108,13 @@ def check_update_well_formed(ctx: Any):
     )
 
 
-def efra_P(b: Any, Pm: Any, ph: Any, env: dict[str, Any], printed: bool) -> Any:
-    """(3.10): printed reading (phi phi^T = ||phi||^2, a scalar) or corrected (P phi^T phi P)."""
+def efra_P(b: Any, Pm: Any, ph: Any, env: dict[str, Any], scalar: bool) -> Any:
+    """(3.10) with the outer product ``P phi^T phi P`` (``scalar=False``; for n = 1 this is (3.10) as
+    printed) or the scalar reading ``||phi||^2 P^2`` of the labelled variant (``scalar=True``)."""
     n = b.shape(Pm)[0]
     s = b.entry(b.mul(b.mul(ph, Pm), b.T(ph)), 0, 0)  # phi P phi^T, 1 x 1
     coef = env["alpha"] / (1 + s)
-    if printed:
+    if scalar:
         nrm2 = b.entry(b.mul(ph, b.T(ph)), 0, 0)
         term = b.scale(nrm2, b.mul(Pm, Pm))
     else:
@@ -122,7 +129,7 @@ def _env(b: Any, inp: Any) -> dict[str, Any]:
     return {k: b.num(inp[k]) for k in NAMES}
 
 
-def _bounds_rel(printed: bool, which: str):
+def _bounds_rel(scalar: bool, which: str):
     def fn(b: Any, inp: Any) -> Measure:
         env = _env(b, inp)
         bad = hyp_failure(b, EFRA_H, env)
@@ -132,9 +139,9 @@ def _bounds_rel(printed: bool, which: str):
         Pm = mat(b, inp["P0"])
         if not within(b, sg, nu, Pm):
             return Measure(outside="(3.8) sigma I <= P_0 <= nu I")
-        worst, q = None, {"sigma": sg, "nu": nu}
+        worst, q = None, {"sigma": sg, "nu": nu, "K": len(inp["phis"])}
         for k, ph in enumerate(inp["phis"], start=1):
-            Pm = efra_P(b, Pm, mat(b, ph), env, printed)
+            Pm = efra_P(b, Pm, mat(b, ph), env, scalar)
             lo, hi = lam_min(b, Pm), lam_max(b, Pm)
             if which == "i":
                 m = (lo - sg).min(nu - hi)
@@ -156,7 +163,10 @@ def _bounds_rel(printed: bool, which: str):
 
 
 @st.composite
-def efra_run(draw: Any, max_n: int = 3) -> dict[str, Any]:
+def efra_run(draw: Any, max_n: int = 4, max_K: int = 4, min_n: int = 1) -> dict[str, Any]:
+    """EFRA parameters at the edges of (3.5), P_0 anywhere in the band (3.8) (both ends reached),
+    n in ``min_n..max_n``, ``1..max_K`` regressors: zero, sparse, tiny, huge, or along one eigendirection
+    of P_0 (the smallest, or any) scaled over twelve decades."""
     prm = draw(efra_params())
     import flint
 
@@ -167,8 +177,8 @@ def efra_run(draw: Any, max_n: int = 3) -> dict[str, Any]:
         sg = sg / (2 * d)
         nu = (g + (g * g + 4 * be * d).sqrt()) / (2 * d)
         lo, hi = arb_upper(sg), arb_lower(nu)
-    n = draw(st.integers(1, max_n))
-    K = draw(st.integers(1, 4))
+    n = draw(st.integers(min_n, max_n))
+    K = draw(st.integers(1, max_K))
     if not lo < hi:
         P0 = [[hi if i == j else Fraction(0) for j in range(n)] for i in range(n)]
         return {**prm, "P0": P0, "phis": [[draw(S.row(n))] for _ in range(K)]}
@@ -183,8 +193,39 @@ def efra_run(draw: Any, max_n: int = 3) -> dict[str, Any]:
     return {**prm, "P0": P0, "phis": phis}
 
 
+#: the hypotheses of Theorem 3.1 (EFRA), as predicates on the parameters and P_0
+EFRA_HYPS = declared(EFRA_H)
+
+
+def p0_band(*relations: str) -> Hypothesis:
+    """(3.8) on the input P0 of the named relations (P_0 positive semidefinite within [sigma, nu])."""
+    return band_hypothesis(
+        "(3.8) sigma I <= P_0 <= nu I (P_0 positive semidefinite)",
+        "sigma I <= P_0 <= nu I  (3.8)",
+        "P0",
+        SIGMA_E,
+        NU,
+        relations=relations,
+    )
+
+
+def n_is_1(*relations: str) -> Hypothesis:
+    """Where (3.10) as printed typechecks: n = 1."""
+    return Hypothesis(
+        "(3.10) typechecks: n = 1 (ch3.efra.update-well-formed)",
+        "phi(k) in R^{1 x 1}: the only n for which P_k phi(k) phi(k)^T P_k is defined",
+        lambda b, inp: len(inp["P0"]) == 1 and all(len(r) == 1 and len(r[0]) == 1 for r in inp["phis"]),
+        relations,
+    )
+
+
+def _horizon(ctx: Any) -> int:
+    """Longest regressor sequence drawn: 6 (quick), 60 (standard), 120 (deep)."""
+    return ctx.budget.scaled(6, 60, 120)
+
+
 R_I = Relation(
-    "i", "sigma I <= P_k <= nu I for k = 1..K  (i), (3.10) as printed", _bounds_rel(True, "i"), trust=TRUST_M
+    "i", "sigma I <= P_k <= nu I for k = 1..K  (i), (3.10) as printed (n = 1)", _bounds_rel(False, "i"), trust=TRUST_M
 )
 R_I_C = Relation(
     "i-corrected",
@@ -192,8 +233,17 @@ R_I_C = Relation(
     _bounds_rel(False, "i"),
     trust=TRUST_M,
 )
+R_I_SCALAR = Relation(
+    "i-scalar-reading",
+    "sigma I <= P_k <= nu I for k = 1..K  (i), (3.10) read as ||phi||^2 P_k^2",
+    _bounds_rel(True, "i"),
+    trust=TRUST_M,
+)
 R_II = Relation(
-    "ii", "beta I + gamma P_k - delta P_k^2 >= 0  (ii), (3.10) as printed", _bounds_rel(True, "ii"), trust=TRUST_M
+    "ii",
+    "beta I + gamma P_k - delta P_k^2 >= 0  (ii), (3.10) as printed (n = 1)",
+    _bounds_rel(False, "ii"),
+    trust=TRUST_M,
 )
 R_II_C = Relation(
     "ii-corrected",
@@ -225,6 +275,12 @@ I_STATEMENT = (
     "Let alpha in (0, 1), gamma in (0, alpha), beta, delta > 0 with (3.5), sigma (3.6), nu (3.7), P_0 with "
     "sigma I <= P_0 <= nu I (3.8), phi(k) in R^{1 x n}, and (3.9), (3.10). Then i) for all k >= 0, sigma I <= P_k <= nu I."
 )
+REACH = (
+    "parameters at the edges of (3.5) (beta delta up to its bound, delta from 1e-6 to 1e6, gamma near 0, alpha, "
+    "2 alpha - 1), P_0 anywhere in [sigma, nu] with eigenvalues at both ends, n = 1..4, regressors zero, sparse, "
+    "tiny, huge or along one eigendirection of P_0 scaled over twelve decades, horizons up to 6 (quick), 60 "
+    "(standard), 120 (deep) steps; hypothesis.target toward the smallest slack"
+)
 
 
 def _core_strategy():
@@ -238,12 +294,14 @@ def _core_strategy():
     kind="theorem",
     form="inequality",
     statement=I_STATEMENT,
-    reading="(3.10) as printed: phi(k) phi(k)^T is the 1 x 1 matrix ||phi(k)||^2 (see ch3.efra.update-well-formed).",
+    reading="(3.10) as printed typechecks only for n = 1 (ch3.efra.update-well-formed): there it is checked; for n >= 2 "
+    "the statement rests on the ill-formed formula, and its meaningful reading is ch3.efra.bounds-i.corrected.",
     uses=("ch3.efra.update-well-formed",),
+    hypotheses=[*EFRA_HYPS, p0_band("i"), n_is_1("i")],
     relations=(R_I,),
 )
 def check_bounds_i(ctx: Any):
-    """EFRA (i) with (3.10) evaluated as printed.
+    """EFRA (i) with (3.10) as printed, where it typechecks (n = 1).
 
     Statement
     ---------
@@ -251,8 +309,9 @@ def check_bounds_i(ctx: Any):
 
     Checks
     ------
-    Fuzz of the printed recursion from P_0 in [sigma, nu] (both ends), n <= 3, regressors zero, sparse, huge, or
-    along one eigendirection of P_0 (the smallest) scaled over 12 decades.
+    Fuzz of the printed recursion with n = 1 (where phi P phi^T phi P = phi^2 P^2 and the printed term is defined),
+    parameters at the edges of (3.5), P_0 at both ends of (3.8), regressors zero, tiny or huge, horizons up to 6 / 60 /
+    120 steps.
 
     Trust
     -----
@@ -260,10 +319,13 @@ def check_bounds_i(ctx: Any):
 
     Notes
     -----
-    With P_0 = diag(sigma, nu) and phi along the sigma direction, the nu direction loses alpha ||phi||^2 nu^2 /
-    (1 + sigma ||phi||^2), about alpha nu^2 / sigma: P_1 leaves the band (and can lose definiteness).
+    For n >= 2 the printed (3.10) does not typecheck, so the claim is ill-formed (rests on
+    ch3.efra.update-well-formed).  An earlier version refuted it under the scalar reading phi(k) phi(k)^T =
+    ||phi(k)||^2; that reading is now the labelled variant ch3.efra.bounds-scalar-reading.
     """
-    yield fuzz(ctx, R_I, efra_run(), statement="i", max_prec=2048, examples=ctx.budget.scaled(120, 600, 6000))
+    yield fuzz(
+        ctx, R_I, efra_run(max_n=1, max_K=_horizon(ctx)), statement="i", max_prec=2048, note="n = 1; reach: " + REACH
+    )
 
 
 @claim(
@@ -274,6 +336,7 @@ def check_bounds_i(ctx: Any):
     form="inequality",
     statement="Corrected: (i) with (3.10) read as P_{k+1} = (1 + gamma) P_k - alpha/(1 + phi P_k phi^T) P_k phi^T phi P_k + beta I - delta P_k^2.",
     corrects="ch3.efra.bounds-i",
+    hypotheses=[*EFRA_HYPS, p0_band("i-corrected")],
     relations=(R_I_C, NU_GE.relation(), MONO.relation()),
 )
 def check_bounds_i_corrected(ctx: Any):
@@ -285,17 +348,68 @@ def check_bounds_i_corrected(ctx: Any):
 
     Checks
     ------
-    Fuzz of the recursion; z3 proofs of the scalar cores: (3.5) gives (1 - alpha) nu >= sigma (lower bound: the
-    concave map (1 + gamma - alpha) p + beta - delta p^2 has its minimum on [sigma, nu] at an end) and
-    gamma^2 + 4 beta delta < 1 (upper bound: (1 + gamma) p + beta - delta p^2 increases up to nu).
+    Fuzz of the recursion (reach: parameters at the edges of (3.5), P_0 anywhere in [sigma, nu] with eigenvalues at both
+    ends, n = 1..4, regressors zero, sparse, tiny, huge or along one eigendirection of P_0, horizons up to 6 / 60 / 120
+    steps); z3 proofs of the scalar cores: (3.5) gives (1 - alpha) nu >= sigma (lower bound: the concave map
+    (1 + gamma - alpha) p + beta - delta p^2 has its minimum on [sigma, nu] at an end) and gamma^2 + 4 beta delta < 1
+    (upper bound: (1 + gamma) p + beta - delta p^2 increases up to nu).
 
     Trust
     -----
     Arb balls; z3 nlsat for the scalar cores (lemmas: they do not make the matrix claim proved).
     """
-    yield fuzz(ctx, R_I_C, efra_run(), statement="i-corrected", max_prec=2048)
+    yield fuzz(
+        ctx, R_I_C, efra_run(max_K=_horizon(ctx)), statement="i-corrected", max_prec=2048, note="reach: " + REACH
+    )
     yield from prove_and_fuzz(ctx, NU_GE, efra_params(), lemma=True)
     yield from prove_and_fuzz(ctx, MONO, efra_params(), lemma=True)
+
+
+@claim(
+    "ch3.efra.bounds-scalar-reading",
+    **THM,
+    equations=("(3.8)", "(3.10)"),
+    kind="theorem",
+    form="inequality",
+    statement="(i) sigma I <= P_k <= nu I for all k, with (3.10) evaluated under the scalar reading "
+    "phi(k) phi(k)^T = ||phi(k)||^2 (the term alpha ||phi(k)||^2 P_k^2 / (1 + phi(k) P_k phi(k)^T)).",
+    reading="Not the thesis: the only way to give the printed symbols a value for n >= 2, but a reading the author "
+    "cannot have meant (the update would ignore the direction of the regressor; Goodwin's EFRA has P phi^T phi P).",
+    variant="(3.10) read as ||phi(k)||^2 P_k^2 (a reading the author cannot have meant; the printed formula is "
+    "ill-formed, ch3.efra.update-well-formed)",
+    about=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
+    hypotheses=[*EFRA_HYPS, p0_band("i-scalar-reading")],
+    relations=(R_I_SCALAR,),
+)
+def check_bounds_scalar_reading(ctx: Any):
+    """What the scalar reading of (3.10) does to the bounds (i): a labelled variant.
+
+    Statement
+    ---------
+    (i) under the scalar reading of (3.10).
+
+    Checks
+    ------
+    Fuzz of the scalar-reading recursion, n = 2..4, with the strategies of the corrected claim.
+
+    Trust
+    -----
+    Arb balls and eigenvalue enclosures.
+
+    Notes
+    -----
+    With P_0 = diag(sigma, nu) and phi along the sigma direction, the nu direction loses alpha ||phi||^2 nu^2 /
+    (1 + sigma ||phi||^2), about alpha nu^2 / sigma: P_1 leaves the band (and can lose definiteness).  An implementer
+    who reads the print this way loses the theorem's bounds; the failure is never a finding about the thesis.
+    """
+    yield fuzz(
+        ctx,
+        R_I_SCALAR,
+        efra_run(min_n=2, max_K=_horizon(ctx)),
+        statement="i-scalar-reading",
+        max_prec=2048,
+        examples=ctx.budget.scaled(120, 600, 6000),
+    )
 
 
 @claim(
@@ -305,12 +419,14 @@ def check_bounds_i_corrected(ctx: Any):
     kind="theorem",
     form="inequality",
     statement="ii) For all k >= 0, beta I + gamma P_k - delta P_k^2 >= 0.",
-    reading="(3.10) as printed (phi phi^T = ||phi||^2).",
+    reading="(3.10) as printed, checked where it typechecks (n = 1); for n >= 2 it rests on the ill-formed (3.10) "
+    "(ch3.efra.update-well-formed), corrected in ch3.efra.bounds-ii.corrected.",
     uses=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
+    hypotheses=[*EFRA_HYPS, p0_band("ii"), n_is_1("ii")],
     relations=(R_II,),
 )
 def check_bounds_ii(ctx: Any):
-    """EFRA (ii) with (3.10) evaluated as printed.
+    """EFRA (ii) with (3.10) as printed, where it typechecks (n = 1).
 
     Statement
     ---------
@@ -318,13 +434,15 @@ def check_bounds_ii(ctx: Any):
 
     Checks
     ------
-    Fuzz of the printed recursion.
+    Fuzz of the printed recursion, n = 1, horizons up to 6 / 60 / 120 steps.
 
     Trust
     -----
     Arb balls and eigenvalue enclosures.
     """
-    yield fuzz(ctx, R_II, efra_run(), statement="ii", max_prec=2048, examples=ctx.budget.scaled(120, 600, 6000))
+    yield fuzz(
+        ctx, R_II, efra_run(max_n=1, max_K=_horizon(ctx)), statement="ii", max_prec=2048, note="n = 1; reach: " + REACH
+    )
 
 
 @claim(
@@ -336,6 +454,7 @@ def check_bounds_ii(ctx: Any):
     statement="Corrected: (ii) with (3.10) read with P phi^T phi P.",
     corrects="ch3.efra.bounds-ii",
     uses=("ch3.efra.bounds-i.corrected",),
+    hypotheses=[*EFRA_HYPS, p0_band("ii-corrected")],
     relations=(R_II_C, II_CORE.relation()),
 )
 def check_bounds_ii_corrected(ctx: Any):
@@ -347,13 +466,16 @@ def check_bounds_ii_corrected(ctx: Any):
 
     Checks
     ------
-    Fuzz; z3 proof of the scalar core: sigma <= p <= nu gives beta + gamma p - delta p^2 >= 0.
+    Fuzz (the reach of ch3.efra.bounds-i.corrected); z3 proof of the scalar core: sigma <= p <= nu gives
+    beta + gamma p - delta p^2 >= 0.
 
     Trust
     -----
     Arb balls; z3 nlsat (lemma).
     """
-    yield fuzz(ctx, R_II_C, efra_run(), statement="ii-corrected", max_prec=2048)
+    yield fuzz(
+        ctx, R_II_C, efra_run(max_K=_horizon(ctx)), statement="ii-corrected", max_prec=2048, note="reach: " + REACH
+    )
     strat = _core_strategy().map(lambda d: {**{k: d[k] for k in NAMES}, "p": _between(d)})
     yield from prove_and_fuzz(ctx, II_CORE, strat, lemma=True)
 
@@ -376,36 +498,33 @@ P_MINUS = (
 )  # negative root of beta + gamma p - delta p^2
 
 
-def _iii_rel(printed: bool):
-    def fn(b: Any, inp: Any) -> Measure:
-        env = _env(b, inp)
-        bad = hyp_failure(b, EFRA_H, env)
-        if bad:
-            return Measure(outside=bad)
-        sg, nu, pm = value(b, SIGMA_E, env), value(b, NU, env), value(b, P_MINUS, env)
-        Pm = mat(b, inp["P0"])
-        if not within(b, sg, nu, Pm):
-            return Measure(outside="(3.8) sigma I <= P_0 <= nu I")
-        for ph in inp["phis"]:  # k < k0: the regressors; from k0 on phi(k) = 0
-            Pm = efra_P(b, Pm, mat(b, ph), env, printed)
-        lo = lam_min(b, Pm)
-        # necessary for P_k -> nu I under P <- (1+gamma)P + beta I - delta P^2: every eigenvalue above the
-        # negative fixed point p_- (below it the scalar map decreases for ever: lemma iii-escape)
-        m = lo - pm
-        return Measure(
-            margin=m,
-            test=">0",
-            quantities={"lambda_min(P_k0)": lo, "p_minus": pm, "nu": nu},
-            scale=abs(float(nu.mid())) or 1.0,
-        )
-
-    return fn
+def _iii_rel(b: Any, inp: Any) -> Measure:
+    env = _env(b, inp)
+    bad = hyp_failure(b, EFRA_H, env)
+    if bad:
+        return Measure(outside=bad)
+    sg, nu, pm = value(b, SIGMA_E, env), value(b, NU, env), value(b, P_MINUS, env)
+    Pm = mat(b, inp["P0"])
+    if not within(b, sg, nu, Pm):
+        return Measure(outside="(3.8) sigma I <= P_0 <= nu I")
+    for ph in inp["phis"]:  # k < k0: the regressors; from k0 on phi(k) = 0
+        Pm = efra_P(b, Pm, mat(b, ph), env, False)
+    lo = lam_min(b, Pm)
+    # necessary for P_k -> nu I under P <- (1+gamma)P + beta I - delta P^2: every eigenvalue above the
+    # negative fixed point p_- (below it the scalar map decreases for ever: lemma iii-escape)
+    m = lo - pm
+    return Measure(
+        margin=m,
+        test=">0",
+        quantities={"lambda_min(P_k0)": lo, "p_minus": pm, "nu": nu},
+        scale=abs(float(nu.mid())) or 1.0,
+    )
 
 
 R_III = Relation(
     "iii",
-    "P_k -> nu I once phi(k) = 0 (necessary condition lambda_min(P_k0) > p_-), (3.10) as printed",
-    _iii_rel(True),
+    "P_k -> nu I once phi(k) = 0 (necessary condition lambda_min(P_k0) > p_-), (3.10) as printed (n = 1)",
+    _iii_rel,
     trust=TRUST_M,
 )
 ESCAPE = Statement(
@@ -442,13 +561,15 @@ RATE = Statement("iii-rate", "r = 1 - delta (sigma - p_-) < 1", EFRA_V, EFRA_H, 
     kind="theorem",
     form="limit",
     statement="iii) If there exists k_0 >= 0 such that, for all k >= k_0, phi(k) = 0, then lim_{k -> oo} P_k = nu I.",
-    reading="(3.10) as printed (phi phi^T = ||phi||^2). Checked in finite form: the limit is nu I only if every eigenvalue "
-    "of P_{k_0} exceeds the negative fixed point p_- of p -> (1 + gamma) p + beta - delta p^2 (lemma iii-escape).",
-    uses=("ch3.efra.bounds-i",),
+    reading="(3.10) as printed, checked where it typechecks (n = 1), in finite form: the limit is nu I only if every "
+    "eigenvalue of P_{k_0} exceeds the negative fixed point p_- of p -> (1 + gamma) p + beta - delta p^2 (lemma "
+    "iii-escape). For n >= 2 it rests on the ill-formed (3.10) (ch3.efra.update-well-formed).",
+    uses=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
+    hypotheses=[*EFRA_HYPS, p0_band("iii"), n_is_1("iii")],
     relations=(R_III, ESCAPE.relation()),
 )
 def check_bounds_iii(ctx: Any):
-    """EFRA (iii) with (3.10) evaluated as printed, in a finite form.
+    """EFRA (iii) with (3.10) as printed (n = 1), in a finite form.
 
     Statement
     ---------
@@ -456,14 +577,21 @@ def check_bounds_iii(ctx: Any):
 
     Checks
     ------
-    Fuzz of the printed recursion up to k_0; z3 proof of the escape lemma (an eigenvalue at or below p_- never
-    rises again, so the limit cannot be nu > 0).
+    Fuzz of the printed recursion (n = 1) up to k_0 <= 6 / 60 / 120; z3 proof of the escape lemma (an eigenvalue at or
+    below p_- never rises again, so the limit cannot be nu > 0).
 
     Trust
     -----
     Arb balls; z3 nlsat (lemma).
     """
-    yield fuzz(ctx, R_III, efra_run(), statement="iii", max_prec=2048, examples=ctx.budget.scaled(120, 600, 6000))
+    yield fuzz(
+        ctx,
+        R_III,
+        efra_run(max_n=1, max_K=_horizon(ctx)),
+        statement="iii",
+        max_prec=2048,
+        note="n = 1; reach: " + REACH,
+    )
     strat = st.tuples(efra_params(), S.positive(-3, 6)).map(lambda t: {**t[0], "p": -t[1] * 10**6})
     yield from prove_and_fuzz(ctx, ESCAPE, strat, lemma=True)
 
@@ -478,7 +606,8 @@ def check_bounds_iii(ctx: Any):
     "max_i |nu - lambda_i(P_k)| <= r^(k - k_0) max_i |nu - lambda_i(P_k0)| with r = 1 - delta (sigma - p_-) < 1.",
     corrects="ch3.efra.bounds-iii",
     uses=("ch3.efra.bounds-i.corrected",),
-    relations=(CONTRACT.relation(), RATE.relation()),
+    hypotheses=list(EFRA_HYPS),
+    relations=(CONTRACT.relation(), FACTOR.relation(), RATE.relation()),
 )
 def check_bounds_iii_corrected(ctx: Any):
     """EFRA (iii) with the well-formed update: geometric convergence to nu I.
@@ -490,11 +619,13 @@ def check_bounds_iii_corrected(ctx: Any):
 
     Checks
     ------
-    z3 proofs of the contraction and of r < 1, each fuzzed.
+    z3 proofs of the contraction and of r < 1, each fuzzed (parameters at the edges of (3.5), p at both ends of
+    [sigma, nu]).
 
     Trust
     -----
-    z3 nlsat; the spectral mapping for a polynomial of a symmetric matrix; (i) (corrected) for P_{k_0} in the band.
+    z3 nlsat; the spectral mapping for a polynomial of a symmetric matrix; (i) (corrected) for P_{k_0} in the band:
+    the claim rests on ch3.efra.bounds-i.corrected, which is supported, so it is at most supported.
     """
     strat = _core_strategy().map(lambda d: {**{k: d[k] for k in NAMES}, "p": _between(d)})
     yield from prove_and_fuzz(ctx, CONTRACT, strat)
@@ -559,7 +690,9 @@ def _co_strategy():
     form="identity",
     statement="Comparing (3.9), (3.10) with (3.3), (3.4), these coincide in the case where beta = delta = 0 and "
     "1/lambda = 1 + gamma = alpha.",
-    reading="n = p = 1 (a coincidence for all n includes n = 1).",
+    reading="n = p = 1 (a coincidence for all n includes n = 1, where (3.10) typechecks); lambda in (0, 1] and P > 0 "
+    "as Theorem 3.1 (RLS) requires.",
+    hypotheses=list(declared(H_CO)),
     checks=[Proved(s, _co_strategy()) for s in COINC],
 )
 def check_rls_coincidence(ctx: Any) -> Any:
@@ -595,6 +728,7 @@ SOLVE_VARS = sp.symbols("a g be d L", real=True)
     statement="Corrected: (3.9)-(3.10) coincide with (3.3)-(3.4) for all P > 0 and phi if and only if alpha = 1, lambda = 1, "
     "gamma = 0 and beta = delta = 0.",
     corrects="ch3.efra.rls-coincidence",
+    hypotheses=list(declared(H_CO)),
     relations=(
         Statement(
             "coincide-at-1",
@@ -681,7 +815,11 @@ NOT_RLS = Statement(
     form="statement",
     statement="Therefore, there is no choice of parameters alpha, gamma, beta, and delta for which RLS is a special or limiting "
     "case of EFRA (EFRA does not match the RLS update anywhere in the closure of the feasible set of its parameters).",
-    uses=("ch3.efra.rls-coincidence", "ch3.efra.gamma-contradiction"),
+    reading="The printed argument needs only that a coincidence forces 1/lambda = 1 + gamma = alpha (true: the only "
+    "coinciding point, alpha = lambda = 1, gamma = beta = delta = 0, satisfies it, ch3.efra.rls-coincidence.corrected), "
+    "not the sufficiency that ch3.efra.rls-coincidence refutes; 'limiting case' is the closure of the feasible set.",
+    uses=("ch3.efra.rls-coincidence.corrected", "ch3.efra.gamma-contradiction"),
+    hypotheses=list(declared(CLOSURE_H)),
     checks=[
         Proved(
             NOT_RLS,
@@ -706,6 +844,12 @@ def check_no_rls_limit(ctx: Any) -> Any:
     Checks
     ------
     z3: the only coinciding point alpha = 1, gamma = beta = delta = 0 (ch3.efra.rls-coincidence.corrected) violates the closure of (3.5) ((1 - 0)^2 > 0).
+
+    Notes
+    -----
+    The claim rests on the corrected coincidence (which point coincides), not on the printed sufficiency "these
+    coincide in the case ..." (refuted in ch3.efra.rls-coincidence): the argument uses only the necessary condition
+    alpha = 1 + gamma, which holds at the one coinciding point.
 
     Trust
     -----
@@ -733,6 +877,7 @@ GC = Statement(
     kind="proof step",
     form="inequality",
     statement="Since 0 < alpha < 1, it follows that -1 < gamma < 0, which contradicts the assumption that 0 < gamma < alpha.",
+    hypotheses=list(declared(GC.hypotheses)),
     checks=[Proved(GC, S.interval(0, 1).map(lambda a_: {"alpha": a_, "gamma": a_ - 1}), try_exact=True)],
 )
 def check_gamma_contradiction(ctx: Any) -> Any:
@@ -801,6 +946,7 @@ E311 = [
     statement="Let alpha = 1/2 and gamma = 1/4. From (3.5), beta delta < 0.046875. Furthermore, (3.6) and (3.7) imply (3.11). "
     "Thus, for all beta > 0 and delta < 0.046875/beta, nu/sigma > 3; for each alpha and gamma the ratio nu/sigma cannot be "
     "set arbitrarily.",
+    hypotheses=list(declared(H_EX)),
     checks=[
         Proved(
             s,

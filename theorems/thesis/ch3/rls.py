@@ -8,9 +8,9 @@ from typing import Any
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import check_given, fuzz
-from theorems.thesis.common.bounded import lam_min, mat
+from theorems.thesis.common.bounded import declared, lam, lam_min, mat, pd_hypothesis
 
 REF = {"chapter": 3, "section": "3.3", "label": "Theorem 3.1 (RLS)"}
 
@@ -22,6 +22,10 @@ def _minimiser_rel(b: Any, inp: Any) -> Measure:
     n = b.shape(P)[0]
     P0inv = b.inv(P)
     worst = b.num(0)
+    # the normal equations of (3.1), built recursively: A_k = lam A_{k-1} + phi(k)^T phi(k) from A_0 = P_0^{-1},
+    # r_k = lam r_{k-1} + phi(k)^T y(k) from r_0 = P_0^{-1} theta_0 -- the weighted sums of (3.1) exactly
+    A = P0inv
+    rhs = b.mul(P0inv, b.column([b.num(v) for v in inp["theta0"]]))
     for k in range(1, len(inp["phis"]) + 1):
         ph = mat(b, inp["phis"][k - 1])
         yk = b.column([b.num(v) for v in inp["ys"][k - 1]])
@@ -32,14 +36,8 @@ def _minimiser_rel(b: Any, inp: Any) -> Measure:
         th = b.add(th, b.mul(b.mul(b.mul(P, b.T(ph)), Si), e))  # (3.3)
         P = b.scale(1 / la, b.sub(P, b.mul(b.mul(b.mul(P, b.T(ph)), Si), b.mul(ph, P))))  # (3.4)
         # (3.1): J_k = sum_{i=1}^k lam^{k-i} |y(i) - phi(i) theta|^2 + lam^k (theta - theta_0)^T P_0^{-1} (theta - theta_0)
-        A = b.scale(la**k, P0inv)
-        rhs = b.mul(b.scale(la**k, P0inv), b.column([b.num(v) for v in inp["theta0"]]))
-        for i in range(1, k + 1):
-            phi_i = mat(b, inp["phis"][i - 1])
-            y_i = b.column([b.num(v) for v in inp["ys"][i - 1]])
-            w = la ** (k - i)
-            A = b.add(A, b.scale(w, b.mul(b.T(phi_i), phi_i)))
-            rhs = b.add(rhs, b.scale(w, b.mul(b.T(phi_i), y_i)))
+        A = b.add(b.scale(la, A), b.mul(b.T(ph), ph))
+        rhs = b.add(b.scale(la, rhs), b.mul(b.T(ph), yk))
         arg = b.solve(A, rhs)  # (3.2), the unique minimiser
         d = b.sub(th, arg)
         for j in range(n):
@@ -53,10 +51,12 @@ R_MIN = Relation(
 
 
 @st.composite
-def rls_case(draw: Any) -> dict[str, Any]:
+def rls_case(draw: Any, max_K: int = 4) -> dict[str, Any]:
+    """n <= 3, p <= 2, 1..max_K steps, lambda from 1/100 to 1, P_0 with spectrum in [1/100, 100], entries on a grid of
+    1/8 (repeated and zero regressors: rank-deficient and barely persistent data)."""
     n = draw(st.integers(1, 3))
     p = draw(st.integers(1, 2))
-    K = draw(st.integers(1, 4))
+    K = draw(st.integers(1, max_K))
     small = S.interval(-4, 4).map(lambda v: Fraction(round(v * 8), 8))
     return {
         "lam": draw(
@@ -77,6 +77,10 @@ def rls_case(draw: Any) -> dict[str, Any]:
     form="identity",
     statement="For all k >= 1 let phi(k) in R^{p x n}, y(k) in R^p, theta_0 in R^n, P_0 positive definite, lambda in (0, 1], and "
     "theta_k = argmin J_k (3.1)-(3.2). Then, for all k >= 1, theta_k is given by (3.3), (3.4).",
+    hypotheses=[
+        *declared((("lambda > 0", lam > 0), ("lambda <= 1", lam <= 1))),
+        pd_hypothesis("P_0 positive definite", "P0"),
+    ],
     relations=(R_MIN,),
 )
 def check_minimiser(ctx: Any):
@@ -89,13 +93,22 @@ def check_minimiser(ctx: Any):
     Checks
     ------
     Fuzz with every case decided in exact rationals: (3.3)-(3.4) from theta_0, P_0 against the normal equations of
-    (3.1) at each k <= 4, n <= 3, p <= 2, lambda from 1/100 to 1 (rank-deficient and repeated regressors).
+    (3.1) at each k up to 6 (quick), 50 (standard), 100 (deep) steps, n <= 3, p <= 2, lambda from 1/100 to 1
+    (rank-deficient, repeated and zero regressors).
 
     Trust
     -----
     Exact rational arithmetic (flint fmpq); N cases: supported, not proved.
     """
-    yield fuzz(ctx, R_MIN, rls_case(), statement="minimiser", try_exact=True, examples=ctx.budget.scaled(25, 200, 2000))
+    yield fuzz(
+        ctx,
+        R_MIN,
+        rls_case(max_K=ctx.budget.scaled(6, 50, 100)),
+        statement="minimiser",
+        try_exact=True,
+        examples=ctx.budget.scaled(25, 200, 2000),
+        note="reach: horizons up to 6 / 50 / 100 steps, n <= 3, p <= 2, lambda 1/100..1, rank-deficient and zero regressors",
+    )
 
 
 def _monotone(b: Any, inp: Any) -> Measure:
@@ -105,7 +118,20 @@ def _monotone(b: Any, inp: Any) -> Measure:
     p = b.shape(ph)[0]
     S_ = b.add(b.scale(la, b.eye(p)), b.mul(b.mul(ph, P), b.T(ph)))
     Pn = b.scale(1 / la, b.sub(P, b.mul(b.mul(b.mul(P, b.T(ph)), b.inv(S_)), b.mul(ph, P))))
-    m = lam_min(b, b.sub(P, Pn))
+    D = b.sub(P, Pn)
+    if b.name == "exact":  # rank-deficient regressors give exact zero eigenvalues: decide by principal minors
+        from itertools import combinations
+
+        import flint
+
+        n = b.shape(D)[0]
+        m = min(
+            flint.fmpq_mat([[D[i, j] for j in idx] for i in idx]).det()
+            for r in range(1, n + 1)
+            for idx in combinations(range(n), r)
+        )
+        return Measure(margin=m, test=">=0", quantities={"smallest principal minor of P_{k-1} - P_k": m})
+    m = lam_min(b, D)
     return Measure(margin=m, test=">=0", quantities={"lambda_min(P_{k-1} - P_k)": m})
 
 
@@ -120,7 +146,15 @@ R_MONO = Relation("nonincreasing", "P_k <= P_{k-1} (3.4)", _monotone, trust="Arb
     form="inequality",
     statement="In the case where lambda = 1, the sequence of covariance matrices is nonincreasing; in the case where lambda < 1, "
     "it is not necessarily nonincreasing.",
-    uses=("ch3.rls.minimiser",),
+    hypotheses=[
+        Hypothesis(
+            "lambda = 1 (the nonincreasing case)",
+            "lambda = 1",
+            lambda b, inp: Fraction(inp["lam"]) == 1,
+            ("nonincreasing",),
+        ),
+        pd_hypothesis("P_{k-1} positive definite", "P0", relations=("nonincreasing",)),
+    ],
     relations=(R_MONO,),
 )
 def check_monotone(ctx: Any):
@@ -132,7 +166,8 @@ def check_monotone(ctx: Any):
 
     Checks
     ------
-    lambda = 1: fuzz of P_{k-1} - P_k >= 0.  lambda < 1: the instance phi = 0, lambda = 1/2, where P_1 = 2 P_0 (exact)
+    lambda = 1: fuzz of P_{k-1} - P_k >= 0, decided in exact rationals (principal minors: rank-deficient regressors
+    give exact zero eigenvalues that a ball cannot decide), n <= 3, p <= 2.  lambda < 1: the instance phi = 0, lambda = 1/2, where P_1 = 2 P_0 (exact)
     is decided as a failure of monotonicity, which is what "not necessarily nonincreasing" asserts (negated relation).
 
     Trust
@@ -148,7 +183,7 @@ def check_monotone(ctx: Any):
             }
         )
     )
-    yield fuzz(ctx, R_MONO, strat, statement="nonincreasing", max_prec=2048)
+    yield fuzz(ctx, R_MONO, strat, statement="nonincreasing", max_prec=2048, try_exact=True)
     neg = Relation(
         "increase-possible",
         "P_1 <= P_0 fails for some lambda < 1",

@@ -182,3 +182,77 @@ def sigma_bounds_rational(g: Fraction, be: Fraction, d: Fraction, a: Fraction) -
             return (q(g - 1 - aa) + q(r).sqrt()) / (2 * q(d))
 
         return arb_upper(sig(a)), arb_lower(sig(Fraction(0)))
+
+
+# ---- declared hypotheses (claim(hypotheses=...)): the printed hypotheses as predicates ----------------
+def declared(pairs: Any, *, relations: Any = ()) -> tuple[Any, ...]:
+    """:class:`~theorems.engine.claims.Hypothesis` objects from named sympy relations, e.g.
+    ``declared(MRLS_HA)``: each is decided on the inputs named by its free symbols (Arb balls or exact
+    rationals), so the fuzzer draws inside them and ``ltf replay`` refuses a witness outside them.
+    ``relations`` restricts them to the named relations of the claim (all of them when empty)."""
+    from theorems.engine.claims import Hypothesis, Measure
+    from theorems.maths.symbolic import compile_expr, margin_of
+
+    out = []
+    for name, h in pairs:
+        m, t, _, _ = margin_of(h)
+        f = compile_expr(m)
+        keys = sorted(s.name for s in h.free_symbols)
+
+        def fn(b: Any, inputs: Any, f: Any = f, t: str = t, keys: list[str] = keys) -> Any:
+            return Measure(margin=f(b, {k: b.num(inputs[k]) for k in keys}), test=t)
+
+        out.append(Hypothesis(name, sp.sstr(h), fn, tuple(relations)))
+    return tuple(out)
+
+
+def band_hypothesis(
+    name: str,
+    text: str,
+    key: str,
+    lo: sp.Expr | None,
+    hi: sp.Expr | None,
+    *,
+    params: tuple[str, ...] = ("alpha", "gamma", "beta", "delta"),
+    relations: Any = (),
+) -> Any:
+    """A hypothesis ``lo I <= inputs[key] <= hi I`` on a symmetric matrix (``lo``/``hi`` sympy
+    expressions in ``params``, or ``None``: ``lo = None`` with ``hi = None`` is positive
+    semidefiniteness, ``lo = 0``), decided with rigorous eigenvalue enclosures."""
+    from theorems.engine.claims import Hypothesis
+    from theorems.engine.numeric import hypothesis_status
+
+    def fn(b: Any, inputs: Any) -> bool:
+        env = {k: b.num(inputs[k]) for k in params if k in inputs}
+        A = mat(b, inputs[key])
+        ms = []
+        if lo is not None or hi is None:
+            ms.append(lam_min(b, A) - (value(b, lo, env) if lo is not None else 0))
+        if hi is not None:
+            ms.append(value(b, hi, env) - lam_max(b, A))
+        return all(hypothesis_status(m, ">=0") for m in ms)  # an undecided ball raises: precision goes up
+
+    return Hypothesis(name, text, fn, tuple(relations))
+
+
+def positive_entries(name: str, key: str, *, relations: Any = ()) -> Any:
+    """A hypothesis: every number of the list ``inputs[key]`` is positive (eps_k > 0)."""
+    from theorems.engine.claims import Hypothesis
+
+    def fn(b: Any, inputs: Any) -> bool:
+        v = inputs[key]
+        return all(Fraction(x) > 0 for x in (v if isinstance(v, list | tuple) else [v]))
+
+    return Hypothesis(name, f"{key} > 0", fn, tuple(relations))
+
+
+def pd_hypothesis(name: str, key: str, *, relations: Any = ()) -> Any:
+    """A hypothesis: the symmetric matrix ``inputs[key]`` is positive definite (rigorous enclosure of its
+    smallest eigenvalue; an undecided ball raises, so the precision goes up)."""
+    from theorems.engine.claims import Hypothesis
+    from theorems.engine.numeric import hypothesis_status
+
+    def fn(b: Any, inputs: Any) -> bool:
+        return hypothesis_status(lam_min(b, mat(b, inputs[key])), ">0")
+
+    return Hypothesis(name, f"{key} positive definite", fn, tuple(relations))

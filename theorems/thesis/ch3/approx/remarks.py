@@ -13,7 +13,7 @@ from oracles import exact_strategies as S
 from theorems.engine.claims import claim
 from theorems.engine.evidence import Evidence
 from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import ALPHA_BAR, MRLS_H, MRLS_V, beta, delta, gamma, mrls_params
+from theorems.thesis.common.bounded import ALPHA_BAR, MRLS_H, MRLS_V, beta, declared, delta, gamma, mrls_params
 from theorems.thesis.common.checks import Proved, prove_and_fuzz, rel
 
 SEC = {"chapter": 3, "section": "3.6", "label": "Section 3.6 (approximation of RLS by MRLS)"}
@@ -49,6 +49,7 @@ t_ = sp.Symbol("t", positive=True)
 @claim(
     "ch3.approx.3-36",
     **SEC,
+    hypotheses=list(declared(MRLS_H)),
     equations=("(3.13)", "(3.36)"),
     kind="remark",
     form="limit",
@@ -82,6 +83,7 @@ def check_3_36(ctx: Any):
 @claim(
     "ch3.approx.3-37",
     **SEC,
+    hypotheses=list(declared(MRLS_H)),
     equations=("(3.37)",),
     kind="remark",
     form="limit",
@@ -172,6 +174,7 @@ RLS_LIMIT = [
 @claim(
     "ch3.approx.rls-limit",
     **SEC,
+    hypotheses=list(declared(H1)),
     equations=("(3.3)", "(3.4)", "(3.17)", "(3.18)"),
     kind="remark",
     form="limit",
@@ -229,6 +232,7 @@ CHOICE = [
 @claim(
     "ch3.approx.eps-eta-choice",
     **SEC,
+    hypotheses=list(declared(H_G)),
     equations=("(3.17)", "(3.18)", "(3.38)", "(3.39)"),
     kind="remark",
     form="identity",
@@ -279,6 +283,7 @@ CHOICE_C = [
 @claim(
     "ch3.approx.eps-eta-choice.corrected",
     **SEC,
+    hypotheses=list(declared(H_G)),
     equations=("(3.17)", "(3.18)", "(3.38)", "(3.39)"),
     kind="remark",
     form="identity",
@@ -333,6 +338,7 @@ DIFF = [
 @claim(
     "ch3.approx.3-39-vs-3-4",
     **SEC,
+    hypotheses=list(declared(H_L)),
     equations=("(3.4)", "(3.39)"),
     kind="remark",
     form="inequality",

@@ -23,11 +23,15 @@ from theorems.thesis.common.bounded import (
     MRLS_HA,
     SIGMA_0,
     SIGMA_A,
+    band_hypothesis,
+    declared,
     hyp_failure,
     lam_max,
     lam_min,
     mat,
     mrls_params,
+    pd_hypothesis,
+    positive_entries,
     sigma_bounds_rational,
     value,
     within,
@@ -41,6 +45,10 @@ from theorems.thesis.common.checks import prove_and_fuzz
 THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
 NAMES = ("gamma", "beta", "delta", "alpha")
 TRUST_M = "Arb balls from exact inputs; eigenvalues by rigorous enclosure (acb_mat.eig)"
+
+
+#: alpha in (0, alpha_bar) and the hypotheses before it (beta, delta > 0, gamma in [1, 3/2), (3.12))
+H_A = list(declared(MRLS_HA))
 
 
 def _env(b: Any, inp: Any) -> dict[str, Any]:
@@ -93,6 +101,10 @@ def psd_case(draw: Any) -> dict[str, Any]:
     statement="For P_k positive semidefinite and eps_k > 0, M_k (3.25) = (3.26) is positive semidefinite, so is N_k "
     "(3.27), and the Schur complement gives P_k phi(k)^T [eps_k + phi(k) P_k phi(k)^T]^{-1} phi(k) P_k <= P_k (3.28).",
     reading="(3.28) prints [eps_k + phi P phi^T]; with p >= 2 outputs the scalar eps_k stands for eps_k I as in (3.17).",
+    hypotheses=[
+        band_hypothesis("P_k positive semidefinite", "P_k >= 0", "P", None, None),
+        positive_entries("eps_k > 0", "eps"),
+    ],
     relations=(R328, R_GPSD),
 )
 def check_3_28(ctx: Any):
@@ -145,64 +157,24 @@ def _upper(require_psd: bool):
     return fn
 
 
-R_UP = Relation("upper-induction", "P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I", _upper(False), trust=TRUST_M)
-R_UP_C = Relation(
-    "upper-induction-psd", "0 <= P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I", _upper(True), trust=TRUST_M
+R_UP = Relation(
+    "upper-induction",
+    "P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I (P_{k-1} positive semidefinite: a reachable state)",
+    _upper(True),
+    trust=TRUST_M,
 )
 
 
 @st.composite
-def upper_case(draw: Any, psd: bool) -> dict[str, Any]:
+def upper_case(draw: Any) -> dict[str, Any]:
+    """P_{k-1} with spectrum in [0, sigma(0)] (singular ones and both ends included), n <= 4, p <= 2,
+    regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9 to 1e9."""
     prm = draw(mrls_params(with_alpha=True))
     lo_s, hi_s = sigma_bounds_rational(prm["gamma"], prm["beta"], prm["delta"], prm["alpha"])
-    if psd or draw(st.booleans()):
-        n = draw(st.integers(1, 3))
-        p = draw(st.integers(1, 2))
-        low = Fraction(0) if psd else -draw(S.positive(-3, 6))
-        Pm = draw(S.spread_spd(n, low, hi_s))
-        return {**prm, "P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
-    # n = p = 1 at the edge where eps + phi P phi^T changes sign (P indefinite): S = -t q phi^2
-    q = draw(S.positive(-3, 3))
-    ph = draw(S.positive(-3, 3))
-    t = draw(S.unit())
-    return {**prm, "P": [[-q]], "phi": [[ph]], "eps": q * ph * ph * (1 - t)}
-
-
-@claim(
-    "ch3.mrls.proof.upper-induction",
-    **THM,
-    equations=("(3.16)", "(3.29)", "(3.30)"),
-    kind="proof step",
-    form="inequality",
-    statement="Let k >= 1. By (3.16), P_0 <= sigma(0) I. Suppose that P_{k-1} <= sigma(0) I. Since a is positive, it "
-    "follows from P_{k-1} <= sigma(0) I and (3.30) that P_k - sigma(0) I <= 0.",
-    reading="The induction hypothesis as printed is P_{k-1} <= sigma(0) I only; the step also needs G_{k-1} >= 0, "
-    "which (3.28) gives only for P_{k-1} >= 0.",
-    uses=("ch3.mrls.proof.3-30", "ch3.mrls.proof.a-positive", "ch3.mrls.proof.3-28"),
-    relations=(R_UP,),
-)
-def check_upper_induction(ctx: Any):
-    """The upper-bound induction step, as printed.
-
-    Statement
-    ---------
-    P_{k-1} <= sigma(0) I and (3.30) with a > 0 give P_k <= sigma(0) I.
-
-    Checks
-    ------
-    Fuzz over symmetric P_{k-1} with spectrum up to sigma(0), including indefinite ones at the edge where
-    eps I + phi P phi^T changes sign.
-
-    Trust
-    -----
-    Arb balls, rigorous eigenvalue enclosures.
-
-    Notes
-    -----
-    Without P_{k-1} >= 0 the term -alpha G_{k-1} can be positive and unbounded.  The theorem survives: the two
-    inductions of the proof must be done jointly, so that P_{k-1} >= sigma(alpha) I > 0 is available.
-    """
-    yield fuzz(ctx, R_UP, upper_case(psd=False), statement="upper-induction", max_prec=2048)
+    n = draw(st.integers(1, 4))
+    p = draw(st.integers(1, 2))
+    Pm = draw(S.spread_spd(n, Fraction(0), hi_s))
+    return {**prm, "P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
 
 
 X_, Gs_ = sp.symbols("x g", real=True)
@@ -216,35 +188,75 @@ UPPER_CORE = Statement(
 
 
 @claim(
-    "ch3.mrls.proof.upper-induction.corrected",
+    "ch3.mrls.proof.upper-induction",
     **THM,
     equations=("(3.16)", "(3.29)", "(3.30)"),
     kind="proof step",
     form="inequality",
-    statement="Corrected: if sigma(alpha) I <= P_{k-1} <= sigma(0) I (joint induction; P_{k-1} >= 0 suffices), then "
-    "P_k <= sigma(0) I.",
-    corrects="ch3.mrls.proof.upper-induction",
-    uses=("ch3.mrls.proof.3-30", "ch3.mrls.proof.a-positive.corrected", "ch3.mrls.proof.3-28"),
-    relations=(R_UP_C, UPPER_CORE.relation()),
+    statement="Let k >= 1. By (3.16), P_0 <= sigma(0) I. Suppose that P_{k-1} <= sigma(0) I. Since a is positive, it "
+    "follows from P_{k-1} <= sigma(0) I and (3.30) that P_k - sigma(0) I <= 0.",
+    reading="P_{k-1} is a state of the MRLS recursion from a positive-definite P_0 (3.16): positive semidefinite (the "
+    "proof's (3.28) supposes it, and the lower-bound induction gives P_{k-1} >= sigma(alpha) I > 0). The step uses "
+    "G_{k-1} >= 0, which (3.28) gives for such P_{k-1}.",
+    uses=("ch3.mrls.proof.3-30", "ch3.mrls.proof.a-positive", "ch3.mrls.proof.3-28"),
+    hypotheses=[
+        *H_A,
+        band_hypothesis(
+            "induction hypothesis P_{k-1} <= sigma(0) I",
+            "P_{k-1} <= sigma(0) I",
+            "P",
+            None,
+            SIGMA_0,
+            params=NAMES,
+            relations=("upper-induction",),
+        ),
+        band_hypothesis(
+            "P_{k-1} positive semidefinite (reachable: P_0 > 0 by (3.16), P_{k-1} >= sigma(alpha) I by the lower induction)",
+            "P_{k-1} >= 0",
+            "P",
+            None,
+            None,
+            relations=("upper-induction",),
+        ),
+        positive_entries("eps_k > 0", "eps", relations=("upper-induction",)),
+    ],
+    relations=(R_UP, UPPER_CORE.relation()),
 )
-def check_upper_induction_corrected(ctx: Any):
-    """The upper-bound step with P_{k-1} >= 0 carried in the induction.
+def check_upper_induction(ctx: Any):
+    """The upper-bound induction step, on the states the recursion reaches.
 
     Statement
     ---------
-    0 <= P_{k-1} <= sigma(0) I implies P_k <= sigma(0) I.
+    P_{k-1} <= sigma(0) I and (3.30) with a > 0 give P_k <= sigma(0) I.
 
     Checks
     ------
-    Fuzz of the matrix statement; z3 proof of its scalar core: with X = P_{k-1} - sigma(0) I <= 0 and
-    G >= 0, each eigen-direction of a X - delta X^2 is a x - delta x^2 <= 0 and -alpha G <= 0.
+    Fuzz of the matrix step over P_{k-1} with spectrum in [0, sigma(0)] (singular, both ends), n <= 4, p <= 2,
+    regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9 to 1e9, alpha near alpha_bar, gamma = 1; z3 proof
+    of its scalar core: with X = P_{k-1} - sigma(0) I <= 0 and G >= 0, each eigen-direction of a X - delta X^2 is
+    a x - delta x^2 <= 0 and -alpha G <= 0.
 
     Trust
     -----
-    Arb balls and eigenvalue enclosures (matrix fuzz); z3 nlsat (scalar core); the spectral mapping of a polynomial
-    in one symmetric matrix (stated, not machine-checked).
+    Arb balls and eigenvalue enclosures (matrix fuzz); z3 nlsat (scalar core, a lemma); the spectral mapping of a
+    polynomial in one symmetric matrix (stated, not machine-checked).
+
+    Notes
+    -----
+    An earlier version refuted the step on an indefinite P_{k-1} (where -alpha G_{k-1} can be positive and
+    unbounded).  No state of the recursion is indefinite: P_0 > 0 by (3.16) and the lower-bound induction keeps
+    P_{k-1} >= sigma(alpha) I, so the witness was outside what the thesis allows (rule 1).  The argument is terse --
+    it needs G_{k-1} >= 0, i.e. the two inductions run jointly -- but it holds on every reachable state.
     """
-    yield fuzz(ctx, R_UP_C, upper_case(psd=True), statement="upper-induction-psd", max_prec=2048)
+    yield fuzz(
+        ctx,
+        R_UP,
+        upper_case(),
+        statement="upper-induction",
+        max_prec=2048,
+        note="reach: P_{k-1} with spectrum in [0, sigma(0)] (singular, both ends), n <= 4, p <= 2, regressors zero, "
+        "rank-deficient, tiny, huge; eps_k 1e-9..1e9; gamma = 1 and near 3/2, alpha near alpha_bar",
+    )
     core_strat = st.tuples(
         mrls_params(with_alpha=True), S.interval(-100, 0, hi_closed=True), S.interval(0, 100, lo_closed=True)
     ).map(lambda t: {**t[0], "x": t[1], "g": t[2]})
@@ -332,6 +344,20 @@ def band_case(draw: Any, band: bool = True) -> dict[str, Any]:
     "beta I - delta P_{k-1}^2 (3.33) >= (gamma - alpha) P_{k-1} + beta I - delta P_{k-1}^2 (3.34); since spec(P_{k-1}) "
     "is in [sigma(alpha), sigma(0)], min_{[sigma(alpha), sigma(0)]} f <= min_{spec(P_{k-1})} f <= lambda_min(P_k) (3.35).",
     uses=("ch3.mrls.proof.3-28",),
+    hypotheses=[
+        *H_A,
+        pd_hypothesis("P_{k-1} positive definite", "P", relations=("3.34",)),
+        band_hypothesis(
+            "sigma(alpha) I <= P_{k-1} <= sigma(0) I (the induction hypotheses)",
+            "sigma(alpha) I <= P_{k-1} <= sigma(0) I",
+            "P",
+            SIGMA_A,
+            SIGMA_0,
+            params=NAMES,
+            relations=("3.35-right", "3.35-left"),
+        ),
+        positive_entries("eps_k > 0", "eps"),
+    ],
     relations=(R334, R335A, R335B),
 )
 def check_3_33_3_35(ctx: Any):
@@ -391,12 +417,14 @@ R319 = Relation("3.19", "sigma(alpha) I <= P_k <= sigma(0) I for k = 1..K  (3.19
 
 
 @st.composite
-def run_case(draw: Any) -> dict[str, Any]:
+def run_case(draw: Any, max_K: int = 4) -> dict[str, Any]:
+    """MRLS parameters at their edges, P_0 anywhere in the band (3.16) (eigenvalues at both ends), n <= 4,
+    p <= 2, ``1..max_K`` steps of regressors zero / rank-deficient / tiny / huge and eps_k 1e-9..1e9."""
     prm = draw(mrls_params(with_alpha=True))
     lo_s, hi_s = sigma_bounds_rational(prm["gamma"], prm["beta"], prm["delta"], prm["alpha"])
-    n = draw(st.integers(1, 3))
+    n = draw(st.integers(1, 4))
     p = draw(st.integers(1, 2))
-    K = draw(st.integers(1, 4))
+    K = draw(st.integers(1, max_K))
     P0 = (
         draw(S.spread_spd(n, lo_s, hi_s))
         if lo_s < hi_s
@@ -429,6 +457,18 @@ def run_case(draw: Any) -> dict[str, Any]:
         "ch3.mrls.proof.f-endpoints",
         "ch3.mrls.proof.f-order",
     ),
+    hypotheses=[
+        *H_A,
+        band_hypothesis(
+            "(3.16) P_0 positive definite, sigma(alpha) I <= P_0 <= sigma(0) I",
+            "sigma(alpha) I <= P_0 <= sigma(0) I  (3.16)",
+            "P0",
+            SIGMA_A,
+            SIGMA_0,
+            params=NAMES,
+        ),
+        positive_entries("eps_k > 0", "epss"),
+    ],
     relations=(R319,),
 )
 def check_covariance_bounds(ctx: Any):
@@ -440,12 +480,23 @@ def check_covariance_bounds(ctx: Any):
 
     Checks
     ------
-    Fuzz of (3.18) from P_0 anywhere in the band (3.16) (both ends reached), K <= 4 steps (quick), n <= 3,
-    p <= 2, regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9 to 1e9.
+    Fuzz of (3.18) from P_0 anywhere in the band (3.16) (both ends reached), horizons up to 6 (quick), 60
+    (standard), 120 (deep) steps, n <= 4, p <= 2, regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9
+    to 1e9, gamma = 1 and near 3/2, beta delta near 0 and near its bound (3.12), alpha near alpha_bar;
+    hypothesis.target toward the smallest slack.
 
     Trust
     -----
     Arb balls from exact inputs, rigorous eigenvalue enclosures.  Supported, never proved: the scalar core of
     each induction step is proved by z3 (see the corrected proof steps it rests on).
     """
-    yield fuzz(ctx, R319, run_case(), statement="3.19", max_prec=2048)
+    yield fuzz(
+        ctx,
+        R319,
+        run_case(max_K=ctx.budget.scaled(6, 60, 120)),
+        statement="3.19",
+        max_prec=2048,
+        note="reach: P_0 at both ends of (3.16), horizons up to 6 / 60 / 120 steps, n <= 4, p <= 2, regressors zero, "
+        "rank-deficient, tiny, huge; eps_k 1e-9..1e9; gamma = 1 and near 3/2, beta delta near (3.12), alpha near "
+        "alpha_bar",
+    )

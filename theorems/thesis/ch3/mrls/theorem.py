@@ -24,6 +24,7 @@ from theorems.thesis.common.bounded import (
     R,
     alpha,
     beta,
+    declared,
     delta,
     gamma,
     mrls_params,
@@ -32,6 +33,10 @@ from theorems.thesis.common.bounded import (
 from theorems.thesis.common.checks import Proved, chain, rel
 
 THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
+#: the hypotheses of Theorem 3.1 (MRLS) before alpha is chosen (beta, delta > 0, gamma in [1, 3/2), (3.12)), and
+#: with alpha in (0, alpha_bar): declared on every claim, so no witness leaves them
+H_PRE = list(declared(MRLS_H))
+H_A = list(declared(MRLS_HA))
 PARAMS = mrls_params(with_alpha=False)
 PARAMS_A = mrls_params(with_alpha=True)
 
@@ -62,6 +67,7 @@ ROOT_BELOW_G = chain(
 @claim(
     "ch3.mrls.proof.root-below-g",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.12)", "(3.13)"),
     kind="proof step",
     form="inequality",
@@ -98,6 +104,7 @@ NUM_POS = Statement(
 @claim(
     "ch3.mrls.proof.numerator-positive",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -140,6 +147,7 @@ SQRT_CHAIN = chain(
 @claim(
     "ch3.mrls.proof.sqrt-chain",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -180,6 +188,7 @@ SQRT_CORR = Statement(
 @claim(
     "ch3.mrls.proof.sqrt-chain.corrected",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -225,6 +234,7 @@ GF_CHAIN = chain(
 @claim(
     "ch3.mrls.proof.g-minus-f-below-1",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -262,6 +272,7 @@ DEN_POS = [
 @claim(
     "ch3.mrls.proof.denominator-positive",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -307,6 +318,7 @@ NUM_CHAIN = chain(
 @claim(
     "ch3.mrls.proof.numerator-chain",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -350,6 +362,7 @@ NUM_CORR = chain(
 @claim(
     "ch3.mrls.proof.numerator-chain.corrected",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.13)",),
     kind="proof step",
     form="inequality",
@@ -384,6 +397,7 @@ AB_UNIT = [
 @claim(
     "ch3.mrls.alpha-bar-in-unit",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.12)", "(3.13)"),
     kind="theorem",
     form="inequality",
@@ -438,6 +452,7 @@ S320 = [
 @claim(
     "ch3.mrls.proof.3-20",
     **THM,
+    hypotheses=H_A,
     equations=("(3.20)",),
     kind="proof step",
     form="inequality",
@@ -477,6 +492,7 @@ SDEC = [
 @claim(
     "ch3.mrls.proof.sigma-decreasing",
     **THM,
+    hypotheses=H_A,
     equations=("(3.14)",),
     kind="proof step",
     form="inequality",
@@ -512,6 +528,7 @@ POSNUM = [
 @claim(
     "ch3.mrls.proof.positive-numbers",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.21)", "(3.22)", "(3.23)"),
     kind="proof step",
     form="inequality",
@@ -543,6 +560,7 @@ def check_proof_positive_numbers(ctx: Any) -> Any:
 @claim(
     "ch3.mrls.proof.positive-numbers.corrected",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.21)", "(3.22)", "(3.23)"),
     kind="proof step",
     form="inequality",
@@ -582,6 +600,7 @@ S324 = Statement(
 @claim(
     "ch3.mrls.proof.3-24",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.24)",),
     kind="proof step",
     form="identity",
@@ -660,6 +679,7 @@ A_TAIL = Statement(
 @claim(
     "ch3.mrls.proof.alpha-chain",
     **THM,
+    hypotheses=H_A,
     equations=("(3.24)",),
     kind="proof step",
     form="inequality",
@@ -718,6 +738,7 @@ S_FINAL = chain(
 @claim(
     "ch3.mrls.proof.sigma-chain",
     **THM,
+    hypotheses=H_A,
     equations=("(3.14)", "(3.15)"),
     kind="proof step",
     form="inequality",
@@ -757,6 +778,7 @@ S315 = chain(
 @claim(
     "ch3.mrls.sigma-bounds",
     **THM,
+    hypotheses=H_A,
     equations=("(3.14)", "(3.15)"),
     kind="theorem",
     form="inequality",
@@ -819,6 +841,7 @@ def _p_strategy():
 @claim(
     "ch3.mrls.proof.3-30",
     **THM,
+    hypotheses=H_A,
     equations=("(3.18)", "(3.29)", "(3.30)", "(3.31)"),
     kind="proof step",
     form="identity",
@@ -859,6 +882,7 @@ A_POS_C = Statement("a>0", "a = 1 - sqrt((1 - gamma)^2 + 4 beta delta) > 0", MRL
 @claim(
     "ch3.mrls.proof.a-positive",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.12)", "(3.29)"),
     kind="proof step",
     form="inequality",
@@ -890,6 +914,7 @@ def check_proof_a_positive(ctx: Any) -> Any:
 @claim(
     "ch3.mrls.proof.a-positive.corrected",
     **THM,
+    hypotheses=H_PRE,
     equations=("(3.12)", "(3.29)"),
     kind="proof step",
     form="inequality",
@@ -945,6 +970,7 @@ F_ENDS = [
 @claim(
     "ch3.mrls.proof.f-endpoints",
     **THM,
+    hypotheses=H_A,
     equations=("(3.32)",),
     kind="proof step",
     form="equality",
@@ -993,6 +1019,7 @@ F_ENDS_C = [
 @claim(
     "ch3.mrls.proof.f-endpoints.corrected",
     **THM,
+    hypotheses=H_A,
     equations=("(3.32)",),
     kind="proof step",
     form="equality",
@@ -1029,6 +1056,7 @@ F_ORDER = Statement(
 @claim(
     "ch3.mrls.proof.f-order",
     **THM,
+    hypotheses=H_A,
     equations=("(3.32)", "(3.15)"),
     kind="proof step",
     form="inequality",
@@ -1071,6 +1099,7 @@ F_ORDER_C = Statement(
 @claim(
     "ch3.mrls.proof.f-order.corrected",
     **THM,
+    hypotheses=H_A,
     equations=("(3.32)", "(3.15)"),
     kind="proof step",
     form="inequality",
@@ -1129,6 +1158,7 @@ CONCAVE = [
 @claim(
     "ch3.mrls.proof.concavity",
     **THM,
+    hypotheses=list(declared(H_MU)),
     equations=("(3.32)", "(3.35)"),
     kind="proof step",
     form="inequality",
