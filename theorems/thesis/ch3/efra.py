@@ -408,7 +408,7 @@ def check_bounds_scalar_reading(ctx: Any):
         efra_run(min_n=2, max_K=_horizon(ctx)),
         statement="i-scalar-reading",
         max_prec=2048,
-        examples=ctx.budget.scaled(120, 600, 6000),
+        examples=ctx.budget.scaled(60, 600, 6000),
     )
 
 

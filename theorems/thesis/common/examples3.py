@@ -12,7 +12,7 @@ import sympy as sp
 
 from theorems.engine.claims import Measure, Relation
 from theorems.thesis.common import behaviour as bh
-from theorems.thesis.common.bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E, value
+from theorems.thesis.common.bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E
 from theorems.thesis.common.checks import hypotheses_on
 
 Q = Fraction
@@ -43,17 +43,17 @@ def printed_hypotheses(ctx: Any, algo: str, eq: str, label: str) -> Any:
 
 # ---- the first step from P_0 = 100 I ------------------------------------------------------------------
 def first_step_relation(algo: str):
+    """v^T P_1 v on a unit v orthogonal to phi(0) (n = 4 >= 2), where the phi-terms of (3.10) (read with the outer
+    product P phi^T phi P) and of (3.18) vanish: an upper bound of lambda_min(P_1), so a negative value shows that
+    P_1 is not a covariance (not positive semidefinite), whatever the data."""
+
     def fn(b: Any, inp: Any) -> Measure:
         g, be, d, p0 = (b.num(inp[k]) for k in ("gamma", "beta", "delta", "P0"))
-        # a direction orthogonal to phi(0) (n = 4 >= 2): the phi-terms of (3.10)/(3.18) vanish on it
-        if algo == "MRLS":
-            v = g * p0 + be - d * p0 * p0
-            lo = value(b, SIGMA_A, {k: b.num(inp[k]) for k in ("gamma", "beta", "delta", "alpha")})
-        else:
-            v = (1 + g) * p0 + be - d * p0 * p0
-            lo = value(b, SIGMA_E, {k: b.num(inp[k]) for k in ("gamma", "beta", "delta", "alpha")})
+        v = (g * p0 if algo == "MRLS" else (1 + g) * p0) + be - d * p0 * p0
         return Measure(
-            margin=v - lo, test=">=0", quantities={"v^T P_1 v (v orthogonal to phi(0), |v| = 1)": v, "lower bound": lo}
+            margin=v,
+            test=">=0",
+            quantities={"v^T P_1 v (v orthogonal to phi(0), |v| = 1), an upper bound of lambda_min(P_1)": v},
         )
 
     return fn
@@ -61,13 +61,13 @@ def first_step_relation(algo: str):
 
 R_FIRST_M = Relation(
     "first-step-mrls",
-    "P_1 >= sigma(alpha) I from P_0 = 100 I (3.18), on a direction orthogonal to phi(0)",
+    "P_1 from P_0 = 100 I by (3.18) is a covariance: v^T P_1 v >= 0 on a unit v orthogonal to phi(0)",
     first_step_relation("MRLS"),
 )
 
 R_FIRST_E = Relation(
     "first-step-efra",
-    "P_1 >= sigma I from P_0 = 100 I (3.10), on a direction orthogonal to phi(0)",
+    "P_1 from P_0 = 100 I by (3.10) (outer product) is a covariance: v^T P_1 v >= 0 on a unit v orthogonal to phi(0)",
     first_step_relation("EFRA"),
 )
 
@@ -85,7 +85,38 @@ def default_criterion() -> dict[str, Fraction]:
 
 CRIT = default_criterion()
 
-EX2_CHANGE_PLUS_BAND = 50_000 + 25_000 + 10  # quick horizon of Example 2: the band's upper end plus the hold
+#: the family of convergence criteria a printed statement is decided over: the thesis prints no criterion, so
+#: a printed statement about convergence is refuted only if it fails under every one of them (rule 5), and the
+#: default criterion (5 %, hold 10) alone is a labelled variant
+CRITERIA = {
+    "thresholds": [Q(1, 100), Q(2, 100), Q(5, 100), Q(10, 100)],
+    "holds": [Q(1), Q(10), Q(100)],
+}
+CRITERIA_TEXT = "relative error <= 1 %, 2 %, 5 % or 10 % for 1, 10 or 100 consecutive estimates (12 readings)"
+
+
+def over_criteria(per_seed: Any) -> Any:
+    """``per_seed`` decided under every criterion of ``inputs["thresholds"] x inputs["holds"]``: the margin of a seed
+    is the largest over the readings (the statement holds under some reading; it fails only if it fails under all of
+    them), and the quantities give each reading's margins."""
+
+    def fn(runs: Any, inputs: Mapping[str, Any]) -> Any:
+        best, q = None, {}
+        for t in inputs["thresholds"]:
+            for h in inputs["holds"]:
+                m, _ = per_seed(runs, {**inputs, "threshold": t, "hold": h})
+                m = np.asarray(m, dtype=float)
+                q[f"margin per seed, criterion {float(t):g} hold {int(h)}"] = [round(float(v), 6) for v in m]
+                best = m if best is None else np.fmax(best, m)
+        q["readings with margin >= 0 (seed 0)"] = [
+            k.removeprefix("margin per seed, ") for k, v in q.items() if isinstance(v, list) and v and v[0] >= 0
+        ]
+        return best, q
+
+    return fn
+
+
+EX2_CHANGE_PLUS_BAND = 50_000 + 25_000 + 100  # quick horizon of Example 2: the band's upper end plus the longest hold
 
 
 def criterion_of(inputs: Mapping[str, Any]) -> Any:

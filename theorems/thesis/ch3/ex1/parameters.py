@@ -29,7 +29,7 @@ from theorems.thesis.common.examples3 import (
     kind="example",
     form="parameters",
     statement="Let lambda = 0.999, P_0 = 100, theta_0 = 0. MRLS parameters alpha = 0.99998, gamma = 1.001, delta = 1e-7, beta = 0.001, eta = 1, eps = 0.999 (3.45).",
-    uses=("ch3.mrls.covariance-bounds",),
+    about=("ch3.mrls.covariance-bounds",),
 )
 def check_params_3_45(ctx: Any) -> Any:
     """The MRLS parameters (3.45) of Example 1 against the hypotheses of Theorem 3.1 (MRLS).
@@ -58,7 +58,7 @@ def check_params_3_45(ctx: Any) -> Any:
     kind="example",
     form="parameters",
     statement="MRLS parameters alpha = 0.999998, gamma = 1.001, delta = 1, beta = 0.001, eta = 1, eps = 0.999 (3.46), P_0 = 100.",
-    uses=("ch3.mrls.covariance-bounds",),
+    about=("ch3.mrls.covariance-bounds",),
 )
 def check_params_3_46(ctx: Any) -> Any:
     """The MRLS parameters (3.46) of Example 1 against the hypotheses of Theorem 3.1 (MRLS).
@@ -254,11 +254,15 @@ def check_sigma0_3_46(ctx: Any) -> Any:
     chapter=3,
     section="3.8",
     label="Example 1",
-    equations=("(3.46)",),
+    equations=("(3.18)", "(3.46)"),
     kind="example",
     form="behaviour",
-    statement="With the parameters (3.46), Figure 3.2 shows the MRLS estimates and the eigenvalues of the covariance with the MRLS covariance bounds.",
-    uses=("ch3.ex1.params-3-46",),
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. ... Now consider the MRLS parameters (3.46). ... Figure 3.2: "
+    "(b) shows the eigenvalues of the covariance matrix with the MRLS covariance bounds.",
+    reading="The MRLS (3.46) run of the figure starts from the one initial covariance the example prints, P_0 = 100 I, "
+    "and its P_k is a covariance matrix: positive semidefinite. Decided at k = 1 on a unit v orthogonal to phi(0) "
+    "(n = 4), where v^T P_1 v = gamma P_0 + beta - delta P_0^2 whatever the data -- an upper bound of lambda_min(P_1).",
+    about=("ch3.ex1.params-3-46",),
     checks=[Given(R_FIRST_M, {**SETS["3.46"], "P0": P0_VALUE}, "(3.46), P_0 = 100 I, n = 4", instance=False)],
 )
 def check_mrls_3_46_covariance(ctx: Any) -> Any:
@@ -270,9 +274,17 @@ def check_mrls_3_46_covariance(ctx: Any) -> Any:
 
     Checks
     ------
-    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    gamma P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.
 
     Trust
     -----
-    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
+    Exact rational arithmetic on the printed numbers.
+
+    Notes
+    -----
+    v^T P_1 v = 100.1 + 0.001 - 10^4 = -9899.9: the printed configuration cannot produce a covariance run, so the
+    figure's run must start elsewhere (the variants start at P_0 = sigma(0) I).  Theorem 3.1 (MRLS) does not apply to
+    it either ((3.46) breaks alpha < alpha_bar and P_0 = 100 I breaks (3.16), ch3.ex1.params-3-46); this claim is
+    about what the printed configuration does, not about the theorem.
     """

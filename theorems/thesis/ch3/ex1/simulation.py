@@ -127,7 +127,7 @@ SIM_346 = bh.seed_relation(
     equations=("(3.46)",),
     statement="Now consider the MRLS parameters (3.46). With these parameters, Figure 3.1 shows the difference between the responses for RLS and MRLS.",
     reading=f"Printed configuration (MRLS (3.46) from P_0 = 100 I). 'The difference': {RHO} with A = MRLS (3.46) is above 1. The text names Figure 3.1; by the captions the (3.46) run is Figure 3.2.",
-    uses=("ch3.ex1.params-3-46", "ch3.ex1.mrls-3-46-covariance"),
+    about=("ch3.ex1.params-3-46", "ch3.ex1.mrls-3-46-covariance"),
     checks=[
         ScenarioRuns(
             ((SIM_346, std_inputs("example1")),),
@@ -164,6 +164,7 @@ SIM_346S = bh.seed_relation(
 
 @claim(
     "ch3.ex1.sim.difference-3-46-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
     kind="example",
     form="behaviour",
     **EX1,
@@ -242,6 +243,7 @@ B_346 = bh.seed_relation(
 
 @claim(
     "ch3.ex1.sim.bounds-3-46-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
     kind="example",
     form="behaviour",
     **EX1,

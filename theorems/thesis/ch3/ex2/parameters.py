@@ -26,7 +26,7 @@ from theorems.thesis.common.examples3 import (
     kind="example",
     form="parameters",
     statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.49), P_0 = 100.",
-    uses=("ch3.efra.bounds-i",),
+    about=("ch3.efra.bounds-i",),
 )
 def check_params_3_49(ctx: Any) -> Any:
     """The EFRA parameters (3.49) of Example 2 against the hypotheses of Theorem 3.1 (EFRA).
@@ -55,7 +55,7 @@ def check_params_3_49(ctx: Any) -> Any:
     kind="example",
     form="parameters",
     statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 0.00001, beta = 0.001, eta = 1, eps = 0.999 (3.50), P_0 = 100.",
-    uses=("ch3.mrls.covariance-bounds",),
+    about=("ch3.mrls.covariance-bounds",),
 )
 def check_params_3_50(ctx: Any) -> Any:
     """The MRLS parameters (3.50) of Example 2 against the hypotheses of Theorem 3.1 (MRLS).
@@ -80,11 +80,18 @@ def check_params_3_50(ctx: Any) -> Any:
     chapter=3,
     section="3.9",
     label="Example 2",
-    equations=("(3.49)",),
+    equations=("(3.10)", "(3.49)"),
     kind="example",
     form="behaviour",
-    statement="Figure 3.3 shows the covariance eigenvalues for RLS, EFRA and MRLS with the EFRA and MRLS covariance bounds; the choice of constraint on the covariance prevents convergence of EFRA.",
-    uses=("ch3.ex2.params-3-49",),
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. Consider the EFRA parameters (3.49) ... Figure 3.3 shows the "
+    "parameter estimates and covariance eigenvalues for RLS, EFRA, and MRLS, along with the EFRA and MRLS covariance bounds.",
+    reading="The EFRA (3.49) run of the figure starts from the one initial covariance the example prints, P_0 = 100 I, and "
+    "its P_k is a covariance matrix: positive semidefinite. (3.10) is read with the outer product P phi^T phi P: as "
+    "printed it does not typecheck for this example's n = 4 (ch3.efra.update-well-formed), so the claim rests on it. "
+    "Decided at k = 1 on a unit v orthogonal to phi(0), where v^T P_1 v = (1 + gamma) P_0 + beta - delta P_0^2 whatever "
+    "the data -- an upper bound of lambda_min(P_1).",
+    uses=("ch3.efra.update-well-formed",),
+    about=("ch3.ex2.params-3-49",),
     checks=[Given(R_FIRST_E, {**SETS["3.49"], "P0": P0_VALUE}, "(3.49), P_0 = 100 I, n = 4", instance=False)],
 )
 def check_efra_covariance(ctx: Any) -> Any:
@@ -96,9 +103,14 @@ def check_efra_covariance(ctx: Any) -> Any:
 
     Checks
     ------
-    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    (1 + gamma) P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.
 
     Trust
     -----
-    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
+    Exact rational arithmetic on the printed numbers.
+
+    Notes
+    -----
+    v^T P_1 v = 100.1 + 1.2525 - 500 = -398.65.  (3.49) with P_0 = 100 I also breaks (3.8) (ch3.ex2.params-3-49).
     """

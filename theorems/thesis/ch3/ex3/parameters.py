@@ -29,7 +29,7 @@ from theorems.thesis.common.examples3 import (
     kind="example",
     form="parameters",
     statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.53), P_0 = 100.",
-    uses=("ch3.efra.bounds-i",),
+    about=("ch3.efra.bounds-i",),
 )
 def check_params_3_53(ctx: Any) -> Any:
     """The EFRA parameters (3.53) of Example 3 against the hypotheses of Theorem 3.1 (EFRA).
@@ -58,7 +58,7 @@ def check_params_3_53(ctx: Any) -> Any:
     kind="example",
     form="parameters",
     statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 1 (3.54), beta = 0.001, eta = 1, eps = 0.999 (3.55), P_0 = 100.",
-    uses=("ch3.mrls.covariance-bounds",),
+    about=("ch3.mrls.covariance-bounds",),
 )
 def check_params_3_54(ctx: Any) -> Any:
     """The MRLS parameters (3.54) of Example 3 against the hypotheses of Theorem 3.1 (MRLS).
@@ -83,11 +83,18 @@ def check_params_3_54(ctx: Any) -> Any:
     chapter=3,
     section="3.10",
     label="Example 3",
-    equations=("(3.53)",),
+    equations=("(3.10)", "(3.53)"),
     kind="example",
     form="behaviour",
-    statement="Since EFRA and MRLS both have bounded covariance, neither can diverge (EFRA, (3.53)).",
-    uses=("ch3.ex3.params-3-53",),
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. Consider the EFRA parameters (3.53) ... Since EFRA and MRLS "
+    "both have bounded covariance, neither can diverge.",
+    reading="The EFRA (3.53) run starts from the one initial covariance the example prints, P_0 = 100 I, and 'bounded "
+    "covariance' presupposes that its P_k is a covariance matrix: positive semidefinite. (3.10) is read with the outer "
+    "product P phi^T phi P: as printed it does not typecheck for this example's n = 4 (ch3.efra.update-well-formed), so "
+    "the claim rests on it. Decided at k = 1 on a unit v orthogonal to phi(0), where v^T P_1 v = (1 + gamma) P_0 + beta "
+    "- delta P_0^2 whatever the data -- an upper bound of lambda_min(P_1).",
+    uses=("ch3.efra.update-well-formed",),
+    about=("ch3.ex3.params-3-53",),
     checks=[Given(R_FIRST_E, {**SETS["3.53"], "P0": P0_VALUE}, "(3.53), P_0 = 100 I, n = 4", instance=False)],
 )
 def check_efra_covariance(ctx: Any) -> Any:
@@ -99,11 +106,12 @@ def check_efra_covariance(ctx: Any) -> Any:
 
     Checks
     ------
-    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    (1 + gamma) P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.
 
     Trust
     -----
-    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
+    Exact rational arithmetic on the printed numbers.
     """
 
 
@@ -112,11 +120,16 @@ def check_efra_covariance(ctx: Any) -> Any:
     chapter=3,
     section="3.10",
     label="Example 3",
-    equations=("(3.54)",),
+    equations=("(3.18)", "(3.54)", "(3.55)"),
     kind="example",
     form="behaviour",
-    statement="Since EFRA and MRLS both have bounded covariance, neither can diverge. The MRLS covariance is bounded to be close to zero (MRLS, (3.54)-(3.55)).",
-    uses=("ch3.ex3.params-3-54",),
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. ... the MRLS parameters (3.54)-(3.55) ... Since EFRA and MRLS "
+    "both have bounded covariance, neither can diverge. The MRLS covariance is bounded to be close to zero.",
+    reading="The MRLS (3.54)-(3.55) run starts from the one initial covariance the example prints, P_0 = 100 I, and "
+    "'bounded covariance' presupposes that its P_k is a covariance matrix: positive semidefinite. Decided at k = 1 on a "
+    "unit v orthogonal to phi(0) (n = 4), where v^T P_1 v = gamma P_0 + beta - delta P_0^2 whatever the data -- an upper "
+    "bound of lambda_min(P_1).",
+    about=("ch3.ex3.params-3-54",),
     checks=[Given(R_FIRST_M, {**SETS["3.54"], "P0": P0_VALUE}, "(3.54), P_0 = 100 I, n = 4", instance=False)],
 )
 def check_mrls_covariance(ctx: Any) -> Any:
@@ -128,11 +141,16 @@ def check_mrls_covariance(ctx: Any) -> Any:
 
     Checks
     ------
-    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly gamma P_0 + beta - delta P_0^2 (MRLS) or (1 + gamma) P_0 + beta - delta P_0^2 (EFRA), whatever the data.
+    On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    gamma P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.
 
     Trust
     -----
-    Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.
+    Exact rational arithmetic on the printed numbers.
+
+    Notes
+    -----
+    v^T P_1 v = 100.1 + 0.001 - 10^4 = -9899.9.
     """
 
 

@@ -212,6 +212,7 @@ HOLD_LONG = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-holds-estimates-long-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 100,000 (60,000 quick) (ours)",
     **EX3,
     equations=("(3.52)", "(3.54)", "(3.55)"),
     kind="example",
@@ -339,8 +340,11 @@ NODIV = bh.seed_relation(
     **EX3,
     equations=("(3.53)", "(3.54)", "(3.55)"),
     statement="Since EFRA and MRLS both have bounded covariance, neither can diverge.",
-    reading="Printed configuration (EFRA (3.53) and MRLS (3.54)-(3.55), both from P_0 = 100 I).",
-    uses=("ch3.ex3.params-3-53", "ch3.ex3.params-3-54", "ch3.ex3.efra-covariance", "ch3.ex3.mrls-covariance"),
+    reading="Printed configuration (EFRA (3.53) and MRLS (3.54)-(3.55), both from P_0 = 100 I). The EFRA run is defined "
+    "by (3.10), which as printed does not typecheck for this example's n = 4 (ch3.efra.update-well-formed): the claim "
+    "rests on it.",
+    uses=("ch3.efra.update-well-formed",),
+    about=("ch3.ex3.params-3-53", "ch3.ex3.params-3-54", "ch3.ex3.efra-covariance", "ch3.ex3.mrls-covariance"),
     checks=[
         ScenarioRuns(
             ((NODIV, std_inputs("example3", P0_printed=P0_PRINTED)),),
@@ -377,6 +381,7 @@ NODIV_V = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.no-divergence-variants",
+    variant="EFRA from P_0 = nu I, MRLS from P_0 = sigma(0) I (ours: the printed P_0 = 100 I makes P_1 indefinite for both); horizon 20,000 (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -423,7 +428,7 @@ ZERO = bh.seed_relation(
     equations=("(3.54)", "(3.55)"),
     statement="The MRLS covariance is bounded to be close to zero, causing a lag in the initial estimate convergence, but also maintaining the estimates close to the converged values, even when persistency is lost.",
     reading="Printed configuration (MRLS (3.54)-(3.55) from P_0 = 100 I); the three parts are checked for the variant by ch3.ex3.sim.mrls-close-to-zero-at-sigma0, ch3.ex3.sim.mrls-lag-at-sigma0, ch3.ex3.sim.mrls-holds-estimates-at-sigma0.",
-    uses=("ch3.ex3.params-3-54", "ch3.ex3.mrls-covariance"),
+    about=("ch3.ex3.params-3-54", "ch3.ex3.mrls-covariance"),
     checks=[
         ScenarioRuns(((ZERO, std_inputs("example3", P0_printed=P0_PRINTED, factor=Q(1, 100))),), printed=MRLS_PRINTED)
     ],
@@ -457,6 +462,7 @@ ZERO_V = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-close-to-zero-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); 'close to zero' read as <= 10^-2 lambda_max(P_0 printed) (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -495,6 +501,7 @@ LAG = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-lag-at-sigma0",
+    variant="MRLS from P_0 = sigma(0) I, EFRA from P_0 = nu I (ours); convergence criterion 5 %, hold 10 (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -533,6 +540,7 @@ HOLD = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-holds-estimates-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 20,000 (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -572,6 +580,7 @@ B_353 = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.bounds-3-53-at-nu",
+    variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -611,6 +620,7 @@ B_354 = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.bounds-3-54-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
     kind="example",
     form="behaviour",
     **EX3,

@@ -85,7 +85,7 @@ R_GPSD = Relation("G>=0", "G = P phi^T [eps I + phi P phi^T]^{-1} phi P >= 0", _
 
 @st.composite
 def psd_case(draw: Any) -> dict[str, Any]:
-    n = draw(st.integers(1, 3))
+    n = draw(st.integers(1, 4))
     p = draw(st.integers(1, 2))
     hi = draw(S.positive(-6, 6))
     Pm = draw(S.spread_spd(n, Fraction(0), hi))
@@ -116,14 +116,18 @@ def check_3_28(ctx: Any):
 
     Checks
     ------
-    Fuzz over n in 1..3, p in 1..2, singular P, rank-deficient / zero / huge regressors, eps tiny and huge.
+    Fuzz over n in 1..4, p in 1..2, singular P, rank-deficient / zero / huge regressors, eps tiny and huge.
 
     Trust
     -----
     Arb balls from exact inputs with rigorous eigenvalue enclosures.
     """
-    yield fuzz(ctx, R328, psd_case(), statement="3.28", max_prec=2048)
-    yield fuzz(ctx, R_GPSD, psd_case(), statement="G>=0", max_prec=2048)
+    reach = (
+        "reach: P singular (eigenvalue 0) to 1e6, n <= 4, p <= 2, regressors zero / rank-deficient (repeated rows) / "
+        "tiny / huge, eps_k 1e-9..1e9"
+    )
+    yield fuzz(ctx, R328, psd_case(), statement="3.28", max_prec=2048, note=reach)
+    yield fuzz(ctx, R_GPSD, psd_case(), statement="G>=0", max_prec=2048, note=reach)
 
 
 # ---- the upper-bound induction -----------------------------------------------------------------
@@ -325,7 +329,7 @@ R335B = Relation(
 def band_case(draw: Any, band: bool = True) -> dict[str, Any]:
     prm = draw(mrls_params(with_alpha=True))
     lo_s, hi_s = sigma_bounds_rational(prm["gamma"], prm["beta"], prm["delta"], prm["alpha"])
-    n = draw(st.integers(1, 3))
+    n = draw(st.integers(1, 4))
     p = draw(st.integers(1, 2))
     if band and lo_s < hi_s:
         Pm = draw(S.spread_spd(n, lo_s, hi_s))
@@ -369,15 +373,21 @@ def check_3_33_3_35(ctx: Any):
 
     Checks
     ------
-    Fuzz: (3.34) for any positive-definite P_{k-1}; (3.35) for P_{k-1} in the band (3.16).
+    Fuzz: (3.34) for any positive-definite P_{k-1}; (3.35) for P_{k-1} in the band (3.16); n <= 4, p <= 2, regressors
+    zero / rank-deficient / tiny / huge, eps_k 1e-9..1e9, gamma = 1 and near 3/2, alpha near alpha_bar.
 
     Trust
     -----
     Arb balls and rigorous eigenvalue enclosures.
     """
-    yield fuzz(ctx, R334, band_case(band=False), statement="3.34", max_prec=2048)
-    yield fuzz(ctx, R335A, band_case(), statement="3.35-right", max_prec=2048)
-    yield fuzz(ctx, R335B, band_case(), statement="3.35-left", max_prec=2048)
+    reach = (
+        "reach: P_{k-1} with spectrum anywhere in [sigma(alpha), sigma(0)] (both ends) or, for (3.34), from "
+        "sigma(0)/2^20 to 2 sigma(0) + 1; n <= 4, p <= 2; regressors zero / rank-deficient / tiny / huge; eps_k "
+        "1e-9..1e9; gamma = 1 and near 3/2, alpha near alpha_bar"
+    )
+    yield fuzz(ctx, R334, band_case(band=False), statement="3.34", max_prec=2048, note=reach)
+    yield fuzz(ctx, R335A, band_case(), statement="3.35-right", max_prec=2048, note=reach)
+    yield fuzz(ctx, R335B, band_case(), statement="3.35-left", max_prec=2048, note=reach)
 
 
 # ---- (3.19) --------------------------------------------------------------------------------------
