@@ -845,15 +845,15 @@ def check_no_rls_limit(ctx: Any) -> Any:
     ------
     z3: the only coinciding point alpha = 1, gamma = beta = delta = 0 (ch3.efra.rls-coincidence.corrected) violates the closure of (3.5) ((1 - 0)^2 > 0).
 
+    Trust
+    -----
+    z3 QF_NRA / sympy per statement; hypothesis cases decided with Arb balls (eigenvalue enclosures).
+
     Notes
     -----
     The claim rests on the corrected coincidence (which point coincides), not on the printed sufficiency "these
     coincide in the case ..." (refuted in ch3.efra.rls-coincidence): the argument uses only the necessary condition
     alpha = 1 + gamma, which holds at the one coinciding point.
-
-    Trust
-    -----
-    z3 QF_NRA / sympy per statement; hypothesis cases decided with Arb balls (eigenvalue enclosures).
     """
 
 

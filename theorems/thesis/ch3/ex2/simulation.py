@@ -6,9 +6,12 @@ covariance diverges", ...) is a claim whose vague words are read as explicit rel
 runs of the scenarios of :mod:`estimators.scenarios` (see :mod:`theorems.thesis.common.behaviour` for how runs
 are made, shared, decided over seeds and replayed).  The readings, stated in each claim:
 
-* **converged** -- the criterion of :class:`estimators.systems.ReconvergenceCriterion`, the
-  scenarios' default: relative error ``r_j = ||theta_j - theta_j^true|| / ||theta_j^true|| <= 5 %``
-  for 10 consecutive estimates before the next change; steps counted from the segment's start;
+* **converged** -- the thesis prints no criterion: a printed statement is decided over the family
+  :data:`theorems.thesis.common.examples3.CRITERIA` of :class:`estimators.systems.ReconvergenceCriterion`
+  (relative error ``r_j = ||theta_j - theta_j^true|| / ||theta_j^true||`` at most 1 %, 2 %, 5 % or
+  10 % for 1, 10 or 100 consecutive estimates before the next change; steps counted from the
+  segment's start) and holds if it holds under one of them; the scenarios' default (5 %, hold 10)
+  alone is used by labelled variants only;
 * **quickly** -- within the memory length ``1 / (1 - lambda) = 1000`` steps of RLS with the
   examples' ``lambda = 0.999``;
 * **approximately N** -- within N at the precision printed (one significant digit for
@@ -37,9 +40,11 @@ scenarios' labelled variant that starts at the largest ``P_0`` its theorem allow
 ``P_0 = nu I``; ``mrls-3.46@sigma0``, ``mrls@sigma0``: ``P_0 = sigma(0) I``), the variant stated in
 the claim's reading.
 
-``uses`` links a claim only to what it rests on: the printed-configuration claims to the
-certificate of the first update and the parameter checks, ``ch3.approx.examples-3-38`` to the
-identity that MRLS with those coefficients is (3.38)-(3.39).  An observation of a run does not rest
+``uses`` links a claim only to what it rests on: the printed EFRA runs to the ill-formed (3.10)
+(``ch3.efra.update-well-formed``: the run is defined by it), ``ch3.approx.examples-3-38`` to the
+identity that MRLS with those coefficients is (3.38)-(3.39); the certificates of the first update and
+the parameter checks are referred to (``about=``), not rested on.  Runs from a ``P_0``, a criterion,
+a band or a horizon we chose are labelled variants (``variant=``), never findings.  An observation of a run does not rest
 on a theorem's proof, so a refuted proof step of Theorem 3.1 (MRLS) is no gap in it; the readings
 name the related claims instead.
 """
