@@ -6,9 +6,12 @@ covariance diverges", ...) is a claim whose vague words are read as explicit rel
 runs of the scenarios of :mod:`estimators.scenarios` (see :mod:`theorems.thesis.common.behaviour` for how runs
 are made, shared, decided over seeds and replayed).  The readings, stated in each claim:
 
-* **converged** -- the criterion of :class:`estimators.systems.ReconvergenceCriterion`, the
-  scenarios' default: relative error ``r_j = ||theta_j - theta_j^true|| / ||theta_j^true|| <= 5 %``
-  for 10 consecutive estimates before the next change; steps counted from the segment's start;
+* **converged** -- the thesis prints no criterion: a printed statement is decided over the family
+  :data:`theorems.thesis.common.examples3.CRITERIA` of :class:`estimators.systems.ReconvergenceCriterion`
+  (relative error ``r_j = ||theta_j - theta_j^true|| / ||theta_j^true||`` at most 1 %, 2 %, 5 % or
+  10 % for 1, 10 or 100 consecutive estimates before the next change; steps counted from the
+  segment's start) and holds if it holds under one of them; the scenarios' default (5 %, hold 10)
+  alone is used by labelled variants only;
 * **quickly** -- within the memory length ``1 / (1 - lambda) = 1000`` steps of RLS with the
   examples' ``lambda = 0.999``;
 * **approximately N** -- within N at the precision printed (one significant digit for
@@ -37,9 +40,11 @@ scenarios' labelled variant that starts at the largest ``P_0`` its theorem allow
 ``P_0 = nu I``; ``mrls-3.46@sigma0``, ``mrls@sigma0``: ``P_0 = sigma(0) I``), the variant stated in
 the claim's reading.
 
-``uses`` links a claim only to what it rests on: the printed-configuration claims to the
-certificate of the first update and the parameter checks, ``ch3.approx.examples-3-38`` to the
-identity that MRLS with those coefficients is (3.38)-(3.39).  An observation of a run does not rest
+``uses`` links a claim only to what it rests on: the printed EFRA runs to the ill-formed (3.10)
+(``ch3.efra.update-well-formed``: the run is defined by it), ``ch3.approx.examples-3-38`` to the
+identity that MRLS with those coefficients is (3.38)-(3.39); the certificates of the first update and
+the parameter checks are referred to (``about=``), not rested on.  Runs from a ``P_0``, a criterion,
+a band or a horizon we chose are labelled variants (``variant=``), never findings.  An observation of a run does not rest
 on a theorem's proof, so a refuted proof step of Theorem 3.1 (MRLS) is no gap in it; the readings
 name the related claims instead.
 """
@@ -212,6 +217,7 @@ HOLD_LONG = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-holds-estimates-long-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 100,000 (60,000 quick) (ours)",
     **EX3,
     equations=("(3.52)", "(3.54)", "(3.55)"),
     kind="example",
@@ -339,8 +345,11 @@ NODIV = bh.seed_relation(
     **EX3,
     equations=("(3.53)", "(3.54)", "(3.55)"),
     statement="Since EFRA and MRLS both have bounded covariance, neither can diverge.",
-    reading="Printed configuration (EFRA (3.53) and MRLS (3.54)-(3.55), both from P_0 = 100 I).",
-    uses=("ch3.ex3.params-3-53", "ch3.ex3.params-3-54", "ch3.ex3.efra-covariance", "ch3.ex3.mrls-covariance"),
+    reading="Printed configuration (EFRA (3.53) and MRLS (3.54)-(3.55), both from P_0 = 100 I). The EFRA run is defined "
+    "by (3.10), which as printed does not typecheck for this example's n = 4 (ch3.efra.update-well-formed): the claim "
+    "rests on it.",
+    uses=("ch3.efra.update-well-formed",),
+    about=("ch3.ex3.params-3-53", "ch3.ex3.params-3-54", "ch3.ex3.efra-covariance", "ch3.ex3.mrls-covariance"),
     checks=[
         ScenarioRuns(
             ((NODIV, std_inputs("example3", P0_printed=P0_PRINTED)),),
@@ -377,6 +386,7 @@ NODIV_V = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.no-divergence-variants",
+    variant="EFRA from P_0 = nu I, MRLS from P_0 = sigma(0) I (ours: the printed P_0 = 100 I makes P_1 indefinite for both); horizon 20,000 (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -423,7 +433,7 @@ ZERO = bh.seed_relation(
     equations=("(3.54)", "(3.55)"),
     statement="The MRLS covariance is bounded to be close to zero, causing a lag in the initial estimate convergence, but also maintaining the estimates close to the converged values, even when persistency is lost.",
     reading="Printed configuration (MRLS (3.54)-(3.55) from P_0 = 100 I); the three parts are checked for the variant by ch3.ex3.sim.mrls-close-to-zero-at-sigma0, ch3.ex3.sim.mrls-lag-at-sigma0, ch3.ex3.sim.mrls-holds-estimates-at-sigma0.",
-    uses=("ch3.ex3.params-3-54", "ch3.ex3.mrls-covariance"),
+    about=("ch3.ex3.params-3-54", "ch3.ex3.mrls-covariance"),
     checks=[
         ScenarioRuns(((ZERO, std_inputs("example3", P0_printed=P0_PRINTED, factor=Q(1, 100))),), printed=MRLS_PRINTED)
     ],
@@ -457,6 +467,7 @@ ZERO_V = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-close-to-zero-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); 'close to zero' read as <= 10^-2 lambda_max(P_0 printed) (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -495,6 +506,7 @@ LAG = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-lag-at-sigma0",
+    variant="MRLS from P_0 = sigma(0) I, EFRA from P_0 = nu I (ours); convergence criterion 5 %, hold 10 (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -533,6 +545,7 @@ HOLD = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.mrls-holds-estimates-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 20,000 (ours)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -572,6 +585,7 @@ B_353 = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.bounds-3-53-at-nu",
+    variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
     kind="example",
     form="behaviour",
     **EX3,
@@ -611,6 +625,7 @@ B_354 = bh.seed_relation(
 
 @claim(
     "ch3.ex3.sim.bounds-3-54-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
     kind="example",
     form="behaviour",
     **EX3,
