@@ -21,11 +21,21 @@ function                          equations
 :func:`mrls_covariance`           (3.18)
 :func:`mrls_step`                 (3.17)-(3.18)
 :func:`efra_step`                 (3.9)-(3.10), the outer product or the printed scalar reading
+:func:`prop2_quadratic`           (6.2), (6.6), (6.7): ``A_k, b_k, c_k`` of the cost (6.1)
+:func:`lemma9_minimum`            (6.40)-(6.41): ``x_opt = -A^{-1} b``, ``f(x_opt) = c - b^T A^{-1} b``
+:func:`prop3_step`                (6.8)-(6.9): ``A_k`` and ``theta_{k+1}`` from ``A_{k-1}``, ``theta_k``
+:func:`theorem7_regularisation`   (6.20)-(6.22): ``M_k``, ``R_k``, ``Pi_k``, ``gamma_k``, ``alpha_k``
+:func:`theorem7_step`             (6.17)-(6.22): one update of matrix-forgetting RLS (Theorem 7)
+:func:`corollary2_step`           (6.19), (6.23)-(6.24): the update without the ``Pi_k`` term
+:func:`direction_matrix`          (6.28)-(6.32) given an orthonormal eigenbasis ``U_k`` of ``P_k``
 ================================  ===============================================================
+
+(6.12)-(6.13) (Corollary 1) print the same formulas as (4.2)-(4.3): :func:`crf_proposition1`.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, Literal
 
 from .backends import Backend, is_native
@@ -42,6 +52,14 @@ __all__ = [
     "mrls_covariance",
     "mrls_step",
     "efra_step",
+    "prop2_quadratic",
+    "lemma9_minimum",
+    "prop3_step",
+    "Theorem7Step",
+    "theorem7_regularisation",
+    "theorem7_step",
+    "corollary2_step",
+    "direction_matrix",
 ]
 
 
@@ -214,3 +232,147 @@ def efra_step(
         b.sub(b.scale(beta, b.eye(n)), b.scale(delta, b.mul(P, P))),
     )
     return theta_n, b.sym(Pn), e
+
+
+# ---- chapter 6: least squares with a regularisation, matrix forgetting -----------------------------------
+def prop2_quadratic(b: Backend, phis: Any, ys: Any, Qs: Any, R: Any, alpha: Any) -> tuple[Any, Any, Any]:
+    """Proposition 2: ``(A_k, b_k, c_k)`` of (6.2), (6.6), (6.7) for the cost (6.1).
+
+    ``A_k = sum_i phi_i^T Q_i phi_i + R_k``, ``b_k = -sum_i phi_i^T Q_i y_i - R_k alpha_k``,
+    ``c_k = sum_i y_i^T Q_i y_i + alpha_k^T R_k alpha_k`` (so that ``J_k(theta) = theta^T A_k theta +
+    2 b_k^T theta + c_k``, the form (6.39) of Lemma 9); ``phis``, ``ys``, ``Qs`` are the data
+    ``i = 0..k`` as backend matrices, ``c_k`` a backend number.
+    """
+    A = R
+    Ra = b.mul(R, alpha)
+    bv = b.scale(-1, Ra)
+    c = b.entry(b.mul(b.T(alpha), Ra), 0, 0)
+    for phi, y, Q in zip(phis, ys, Qs):
+        QP = b.mul(Q, phi)
+        A = b.add(A, b.mul(b.T(phi), QP))
+        bv = b.sub(bv, b.mul(b.T(QP), y))
+        c = c + b.entry(b.mul(b.T(y), b.mul(Q, y)), 0, 0)
+    return A, bv, c
+
+
+def lemma9_minimum(b: Backend, A: Any, bv: Any, c: Any) -> tuple[Any, Any]:
+    """Lemma 9: the minimiser (6.40) ``x_opt = -A^{-1} b`` and the minimum (6.41) ``c - b^T A^{-1} b``
+    of ``f(x) = x^T A x + 2 b^T x + c`` (6.39)."""
+    Ainv_b = b.solve(A, bv)
+    return b.scale(-1, Ainv_b), c - b.entry(b.mul(b.T(bv), Ainv_b), 0, 0)
+
+
+def prop3_step(
+    b: Backend,
+    theta: Any,
+    A_prev: Any,
+    phi: Any,
+    y: Any,
+    Q: Any,
+    R: Any,
+    alpha: Any,
+    R_prev: Any,
+    alpha_prev: Any,
+) -> tuple[Any, Any]:
+    """Proposition 3 as printed: (6.8) ``A_k = A_{k-1} + phi_k^T Q_k phi_k + R_k - R_{k-1}`` and (6.9)
+    ``theta_{k+1} = theta_k + A_k^{-1} phi_k^T Q_k (y_k - phi_k theta_k) + A_k^{-1} [R_k (alpha_k - theta_k)
+    - R_{k-1} (alpha_{k-1} - theta_k)]``.  Returns ``(A_k, theta_{k+1})``; ``A_{-1} = R_{-1}``."""
+    A = b.add(b.add(A_prev, b.mul(b.T(phi), b.mul(Q, phi))), b.sub(R, R_prev))
+    rhs = b.mul(b.T(phi), b.mul(Q, residual(b, phi, y, theta)))
+    rhs = b.add(rhs, b.sub(b.mul(R, b.sub(alpha, theta)), b.mul(R_prev, b.sub(alpha_prev, theta))))
+    return A, b.add(theta, b.solve(A, rhs))
+
+
+@dataclass(frozen=True)
+class Theorem7Step:
+    """The quantities of one update of Theorem 7 (backend matrices; ``rank`` an int).
+
+    ``A_prev`` is ``A_{k-1} = P_k^{-1}``, ``M`` is ``B_k^{-T} A_{k-1} B_k^{-1}``, ``R`` is ``R_k``
+    (6.21), ``Rp`` its Moore-Penrose inverse, ``Pi`` ``= R_k R_k^+``, ``gamma`` (6.20), ``alpha``
+    (6.22), ``L`` (6.19), ``P`` ``= P_{k+1}`` (6.17), ``theta`` ``= theta_{k+1}`` (6.18).
+    """
+
+    A_prev: Any
+    M: Any
+    R: Any
+    Rp: Any
+    rank: int
+    Pi: Any
+    gamma: Any
+    alpha: Any
+    L: Any = None
+    P: Any = None
+    theta: Any = None
+
+
+def theorem7_regularisation(b: Backend, theta: Any, P: Any, B: Any, R_prev: Any, alpha_prev: Any) -> Theorem7Step:
+    """The regularisation of Theorem 7 at step ``k`` as its proof writes it recursively:
+    (6.21) ``R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1}`` (``A_{k-1} = P_k^{-1}``),
+    ``Pi_k = R_k R_k^+``, (6.20) ``gamma_k = R_{k-1} alpha_{k-1} + (B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1})
+    theta_k`` and (6.22) ``alpha_k = R_k^+ R_{k-1} alpha_{k-1} + R_k^+ (B_k^{-T} A_{k-1} B_k^{-1} -
+    A_{k-1}) theta_k = R_k^+ gamma_k``.  At ``k = 0``: ``R_{-1} = P_0^{-1}``, ``alpha_{-1} = theta_0``.
+    The rank of ``R_k`` is decided by :meth:`Backend.pinv` (exact, certified or raises
+    :class:`~oracles.backends.UndecidableError`)."""
+    n = b.shape(P)[0]
+    A_prev = b.sym(b.inv(P))
+    Binv = b.inv(B)
+    M = b.sym(b.mul(b.mul(b.T(Binv), A_prev), Binv))
+    D = b.sub(M, A_prev)
+    R = b.sym(b.add(R_prev, D))
+    Rp, rank = b.pinv(R)
+    Pi = b.eye(n) if rank == n else b.mul(R, Rp)
+    gamma = b.add(b.mul(R_prev, alpha_prev), b.mul(D, theta))
+    return Theorem7Step(A_prev, M, R, Rp, rank, Pi, gamma, b.mul(Rp, gamma))
+
+
+def corollary2_step(b: Backend, theta: Any, P: Any, phi: Any, y: Any, B: Any, Q: Any) -> tuple[Any, Any]:
+    """Corollary 2 as printed: (6.19) ``L_k = B_k P_k B_k^T``, (6.23) ``P_{k+1} = L_k - L_k phi_k^T
+    (Q_k^{-1} + phi_k L_k phi_k^T)^{-1} phi_k L_k``, (6.24) ``theta_{k+1} = theta_k + P_{k+1} phi_k^T Q_k
+    (y_k - phi_k theta_k)``.  Returns ``(theta_{k+1}, P_{k+1})``."""
+    L = b.sym(b.mul(b.mul(B, P), b.T(B)))
+    e = residual(b, phi, y, theta)
+    _, Pn = gain_update(b, L, phi, e, b.inv(Q))
+    return b.add(theta, b.mul(Pn, b.mul(b.T(phi), b.mul(Q, e)))), Pn
+
+
+def theorem7_step(
+    b: Backend, theta: Any, P: Any, phi: Any, y: Any, B: Any, Q: Any, R_prev: Any, alpha_prev: Any
+) -> Theorem7Step:
+    """Theorem 7 as printed, one update: (6.19) ``L_k = B_k P_k B_k^T``; (6.17) ``P_{k+1} = L_k - L_k
+    phi_k^T (Q_k^{-1} + phi_k L_k phi_k^T)^{-1} phi_k L_k``; (6.18) ``theta_{k+1} = theta_k + P_{k+1}
+    phi_k^T Q_k (y_k - phi_k theta_k) + P_{k+1} (Pi_k - I_n) gamma_k`` with (6.20)-(6.22) from
+    :func:`theorem7_regularisation`.  The ``Pi_k`` term is added only when ``R_k`` is singular (it is
+    zero otherwise)."""
+    reg = theorem7_regularisation(b, theta, P, B, R_prev, alpha_prev)
+    theta_c, Pn = corollary2_step(b, theta, P, phi, y, B, Q)
+    L = b.sym(b.mul(b.mul(B, P), b.T(B)))
+    n = b.shape(P)[0]
+    if reg.rank < n:
+        theta_c = b.add(theta_c, b.mul(Pn, b.mul(b.sub(reg.Pi, b.eye(n)), reg.gamma)))
+    return Theorem7Step(
+        reg.A_prev, reg.M, reg.R, reg.Rp, reg.rank, reg.Pi, reg.gamma, reg.alpha, L=L, P=Pn, theta=theta_c
+    )
+
+
+def direction_matrix(b: Backend, U: Any, phi: Any, eps: Any, factor: Any) -> tuple[Any, list[bool]]:
+    """(6.28)-(6.30) and (6.31)-(6.32) for a *given* orthonormal ``U_k`` (eigenvectors of ``P_k`` as
+    columns): ``psi_k = phi_k U_k`` (6.28), ``D(i, i) = factor`` if ``||psi_{k,i}|| > eps`` else 1
+    ((6.29) with ``factor = lambda^{-1/2}`` on ``Lambdabar_k^{-1}``; (6.31) with ``factor = sqrt(beta_k)``),
+    and ``B_k = U_k D U_k^T`` ((6.30), (6.32)); ``i`` runs over the ``n`` columns of ``psi_k``.
+    ``||psi_{k,i}|| > eps`` is decided as ``||psi_{k,i}||^2 > eps^2`` (exact for rationals).
+    Returns ``B_k`` and which columns are excited."""
+    n = b.shape(U)[0]
+    psi = b.mul(phi, U)
+    p = b.shape(psi)[0]
+    excited = []
+    for i in range(n):
+        s = b.num(0)
+        for r in range(p):
+            s = s + b.entry(psi, r, i) * b.entry(psi, r, i)
+        excited.append(b.less(eps * eps, s))
+    d = [factor if ex else b.num(1) for ex in excited]
+    rows = [
+        [sum((b.entry(U, i, t) * d[t] * b.entry(U, j, t) for t in range(n)), b.num(0)) for j in range(n)]
+        for i in range(n)
+    ]
+    return b.matrix(rows), excited
