@@ -59,16 +59,18 @@ def gauss_tail(a: flint.arb, b: flint.arb, T: flint.arb) -> flint.arb:
 
 
 def quad_real_line(
-    f: Callable[[flint.acb], flint.acb], a: flint.arb, b: flint.arb, *, T: int = 40, prec: int = 96
+    f: Callable[[flint.acb], flint.acb], a: flint.arb, b: flint.arb, *, T: int | None = None
 ) -> flint.acb:
     """``int_R f(x) dx`` for an integrand with ``|f(x)| <= exp(-a x^2/2 + |b| x)``: Arb's certified
-    quadrature (``acb.integral``) over ``[-T, T]`` plus a ball of radius twice :func:`gauss_tail`."""
-    old = flint.ctx.prec
-    flint.ctx.prec = prec
-    try:
-        Ta = flint.arb(T)
-        core = flint.acb.integral(lambda x, _: f(x), -T, T)
-        tail = 2 * gauss_tail(a, b, Ta)
-        return core + flint.acb(flint.arb(0, tail.upper().mid()), flint.arb(0, tail.upper().mid()))
-    finally:
-        flint.ctx.prec = old
+    quadrature (``acb.integral``, at the working precision) over ``[-T, T]`` plus a ball of radius
+    twice :func:`gauss_tail` in both parts.  ``T`` defaults to a cut where the tail is below
+    ``2^-prec`` relative to ``exp(b^2 / 2a)``."""
+    if T is None:
+        af, bf = float(a.mid()), abs(float(b.mid()))
+        need = flint.ctx.prec * 0.7 + 10  # nats
+        T = int((bf + (bf * bf + 2 * af * need) ** 0.5) / af) + 2
+    Ta = flint.arb(T)
+    core = flint.acb.integral(lambda x, _: f(x), -T, T)
+    tail = (2 * gauss_tail(a, b, Ta)).upper()
+    r = flint.arb(0, tail.mid())
+    return core + flint.acb(r, r)
