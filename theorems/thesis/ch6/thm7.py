@@ -406,7 +406,7 @@ CRF_NOTE = "RLS-CRF with lambda = 1/4 (B_k = 2), n = p = 1, P_0 = 1, theta_0 = 0
     checks=[Fuzzed(R_CODOMAIN, CASES, examples=few, shrink_steps=5), Given(R_CODOMAIN, CRF_QUARTER, CRF_NOTE)],
 )
 def check_codomain(ctx: Any) -> Any:
-    """Theorem 7's J_k: R^n -> [0, oo) on its own data.
+    """Theorem 7's J_k: R^n -> [0, oo) on its own data, and on the data of section 6.6.
 
     Statement
     ---------
@@ -414,7 +414,7 @@ def check_codomain(ctx: Any) -> Any:
 
     Checks
     ------
-    The minima (6.5) of the costs (6.1), (6.14)-(6.16), exactly: fuzzed, and on RLS-CRF with noise-free data.
+    The minima (6.5) of the costs (6.1), (6.14)-(6.16), exactly: fuzzed, on RLS-CRF with noise-free data, and on the first 9 samples of section 6.6's example (scenario sec6.6, seed 0) with the B_k its RLS-VDF run used (exact binary values of the floats).
 
     Trust
     -----
@@ -422,8 +422,38 @@ def check_codomain(ctx: Any) -> Any:
 
     Notes
     -----
-    Forgetting (B_k^{-T} A_{k-1} B_k^{-1} < A_{k-1}) makes R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1} decrease; on the CRF instance R_1 = -11/16 and min J_1 = -2/231 (ordinary, noise-free data). The preface concedes negative minima (ch6.thm7.negative-minimum); the declared codomain is what fails.
+    Forgetting (B_k^{-T} A_{k-1} B_k^{-1} < A_{k-1}) makes R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1} decrease; on the CRF instance R_1 = -11/16 and min J_1 = -2/231 (ordinary, noise-free data); on the example's data min J_8 = -37.4. The preface concedes negative minima (ch6.thm7.negative-minimum); the declared codomain is what fails.
     """
+    from theorems.thesis.common.checks import given
+
+    yield given(
+        ctx, R_CODOMAIN, example_inputs(9), what="section 6.6's data (seed 0), k = 0..8, the B_k of its RLS-VDF run"
+    )
+
+
+def example_inputs(K: int) -> dict[str, Any]:
+    """The first ``K`` samples of scenario sec6.6 (seed 0) with the forgetting matrices of its RLS-VDF run, as exact
+    inputs (the binary values of the floats)."""
+    from fractions import Fraction
+
+    import estimators as E
+    from estimators.scenarios import scenario
+
+    sc = scenario("sec6.6")
+    d = sc.generate(seed=0, horizon=K)
+    tr = E.run(sc.estimators()["vdf"](sc.theta0.copy(), sc.P0.copy()), d.phis, d.ys)
+
+    def fr(a: Any) -> Any:
+        return [fr(x) for x in a] if hasattr(a, "__len__") else Fraction(float(a))
+
+    return {
+        "P0": fr(sc.P0),
+        "theta0": fr(sc.theta0),
+        "phis": fr(d.phis),
+        "ys": fr(d.ys),
+        "Bs": fr(tr.extras["B"]),
+        "Qs": [[[Fraction(1)]] for _ in range(K)],
+    }
 
 
 @claim(
