@@ -138,3 +138,155 @@ def test_deep_campaign_raises_no_false_alarm_on_more_than_ten_thousand_cases():
 def test_deep_every_mutant_is_found_with_several_seeds(mutant):
     found = [not oracles.check(mutant.factory, mutant.algorithm, seed=s).passed for s in (1, 2, 3, 4, 5)]
     assert all(found), f"{mutant.name}: found with {sum(found)} of 5 seeds"
+
+
+# -- matrix forgetting against the certified reference: VDF/VRDF rules, repeated eigenvalues, singular R_k -------
+def _rule_case(draw, kind: str):
+    """A VDF or VRDF case whose P_0 has distinct, nearly repeated (gap 1e-4 .. 1e-12) or exactly repeated
+    eigenvalues; regressors of every size around eps, so that excited and unexcited directions both occur."""
+    from hypothesis import strategies as st
+
+    from estimators.matrix import VDF, VRDF
+
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    n = draw(st.integers(2, 3))
+    p = draw(st.integers(1, 2))
+    K = draw(st.integers(2, 8))
+    spectrum = draw(st.sampled_from(["distinct", "nearly-repeated", "repeated"]))
+    d = rng.uniform(0.5, 3.0, n)
+    if spectrum == "nearly-repeated":
+        d[1] = d[0] * (1 + 10.0 ** -draw(st.integers(4, 12)))
+    elif spectrum == "repeated":
+        d[:] = d[0]
+    Qm, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    P0 = (Qm * d) @ Qm.T if spectrum == "distinct" else np.diag(d)  # diagonal: exactly repeated in float
+    P0 = 0.5 * (P0 + P0.T)
+    phis = rng.standard_normal((K, p, n)) * 10.0 ** rng.uniform(-1, 1, (K, 1, 1))
+    ys = rng.standard_normal((K, p))
+    eps = float(10.0 ** rng.uniform(-1, 0.5))
+    rule = (
+        VDF(float(draw(st.sampled_from([0.5, 0.9, 0.99]))), eps=eps)
+        if kind == "vdf"
+        else VRDF(float(rng.uniform(1, 4)), eps=eps)
+    )
+    return Case("matrix", rng.standard_normal(n), P0, phis, ys, {"B": rule}, (kind, spectrum))
+
+
+def _certified_rule_check(case, tr, u: float) -> tuple[int, int]:
+    """Each reported B_k against the certified rule (oracles.reference.matrix.direction_rule_matrix) on the
+    candidate's own P_k (exact binary values), within the float eigensolver's error: the projector of a
+    cluster moves by gamma ||P_k|| / gap, so ||B_hat - B|| <= 8 |f - 1| gamma (1 + ||P_k|| / gap) + 8 gamma f.
+    Steps where the rule is ill-defined (a repeated eigenvalue with mixed excitation) or the excitation test
+    is closer to eps than the eigensolver can resolve are skipped.  Returns (steps compared, steps skipped)."""
+    from estimators.matrix import VDF
+    from oracles.backends import PrecisionNotReached, certify
+    from oracles.reference.matrix import IllDefinedRuleError, direction_rule_matrix
+
+    rule = case.params["B"]
+    n = case.n
+    g = (4 * n + 4) * u / (1 - (4 * n + 4) * u)
+    Bs = np.asarray(tr.extras["B"]).reshape(-1, n, n)
+    betas = None if isinstance(rule, VDF) else np.asarray(tr.extras["beta"]).reshape(-1)
+    compared = skipped = 0
+    for k in range(min(len(Bs), tr.P.shape[0] - 1)):
+        Pk = 0.5 * (tr.P[k] + tr.P[k].T)
+        if isinstance(rule, VDF):
+            f_in, f = Fraction(1) / Fraction(rule.lam), 1 / np.sqrt(rule.lam)
+        else:
+            f_in, f = Fraction(float(betas[k])), np.sqrt(float(betas[k]))
+        try:
+            res = certify(
+                lambda b, P=Pk, k=k, f_in=f_in: direction_rule_matrix(
+                    b, b.from_floats(P.tolist()), b.from_floats(case.phis[k].tolist()), Fraction(rule.eps), f_in, k=k
+                ),
+                outputs=lambda r: [r[0]],
+                target=1e-12,
+                max_prec=1024,
+            )
+        except (IllDefinedRuleError, PrecisionNotReached):
+            skipped += 1
+            continue
+        B_cert, info = res.value
+        nP = float(np.max(np.abs(np.linalg.eigvalsh(Pk))))
+        gap = info["rule_gap"]
+        resolve = g * (1 + 1 / gap) if np.isfinite(gap) else g
+        if info["rule_margin"] * float(rule.eps) <= 4 * resolve * float(np.linalg.norm(case.phis[k])):
+            skipped += 1  # the excitation test is within the float eigenvectors' error of eps
+            continue
+        tol = 8 * abs(f - 1) * resolve + 8 * g * f
+        err = float(np.linalg.norm(Bs[k] - ARB_TO_NP(B_cert), 2))
+        assert err <= tol, (
+            f"{case.describe()}: B_{k} off the certified rule by {err:.3g} > {tol:.3g} (gap {gap:.3g}, ||P|| {nP:.3g})"
+        )
+        compared += 1
+    return compared, skipped
+
+
+def ARB_TO_NP(B) -> np.ndarray:
+    return np.array([[float(B[i, j].mid()) for j in range(B.ncols())] for i in range(B.nrows())])
+
+
+@pytest.mark.parametrize("kind", ["vdf", "vrdf"])
+def test_fast_vdf_vrdf_agree_with_the_certified_rule_and_recursion(kind):
+    """The fast MatrixForgetting with VDF/VRDF: every B_k is the certified, basis-free rule's on its own P_k (within
+    the eigensolver's error), and its trajectory is the certified Arb recursion's given those B_k (the tolerance
+    model); distinct, nearly repeated and exactly repeated eigenvalues."""
+    from hypothesis import strategies as st
+
+    seen = {"compared": 0, "skipped": 0, "nearly-repeated": 0, "repeated": 0}
+
+    @settings(max_examples=12, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    @given(st.data())
+    def run(data):
+        case = data.draw(st.composite(lambda draw: _rule_case(draw, kind))())
+        out = evaluate(CORRECT["matrix"], case)
+        assert out.status in ("pass", "beyond-precision", "undecidable"), f"{case.describe()}: {out.message}"
+        tr = run_candidate(CORRECT["matrix"], case)
+        c, s = _certified_rule_check(case, tr, 2.0**-53)
+        seen["compared"] += c
+        seen["skipped"] += s
+        for lab in ("nearly-repeated", "repeated"):
+            seen[lab] += lab in case.labels
+
+    run()
+    assert seen["compared"] >= 20 and seen["nearly-repeated"] and seen["repeated"], seen
+
+
+def test_fast_matrix_forgetting_agrees_with_the_certified_reference_at_singular_R_k():
+    """Exactly singular R_k (the Pi_k term of (6.18)): the fast estimator against the Arb reference, which
+    decides the rank exactly on these dyadic data, with the tolerance model."""
+    from hypothesis import strategies as st
+
+    singular = []
+
+    @settings(max_examples=10, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    @given(S.singular_R_problems())
+    def run(sp):
+        case = Case("matrix", sp["theta0"], sp["P0"], sp["phis"], sp["ys"], {"B": sp["B"]}, ("singular-R",))
+        out = evaluate(CORRECT["matrix"], case)
+        assert out.status in ("pass", "beyond-precision"), f"{case.describe()}: {out.message}"
+        singular.append(min(sp["ranks"]) < case.n)
+
+    _ = st
+    run()
+    assert any(singular)
+
+
+def test_the_certified_rule_check_finds_a_vdf_that_does_not_invert_lambdabar():
+    from hypothesis import strategies as st
+    from mutants import VdfInverted
+
+    found = []
+
+    @settings(max_examples=8, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    @given(st.data())
+    def run(data):
+        case = data.draw(st.composite(lambda draw: _rule_case(draw, "vdf"))())
+        tr = run_candidate(lambda th, P, B, Q=None: VdfInverted(th, P, B=B, Q=Q), case)
+        try:
+            _certified_rule_check(case, tr, 2.0**-53)
+        except AssertionError:
+            found.append(True)
+
+    run()
+    assert found
