@@ -190,3 +190,13 @@ def test_criterion_is_its_definition(errors, cuts, threshold, hold):
 def test_cli_runs_every_scenario_at_its_default_horizon(name, capsys, tmp_path):
     assert cli.main(["simulate", name, "--plot", str(tmp_path / "f.png")]) == 0
     assert "figure written" in capsys.readouterr().out
+
+
+def test_section_6_6_figure_shades_the_persistency_intervals_and_draws_the_input(tmp_path):
+    """Figure 6.1's caption: persistently exciting intervals green, the loss red, input and output in a last row."""
+    from theorems.engine.cmd_simulate import persistency_spans, plot, run_scenario
+
+    res = run_scenario("sec6.6", horizon=1200)
+    assert persistency_spans(res) == [(0, 100, True), (100, 1001, False), (1001, 1200, True)]
+    out = plot(res, tmp_path / "fig61.png")
+    assert out.stat().st_size > 10_000

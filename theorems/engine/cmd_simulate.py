@@ -301,6 +301,29 @@ def _envelope(x: np.ndarray, v: np.ndarray, points: int = 2000) -> tuple[np.ndar
     return np.concatenate([xx, x[nb * stride :]]), np.concatenate([vv, v[nb * stride :]])
 
 
+def persistency_spans(result: ScenarioRun) -> list[tuple[float, float, bool]]:
+    """``(start, end, persistent)`` intervals of thesis time from the scenario's events that say where the input
+    loses persistency and where it is persistent again (Figure 6.1 shades them green and red); empty when the
+    scenario has no such events."""
+    data, sc = result.data, result.scenario
+    k0, k1 = sc.first_k, sc.first_k + data.horizon
+    marks = []
+    for _, k_, text in data.meta.get("events", []):
+        t = text.lower()
+        if "loses persistency" in t:
+            marks.append((k_, False))
+        elif "persistent again" in t:
+            marks.append((k_, True))
+    if not marks:
+        return []
+    spans, start, state = [], k0, not marks[0][1]
+    for k_, persistent in sorted(marks):
+        spans.append((start, k_, state))
+        start, state = k_, persistent
+    spans.append((start, k1, state))
+    return [(a, b, p) for a, b, p in spans if b > a]
+
+
 def plot(result: ScenarioRun, path: str | Path) -> Path:
     """Draw ``theta_k`` against the true values and the eigenvalues of ``P_k`` (and ``B_k``) per estimator.
 
@@ -317,12 +340,27 @@ def plot(result: ScenarioRun, path: str | Path) -> Path:
     runs = result.runs
     has_B = any("B" in r.trajectory.extras for r in runs)
     ncols = 3 if has_B else 2
-    fig, axes = plt.subplots(len(runs), ncols, figsize=(5.2 * ncols, 3.0 * len(runs) + 0.6), squeeze=False)
+    spans = persistency_spans(result)
+    rows = len(runs) + (1 if spans else 0)  # with persistency events: a last row with the input and output (Figure 6.1)
+    fig, axes = plt.subplots(rows, ncols, figsize=(5.2 * ncols, 3.0 * rows + 0.6), squeeze=False)
     K = data.horizon
     kk = np.arange(K + 1) + sc.first_k
     n = data.theta_true.shape[1]
     colors = [f"C{i}" for i in range(n)]
     xt, vt = _envelope(kk, data.theta_true)
+    if spans:
+        io = axes[-1]
+        for ax_ in io:
+            ax_.axis("off")
+        mid = io[len(io) // 2]
+        mid.axis("on")
+        xs = np.arange(data.horizon) + sc.first_k
+        xu, vu = _envelope(xs, np.asarray(data.u, dtype=float))
+        xy, vy = _envelope(xs, np.asarray(data.ys, dtype=float)[:, 0])
+        mid.plot(xu, vu, lw=0.6, color="C0", label="u_k")
+        mid.plot(xy, vy, lw=0.6, color="C1", label="y_k")
+        mid.legend(fontsize=7, loc="upper right")
+        mid.set_title("input u_k and output y_k", fontsize=9)
     for row, r in zip(axes, runs):
         th = r.trajectory.theta
         steps = th.shape[0]
@@ -361,9 +399,12 @@ def plot(result: ScenarioRun, path: str | Path) -> Path:
                     color="C3",
                     fontsize=9,
                 )
+    for row in axes:
         for ax_ in row:
             if not ax_.axison:
                 continue
+            for a, b, persistent in spans:  # Figure 6.1: persistently exciting in light green, lost in light red
+                ax_.axvspan(a, b, color="#d8f0d0" if persistent else "#f6d6d6", zorder=0, lw=0)
             ax_.set_xlim(kk[0], kk[-1])
             ax_.set_xlabel("k")
             for c in data.changes:
@@ -373,6 +414,8 @@ def plot(result: ScenarioRun, path: str | Path) -> Path:
     marks = "grey dotted: parameter changes" + (
         "; red dotted: " + ", ".join(t for _, _, t in data.meta["events"]) if data.meta.get("events") else ""
     )
+    if spans:
+        marks += "; shaded: input persistently exciting (green) or not (red)"
     fig.suptitle(f"{sc.title} (seed {data.meta['seed']}, {K} samples)\n{marks}", fontsize=9)
     fig.tight_layout()
     out = Path(path)
