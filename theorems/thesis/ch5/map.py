@@ -140,6 +140,64 @@ def check_5_1(ctx: Any) -> Any:
     """
 
 
+# ---- (5.2): the model, one per step k --------------------------------------------------------------------------
+def _rel_52(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    """The model of (5.2) at step k with the variances (5.8) gives: f_{y_j|theta} integrates to 1 over y_j."""
+    s, mu = _arb(inputs["s2"]), _arb(inputs["mean"])
+    one = flint.acb(1)
+    val = quad_real_line(
+        lambda t: (-((t - mu) * (t - mu)) / (2 * s)).exp() * one / (2 * flint.arb.pi() * s).sqrt(), 1 / s, mu / s
+    ).real
+    return Measure(margin=val - 1, test="==0", quantities={"int f_{y_j|theta} dy_j": val})
+
+
+R_52 = Relation(
+    "5.2-model-per-k",
+    "for each k, y_j = phi_j theta + nu_j with nu_j ~ N(0, sigma_{k,j}^2) is a Gaussian model: f_{y_j|theta} = N(phi_j "
+    "theta, sigma_{k,j}^2) integrates to 1 (p = 1)",
+    _rel_52,
+    trust=ARB_QUAD,
+)
+
+
+@claim(
+    "ch5.map.5-2",
+    **SEC,
+    label="(5.2)",
+    equations=("(5.2)", "(5.8)"),
+    kind="definition",
+    form="well-formed",
+    statement="Consider the measurement model y_k = phi_k theta + nu_k, k >= 0 (5.2), where (nu_k) is zero-mean standard "
+    "Gaussian white noise. ... Note that we are allowing the variance of nu_j to depend on the total number of "
+    "measurements, k.",
+    reading="'Standard' is overridden two paragraphs later: at step k the model has nu_j ~ N(0, sigma_{k,j}^2 I_p), a "
+    "family of models indexed by k (the text says so itself); each is a well-defined Gaussian model.",
+    hypotheses=(h_var,),
+    checks=[
+        Fuzzed(R_52, st.fixed_dictionaries({"s2": VAR, "mean": REAL}), examples=lambda c: c.budget.scaled(4, 20, 100))
+    ],
+)
+def check_5_2(ctx: Any) -> Any:
+    """(5.2): the measurement model, one Gaussian model per step k.
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    The likelihood of each model normalises (certified quadrature, fuzzed variance and mean).
+
+    Trust
+    -----
+    Arb certified quadrature (acb.integral) with a rigorous Gaussian tail bound
+
+    Notes
+    -----
+    A single noise sequence cannot have a variance that depends on a later index k: the derivation is the MAP of a different model at each k, as the text acknowledges.
+    """
+
+
 # ---- (5.3): the normaliser of the Gaussian prior ------------------------------------------------------------------
 def _rel_53(b: Any, inputs: Mapping[str, Any]) -> Measure:
     v = _arb(inputs["s2"]) * _arb(inputs["P0"])  # S(theta) = (theta - theta0)^2 / (s2 P0)  (5.18)'s S, n = 1

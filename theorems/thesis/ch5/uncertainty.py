@@ -35,6 +35,13 @@ def h_beta(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(Fraction(v) > 0 for v in inputs["betas"])
 
 
+@hypothesis("P_0 positive definite", "(5.18) and Theorem 3: P_0 positive definite")
+def h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
+    from theorems.thesis.common.matrix6 import is_pd
+
+    return is_pd(qmat(inputs["P0"]))
+
+
 def _cost518(pr: Any, k: int, rho: list[Any], prior_index: int) -> Any:
     """(5.18) with sigma_{k,j}^2 = rho_k / rho_j (5.19, i read as j) and the prior variance sigma_{k,m}^2 = rho_k /
     rho_m for m = ``prior_index`` (0 as printed: sigma_{k,0}; -1: rho_{-1} = 1)."""
@@ -94,7 +101,7 @@ WIT = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "betas": [2], "
     "theta_{k+1} (Theorem 3); (5.18) with these sigma_{k,j} (the prior's sigma_{k,0} included) should have that "
     "minimiser.",
     about=("ch4.vrf.thm3.corrected",),
-    hypotheses=(h_beta,),
+    hypotheses=(h_beta, h_p0),
     checks=[
         Given(R_519, WIT, "n = p = 1, P_0 = 1, theta_0 = 0, phi_0 = y_0 = 1, beta_0 = 2"),
         Fuzzed(R_519, DATA, shrink_steps=10),
@@ -132,7 +139,7 @@ def check_5_19(ctx: Any) -> Any:
     "make (5.18) one half of (4.5) (with ||e_i||^2), minimised by VRF's theta_{k+1}.",
     corrects="ch5.uncertainty.5-19",
     about=("ch4.vrf.thm3.corrected",),
-    hypotheses=(h_beta,),
+    hypotheses=(h_beta, h_p0),
     checks=[Fuzzed(R_519C, DATA)],
 )
 def check_5_19_corrected(ctx: Any) -> Any:
@@ -182,7 +189,7 @@ R_PROD = Relation(
     kind="proof step",
     form="identity",
     statement="sqrt(rho_k / rho_i) = sqrt(beta_k ... beta_{i+1}) (5.19, second equality).",
-    hypotheses=(h_beta,),
+    hypotheses=(h_beta, h_p0),
     checks=[Fuzzed(R_PROD, DATA)],
 )
 def check_5_19_product(ctx: Any) -> Any:
@@ -253,7 +260,7 @@ R_520 = Relation(
     "~ N(0, sigma_{k,j}^2 I_p), independent. The approximation 'approximately beta_k ... beta_{i+1}' states no size and is "
     "not checked.",
     about=("ch4.lemmas.lemma3",),
-    hypotheses=(h_beta,),
+    hypotheses=(h_beta, h_p0),
     checks=[
         Given(
             R_520,

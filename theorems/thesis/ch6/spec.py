@@ -412,6 +412,11 @@ def h_eps(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["eps"]) > 0 and Fraction(inputs["c"]) > 1
 
 
+#: the same hypotheses restricted to the basis relation (for claims that decide other relations too)
+h_u_basis = hypothesis(h_u.name, h_u.text, relations=("B_k-independent-of-U_k",))(h_u.fn)
+h_eps_basis = hypothesis(h_eps.name, h_eps.text, relations=("B_k-independent-of-U_k",))(h_eps.fn)
+
+
 def _B(inputs: Mapping[str, Any], key: str, factor: flint.fmpq) -> tuple[Any, list[bool]]:
     return RC.direction_matrix(EX, qmat(inputs[key]), qmat(inputs["phi"]), _fq(inputs["eps"]), factor)
 
@@ -635,7 +640,7 @@ R_VRDF_IDX = Relation(
     statement="For all k >= 0 and i = 1, ..., p, let beta_{i,k} in (0, oo), define Dbar_k(i, i) = sqrt(beta_{i,k}) if "
     "||psi_{k,i}|| > eps, 1 otherwise (6.31), with U_k, psi_k, psi_{k,i} as in (6.28), and let B_k = U_k Dbar_k U_k^T "
     "(6.32).",
-    hypotheses=(),
+    hypotheses=(h_u_basis, h_eps_basis),
     checks=[
         Given(R_VRDF_IDX, {"n": 4, "p": 1}, "section 6.6's example: n = 4 parameters, p = 1 output"),
         Given(R_BASIS, AMBIGUOUS, AMB_TEXT + " (VRDF with beta = 4)"),

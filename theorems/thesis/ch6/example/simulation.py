@@ -243,7 +243,7 @@ def _extras(key: str, seeds: tuple[int, ...], horizon: int) -> dict[str, np.ndar
     ys = np.stack([d.ys for d in ds], axis=1)
     B, n = len(seeds), sc.n
     est = cfg(np.broadcast_to(sc.theta0, (B, n)).copy(), np.broadcast_to(sc.P0, (B, n, n)).copy())
-    tr = E.run(est, phis, ys)
+    tr = E.run(est, phis, ys, record_P=False)
     out = {"rank_R": np.asarray(tr.extras["rank_R"]).reshape(horizon, B)}
     if "beta" in tr.extras:
         out["beta"] = np.asarray(tr.extras["beta"]).reshape(horizon, B)
