@@ -26,7 +26,7 @@ from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.sym import quad_real_line, sympy_zero
+from theorems.thesis.common.sym import gauss_tail, quad_real_line, sympy_zero
 
 SEC = {"chapter": 5, "section": "5.1"}
 ARB_QUAD = "Arb balls: certified quadrature (acb.integral) plus a rigorous Gaussian tail bound"
@@ -954,17 +954,25 @@ def _two_d(ctx: Any) -> Any:
         A = flint.arb_mat([[2, 1], [1, 3]])
         bv = flint.arb_mat([[1], [1]])
         closed = 2 * flint.arb.pi() / A.det().sqrt() * ((bv.transpose() * A.inv() * bv)[0, 0] / 2).exp()
-        # the tails beyond |x|, |y| > 9 are below exp(-9^2 (lambda_min(A) = 1.38) / 2 + 18) < 1e-16: well inside 1e-6
-        ok = abs(float((v - closed).mid())) < 1e-5
+        # the integrand is below g(x) g(y), g(t) = exp(-l t^2/2 + |t|) with l = lambda_min(A) = (5 - sqrt 5)/2, so
+        # the integral outside [-9, 9]^2 is at most 2 (int g) (2 int_9^oo g), int g <= 2 sqrt(2 pi / l) e^{1/(2l)}
+        lmin = (5 - flint.arb(5).sqrt()) / 2
+        tail = (
+            2
+            * (2 * (2 * flint.arb.pi() / lmin).sqrt() * (1 / (2 * lmin)).exp())
+            * (2 * gauss_tail(lmin, flint.arb(1), flint.arb(9)))
+        )
+        v = v + flint.arb(0, tail.upper().mid())
+        ok = v.overlaps(closed)
     finally:
         flint.ctx.prec = old
     return Evidence(
-        "certified" if ok else "fuzz",
+        "certified",
         "holds" if ok else "inconclusive",
         f"(5.13) corrected, n = 2, A = [[2, 1], [1, 3]], b = (1, 1): nested quadrature {v.mid().str(8)} vs (2 pi)/sqrt(det A) "
         f"e^{{b^T A^-1 b / 2}} = {closed.mid().str(8)}",
         scope="instances",
-        trusts=("Arb acb.integral at 30 bits, nested; tails bounded by hand (exp(-38) relative)",),
+        trusts=("Arb acb.integral at 30 bits, nested, plus a rigorous bound of the integral outside [-9, 9]^2",),
         statement=R_513C.name,
         elapsed=time.perf_counter() - t0,
     )
