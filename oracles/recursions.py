@@ -21,6 +21,9 @@ function                          equations
 :func:`mrls_covariance`           (3.18)
 :func:`mrls_step`                 (3.17)-(3.18)
 :func:`efra_step`                 (3.9)-(3.10), the outer product or the printed scalar reading
+:func:`ls_window`                 (8.13): ``A_k = sum phi^T W phi``, ``g_k = sum phi^T W y``, ``sum y^T W y``
+:func:`gradient_step`             (8.5) ``x_{k+1} = x_k - mu_k grad J_k(x_k)``, ``grad J_k(x) = A_k x - g_k``
+:func:`error_map`                 ``I_n - mu_k A_k``, the map of ``x_k - x*`` when ``g_k = A_k x*``
 ================================  ===============================================================
 """
 
@@ -42,6 +45,9 @@ __all__ = [
     "mrls_covariance",
     "mrls_step",
     "efra_step",
+    "ls_window",
+    "gradient_step",
+    "error_map",
 ]
 
 
@@ -214,3 +220,36 @@ def efra_step(
         b.sub(b.scale(beta, b.eye(n)), b.scale(delta, b.mul(P, P))),
     )
     return theta_n, b.sym(Pn), e
+
+
+def ls_window(b: Backend, window: list[tuple[Any, Any]], weights: list[Any]) -> tuple[Any, Any, Any]:
+    """(8.13) as a quadratic: ``(A_k, g_k, c_k)`` with ``J_k(x) = 1/2 x^T A_k x - g_k^T x + 1/2 c_k``.
+
+    ``window`` is ``[(phi_k, y_k), (phi_{k-1}, y_{k-1}), ..., (phi_{k-l_k}, y_{k-l_k})]`` (newest
+    first) and ``weights`` the matching ``[W_{k,0}, ..., W_{k,l_k}]`` (``(p, p)`` backend matrices):
+    ``A_k = sum_i phi_{k-i}^T W_{k,i} phi_{k-i}`` (the Hessian of ``J_k``), ``g_k = sum_i
+    phi_{k-i}^T W_{k,i} y_{k-i}`` and ``c_k = sum_i y_{k-i}^T W_{k,i} y_{k-i}`` (a backend scalar).
+    """
+    A = g = c = None
+    for (phi, y), W in zip(window, weights, strict=True):
+        PhW = b.mul(b.T(phi), W)
+        Ai, gi, ci = b.mul(PhW, phi), b.mul(PhW, y), b.entry(b.mul(b.mul(b.T(y), W), y), 0, 0)
+        A, g, c = (Ai, gi, ci) if A is None else (b.add(A, Ai), b.add(g, gi), c + ci)
+    if A is None:
+        raise ValueError("ls_window: an empty window (l_k >= 0 has at least the current measurement)")
+    return A, g, c
+
+
+def gradient_step(b: Backend, x: Any, A: Any, g: Any, mu: Any) -> tuple[Any, Any]:
+    """(8.5) ``x_{k+1} = x_k - mu_k grad J_k(x_k)`` for the quadratic ``J_k`` with Hessian ``A`` and
+    linear term ``-g`` (``grad J_k(x) = A x - g``; (8.13) through :func:`ls_window`, or A4 with
+    ``b_k = -g``).  Returns ``(x_{k+1}, grad J_k(x_k))``."""
+    grad = b.sub(b.mul(A, x), g)
+    return b.sub(x, b.scale(mu, grad)), grad
+
+
+def error_map(b: Backend, A: Any, mu: Any) -> Any:
+    """``I_n - mu_k A_k``, the map of the error ``x_k - x*`` under (8.5) when ``x*`` minimises
+    every cost (``g_k = A_k x*``): ``x_{k+1} - x* = (I_n - mu_k A_k)(x_k - x*)``."""
+    n = b.shape(A)[0]
+    return b.sub(b.eye(n), b.scale(mu, A))

@@ -10,6 +10,7 @@ from estimators._base import Schedule
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError
 
 from ..backends import Backend, UndecidableError, is_native
+from ..recursions import gradient_step, ls_window, residual
 from ._base import Reference, State, StepParam, as_entries, positive, to_matrix, to_scalar
 
 __all__ = ["SGD", "InverseLambdaMax", "StepRule", "window_matrices"]
@@ -51,13 +52,9 @@ def _nonneg(b: Backend, x: Any, name: str) -> None:
 
 
 def window_matrices(b: Backend, window: list[tuple[Any, Any]], weights: list[Any]) -> tuple[Any, Any, Any]:
-    """``(A_k, sum phi^T W y, sum y^T W y)`` of (8.13) over the window ``[(phi_k, y_k), (phi_{k-1}, y_{k-1}), ...]``."""
-    A = g = c = None
-    for (phi, y), W in zip(window, weights):
-        PhW = b.mul(b.T(phi), W)
-        Ai, gi, ci = b.mul(PhW, phi), b.mul(PhW, y), b.entry(b.mul(b.mul(b.T(y), W), y), 0, 0)
-        A, g, c = (Ai, gi, ci) if A is None else (b.add(A, Ai), b.add(g, gi), c + ci)
-    return A, g, c
+    """``(A_k, sum phi^T W y, sum y^T W y)`` of (8.13) over the window ``[(phi_k, y_k), (phi_{k-1}, y_{k-1}), ...]``
+    (:func:`oracles.recursions.ls_window`)."""
+    return ls_window(b, window, weights)
 
 
 class SGD(Reference):
@@ -170,15 +167,15 @@ class SGD(Reference):
             history = history[: self._capacity]
         window = list(history[: lk + 1])  # (phi_{k-i}, y_{k-i}), i = 0..l_k
         Ws = [self._W(k, i, b.shape(ph)[0]) for i, (ph, _) in enumerate(window)]
-        A, g, _ = window_matrices(b, window, Ws)
-        neg_grad = b.sub(g, b.mul(A, x))  # -grad J_k(x_k)
+        A, g, _ = ls_window(b, window, Ws)
         mu = self._rule.mu(b, k, A) if self._rule is not None else self._mu.at(k)  # type: ignore[union-attr]
-        e = b.sub(y, b.mul(phi, x))
-        return {"theta": b.add(x, b.scale(mu, neg_grad)), "window": history}, {
+        x_next, grad = gradient_step(b, x, A, g, mu)  # (8.5)
+        e = residual(b, phi, y, x)
+        return {"theta": x_next, "window": history}, {
             "residual": b.vector(e),
             "mu": mu,
             "window": lk,
-            "grad": b.vector(b.scale(-1, neg_grad)),
+            "grad": b.vector(grad),
         }
 
 
