@@ -236,7 +236,9 @@ def _family(draw: Any) -> dict[str, Any]:
         # meet in {0}; phi_0 is any rank-deficient regressor (the printed intersection starts at k = 1)
         start = draw(st.integers(0, n - 1)) if k == 0 or k > 2 else k - 1
         dirs = [basis[(start + j) % n] for j in range(n - 1)]
-        phis.append([[c * x for x in dirs[r % len(dirs)]] for r, c in enumerate(draw(st.lists(coef, min_size=p, max_size=p)))])
+        phis.append(
+            [[c * x for x in dirs[r % len(dirs)]] for r, c in enumerate(draw(st.lists(coef, min_size=p, max_size=p)))]
+        )
     return {"phis": phis, "x_star": draw(S.row(n, scale_exp=3))}
 
 

@@ -555,8 +555,12 @@ def H_T14(*, printed: bool = False, relations: Iterable[str] = ()) -> list[Hypot
             _t14("phi-wup"),
             rel,
         ),
-        Hypothesis("Theorem 14: (mu_k) ultimately positive", "c_k > 0 (A_k bounded on periodic data)", _t14("mu-up"), rel),
-        Hypothesis("(8.14): mu_k <= 1/lambda_max(A_k)", "mu_k = c_k / lambda_max(A_k), c_k in [0, 1]", _t14("8.14"), rel),
+        Hypothesis(
+            "Theorem 14: (mu_k) ultimately positive", "c_k > 0 (A_k bounded on periodic data)", _t14("mu-up"), rel
+        ),
+        Hypothesis(
+            "(8.14): mu_k <= 1/lambda_max(A_k)", "mu_k = c_k / lambda_max(A_k), c_k in [0, 1]", _t14("8.14"), rel
+        ),
     ]
 
 
