@@ -35,7 +35,7 @@ def _A(n: int, d: list[Fraction], Qr: list[list[Fraction]]) -> list[list[Fractio
     return [[sum((d[i] * Qr[i][a] * Qr[i][c] for i in range(n)), Fraction(0)) for c in range(n)] for a in range(n)]
 
 
-def _examples(*, top: str) -> Any:
+def _examples(*, top: str, alpha_gt_1: bool = False) -> Any:
     """``A = Q diag(d) Q^T`` with ``d`` in ``[0, 1]``, one ``d_i = 0`` at least (rank < n); ``top``:
     ``"any"`` (lambda_max in (0, 1]), ``"one"`` (lambda_max = 1, ||A|| = 1)."""
 
@@ -51,7 +51,11 @@ def _examples(*, top: str) -> Any:
             d[-1] = Fraction(1, 2)
         return {
             "A": _A(n, d, Qr),
-            "alpha": draw(st.one_of(S.interval(1, 4), st.just(Fraction(2)), S.interval(-2, 1, lo_closed=True))),
+            "alpha": draw(
+                st.one_of(S.interval(1, 4), st.just(Fraction(2)))
+                if alpha_gt_1
+                else st.one_of(S.interval(1, 4), st.just(Fraction(2)), S.interval(-2, 1, lo_closed=True))
+            ),
             "s1": draw(S.positive(-3, 3)),
             "s2": draw(S.positive(-3, 3)),
             "T": draw(st.integers(1, 10)),
@@ -340,6 +344,20 @@ R_DIV = Relation(
 )
 
 
+def _div_sym(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    a, c = (sp.Rational(Fraction(inputs[k]).numerator, Fraction(inputs[k]).denominator) for k in ("a", "c"))
+    L = sp.limit(GROWTH.subs({aa: a, cc: c}), kk, sp.oo)
+    return Measure(margin=flint.fmpq(0 if L == sp.oo else 1), test="==0", quantities={"limit": sp.sstr(L)})
+
+
+R_DIV_SYM = Relation(
+    "8.8-growth-limit",
+    "lim_{k -> oo} (1 + a)^(2k) c = oo for a, c > 0",
+    _div_sym,
+    trust="sympy exact limit",
+)
+
+
 @hypothesis("alpha > 1", "exact")
 def H_ALPHA(b: Any, inputs: Mapping[str, Any]) -> bool:
     return G.fq(inputs["alpha"]) > 1
@@ -354,8 +372,9 @@ def H_ALPHA(b: Any, inputs: Mapping[str, Any]) -> bool:
     statement="For all alpha > 1, however, it follows that lim_{k -> oo} ||x_k - x*|| = oo.",
     reading="x* = 0, the common minimiser; y_2 exists for ||A|| = 1 (ch8.ex1.null-spaces).",
     uses=("ch8.ex1.null-spaces",),
-    hypotheses=[H_EX1, H_NORM1, H_ALPHA],
-    checks=[Fuzzed(R_DIV, _examples(top="one"), examples=lambda ctx: ctx.budget.scaled(12, 60, 300))],
+    hypotheses=[G.only(h, R_DIV) for h in (H_EX1, H_NORM1, H_ALPHA)],
+    relations=[R_DIV_SYM],
+    checks=[Fuzzed(R_DIV, _examples(top="one", alpha_gt_1=True), examples=lambda ctx: ctx.budget.scaled(12, 60, 300))],
 )
 def check_divergence(ctx: Any) -> Any:
     """Example 1: the zero-regret sequence diverges for alpha > 1.
@@ -387,20 +406,6 @@ def check_divergence(ctx: Any) -> Any:
         prove_limit(R_DIV_SYM.name, R_DIV_SYM.text, GROWTH, kk, sp.oo, assumptions="a > 0, c > 0"),
         "the growth of the lower bound",
     )
-
-
-def _div_sym(b: Any, inputs: Mapping[str, Any]) -> Measure:
-    a, c = (sp.Rational(Fraction(inputs[k]).numerator, Fraction(inputs[k]).denominator) for k in ("a", "c"))
-    L = sp.limit(GROWTH.subs({aa: a, cc: c}), kk, sp.oo)
-    return Measure(margin=flint.fmpq(0 if L == sp.oo else 1), test="==0", quantities={"limit": sp.sstr(L)})
-
-
-R_DIV_SYM = Relation(
-    "8.8-growth-limit",
-    "lim_{k -> oo} (1 + a)^(2k) c = oo for a, c > 0",
-    _div_sym,
-    trust="sympy exact limit",
-)
 
 
 # ---- the conclusion ---------------------------------------------------------------------------------------------

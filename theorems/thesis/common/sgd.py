@@ -77,6 +77,7 @@ __all__ = [
     "H_812",
     "H_WUP",
     "H_T14",
+    "only",
     "quadratic_inputs",
     "ls_inputs",
     "rank_one",
@@ -532,6 +533,13 @@ def _t14(which: str, printed: bool = False) -> Callable[[Any, Mapping[str, Any]]
 
     fn.__name__ = f"h_{which}"
     return fn
+
+
+def only(h: Hypothesis, *relations: Any) -> Hypothesis:
+    """``h`` restricted to the named relations (the others of the claim are not about its inputs)."""
+    from dataclasses import replace
+
+    return replace(h, relations=tuple(getattr(r, "name", r) for r in relations))
 
 
 def H_T14(*, printed: bool = False, relations: Iterable[str] = ()) -> list[Hypothesis]:
