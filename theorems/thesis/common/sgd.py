@@ -50,6 +50,7 @@ __all__ = [
     "fq",
     "eye",
     "exact_of",
+    "below",
     "lift",
     "mul",
     "add",
@@ -104,6 +105,19 @@ def eye(n: int) -> flint.fmpq_mat:
 def exact_of(b: Any) -> bool:
     """Whether a relation runs in the exact backend (then exact spectra decide ties)."""
     return bool(getattr(b, "exact", False))
+
+
+def below(x: Any, y: Any) -> bool:
+    """``x < y`` decided: exact numbers compare; balls must be certainly below or certainly not
+    (:class:`UndecidableError` otherwise, so that the engine raises the precision)."""
+    if not (_is_ball(x) or _is_ball(y)):
+        return bool(x < y)
+    d = lift(x if _is_ball(x) else fq(x)) - lift(y if _is_ball(y) else fq(y))
+    if d < 0:
+        return True
+    if d >= 0:
+        return False
+    raise UndecidableError(f"{x} < {y} undecided")
 
 
 def _is_ball(x: Any) -> bool:
