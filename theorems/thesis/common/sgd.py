@@ -40,7 +40,7 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles import recursions as R
-from oracles.backends import ExactBackend, UndecidableError
+from oracles.backends import ArbBackend, ExactBackend, UndecidableError
 from theorems.engine.claims import Hypothesis, Measure, hypothesis
 from theorems.maths.spectra import eigenvalues, is_psd, qmat
 from theorems.thesis.common.problems import Outside, fl, rmax, rmin
@@ -68,6 +68,8 @@ __all__ = [
     "stack",
     "sq",
     "product",
+    "emap",
+    "grad_step",
     "blocks",
     "Quadratic",
     "quadratic",
@@ -269,6 +271,25 @@ def sq(v: flint.fmpq_mat) -> flint.fmpq:
     return sum((v[i, 0] * v[i, 0] for i in range(v.nrows())), Qn(0))
 
 
+def _arb_backend() -> ArbBackend:
+    return ArbBackend(prec=flint.ctx.prec)
+
+
+def emap(A: Any, mu: Any) -> Any:
+    """``I_n - mu A`` by :func:`oracles.recursions.error_map`: exact when both are, else in Arb."""
+    if not (_is_ball(A) or _is_ball(mu)):
+        return R.error_map(EXACT, A, mu)
+    return R.error_map(_arb_backend(), lift(A), lift(mu))
+
+
+def grad_step(x: Any, A: Any, g: Any, mu: Any) -> Any:
+    """(8.5) by :func:`oracles.recursions.gradient_step` (``grad J_k(x) = A x - g``): exact when every
+    input is, else in Arb."""
+    if not any(_is_ball(v) for v in (x, A, g, mu)):
+        return R.gradient_step(EXACT, x, A, g, mu)[0]
+    return R.gradient_step(_arb_backend(), lift(x), lift(A), lift(g), lift(mu))[0]
+
+
 def product(maps: Sequence[Any], n: int | None = None) -> Any:
     """``prod_{j in J} A_j = A_{j_last} ... A_{j_first}`` (the thesis's order, section 8.2.2); the
     empty product is ``I_n``."""
@@ -372,7 +393,7 @@ def _quadratic(inputs: Mapping[str, Any]) -> Quadratic:
         lm.append(v)
         mu = (lift(c) / lift(v) if _is_ball(v) else c / v) if v != 0 else Qn(0)
         mus.append(mu)
-        maps.append(R.error_map(EXACT, A, mu) if not _is_ball(mu) else sub(eye(n), scal(mu, A)))
+        maps.append(emap(A, mu))
     return Quadratic(n, T, L, As, cs, lm, mus, maps)
 
 
@@ -473,8 +494,7 @@ class LeastSquares:
         return self._memo[key]
 
     def error_map(self, k: int) -> Any:
-        A, mu = self.hessian(k), self.step(k)
-        return R.error_map(EXACT, A, mu) if not _is_ball(mu) else sub(eye(self.n), scal(mu, A))
+        return emap(self.hessian(k), self.step(k))
 
     def steady_product(self) -> Any:
         return product([self.error_map(k) for k in range(self.k0, self.k0 + self.T)], self.n)
