@@ -698,18 +698,26 @@ def quadratic_inputs(
 
 @st.composite
 def ls_inputs(
-    draw: Any, n: tuple[int, int] = (1, 3), p: tuple[int, int] = (1, 2), L: tuple[int, int] = (1, 3), ell_max: int = 3
+    draw: Any,
+    n: tuple[int, int] = (1, 3),
+    p: tuple[int, int] = (1, 2),
+    L: tuple[int, int] = (1, 3),
+    ell_max: int = 3,
+    blocks: tuple[int, int] = (1, 2),
+    w0_below: bool = False,
 ) -> dict[str, Any]:
     """One period of least-squares data (8.13) inside the hypotheses of Theorem 14 (corrected):
     rank-deficient ``phi_k`` (rows along directions of a rational basis, two nearly parallel ones
     when "barely" exciting), blocks of length ``L >= ceil(n/p)`` that jointly excite every
     direction, windows ``l_k`` up to ``ell_max``, weights ``W_{k,i} >= xi I_p`` from ``xi`` (the
     boundary) to ``1000 xi``, the rule ``mu_k = c_k / lambda_max(A_k)`` with ``c_k`` at the (8.14)
-    boundary ``c_k = 1``."""
+    boundary ``c_k = 1``.  ``blocks``: blocks per period (many: a long non-periodic horizon);
+    ``w0_below``: ``W_{k,0}`` drawn between ``xi/1000`` and ``xi`` (what the printed range of Theorem 14
+    allows, its lower bound covering only ``1 <= i <= l_k``)."""
     pp = draw(st.integers(*p))
     nn = draw(st.integers(n[0], min(n[1], pp * L[1])))
     LL = draw(st.integers(max(L[0], -(-nn // pp)), L[1]))
-    T = LL * draw(st.integers(1, 2))
+    T = LL * draw(st.integers(*blocks))
     xi = draw(st.sampled_from([Fraction(1), Fraction(1, 100), Fraction(1, 10**6)]))
     phis: list[Any] = []
     for _ in range(T // LL):
@@ -724,7 +732,8 @@ def ls_inputs(
         st.just([[xi if i == j else Fraction(0) for j in range(pp)] for i in range(pp)]),  # W = xi I, the boundary
         st.sampled_from([2, 1000]).flatmap(lambda r: S.spread_spd(pp, xi, xi * r)),
     )
-    Ws = [[draw(weight) for _ in range(top)] for _ in range(T)]
+    below = S.spread_spd(pp, xi / 1000, xi / 2)
+    Ws = [[draw(below if (w0_below and i == 0) else weight) for i in range(top)] for _ in range(T)]
     return {"phis": phis, "ell": ell, "Ws": Ws, "cs": [draw(_cs()) for _ in range(T)], "L": LL, "xi": xi}
 
 
