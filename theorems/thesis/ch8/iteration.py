@@ -592,7 +592,7 @@ R_SUBIT = Relation(
     reading="Within the hypotheses of Theorem 13 (A4, (8.12), weak ultimate positivity), decided on periodic data: "
     "x* stays GAS when step k applies f_k m_k >= 1 times (each power is nonexpansive and the period product "
     "contracts).",
-    # about=("ch8.gas.theorem13",),  TODO
+    about=("ch8.gas.theorem13",),
     hypotheses=[G.H_PARTITION, G.H_A4, G.H_812, G.H_WUP],
     checks=[Fuzzed(R_SUBIT, _subiterations())],
 )

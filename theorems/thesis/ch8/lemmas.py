@@ -142,7 +142,7 @@ R_L11C = Relation(
     reading="Decided exactly on periodic data (the limit of a periodic sequence exists iff it is constant) and, for "
     "the proof, its termwise chain on any blocks.",
     hypotheses=[H_L11, G.only(H_L11_LIM, "lemma11-periodic")],
-    checks=[Fuzzed(R_L11, _l11(hold=True)), Fuzzed(R_L11C, _l11(hold=False))],
+    checks=[Fuzzed(R_L11, _l11(hold=True)), Fuzzed(R_L11C, _l11(hold=False), try_exact=True)],
 )
 def check_lemma11(ctx: Any) -> Any:
     """Lemma 11: block products of norm 1 force factors of norm 1.

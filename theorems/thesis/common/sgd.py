@@ -61,6 +61,7 @@ __all__ = [
     "lmin",
     "norm_sq",
     "spectral_radius",
+    "attractivity",
     "is_pd",
     "nullity",
     "nullspace",
@@ -194,10 +195,14 @@ def norm_sq(Mx: Any, *, exact: bool = True) -> Any:
     return lmax(mul(Mx.transpose(), Mx), exact=exact)
 
 
-def spectral_radius(Mx: Any) -> Any:
-    """``rho(M)`` of a square matrix: exact when every eigenvalue is rational (linear factors of the
-    characteristic polynomial over Q), else an Arb ball (certified complex roots)."""
-    if isinstance(Mx, flint.fmpq_mat):
+def spectral_radius(Mx: Any, *, exact: bool = True) -> Any:
+    """``rho(M)`` of a square matrix.  A rational matrix with ``exact=True``: exact when every
+    eigenvalue is rational (linear factors of the characteristic polynomial over Q), else Arb balls of
+    the certified complex roots of its factors (slow for long products with large rationals).
+    Otherwise: Arb balls from ``acb_mat.eig`` at the working precision (:class:`UndecidableError`
+    when the eigenvalues are not isolated, so the engine raises the precision or tries the exact
+    backend)."""
+    if isinstance(Mx, flint.fmpq_mat) and exact:
         _, factors = Mx.charpoly().factor()
         vals: list[Any] = []
         for f, _m in factors:
@@ -207,8 +212,32 @@ def spectral_radius(Mx: Any) -> Any:
             else:
                 vals.extend(abs(r) for r, _ in flint.fmpq_poly(f.coeffs()).complex_roots())
         return rmax(vals)
-    ev = flint.acb_mat(Mx).eig(multiple=True)
+    try:
+        ev = flint.acb_mat(lift(Mx)).eig(multiple=True)
+    except ValueError as exc:
+        raise UndecidableError(f"eigenvalues not isolated: {exc}") from None
     return rmax(abs(e) for e in ev)
+
+
+def attractivity(Mx: Any) -> tuple[Any, str]:
+    """A margin that is positive iff ``rho(M) < 1`` is certified, and what decided it.
+
+    An eigenvalue ``1`` or ``-1`` of a rational ``M`` (a root of its exact characteristic polynomial)
+    gives the exact margin 0: ``rho(M) >= 1`` and the error along that eigenvector never decays.
+    Otherwise, in Arb: ``1 - ||M^m||^2`` for the first ``m = 1, 2, 4, ..., 64`` where it is
+    certifiably positive (``||M^m|| < 1`` implies ``rho(M) < 1``), else ``1 - rho(M)`` from
+    ``acb_mat.eig`` (:class:`UndecidableError` when a ball cannot decide, so the precision is raised)."""
+    if isinstance(Mx, flint.fmpq_mat):
+        cp = Mx.charpoly()
+        if cp(1) == 0 or cp(-1) == 0:
+            return Qn(0), "eigenvalue +-1 (exact)"
+    P = lift(Mx)
+    for j in range(7):
+        q = norm_sq(P, exact=False)
+        if q < 1:
+            return 1 - q, f"||M^{2**j}||^2 < 1 (Arb)"
+        P = P * P
+    return 1 - spectral_radius(Mx, exact=False), "spectral radius (Arb)"
 
 
 def is_pd(Sm: Any) -> bool:

@@ -339,8 +339,12 @@ def _lower(b: Any, inputs: Mapping[str, Any]) -> Measure:
         lhs = G.lmin(S1, exact=ex)
         r1 = G.lift(d.xi) * G.lift(mu_min) * G.lift(G.lmin(S2, exact=ex))
         r2 = G.lift(d.xi) * G.lift(mu_min) * G.lift(G.lmin(S3, exact=ex))
-        for m in (lhs - r1, r1 - r2):
-            items.append(m)
+        xiI = G.eye(d.p) * d.xi
+        # exact ties, decided without cancelling balls: one step with every weight xi I (sum mu A = xi mu S2),
+        # and windows of the current measurement only (S2 = S3)
+        tie1 = len(ks) == 1 and all(W == xiI for k in ks for W in d.weights(k))
+        items.append(flint.fmpq(0) if tie1 else lhs - r1)
+        items.append(flint.fmpq(0) if S2 == S3 else r1 - r2)
         worst = r2 if worst is None else worst.min(r2)
     # each link: lambda_min(sum mu A) >= xi mu^- lambda_min(sum sum phi^T phi) >= xi mu^- lambda_min(sum phi_j^T phi_j) > 0
     return Measure(
@@ -420,7 +424,7 @@ def check_t14_lower(ctx: Any) -> Any:
     statement="Corrected: with W_{k,i} >= xi I_p for 0 <= i <= l_k, the chain holds.",
     corrects="ch8.gas.theorem14.proof.lower-bound",
     hypotheses=G.H_T14(),
-    checks=[Fuzzed(R_LOWER, LS)],
+    checks=[Fuzzed(R_LOWER, LS, try_exact=True)],
 )
 def check_t14_lower_corrected(ctx: Any) -> Any:
     """Theorem 14's proof: the lower bound with every weight bounded below.
