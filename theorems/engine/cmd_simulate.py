@@ -11,6 +11,13 @@ the thesis's figures do.
 
 :func:`run_scenario` is the same computation as a library function (the claims engine uses it).
 
+Chapter 8's examples (``ch8-example2`` .. ``ch8-example4``, :data:`estimators.scenarios.SGD_SCENARIOS`)
+run :class:`estimators.SGD` with each step-size configuration of the example (the printed one and
+labelled variants) and report the error ``||x_k - x*||`` against the bound of Propositions 8 and 10,
+``prod_{j} q_j ||x_0 - x*||`` with ``q_j`` the norm of the product of the error maps ``I - mu_k A_k``
+over the block ``U_j`` of the example's partition, and the step sizes ``mu_k`` against the (8.14)
+bound ``1/lambda_max(A_k)``; ``--plot`` draws both (:func:`run_sgd_scenario`, :func:`plot_sgd`).
+
 Exit codes: 0 success; 1 an estimator that was asked for is not available in this installation
 (or none is); 2 bad usage (unknown scenario or estimator, bad option values).
 """
@@ -27,7 +34,20 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["add_arguments", "main", "run_scenario", "ScenarioRun", "EstimatorRun", "report_steps", "plot"]
+__all__ = [
+    "add_arguments",
+    "main",
+    "run_scenario",
+    "ScenarioRun",
+    "EstimatorRun",
+    "report_steps",
+    "plot",
+    "SGDRun",
+    "SGDScenarioRun",
+    "run_sgd_scenario",
+    "print_sgd_report",
+    "plot_sgd",
+]
 
 
 @dataclass(frozen=True)
@@ -99,7 +119,7 @@ def run_scenario(
     """
     from estimators import run
     from estimators.errors import InputError
-    from estimators.scenarios import scenario
+    from estimators.scenarios import SGD_SCENARIOS, scenario
     from estimators.systems import ReconvergenceCriterion, relative_error
 
     try:
@@ -108,6 +128,8 @@ def run_scenario(
         raise UsageError(
             f"unknown scenario {name!r}; valid scenarios: {exc.expected.removeprefix('one of ')}"
         ) from None
+    if name in SGD_SCENARIOS:
+        raise UsageError(f"{name!r} is a chapter-8 (SGD) scenario: run it with run_sgd_scenario")
     configs = sc.estimators()
     explicit = keys is not None
     wanted = list(configs) if keys is None else keys
@@ -381,6 +403,197 @@ def plot(result: ScenarioRun, path: str | Path) -> Path:
     return out
 
 
+# ---- chapter 8: sequential-cost gradient descent ------------------------------------------------------------------
+@dataclass(frozen=True)
+class SGDRun:
+    """One step-size configuration's run on a chapter-8 scenario."""
+
+    key: str
+    label: str
+    variant: str
+    trajectory: Any  # estimators.Trajectory
+    errors: np.ndarray  # ||x_k - x*||, (K+1,)
+    mu: np.ndarray  # mu_k, (K,)
+    bound: np.ndarray  # 1/lambda_max(A_k) of (8.14), (K,) (inf where A_k = 0)
+    q: np.ndarray  # ||prod_{j in U_m} (I - mu_j A_j)|| per complete block m
+    prop8: np.ndarray  # prod_{i <= m} q_i ||x_0 - x*|| at the end of each block
+
+    @property
+    def ratio(self) -> np.ndarray:
+        """``mu_k lambda_max(A_k)``: (8.14) holds where it is <= 1."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(np.isfinite(self.bound), self.mu / self.bound, 0.0)
+
+
+@dataclass(frozen=True)
+class SGDScenarioRun:
+    scenario: Any  # estimators.scenarios.SGDScenario
+    data: Any  # estimators.scenarios.SGDData
+    runs: list[SGDRun]
+
+
+def _window_hessians(phis: np.ndarray, window: int) -> np.ndarray:
+    """``A_k = sum_{i=0}^{l_k} phi_{k-i}^T phi_{k-i}``, ``l_k = min(window, k)`` (unit weights)."""
+    G = np.einsum("kpn,kpm->knm", phis, phis)
+    out = np.zeros_like(G)
+    for k in range(G.shape[0]):
+        out[k] = G[max(0, k - window) : k + 1].sum(axis=0)
+    return out
+
+
+def run_sgd_scenario(
+    name: str, keys: list[str] | None = None, *, seed: int = 0, horizon: int | None = None
+) -> SGDScenarioRun:
+    """Generate a chapter-8 scenario's data and run its step-size configurations (see the module docstring).
+
+    Raises
+    ------
+    UsageError
+        Unknown scenario or configuration key, bad seed/horizon.
+    """
+    from estimators import run
+    from estimators.errors import InputError
+    from estimators.scenarios import SGD_SCENARIOS
+
+    if name not in SGD_SCENARIOS:
+        raise UsageError(f"unknown chapter-8 scenario {name!r}; valid: {', '.join(SGD_SCENARIOS)}")
+    sc = SGD_SCENARIOS[name]
+    configs = sc.estimators()
+    wanted = list(configs) if keys is None else keys
+    unknown = [k for k in wanted if k not in configs]
+    if unknown or not wanted:
+        raise UsageError(
+            f"unknown estimator(s) {', '.join(map(repr, unknown)) or '(none given)'} for scenario {name!r}; "
+            f"valid: {', '.join(configs)}"
+        )
+    try:
+        data = sc.generate(seed=seed, horizon=horizon)
+    except InputError as exc:
+        raise UsageError(str(exc)) from None
+    K, n, L = data.horizon, sc.n, sc.block
+    runs = []
+    for key in wanted:
+        cfg = configs[key]
+        traj = run(cfg.build(data.x0), data.phis, data.ys, on_divergence="flag")
+        err = np.full(K + 1, np.nan)
+        err[: traj.theta.shape[0]] = np.linalg.norm(traj.theta - data.theta_true[: traj.theta.shape[0]], axis=-1)
+        mu = np.asarray(traj.extras["mu"], dtype=float).reshape(-1)
+        A = _window_hessians(data.phis, cfg.window)[: mu.shape[0]]
+        lmax = np.linalg.eigvalsh(A)[:, -1]
+        with np.errstate(divide="ignore"):
+            bound = np.where(lmax > 0, 1.0 / np.where(lmax > 0, lmax, 1.0), np.inf)
+        maps = np.eye(n)[None] - mu[:, None, None] * A
+        q = []
+        for m in range(mu.shape[0] // L):
+            P = np.eye(n)
+            for k in range(m * L, m * L + L):
+                P = maps[k] @ P
+            q.append(float(np.linalg.norm(P, 2)))
+        prop8 = err[0] * np.cumprod(np.asarray(q)) if q else np.zeros(0)
+        runs.append(SGDRun(key, cfg.label, cfg.variant, traj, err, mu, bound, np.asarray(q), prop8))
+    return SGDScenarioRun(sc, data, runs)
+
+
+def print_sgd_report(result: SGDScenarioRun, *, console: Any = None) -> None:
+    """Print a chapter-8 scenario: its data, choices, notes, the errors and the step sizes against (8.14)."""
+    from rich.console import Console
+    from rich.markup import escape as esc
+    from rich.table import Table
+
+    con = console or Console(width=None if sys.stdout.isatty() else 120)
+    sc, data = result.scenario, result.data
+    K = data.horizon
+    con.print(f"[bold]{esc(sc.title)}[/bold]  ({esc(sc.name)})")
+    con.print(f"equations: {esc(sc.equations)}", highlight=False)
+    con.print(
+        esc(
+            f"seed {data.meta['seed']}, horizon K = {K} steps (k = 0..{K - 1}), theta = {list(sc.theta)}, "
+            f"x_0 = {np.round(data.x0, 6).tolist()}, noise: none (chapter 8: y_k = phi_k theta); "
+            f"partition U_j = {{{sc.block}j, ..., {sc.block}j + {sc.block - 1}}}"
+        ),
+        highlight=False,
+    )
+    con.print("[bold]choices where the thesis is silent[/bold] (ours, not the thesis's):")
+    for key, text in sc.choices.items():
+        con.print(f"  - {esc(key)}: {esc(text)}", highlight=False)
+    if sc.notes:
+        con.print("[bold]notes on the thesis[/bold]:")
+        for text in sc.notes:
+            con.print(f"  - {esc(text)}", highlight=False)
+    con.print("[bold]step sizes[/bold]:")
+    for r in result.runs:
+        tag = "printed" if not r.variant else f"variant: {r.variant}"
+        con.print(f"  - {esc(r.key)} ({esc(tag)}): {esc(r.label)}", highlight=False)
+    con.print(
+        "[bold]error[/bold] ||x_k - x*|| and the bound prod q_j ||x_0 - x*|| of Propositions 8, 10:", highlight=False
+    )
+    t = Table()
+    t.add_column("step k", justify="right")
+    for r in result.runs:
+        t.add_column(r.key, justify="right")
+    for k in report_steps(K, ()):
+        t.add_row(str(k), *(_fmt_err(r.errors[k]) if np.isfinite(r.errors[k]) else "diverged" for r in result.runs))
+    con.print(t)
+    con.print("[bold](8.14)[/bold] mu_k <= 1/lambda_max(A_k) and the contraction per block:", highlight=False)
+    t2 = Table()
+    for col in ("step sizes", "max mu_k lambda_max(A_k)", "(8.14) first broken", "max q_j", "final error", "bound"):
+        t2.add_column(col, justify="left" if col == "step sizes" else "right")
+    for r in result.runs:
+        ratio = r.ratio
+        broken = np.nonzero(ratio > 1 + 1e-12)[0]
+        t2.add_row(
+            r.key,
+            f"{float(np.max(ratio)) if ratio.size else 0.0:.4g}",
+            f"k = {int(broken[0])}" if broken.size else "never",
+            f"{float(np.max(r.q)):.4g}" if r.q.size else "-",
+            _fmt_err(float(r.errors[r.trajectory.steps])),
+            _fmt_err(float(r.prop8[-1])) if r.prop8.size else "-",
+        )
+    con.print(t2)
+
+
+def plot_sgd(result: SGDScenarioRun, path: str | Path) -> Path:
+    """Per configuration: the error against the bound of Propositions 8/10 (log scale), and the step sizes
+    against the (8.14) bound 1/lambda_max(A_k)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs, sc, data = result.runs, result.scenario, result.data
+    fig, axes = plt.subplots(len(runs), 2, figsize=(10.4, 3.0 * len(runs) + 0.6), squeeze=False)
+    tiny = np.finfo(float).tiny
+    for row, r in zip(axes, runs):
+        k = np.arange(r.errors.shape[0])
+        ax = row[0]
+        e0 = float(r.errors[0]) if np.isfinite(r.errors[0]) and r.errors[0] > 0 else 1.0
+        floor = max(tiny, 1e-20 * e0)  # errors below (exact zeros included) are drawn on the floor
+        ax.semilogy(k, np.maximum(r.errors, floor), lw=1.2, label="||x_k - x*||")
+        if r.prop8.size:
+            ends = (np.arange(r.prop8.shape[0]) + 1) * sc.block
+            ax.semilogy(ends, np.maximum(r.prop8, floor), "k--", lw=0.9, label="prod q_j ||x_0 - x*||")
+        ax.axhline(floor, color="0.6", ls=":", lw=0.8)
+        ax.annotate("1e-20 ||x_0 - x*|| (smaller values, 0 included, drawn here)", (0, floor), fontsize=6, va="bottom")
+        ax.set_title(f"{r.key}: error" + (" (variant)" if r.variant else " (printed)"), fontsize=9)
+        ax.legend(fontsize=7)
+        ax2 = row[1]
+        kk = np.arange(r.mu.shape[0])
+        ax2.semilogy(kk, np.maximum(r.mu, tiny), lw=1.2, label="mu_k")
+        ax2.semilogy(
+            kk, np.where(np.isfinite(r.bound), r.bound, np.nan), "k--", lw=0.9, label="1/lambda_max(A_k) (8.14)"
+        )
+        ax2.set_title(f"{r.key}: step sizes", fontsize=9)
+        ax2.legend(fontsize=7)
+        for a in row:
+            a.set_xlabel("k")
+    fig.suptitle(f"{sc.title} (seed {data.meta['seed']}, {data.horizon} steps)", fontsize=9)
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", nargs="?", help="scenario name (see --list)")
     parser.add_argument(
@@ -399,9 +612,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _list(console: Any) -> None:
-    from estimators.scenarios import SCENARIOS
+    from estimators.scenarios import SCENARIOS, SGD_SCENARIOS
 
-    for sc in SCENARIOS.values():
+    for sc in [*SCENARIOS.values(), *SGD_SCENARIOS.values()]:
         console.print(sc.describe(), highlight=False)
         console.print()
 
@@ -425,7 +638,7 @@ def main(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from estimators.errors import InputError
-    from estimators.scenarios import SCENARIOS
+    from estimators.scenarios import SCENARIOS, SGD_SCENARIOS
     from estimators.systems import ReconvergenceCriterion
 
     out = Console(width=None if sys.stdout.isatty() else 120)
@@ -435,7 +648,7 @@ def main(args: argparse.Namespace) -> int:
         return 0
     try:
         if not args.scenario:
-            raise UsageError(f"missing SCENARIO; valid scenarios: {', '.join(SCENARIOS)}")
+            raise UsageError(f"missing SCENARIO; valid scenarios: {', '.join([*SCENARIOS, *SGD_SCENARIOS])}")
         try:
             crit = ReconvergenceCriterion(threshold=args.threshold, hold=args.hold)
         except InputError as exc:
@@ -458,13 +671,28 @@ def main(args: argparse.Namespace) -> int:
         keys = None
         if args.estimators is not None:
             keys = [k.strip() for k in args.estimators.split(",") if k.strip()]
-        result = run_scenario(args.scenario, keys, seed=args.seed, horizon=args.horizon, noise=noise, criterion=crit)
+        if args.scenario in SGD_SCENARIOS:
+            if args.no_noise or args.noise_std is not None:
+                raise UsageError(
+                    f"{args.scenario} has no noise (chapter 8: y_k = phi_k theta); drop --noise-std/--no-noise"
+                )
+            sgd = run_sgd_scenario(args.scenario, keys, seed=args.seed, horizon=args.horizon)
+        else:
+            sgd = None
+            result = run_scenario(
+                args.scenario, keys, seed=args.seed, horizon=args.horizon, noise=noise, criterion=crit
+            )
     except UsageError as exc:
         err.print(f"ltf simulate: error: {exc}", highlight=False)
         return 2
     except UnavailableError as exc:
         err.print(f"ltf simulate: not available: {exc}", highlight=False)
         return 1
+    if sgd is not None:
+        print_sgd_report(sgd, console=out)
+        if args.plot:
+            out.print(f"figure written to {plot_sgd(sgd, args.plot)}", highlight=False)
+        return 0
     print_report(result, console=out)
     if args.plot:
         path = plot(result, args.plot)

@@ -167,7 +167,7 @@ def check_hypotheses(ctx: Any) -> Any:
 
     Notes
     -----
-    mu_k = 1 while 1/lambda_max(2(I - A)) = 1/2 for every admissible A (lambda_min(A) = 0): (8.14) fails at every odd k, by a factor 2.  The printed mu_k treats A as the Hessian, i.e. J_1 = 1/2 x^T A x.
+    mu_k = 1 while 1/lambda_max(2(I - A)) = 1/2 for every admissible A (lambda_min(A) = 0): (8.14) fails at every odd k, by a factor 2, and at the even k too when ||A|| > 1/2 (1/lambda_max(2A) = 1/(2 ||A||)).  The printed mu_k treats A as the Hessian, i.e. J_1 = 1/2 x^T A x.
     """
 
 
