@@ -55,7 +55,7 @@ def test_the_reference_sgd_runs_the_same_recursion():
     assert EX.vector(x) == tuple(ref.theta[-1])
 
 
-# -- products, norms and attractivity -----------------------------------------------------------------------------------
+# -- products, norms and attractivity ----------------------------------------------------------------------------------
 def test_products_are_in_the_thesis_order():
     A, B = q([[1, 1], [0, 1]]), q([[1, 0], [1, 1]])
     assert G.product([A, B]) == B * A  # prod_{j in (1, 2)} A_j = A_2 A_1 (section 8.2.2)
@@ -86,10 +86,11 @@ def test_a_barely_exciting_block_contracts_but_only_just():
         assert G.H_WUP.fn(None, inputs).margin > 0
 
 
-# -- the findings' numbers --------------------------------------------------------------------------------------------------
+# -- the findings' numbers ---------------------------------------------------------------------------------------------
 def test_example_4_bound_is_n_w_plus_one_beta_and_its_steps_flip_the_error():
     # phi_k = 1, N_w = 1: lambda_max(phi^2 + phi^2) = 2 = (N_w + 1) beta > N_w beta; mu = 1/(N_w beta) = 1
-    traj = E.run(E.SGD(np.zeros(1), mu=1.0, window=1), np.array([[[0.5]]] + [[[1.0]]] * 9), np.array([[1.5]] + [[3.0]] * 9))
+    phis, ys = np.array([[[0.5]]] + [[[1.0]]] * 9), np.array([[1.5]] + [[3.0]] * 9)
+    traj = E.run(E.SGD(np.zeros(1), mu=1.0, window=1), phis, ys)
     e = traj.theta[:, 0] - 3.0
     assert np.allclose(np.abs(e[2:]), 3 / 16 * 3.0) and np.all(np.sign(e[3:]) == -np.sign(e[2:-1]))
 
@@ -114,7 +115,7 @@ def test_lemma_13s_identity_holds_for_lambda_min_not_lambda_max():
         assert L.R_EIG_C.fn(None, L.DIAG).margin == 0
 
 
-# -- ltf simulate: the chapter-8 examples -------------------------------------------------------------------------------------
+# -- ltf simulate: the chapter-8 examples ------------------------------------------------------------------------------
 def test_the_chapter_8_scenarios_are_separate_from_the_arx_ones():
     assert list(SGD_SCENARIOS) == ["ch8-example2", "ch8-example3", "ch8-example4"]
     assert not set(SGD_SCENARIOS) & set(SCENARIOS)

@@ -45,8 +45,10 @@ def sgd_cases(draw, *, K=(8, 40), windows="long", weights="any", rule="any"):
         ys = ys + 1e-3 * rng.standard_normal(ys.shape)  # inconsistent windows: no common minimiser
     if windows == "long" or draw(st.booleans()):
         top = draw(st.integers(2, 6))
-        window = np.minimum(np.arange(steps), top) if draw(st.booleans()) else np.array(
-            [int(rng.integers(min(k, 2), min(k, top) + 1)) for k in range(steps)]
+        window = (
+            np.minimum(np.arange(steps), top)
+            if draw(st.booleans())
+            else np.array([int(rng.integers(min(k, 2), min(k, top) + 1)) for k in range(steps)])
         )
     else:
         window = np.zeros(steps, dtype=int)

@@ -72,7 +72,7 @@ def H_NONEXP(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(0 < G.fq(q) <= 1 for q in inputs["qs"]) and G.fq(inputs["r"]) > 0
 
 
-def _maps(n_rng: tuple[int, int] = (1, 3), K: tuple[int, int] = (1, 8), q_one: bool = False) -> Any:
+def _maps(n_rng: tuple[int, int] = (1, 3), K: tuple[int, int] = (1, 8), q_one: bool = False, horizon: int = 24) -> Any:
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
         n = draw(st.integers(*n_rng))
@@ -88,7 +88,7 @@ def _maps(n_rng: tuple[int, int] = (1, 3), K: tuple[int, int] = (1, 8), q_one: b
                 for _ in range(T)
             ],
             "r": draw(st.one_of(S.positive(-2, 3), st.just(Fraction(10**6)))),
-            "horizon": draw(st.integers(1, 24)),
+            "horizon": draw(st.one_of(st.integers(1, horizon), st.just(horizon))),
         }
 
     return build()
@@ -167,11 +167,8 @@ R_QLIM = Relation("prop8-product-limit", "lim_{m -> oo} Q^m = 0 for 0 < Q < 1", 
     "bound at every step of a prefix (so the limit is at most the infinite product), and, for periodic coefficients "
     "whose product tends to 0, that no other point is fixed by every f_k.",
     hypotheses=[G.only(H_NONEXP, R_P8, R_P8U)],
-    relations=[R_QLIM],
-    checks=[
-        Fuzzed(R_P8, _maps()),
-        Fuzzed(R_P8U, _maps(K=(1, 4)).filter(lambda d: any(q < 1 for q in d["qs"]))),
-    ],
+    relations=[R_QLIM, R_P8],
+    checks=[Fuzzed(R_P8U, _maps(K=(1, 4)).filter(lambda d: any(q < 1 for q in d["qs"])))],
 )
 def check_proposition8(ctx: Any) -> Any:
     """Proposition 8: the product of the nonexpansion coefficients bounds the distance to p.
@@ -186,12 +183,16 @@ def check_proposition8(ctx: Any) -> Any:
 
     Checks
     ------
-    Fuzzed maps f_k(x) = p + q_k clip_r(O_k (x - p)) (n <= 3, q_k in (0, 1] including 1, rational rotations, boxes from 1e-2 to 1e6, up to 24 steps): d(x_k, p)^2 <= (prod q)^2 d(x_0, p)^2 at every step, and uniqueness of p for periodic q with a factor < 1; sympy: Q^m -> 0.
+    Fuzzed maps f_k(x) = p + q_k clip_r(O_k (x - p)) (n <= 3, q_k in (0, 1] including 1, rational rotations, boxes from 1e-2 to 1e6, up to 24 steps at the quick budget, 60 at the standard, 200 at the deep): d(x_k, p)^2 <= (prod q)^2 d(x_0, p)^2 at every step, and uniqueness of p for periodic q with a factor < 1; sympy: Q^m -> 0.
 
     Trust
     -----
     exact rational arithmetic, hypothesis cases; sympy limit
     """
+    H = ctx.budget.scaled(24, 60, 200)
+    yield fuzz(
+        ctx, R_P8, _maps(horizon=H), statement=R_P8.name, shrink_steps=ctx.budget.shrink_steps, note=f"up to {H} steps"
+    )
     yield fuzz(ctx, R_QLIM, st.fixed_dictionaries({"Q": S.interval(0, 1)}), statement=R_QLIM.name, examples=6)
     yield reduction(
         prove_limit(
@@ -235,7 +236,7 @@ R_P9 = Relation(
     reading="Decided in its finite form: d(x_k, p) <= d(x_0, p) on prefixes, with coefficients q_k = 1 (isometries, no "
     "contraction) included.",
     hypotheses=[H_NONEXP],
-    checks=[Fuzzed(R_P9, _maps()), Fuzzed(R_P9, _maps(q_one=True))],
+    relations=[R_P9],
 )
 def check_proposition9(ctx: Any) -> Any:
     """Proposition 9: nonexpansive maps with a common fixed point are Lyapunov stable.
@@ -260,6 +261,16 @@ def check_proposition9(ctx: Any) -> Any:
     -----
     The proof writes d(f_{k-1}(x_{k-1}), f_k(p)); f_{k-1}(p) is meant (equal, p being fixed by every map).
     """
+    H = ctx.budget.scaled(24, 60, 200)
+    for q_one in (False, True):
+        yield fuzz(
+            ctx,
+            R_P9,
+            _maps(q_one=q_one, horizon=H),
+            statement=R_P9.name,
+            shrink_steps=ctx.budget.shrink_steps,
+            note=f"up to {H} steps" + (", every q_k = 1" if q_one else ""),
+        )
 
 
 # ---- Proposition 10 --------------------------------------------------------------------------------------------------

@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.fuzz import fuzz
 from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common import sgd as G
 from theorems.thesis.common.checks import Fuzzed, Given, chain, prove_and_fuzz
@@ -140,11 +141,8 @@ R_TRAJ = Relation(
         "ch8.gas.theorem13.proof.unique-fixed-point",
     ),
     hypotheses=HYP,
-    checks=[
-        Fuzzed(R_ATTR, QUAD),
-        Fuzzed(R_STAB, QUAD),
-        Fuzzed(R_TRAJ, _traj_inputs(6), examples=lambda ctx: ctx.budget.scaled(10, 60, 400)),
-    ],
+    relations=[R_TRAJ],
+    checks=[Fuzzed(R_ATTR, QUAD), Fuzzed(R_STAB, QUAD)],
 )
 def check_theorem13(ctx: Any) -> Any:
     """Theorem 13: GAS of sequential-cost gradient descent on quadratic costs.
@@ -159,12 +157,22 @@ def check_theorem13(ctx: Any) -> Any:
 
     Checks
     ------
-    Periodic quadratic data (n <= 3): rank-deficient A_k with rational eigenvectors and eigenvalues from 1e-3 to 1e3, mu_k = c_k / lambda_max(A_k) with c_k = 1 (the (8.12) boundary), generic or 1e-6, blocks of 1-3 steps exciting every direction jointly, barely (two directions 1e-9 apart) on half the draws, one or two blocks per period; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 blocks at the quick budget, 60 at the standard, up to 180 steps), the trajectory of (8.5) from x_0 at distance 1e-3 to 1e3 of x*.
+    Periodic quadratic data (n <= 3): rank-deficient A_k with rational eigenvectors and eigenvalues from 1e-3 to 1e3, mu_k = c_k / lambda_max(A_k) with c_k = 1 (the (8.12) boundary), generic or 1e-6, blocks of 1-3 steps exciting every direction jointly, barely (two directions 1e-9 apart) on half the draws, one or two blocks per period; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 blocks at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) from x_0 at distance 1e-3 to 1e3 of x*.
 
     Trust
     -----
     exact rational arithmetic and Arb balls, hypothesis cases
     """
+    blocks = ctx.budget.scaled(6, 25, 60)
+    yield fuzz(
+        ctx,
+        R_TRAJ,
+        _traj_inputs(blocks),
+        statement=R_TRAJ.name,
+        examples=ctx.budget.scaled(10, 60, 400),
+        shrink_steps=ctx.budget.shrink_steps,
+        note=f"{blocks} independent blocks of 2-3 steps ({2 * blocks}-{3 * blocks} steps)",
+    )
 
 
 # ---- proof: ||I - mu A|| = 1 - mu lambda_min in [0, 1] -----------------------------------------------------------

@@ -28,6 +28,7 @@ from oracles import definitions as D
 from oracles import exact_strategies as S
 from oracles import recursions as R
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
+from theorems.engine.fuzz import fuzz
 from theorems.maths.spectra import is_psd, qvec
 from theorems.thesis.common import sgd as G
 from theorems.thesis.common.checks import Fuzzed, Given
@@ -223,10 +224,8 @@ def check_theorem14(ctx: Any) -> Any:
         "ch8.gas.theorem14.proof.lower-bound.corrected",
     ),
     hypotheses=G.H_T14(),
-    checks=[
-        Fuzzed(R_ATTR, LS),
-        Fuzzed(R_TRAJ, _traj_inputs(6), examples=lambda ctx: ctx.budget.scaled(8, 60, 400)),
-    ],
+    relations=[R_TRAJ],
+    checks=[Fuzzed(R_ATTR, LS)],
 )
 def check_theorem14_corrected(ctx: Any) -> Any:
     """Theorem 14 with the lower bound on every weight.
@@ -237,12 +236,22 @@ def check_theorem14_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    Periodic (8.13) data: rank-deficient phi_k in R^{p x n} (n <= 3, p <= 2; rows along a rational basis, two directions 1e-9 apart when barely exciting, scales 1e-3 to 1e3), blocks of ceil(n/p)-3 steps exciting every direction jointly, windows l_k up to 3, weights from xi I (the boundary) to 1000 xi, xi from 1e-6 to 1, the rule mu_k = c_k / lambda_max(A_k) with c_k = 1 at the (8.14) boundary; the search steers toward the slowest contraction.  Long horizons: independent blocks (6 at the quick budget, 60 at the standard: up to 180 steps), the trajectory of (8.5) on (8.13).
+    Periodic (8.13) data: rank-deficient phi_k in R^{p x n} (n <= 3, p <= 2; rows along a rational basis, two directions 1e-9 apart when barely exciting, scales 1e-3 to 1e3), blocks of ceil(n/p)-3 steps exciting every direction jointly, windows l_k up to 3, weights from xi I (the boundary) to 1000 xi, xi from 1e-6 to 1, the rule mu_k = c_k / lambda_max(A_k) with c_k = 1 at the (8.14) boundary; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) on (8.13).
 
     Trust
     -----
     exact rational arithmetic and Arb balls, hypothesis cases
     """
+    blocks = ctx.budget.scaled(6, 25, 60)
+    yield fuzz(
+        ctx,
+        R_TRAJ,
+        _traj_inputs(blocks),
+        statement=R_TRAJ.name,
+        examples=ctx.budget.scaled(8, 60, 400),
+        shrink_steps=ctx.budget.shrink_steps,
+        note=f"{blocks} independent blocks of 2-3 steps ({2 * blocks}-{3 * blocks} steps)",
+    )
 
 
 # ---- proof: (8.13) as a quadratic in x~ ------------------------------------------------------------------------------
