@@ -75,6 +75,18 @@ def test_attractivity_decides_unit_eigenvalues_exactly_and_contractions_in_arb()
         assert m > 0 and "M^" in how and "M^1|" not in how
 
 
+def test_errors_the_transient_annihilates_do_not_count_against_gas():
+    # Example 4's relation on phi_k = 1, N_w = 1, mu_k = 1: the first (single-term) window gives x_1 = theta, so
+    # the steady map -1 never acts on a nonzero error -- GAS holds (a steady-only test would call it refuted)
+    from theorems.thesis.ch8 import ex4
+
+    with ArbBackend(prec=128).scope():
+        m = ex4.R_GAS.fn(None, {"phis": [[[1]]], "T0": 0, "Nw": 1, "c": 1})
+        assert m.margin > 0 and "annihilates" in m.quantities["decided by"]
+        m = ex4.R_GAS.fn(None, ex4.WITNESS)  # phi_0 = 1/2: the flip is reached
+        assert m.margin == 0
+
+
 def test_a_barely_exciting_block_contracts_but_only_just():
     # two rank-one costs 1e-6 apart: weakly ultimately positive with lambda_min of the block sum ~ 1e-12
     eps = Fraction(1, 10**6)

@@ -227,12 +227,12 @@ def _step(factor: int):
         if lm is ALIGNED:  # mu_k lambda_max(A_k) = c (N_w + 1) / (N_w + factor), exactly
             v = c * (Nw + 1) / flint.fmpq(Nw + factor)
             return Measure(margin=1 - v, test=">=0", quantities={"mu_k lambda_max(A_k)": v})
-        mu = c / ((Nw + factor) * beta) if not G._is_ball(beta) else G.lift(c) / ((Nw + factor) * beta)
+        mu = c / ((Nw + factor) * beta) if not G.is_ball(beta) else G.lift(c) / ((Nw + factor) * beta)
         return Measure(
-            margin=1 - (G.lift(mu) * G.lift(lm) if G._is_ball(mu) or G._is_ball(lm) else mu * lm),
+            margin=1 - (G.lift(mu) * G.lift(lm) if G.is_ball(mu) or G.is_ball(lm) else mu * lm),
             test=">=0",
             quantities={
-                "mu_k lambda_max(A_k)": mu * lm if not (G._is_ball(mu) or G._is_ball(lm)) else G.lift(mu) * G.lift(lm)
+                "mu_k lambda_max(A_k)": mu * lm if not (G.is_ball(mu) or G.is_ball(lm)) else G.lift(mu) * G.lift(lm)
             },
         )
 
@@ -352,7 +352,8 @@ def _gas(factor: int):
 
         k0 = T0 + Nw  # from here the windows are full and periodic
         M = G.product([G.emap(A(k), mu) for k in range(k0, k0 + T)], n)
-        margin, how = G.attractivity(M)
+        N = G.product([G.emap(A(k), mu) for k in range(k0)], n)  # the transient (it may annihilate errors)
+        margin, how = G.reachable_attractivity(M, N)
         return Measure(margin=margin, test=">0", quantities={"mu_k": mu, "beta": beta, "decided by": how}, scale=1.0)
 
     return fn
@@ -361,7 +362,7 @@ def _gas(factor: int):
 R_GAS = Relation(
     "ex4-gas",
     "theta is GAS for mu_k = c/(N_w beta): the product of the error maps over one period of the steady regime has "
-    "spectral radius < 1",
+    "spectral radius < 1 on the errors the transient reaches",
     _gas(0),
     trust="exact rational arithmetic (spectral radius from the exact characteristic polynomial)",
 )
@@ -408,9 +409,9 @@ def _gas_hyps(*, nw_min: int) -> list[Hypothesis]:
 @st.composite
 def _periodic(draw: Any, Nw: tuple[int, int] = (1, 3)) -> dict[str, Any]:
     n = draw(st.integers(1, 3))
-    basis = draw(G._basis(n, draw(st.booleans())))
+    basis = draw(G.rational_basis(n, draw(st.booleans())))
     T = draw(st.integers(n, n + 2))
-    idx = draw(G._slots(n, T))
+    idx = draw(G.direction_slots(n, T))
     reps = draw(st.integers(1, 2))  # aligned runs: each direction repeated, as the window sees it
     period = [
         [[draw(st.sampled_from([Fraction(1), Fraction(1, 2), Fraction(2)])) * x for x in basis[i]]]
@@ -438,7 +439,7 @@ WITNESS = {"phis": [[[Fraction(1, 2)]], [[1]]], "T0": 1, "Nw": 1, "c": 1}
     statement="Then ... Theorem 14 implies that theta is the GAS equilibrium of (8.5), (8.6).",
     reading="With mu_k anywhere in the printed range (the top of it included), N_w >= 1 (the range is undefined for "
     "N_w = 0), windows l_k = min(N_w, k); decided on periodic regressors (after a transient) by the spectral radius of "
-    "the steady period's product of error maps.",
+    "the steady period's product of error maps, restricted to the errors the transient steps reach.",
     about=("ch8.gas.theorem14",),
     hypotheses=_gas_hyps(nw_min=1),
     checks=[

@@ -228,7 +228,7 @@ def _family(draw: Any) -> dict[str, Any]:
     n = draw(st.integers(2, 3))
     p = draw(st.integers(n, n + 1))  # rank < min(p, n) = n: rank deficient in R^n
     K = draw(st.integers(3, 4))
-    basis = draw(G._basis(n, draw(st.booleans())))
+    basis = draw(G.rational_basis(n, draw(st.booleans())))
     coef = st.sampled_from([Fraction(1), Fraction(-1), Fraction(2), Fraction(1, 3)])
     phis = []
     for k in range(K):
@@ -323,7 +323,7 @@ def _a4_family(draw: Any) -> dict[str, Any]:
     As, bs = [], []
     xs = draw(S.row(n, scale_exp=2))
     for _ in range(K):
-        A = draw(G._psd_block(n, 2, draw(st.booleans())))[0]
+        A = draw(G.psd_block(n, 2, draw(st.booleans())))[0]
         if all(x == 0 for r in A for x in r):
             A = G.rank_one([Fraction(1)] * n)
         Am = qmat(A)

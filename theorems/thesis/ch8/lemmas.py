@@ -584,7 +584,7 @@ def _norms(pr: G.Quadratic, ex: bool) -> list[Any]:
     out = []
     for A, mu in zip(pr.As, pr.mus):
         m = G.lmin(A, exact=ex)
-        out.append(1 - G.lift(mu) * G.lift(m) if (G._is_ball(mu) or G._is_ball(m)) else 1 - mu * m)
+        out.append(1 - G.lift(mu) * G.lift(m) if (G.is_ball(mu) or G.is_ball(m)) else 1 - mu * m)
     return out
 
 

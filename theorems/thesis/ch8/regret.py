@@ -28,7 +28,7 @@ def _costs(draw: Any) -> dict[str, Any]:
     K = draw(st.integers(1, 4))
     As, bs = [], []
     for _ in range(K):
-        A = draw(G._psd_block(n, 2, draw(st.booleans())))[0]
+        A = draw(G.psd_block(n, 2, draw(st.booleans())))[0]
         if all(x == 0 for r in A for x in r):
             A = G.rank_one([Fraction(1)] * n)
         z = qvec(draw(S.row(n, scale_exp=2)))  # b_k = -A_k z_k in R(A_k), a different minimiser per cost

@@ -62,6 +62,7 @@ __all__ = [
     "norm_sq",
     "spectral_radius",
     "attractivity",
+    "reachable_attractivity",
     "is_pd",
     "nullity",
     "nullspace",
@@ -86,6 +87,10 @@ __all__ = [
     "ls_inputs",
     "rank_one",
     "frac_rows",
+    "rational_basis",
+    "direction_slots",
+    "psd_block",
+    "is_ball",
 ]
 
 EXACT = ExactBackend()
@@ -113,9 +118,9 @@ def exact_of(b: Any) -> bool:
 def below(x: Any, y: Any) -> bool:
     """``x < y`` decided: exact numbers compare; balls must be certainly below or certainly not
     (:class:`UndecidableError` otherwise, so that the engine raises the precision)."""
-    if not (_is_ball(x) or _is_ball(y)):
+    if not (is_ball(x) or is_ball(y)):
         return bool(x < y)
-    d = lift(x if _is_ball(x) else fq(x)) - lift(y if _is_ball(y) else fq(y))
+    d = lift(x if is_ball(x) else fq(x)) - lift(y if is_ball(y) else fq(y))
     if d < 0:
         return True
     if d >= 0:
@@ -123,7 +128,7 @@ def below(x: Any, y: Any) -> bool:
     raise UndecidableError(f"{x} < {y} undecided")
 
 
-def _is_ball(x: Any) -> bool:
+def is_ball(x: Any) -> bool:
     return isinstance(x, flint.arb | flint.arb_mat)
 
 
@@ -157,9 +162,9 @@ def sub(A: Any, B: Any) -> Any:
 
 def scal(c: Any, A: Any) -> Any:
     """``c A`` (exact when both are)."""
-    if isinstance(A, flint.fmpq_mat) and not _is_ball(c):
+    if isinstance(A, flint.fmpq_mat) and not is_ball(c):
         return A * fq(c)
-    return lift(A) * lift(c if _is_ball(c) else fq(c))
+    return lift(A) * lift(c if is_ball(c) else fq(c))
 
 
 def sym_eigs(Sm: Any, *, exact: bool = True) -> list[Any]:
@@ -240,6 +245,45 @@ def attractivity(Mx: Any) -> tuple[Any, str]:
     return 1 - spectral_radius(Mx, exact=False), "spectral radius (Arb)"
 
 
+def reachable_attractivity(steady: Any, transient: Any) -> tuple[Any, str]:
+    """:func:`attractivity` of an eventually periodic error recursion ``e_{k0 + mT} = M^m N e_0`` (``M`` the
+    steady period's product, ``N`` the transient's): the errors reach only ``V``, the smallest
+    ``M``-invariant subspace holding ``range(N)``, so ``e -> 0`` for every ``e_0`` iff ``rho(M|_V) < 1``.
+
+    ``V`` is computed exactly when both products are rational (else all of ``R^n`` is used, which
+    is sufficient, never too generous: ``rho(M|_V) <= rho(M)``); ``M|_V`` in a rational basis ``B`` of
+    ``V`` is ``(B^T B)^{-1} B^T M B``.  ``N = 0`` (the transient annihilates every error) gives margin 1.
+    """
+    if not (isinstance(steady, flint.fmpq_mat) and isinstance(transient, flint.fmpq_mat)):
+        return attractivity(steady)
+    n = steady.nrows()
+    cols = [transient * _unit(n, j) for j in range(n)]
+    basis: list[flint.fmpq_mat] = []
+    frontier = cols
+    while frontier:
+        new = []
+        for v in frontier:
+            cand = basis + [v]
+            if Mq([[c[i, 0] for c in cand] for i in range(n)]).rank() > len(basis):
+                basis.append(v)
+                new.append(steady * v)
+        frontier = new
+    if not basis:
+        return Qn(1), "the transient annihilates every error"
+    if len(basis) == n:
+        return attractivity(steady)
+    B = Mq([[c[i, 0] for c in basis] for i in range(n)])
+    restricted = (B.transpose() * B).solve(B.transpose() * steady * B)
+    margin, how = attractivity(restricted)
+    return margin, f"{how}, restricted to the {len(basis)}-dimensional subspace the transient reaches"
+
+
+def _unit(n: int, j: int) -> flint.fmpq_mat:
+    v = Mq(n, 1)
+    v[j, 0] = 1
+    return v
+
+
 def is_pd(Sm: Any) -> bool:
     """Positive definiteness of a symmetric matrix: exactly (rational) or decided with balls
     (:class:`UndecidableError` when the ball of ``lambda_min`` contains 0)."""
@@ -306,7 +350,7 @@ def _arb_backend() -> ArbBackend:
 
 def emap(A: Any, mu: Any) -> Any:
     """``I_n - mu A`` by :func:`oracles.recursions.error_map`: exact when both are, else in Arb."""
-    if not (_is_ball(A) or _is_ball(mu)):
+    if not (is_ball(A) or is_ball(mu)):
         return R.error_map(EXACT, A, mu)
     return R.error_map(_arb_backend(), lift(A), lift(mu))
 
@@ -314,7 +358,7 @@ def emap(A: Any, mu: Any) -> Any:
 def grad_step(x: Any, A: Any, g: Any, mu: Any) -> Any:
     """(8.5) by :func:`oracles.recursions.gradient_step` (``grad J_k(x) = A x - g``): exact when every
     input is, else in Arb."""
-    if not any(_is_ball(v) for v in (x, A, g, mu)):
+    if not any(is_ball(v) for v in (x, A, g, mu)):
         return R.gradient_step(EXACT, x, A, g, mu)[0]
     return R.gradient_step(_arb_backend(), lift(x), lift(A), lift(g), lift(mu))[0]
 
@@ -420,7 +464,7 @@ def _quadratic(inputs: Mapping[str, Any]) -> Quadratic:
     for A, c in zip(As, cs):
         v = lmax(A) if any(A[i, j] != 0 for i in range(n) for j in range(n)) else Qn(0)
         lm.append(v)
-        mu = (lift(c) / lift(v) if _is_ball(v) else c / v) if v != 0 else Qn(0)
+        mu = (lift(c) / lift(v) if is_ball(v) else c / v) if v != 0 else Qn(0)
         mus.append(mu)
         maps.append(emap(A, mu))
     return Quadratic(n, T, L, As, cs, lm, mus, maps)
@@ -519,7 +563,7 @@ class LeastSquares:
         if key not in self._memo:
             v = lmax(self.hessian(k))
             c = self.cs[k % self.T]
-            self._memo[key] = (lift(c) / lift(v) if _is_ball(v) else c / v) if v != 0 else Qn(0)
+            self._memo[key] = (lift(c) / lift(v) if is_ball(v) else c / v) if v != 0 else Qn(0)
         return self._memo[key]
 
     def error_map(self, k: int) -> Any:
@@ -661,7 +705,7 @@ def _direction(draw: Any, n: int) -> list[Fraction]:
 
 
 @st.composite
-def _basis(draw: Any, n: int, barely: bool) -> list[list[Fraction]]:
+def rational_basis(draw: Any, n: int, barely: bool) -> list[list[Fraction]]:
     """A rational basis: orthonormal (Cayley transform), or -- ``barely`` -- with the second
     direction nearly parallel to the first (``q_1 + eps q_2``, eps down to 1e-9)."""
     _, _, Qrows = draw(S.eigen_spd(n, Fraction(1), Fraction(2)))
@@ -675,19 +719,19 @@ _SCALE = st.sampled_from([Fraction(1), Fraction(2), Fraction(1, 3), Fraction(1, 
 
 
 @st.composite
-def _slots(draw: Any, n: int, slots: int) -> list[int]:
+def direction_slots(draw: Any, n: int, slots: int) -> list[int]:
     """Direction indices for ``slots >= n`` places, every direction at least once, shuffled."""
     idx = list(range(n)) + [draw(st.integers(0, n - 1)) for _ in range(slots - n)]
     return draw(st.permutations(idx))
 
 
 @st.composite
-def _psd_block(draw: Any, n: int, L: int, barely: bool) -> list[list[list[Fraction]]]:
+def psd_block(draw: Any, n: int, L: int, barely: bool) -> list[list[list[Fraction]]]:
     """``L`` PSD matrices whose sum is positive definite, each exciting a proper subset of the
     directions of a rational basis when ``L >= 2`` (rank-deficient costs), with scales from 1e-3 to
     1e3; ``barely``: two directions nearly parallel, so the block sum is only just positive definite."""
-    basis = draw(_basis(n, barely))
-    parts = draw(_slots(n, max(n, L)))
+    basis = draw(rational_basis(n, barely))
+    parts = draw(direction_slots(n, max(n, L)))
     support: list[set[int]] = [set() for _ in range(L)]
     for t, i in enumerate(parts):
         support[t % L].add(i)
@@ -720,7 +764,7 @@ def quadratic_inputs(
     m = draw(st.integers(*periods))
     As: list[Any] = []
     for _ in range(m):
-        As += draw(_psd_block(nn, LL, draw(st.booleans())))
+        As += draw(psd_block(nn, LL, draw(st.booleans())))
     As = [A if any(x != 0 for r in A for x in r) else rank_one([Fraction(1)] * nn) for A in As]
     return {"As": As, "cs": [draw(_cs()) for _ in As], "L": LL}
 
@@ -750,8 +794,8 @@ def ls_inputs(
     xi = draw(st.sampled_from([Fraction(1), Fraction(1, 100), Fraction(1, 10**6)]))
     phis: list[Any] = []
     for _ in range(T // LL):
-        basis = draw(_basis(nn, draw(st.booleans())))
-        slots = draw(_slots(nn, LL * pp))
+        basis = draw(rational_basis(nn, draw(st.booleans())))
+        slots = draw(direction_slots(nn, LL * pp))
         for j in range(LL):
             scales = draw(st.lists(_SCALE, min_size=pp, max_size=pp))
             phis.append([[scales[r] * x for x in basis[slots[j * pp + r]]] for r in range(pp)])

@@ -35,7 +35,7 @@ def _psd_seq(draw: Any) -> dict[str, Any]:
     n, L = draw(st.integers(1, 3)), draw(st.integers(1, 3))
     Ss = []
     for _ in range(draw(st.integers(1, 2))):
-        Ss += draw(G._psd_block(n, L, draw(st.booleans())))
+        Ss += draw(G.psd_block(n, L, draw(st.booleans())))
     return {"Ss": Ss, "L": L}
 
 

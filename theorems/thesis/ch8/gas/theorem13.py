@@ -97,7 +97,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
             items.append(ek - en)  # nonexpansive: the error never grows
             x, steps = xn, steps + 1
         q = G.norm_sq(G.product([pr.maps[j] for j in U], pr.n), exact=ex)
-        bound = q * bound if not G._is_ball(q) else G.lift(bound) * q
+        bound = q * bound if not G.is_ball(q) else G.lift(bound) * q
         items.append(bound * e0 - G.norm_sq(G.sub(x, xs), exact=True))  # Propositions 8, 10 on (F_k)
     return Measure(
         margin=rmin(items),
@@ -283,7 +283,7 @@ def _block(b: Any, inputs: Mapping[str, Any]) -> Measure:
             A = pr.As[k]
             Fx, Fy = G.grad_step(Fx, A, A * xs, pr.mus[k]), G.grad_step(Fy, A, A * xs, pr.mus[k])
         d = G.sub(G.sub(Fx, Fy), G.mul(P, x - y))  # F_k(x) - F_k(y) = [prod (I - mu_j A_j)](x - y)
-        dev = dev + G.norm_sq(d, exact=True) if not G._is_ball(d) else dev
+        dev = dev + G.norm_sq(d, exact=True) if not G.is_ball(d) else dev
         q = G.norm_sq(P, exact=ex)
         items += [q * G.sq(x - y) - G.norm_sq(G.sub(Fx, Fy), exact=True), 1 - q]
     if dev != 0:

@@ -52,8 +52,14 @@ LS_BELOW = G.ls_inputs(w0_below=True)
 @guarded
 def _attract(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
-    q = G.norm_sq(d.steady_product(), exact=G.exact_of(b))
-    return Measure(margin=1 - q, test=">0", quantities={"||steady period product||^2": q, "k0": d.k0}, scale=1.0)
+    M = d.steady_product()
+    q = G.norm_sq(M, exact=G.exact_of(b))
+    if G.below(q, 1):  # ||M|| < 1: every error decays, whatever the transient
+        return Measure(margin=1 - q, test=">0", quantities={"||steady period product||^2": q, "k0": d.k0}, scale=1.0)
+    margin, how = G.reachable_attractivity(M, d.transient_product())  # the transient may annihilate errors
+    return Measure(
+        margin=margin, test=">0", quantities={"||steady period product||^2": q, "decided by": how}, scale=1.0
+    )
 
 
 R_ATTR = Relation(
@@ -94,7 +100,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
             items.append(G.norm_sq(G.sub(x, xs), exact=True) - G.norm_sq(G.sub(xn, xs), exact=True))
             x, steps = xn, steps + 1
         q = G.norm_sq(G.product([d.error_map(k) for k in U], d.n), exact=ex)
-        bound = G.lift(bound) * q if G._is_ball(q) or G._is_ball(bound) else bound * q
+        bound = G.lift(bound) * q if G.is_ball(q) or G.is_ball(bound) else bound * q
         items.append(bound * e0 - G.norm_sq(G.sub(x, xs), exact=True))
     return Measure(
         margin=rmin(items), test=">=0", quantities={"steps": steps, "prod q_j^2": bound}, scale=float(G.fl(e0)) or 1.0
@@ -336,7 +342,7 @@ def _lower(b: Any, inputs: Mapping[str, Any]) -> Measure:
         mus = [d.step(k) for k in ks]
         mu_min = mus[0]
         for m in mus[1:]:
-            mu_min = G.lift(mu_min).min(G.lift(m)) if (G._is_ball(m) or G._is_ball(mu_min)) else min(mu_min, m)
+            mu_min = G.lift(mu_min).min(G.lift(m)) if (G.is_ball(m) or G.is_ball(mu_min)) else min(mu_min, m)
         S1: Any = flint.fmpq_mat(d.n, d.n)
         S2 = flint.fmpq_mat(d.n, d.n)
         S3 = flint.fmpq_mat(d.n, d.n)
