@@ -382,6 +382,8 @@ def direction_matrix(b: Backend, U: Any, phi: Any, eps: Any, factor: Any) -> tup
         for i in range(n)
     ]
     return b.matrix(rows), excited
+
+
 def ls_window(b: Backend, window: list[tuple[Any, Any]], weights: list[Any]) -> tuple[Any, Any, Any]:
     """(8.13) as a quadratic: ``(A_k, g_k, c_k)`` with ``J_k(x) = 1/2 x^T A_k x - g_k^T x + 1/2 c_k``.
 
