@@ -16,7 +16,8 @@ recursion with ``phi(k)`` producing ``theta_k`` for ``k >= 1``; the examples are
 the chapter-4 indexing.
 
 Updates are transactional: the new state is computed aside, checked (finite ``theta`` and ``P``,
-``P`` positive definite by a Cholesky factorisation) and only then committed.  A rejected
+``P`` positive definite by a Cholesky factorisation, its smallest eigenvalue a normal number) and
+only then committed.  A rejected
 update (bad input or divergence) leaves the state as it was.
 """
 
@@ -32,7 +33,7 @@ from ._validation import (
     as_float_array,
     check_finite,
     check_ndim_shape,
-    not_positive_definite,
+    definiteness,
     symmetric_positive_definite,
 )
 from .errors import DivergenceError, InputError, ShapeError
@@ -257,11 +258,12 @@ class Estimator:
 
         Raises
         ------
-        ShapeError, NonFiniteError
+        ShapeError, NonFiniteError, NotRealError
             Bad ``phi`` or ``y``; the state is unchanged.
         DivergenceError
-            The update produced non-finite numbers or a ``P`` that is not positive definite; the
-            state is unchanged.
+            The update produced non-finite numbers, a ``P`` that is not positive definite or whose
+            smallest eigenvalue underflowed (below the smallest normal number); the state is
+            unchanged.
         """
         phi_a, y_a = self._measurement(phi, y)
         try:
@@ -321,9 +323,11 @@ class Estimator:
             bad = ~np.all(np.isfinite(P), axis=(-2, -1))
             if np.any(bad):
                 return "non-finite P", bad
-            bad = not_positive_definite(P)
+            bad, under = definiteness(P)
             if np.any(bad):
                 return "P not positive definite", bad
+            if np.any(under):
+                return "P underflow (smallest eigenvalue below the smallest normal number)", under
         return None, bad
 
     def _fast_extras(self, steps: int) -> dict[str, np.ndarray]:

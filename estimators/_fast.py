@@ -32,6 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._validation import underflowed
+
 
 def run_single(
     theta: np.ndarray,
@@ -101,7 +103,7 @@ def run_batch(
     coefficients of :func:`run_single`, or the seven of :func:`run_single_bounded`.
     Returns ``(thetas (K+1, B, n), Ps (K+1, B, n, n) or None, final theta, final P, ok)``.
     ``ok`` is false when a non-positive or non-finite denominator was met or the state failed its
-    periodic finiteness/Cholesky check (every ``check_every`` steps and at the end); the caller
+    periodic finiteness/Cholesky/underflow check (every ``check_every`` steps and at the end); the caller
     then replays with the checked path.
     """
     c, g, a, b, h, *bd = (np.broadcast_to(np.asarray(v, dtype=float), (theta.shape[0],)).copy() for v in coef)
@@ -147,8 +149,11 @@ def run_batch(
                     ok = False
                     break
                 try:
-                    np.linalg.cholesky(Pb)
+                    L = np.linalg.cholesky(Pb)
                 except np.linalg.LinAlgError:
+                    ok = False
+                    break
+                if np.any(underflowed(Pb, L)):
                     ok = False
                     break
     Pfinal = np.ascontiguousarray(np.moveaxis(Pt, -1, 0))

@@ -5,9 +5,9 @@ dimension errors do) and names the offending argument, what was expected and
 what was found.  A rejected call never changes an estimator's state.
 
 A numerical divergence during an update (non-finite numbers, loss of positive
-definiteness of ``P``) is not bad input; it raises :class:`DivergenceError`,
-an :class:`ArithmeticError`, unless the caller asked :func:`estimators.run` to
-flag it instead.
+definiteness of ``P``, underflow of its smallest eigenvalue) is not bad input; it
+raises :class:`DivergenceError`, an :class:`ArithmeticError`, unless the caller
+asked :func:`estimators.run` to flag it instead.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ __all__ = [
     "InputError",
     "ShapeError",
     "NonFiniteError",
+    "NotRealError",
     "NotPositiveDefiniteError",
     "ParameterRangeError",
     "InfeasibleParametersError",
@@ -56,6 +57,15 @@ class NonFiniteError(InputError):
     """An argument contains NaN or infinity."""
 
 
+class NotRealError(InputError, TypeError):
+    """An argument is not made of real numbers: complex, text, ``None`` or other objects.
+
+    Complex input is refused whatever its imaginary part (converting it would silently drop the
+    imaginary part).  Also a :class:`TypeError`, as Python reports a wrong type; catching
+    :class:`InputError` or :class:`ValueError` catches it like every other bad input.
+    """
+
+
 class NotPositiveDefiniteError(InputError):
     """A matrix that must be symmetric positive definite is not."""
 
@@ -83,7 +93,7 @@ class SingularMatrixError(InputError):
 
 
 class DivergenceError(ArithmeticError):
-    """An update produced non-finite numbers or a covariance that is not positive definite.
+    """An update produced non-finite numbers or a covariance that is not positive definite or underflowed.
 
     The estimator's state is left at the last good step.
 
@@ -92,7 +102,8 @@ class DivergenceError(ArithmeticError):
     step : int
         Index ``k`` of the measurement whose update diverged.
     reason : str
-        ``"non-finite theta"``, ``"non-finite P"`` or ``"P not positive definite"``.
+        ``"non-finite theta"``, ``"non-finite P"``, ``"P not positive definite"`` or
+        ``"P underflow (smallest eigenvalue below the smallest normal number)"``.
     batch_index : tuple of int or None
         Trajectories (batch indices) that diverged, ``None`` for a single trajectory.
     trajectory : object or None

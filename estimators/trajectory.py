@@ -9,7 +9,7 @@ import numpy as np
 
 from . import _fast
 from ._base import Estimator, State
-from ._validation import as_float_array, check_finite, check_ndim_shape
+from ._validation import as_float_array, check_finite, check_ndim_shape, underflowed
 from .errors import DivergenceError, InputError, ShapeError
 
 __all__ = ["run", "Trajectory"]
@@ -145,6 +145,8 @@ def run(
     (:mod:`estimators._fast`); its output is then checked (finite, Cholesky of every
     recorded ``P_k``, or periodically for a batch not recording ``P``) and on any failure the run
     is replayed with the checked update, so divergence is reported at the exact step either way.
+    The same holds for a ``P_k`` whose smallest eigenvalue underflowed (below the smallest normal
+    number), which the checked update reports as a divergence.
     """
     if on_divergence not in ("raise", "flag"):
         raise InputError("on_divergence", '"raise" or "flag"', repr(on_divergence))
@@ -178,8 +180,10 @@ def _run_fast(est: Estimator, P_data: np.ndarray, Y: np.ndarray, coef: Any, reco
         if not (np.all(np.isfinite(Ps)) and np.all(np.isfinite(th))):
             return None
         try:
-            np.linalg.cholesky(Ps[1:])
+            L = np.linalg.cholesky(Ps[1:])
         except np.linalg.LinAlgError:
+            return None
+        if np.any(underflowed(Ps[1:], L)):  # a P_k whose smallest eigenvalue underflowed
             return None
         thf, Pf = th[-1].copy(), Ps[-1].copy()
     else:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from references import EPS, tolerance, vrf_minimiser
@@ -11,6 +13,7 @@ from estimators.errors import (
     DivergenceError,
     NonFiniteError,
     NotPositiveDefiniteError,
+    NotRealError,
     ParameterRangeError,
     ShapeError,
 )
@@ -217,3 +220,50 @@ def test_repeated_large_rows_keep_the_p2_update_accurate():
     assert np.all(np.linalg.eigvalsh(est.P) > 0)
     assert np.linalg.norm(est.theta - th_exact) <= 1e3 * EPS * np.linalg.norm(th_exact)
     assert np.linalg.norm(est.P - P_exact) <= 1e3 * EPS * np.linalg.norm(P_exact)
+
+
+# -- issue 15 item 6: complex and non-numeric input; underflow of P -------------------------------
+def test_P0_with_an_underflowed_eigenvalue_is_refused():
+    with pytest.raises(NotPositiveDefiniteError) as info:
+        E.CRF(np.zeros(2), np.diag([1.0, 1e-310]), 0.9)
+    assert info.value.argument == "P0" and "underflow" in str(info.value)
+    E.CRF(np.zeros(2), np.diag([1.0, 1e-300]), 0.9)  # small but normal: fine
+
+
+def test_complex_and_non_numeric_construction_is_refused():
+    for kwargs, argument in [
+        ({"theta0": np.zeros(2, dtype=complex), "P0": np.eye(2), "lam": 0.9}, "theta0"),
+        ({"theta0": np.zeros(2), "P0": np.eye(2) * (1 + 0j), "lam": 0.9}, "P0"),
+        ({"theta0": np.zeros(2), "P0": np.eye(2), "lam": 0.9 + 0j}, "lam"),
+        ({"theta0": ["a", "b"], "P0": np.eye(2), "lam": 0.9}, "theta0"),
+    ]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with pytest.raises(NotRealError) as info:
+                E.CRF(**kwargs)
+        assert info.value.argument == argument and isinstance(info.value, TypeError)
+    with pytest.raises(NotRealError) as info:
+        E.VRF(np.zeros(2), np.eye(2), beta=SaturatedResidual(eta=1.0 + 1j))
+    assert info.value.argument == "eta"
+
+
+@pytest.mark.parametrize("B", [None, 3])
+def test_underflow_of_P_is_a_divergence_of_the_checked_update_and_of_run(B):
+    # beta_k = 1e-10 without excitation: P_k = 1e-10k I has its eigenvalues below 2.2e-308 from k = 31
+    K = 40
+    theta0 = np.zeros(2) if B is None else np.zeros((B, 2))
+    P0 = np.eye(2) if B is None else np.broadcast_to(np.eye(2), (B, 2, 2))
+    phis = np.zeros((K, 2)) if B is None else np.zeros((K, B, 2))
+    ys = np.zeros(K) if B is None else np.zeros((K, B))
+    est = E.VRF(theta0, P0, beta=1e-10)
+    est._online = None  # the checked update alone
+    with pytest.raises(DivergenceError) as info:
+        for k in range(K):
+            est.update(phis[k][..., None, :] if B else phis[k], ys[k][..., None] if B else ys[k])
+    assert info.value.step == 30 and info.value.reason.startswith("P underflow")
+    assert est.k == 30 and np.all(np.linalg.eigvalsh(est.P) >= 2.2e-308)
+    flagged = E.run(E.VRF(theta0, P0, beta=1e-10), phis, ys, on_divergence="flag")
+    assert np.all(flagged.diverged_at == 30)
+    with pytest.raises(DivergenceError) as info:
+        E.run(E.VRF(theta0, P0, beta=1e-10), phis, ys)
+    assert info.value.step == 30
