@@ -17,8 +17,12 @@ the chapter-4 indexing.
 
 Updates are transactional: the new state is computed aside, checked (finite ``theta`` and ``P``,
 ``P`` positive definite by a Cholesky factorisation, its smallest eigenvalue a normal number) and
-only then committed.  A rejected
-update (bad input or divergence) leaves the state as it was.
+only then committed.  A rejected update (bad input or divergence) leaves the state as it was.
+
+CRF and VRF with p = 1 run a faster online update (:mod:`estimators._online`) that certifies
+the same properties of every new state from bounds carried along, in O(n) scalar operations,
+and falls back to these checks (and to this checked update for every error) when the
+certificate is inconclusive.
 """
 
 from __future__ import annotations
@@ -191,6 +195,11 @@ class Estimator:
     has_P: ClassVar[bool] = True
     #: Whether the estimator accepts p >= 2 outputs per measurement.
     multi_output: ClassVar[bool] = True
+    #: The fast online update (:mod:`estimators._online`), for the estimators that have one, and
+    #: its cached per-step coefficients and extra (``None``: asked of ``_online_coef`` every step).
+    _online: Any = None
+    _oc: Any = None
+    _oc_beta: Any = None
 
     def __init__(self, theta0: Any, P0: Any = None):
         theta = as_float_array(theta0, "theta0")
@@ -264,7 +273,23 @@ class Estimator:
             The update produced non-finite numbers, a ``P`` that is not positive definite or whose
             smallest eigenvalue underflowed (below the smallest normal number); the state is
             unchanged.
+
+        Notes
+        -----
+        For CRF and VRF with p = 1 the update runs the online path of :mod:`estimators._online`:
+        each new state is certified finite, positive definite (its Cholesky factorisation would
+        succeed) and free of underflow from bounds carried along; a state it cannot certify is
+        tested as here, and every error is raised by this checked update.
         """
+        online = self._online
+        if online is not None:
+            extras = online.step(self, phi, y)
+            if extras is not None:
+                return extras
+        return self._update_checked(phi, y)
+
+    def _update_checked(self, phi: Any, y: Any) -> dict[str, np.ndarray]:
+        """The checked update: validate, compute aside with :meth:`_step`, test, commit."""
         phi_a, y_a = self._measurement(phi, y)
         try:
             with np.errstate(all="ignore"):
@@ -337,6 +362,21 @@ class Estimator:
     def __repr__(self) -> str:
         b = "" if self._batch is None else f", batch={self._batch}"
         return f"{type(self).__name__}(n={self._n}{b}, k={self._k})"
+
+
+def online_eligible(cls: type, own_step: Callable[..., Any]) -> bool:
+    """Whether ``cls`` keeps the update machinery the online path replaces.
+
+    A subclass that overrides ``_step`` (here ``own_step`` is the defining class's), the divergence
+    test, the validation or the checked update itself runs the checked update, so that what it
+    changes takes effect.
+    """
+    return (
+        getattr(cls, "_step", None) is own_step
+        and getattr(cls, "_diverged", None) is Estimator._diverged
+        and getattr(cls, "_measurement", None) is Estimator._measurement
+        and getattr(cls, "_update_checked", None) is Estimator._update_checked
+    )
 
 
 def sym(M: np.ndarray) -> np.ndarray:

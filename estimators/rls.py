@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
-from ._base import Estimator, State, batch_scalar, gain_update, residual
+from . import _online
+from ._base import Estimator, State, batch_scalar, gain_update, online_eligible, residual
 from ._validation import as_float_array, check_in_interval
 from .errors import ShapeError
 
@@ -30,7 +32,8 @@ class CRF(Estimator):
     P0 : array_like, shape (n, n) or (B, n, n)
         Initial covariance ``P_0``, symmetric positive definite.
     lam : float or array_like of shape (B,)
-        Forgetting factor ``lambda`` in (0, 1]; ``lam = 1`` is RLS without forgetting.
+        Forgetting factor ``lambda`` in (0, 1]; ``lam = 1`` is RLS without forgetting.  Stored as
+        a read-only array ``est.lam``; assign a new value to change it between updates.
 
     Raises
     ------
@@ -43,6 +46,9 @@ class CRF(Estimator):
     -----
     ``P`` is kept exactly symmetric: for p = 1 the correction is an outer product of one vector
     with itself; for p >= 2 the updated matrix is replaced by ``(P + P^T) / 2``.
+
+    With p = 1, ``update`` runs the online path of :mod:`estimators._online` (no factorisation;
+    every new state certified finite, positive definite and free of underflow, or tested).
 
     Examples
     --------
@@ -62,6 +68,21 @@ class CRF(Estimator):
             raise ShapeError("lam", exp, f"shape {lam_a.shape}")
         check_in_interval(lam_a, "lam", 0.0, 1.0, low_closed=False, high_closed=True, what="forgetting factor")
         self.lam = lam_a
+        if online_eligible(type(self), CRF._step):
+            n = self._n
+            self._online = _online.OnlineSingle(n) if self._batch is None else _online.OnlineBatch(n, self._batch)
+
+    @property
+    def lam(self) -> np.ndarray:
+        """The forgetting factor (read-only array); assigning a new value takes effect at the next update."""
+        return self._lam
+
+    @lam.setter
+    def lam(self, value: Any) -> None:
+        a = np.array(value, dtype=float)
+        a.flags.writeable = False
+        self._lam = a
+        self._oc = None  # the online path's coefficients, recomputed from the new value
 
     def _step(self, state: State, phi: np.ndarray, y: np.ndarray, k: int) -> tuple[State, dict[str, np.ndarray]]:
         theta, P = state["theta"], state["P"]
@@ -70,10 +91,44 @@ class CRF(Estimator):
         dtheta, Pn = gain_update(P, phi, e, lam)
         return {"theta": theta + dtheta, "P": Pn / lam}, {"residual": e}
 
+    def _substep(self, theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, coef: Any, idx: Any) -> State:
+        """:meth:`_step`'s arithmetic for the batch entries ``idx`` (the online path's fallback)."""
+        lam = coef[2]
+        lam = np.reshape(lam[idx], (-1, 1, 1)) if np.ndim(lam) else lam
+        e = residual(phi, y, theta)
+        dtheta, Pn = gain_update(P, phi, e, lam)
+        return {"theta": theta + dtheta, "P": Pn / lam, "residual": e}
+
+    def _online_coef(self, state: State, k: int, e: np.ndarray) -> tuple[Any, Any, Any]:
+        """``((a, b, c, g, h, kappa), None, NO_LAW)`` of the online path (:mod:`estimators._online`).
+
+        ``(1/lam, 1/lam, lam, 1, 1, lam)``, kept until ``lam`` is reassigned; ``None`` (the checked
+        update runs) for a ``lam`` the online path does not handle.
+        """
+        self._oc = _crf_coef(self.lam, self._batch)
+        return self._oc, None, _online.NO_LAW
+
     def _fast_coef(self) -> tuple[Any, ...] | None:
         """Coefficients of the fused p = 1 kernel (see :mod:`estimators._fast`)."""
         lam = self.lam
         return (lam, 1.0, 1.0 / lam, 1.0 / lam, 1.0)
+
+
+def _crf_coef(lam: Any, batch: int | None) -> tuple[Any, ...] | None:
+    la = np.asarray(lam, dtype=float)
+    if batch is None:
+        if la.ndim != 0:
+            return None
+        lv = float(la)
+        if not 0.0 < lv < math.inf:
+            return None
+        a = 1.0 / lv
+        return (a, a, lv, 1.0, 1.0, lv)
+    if la.shape not in ((), (batch,)) or not np.all((la > 0.0) & (la < math.inf)):
+        return None
+    with np.errstate(all="ignore"):
+        a = 1.0 / la
+    return (a, a, la, 1.0, 1.0, la)
 
 
 class RLS(CRF):

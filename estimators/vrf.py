@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
-from ._base import Estimator, Parameter, State, batch_scalar, gain_update, residual
+from . import _online
+from ._base import Estimator, Parameter, State, batch_scalar, gain_update, online_eligible, residual
 from ._validation import check_finite, check_in_interval
 from .forgetting import ForgettingLaw
 
@@ -46,7 +48,9 @@ class VRF(Estimator):
 
     Notes
     -----
-    Each step's ``beta_k`` is reported in the extras under ``"beta"``.
+    Each step's ``beta_k`` is reported in the extras under ``"beta"``.  With p = 1, ``update``
+    runs the online path of :mod:`estimators._online` (no factorisation; every new state
+    certified finite, positive definite and free of underflow, or tested).
 
     Examples
     --------
@@ -67,6 +71,14 @@ class VRF(Estimator):
             self._state["law"] = beta.start(self._batch)
         else:
             self._beta = Parameter(beta, "beta", self._batch, check=_positive)
+        if self._beta is not None and self._beta.is_constant:  # the online path's coefficients, once
+            const = self._beta.constant
+            self._oc = _vrf_coef(const, self._batch)
+            shape = () if self._batch is None else (self._batch,)
+            self._oc_beta = np.broadcast_to(np.asarray(const, dtype=float), shape) if self._oc is not None else None
+        if online_eligible(type(self), VRF._step) and getattr(type(self), "_beta_k", None) is VRF._beta_k:
+            n = self._n
+            self._online = _online.OnlineSingle(n) if self._batch is None else _online.OnlineBatch(n, self._batch)
 
     @property
     def beta(self) -> Any:
@@ -94,6 +106,31 @@ class VRF(Estimator):
             new["law"] = law_state
         return new, {"residual": e, "beta": np.broadcast_to(b, () if self._batch is None else (self._batch,))}
 
+    def _substep(self, theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, coef: Any, idx: Any) -> State:
+        """:meth:`_step`'s arithmetic for the batch entries ``idx`` (the online path's fallback)."""
+        b = coef[0]
+        b = np.reshape(b[idx], (-1, 1, 1)) if np.ndim(b) else b
+        e = residual(phi, y, theta)
+        dtheta, Pn = gain_update(b * P, phi, e, 1.0)
+        return {"theta": theta + dtheta, "P": Pn, "residual": e}
+
+    def _online_coef(self, state: State, k: int, e: np.ndarray) -> tuple[Any, Any, Any]:
+        """``((a, b, c, g, h, kappa), beta extra, law state)`` of the online path.
+
+        ``(beta, beta^2, 1, beta, beta, 1/beta)`` with ``beta = beta_k`` (:mod:`estimators._online`);
+        a law is evaluated on the residual ``e`` as in the checked update (and raises its errors).
+        """
+        shape = () if self._batch is None else (self._batch,)
+        if self._law is None:
+            prm = self._beta
+            assert prm is not None
+            b = np.asarray(prm.at(k), dtype=float)
+            law_state: Any = _online.NO_LAW
+        else:
+            with np.errstate(all="ignore"):
+                b, law_state = self._beta_k(state, k, e)
+        return _vrf_coef(b, self._batch), np.broadcast_to(b, shape), law_state
+
     def _fast_coef(self) -> tuple[Any, ...] | None:
         """Coefficients of the fused p = 1 kernel when ``beta`` is constant, else ``None``."""
         if self._beta is None or not self._beta.is_constant:
@@ -105,3 +142,18 @@ class VRF(Estimator):
         assert self._beta is not None
         shape = (steps,) if self._batch is None else (steps, self._batch)
         return {"beta": np.broadcast_to(np.asarray(self._beta.constant, dtype=float), shape).copy()}
+
+
+def _vrf_coef(beta: Any, batch: int | None) -> tuple[Any, ...] | None:
+    b = np.asarray(beta, dtype=float)
+    if batch is None:
+        if b.ndim != 0:
+            return None
+        bv = float(b)
+        if not 0.0 < bv * bv < math.inf:  # beta^2 neither underflows to 0 nor overflows
+            return None
+        return (bv, bv * bv, 1.0, bv, bv, 1.0 / bv)
+    with np.errstate(all="ignore"):
+        if b.shape not in ((), (batch,)) or not np.all((b * b > 0.0) & (b * b < math.inf)):
+            return None
+        return (b, b * b, 1.0, b, b, 1.0 / b)
