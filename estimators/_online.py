@@ -123,7 +123,6 @@ _G3X2 = 2.0 * 3.0 * U / (1.0 - 3.0 * U) * (1.0 + 1e-12)  # 2 gamma_3: the roundi
 
 _F64 = np.dtype(np.float64)
 _FLOATS = (float, np.float64)
-_POOL = 4096
 #: The trace bound ``tau`` follows ``tau_{k+1} = a tau_k - beta~ ||u~||^2`` (rounded up), in which
 #: its excess over the trace is multiplied by ``a`` every step; once the product of the ``a``'s
 #: exceeds this, ``tau`` is recomputed from the diagonal of ``P``.
@@ -198,7 +197,7 @@ class OnlineSingle:
     """The fast p = 1 update of one trajectory (see the module docstring).
 
     ``bounds`` is ``(1/ell, tau, Theta, gamma_n tau, tau + sqrt(n) Theta)`` while the certificate
-    holds, ``None`` while every step is tested.
+    holds, ``None`` while steps go to the checked update.
     """
 
     __slots__ = (
@@ -206,7 +205,6 @@ class OnlineSingle:
         "shape",
         "sdot",
         "rpool",
-        "ri",
         "root_n",
         "gn",
         "chol",
@@ -220,7 +218,7 @@ class OnlineSingle:
         "trace_up",
         "wait",
         "backoff",
-        "steps",
+        "done",
         "handed_over",
     )
 
@@ -228,8 +226,7 @@ class OnlineSingle:
         self.n = n
         self.shape = (n,)
         self.sdot = _inner(n)
-        self.rpool = np.empty(_POOL)  # residuals are handed out as slots of this, one per step
-        self.ri = 0
+        self.rpool = np.empty(RESEED)  # residuals: slot ``count`` of this, a new one at every re-seed
         self.root_n = math.sqrt(n) * (1.0 + U)
         self.gn = _gamma(n)
         self.chol = cholesky_margin(n)
@@ -247,8 +244,17 @@ class OnlineSingle:
         self.trace_up = 1.0 + 2.0 * n * U
         self.wait = 0  # steps before the next re-seed attempt while not certified
         self.backoff = 1
-        self.steps = 0  # steps certified and committed here
+        self.done = 0  # steps certified and committed here before the current re-seed
         self.handed_over = 0  # steps computed here but not certified: run by the checked update
+
+    @property
+    def steps(self) -> int:
+        """Steps certified and committed here."""
+        return self.done + self.count
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # copies and pickles start afresh: the bounds are re-seeded from the estimator's state
+        return (OnlineSingle, (self.n,))
 
     # -- bounds ----------------------------------------------------------------------------
     def seed(self, state: dict[str, Any]) -> None:
@@ -267,7 +273,9 @@ class OnlineSingle:
         n = self.n
         A = self.A
         assert A is not None
+        self.done += self.count
         self.count = 0
+        self.rpool = np.empty(RESEED)
         self.amp = 1.0
         with np.errstate(all="ignore"):
             try:
@@ -315,8 +323,8 @@ class OnlineSingle:
         A.dot(pv, out=w)  # the method: np.dot's dispatcher costs more than this product
         wl = w.tolist()
         e = yf - wl.pop()
-        i = self.ri
-        r = self.rpool[i : i + 1]  # this step's residual: a fresh slot, never written again
+        i = self.count
+        r = self.rpool[i : i + 1]  # this step's residual: a slot handed out once, never written again
         r[0] = e
         coef = est._oc
         if coef is None:
@@ -349,11 +357,6 @@ class OnlineSingle:
             self.hand_over()
             return None
         # the certified step
-        if i == _POOL - 1:
-            self.rpool = np.empty(_POOL)
-            self.ri = 0
-        else:
-            self.ri = i + 1
         w[-1] = wn
         if a != self.S_a:
             S[:-1] = a
@@ -370,16 +373,14 @@ class OnlineSingle:
         est._k += 1
         self.A = H
         self.seen = new
-        self.steps += 1
         amp = self.amp * a
         if amp > _AMP:  # tau's recursion amplifies its own rounding by a each step: recompute it
             tau1 = sum(H.ravel()[:: self.n + 1].tolist()) * self.trace_up  # P_{k+1} is positive definite
             amp = 1.0
         self.amp = amp
         self.bounds = (1.0 / ell1, tau1, Theta1, self.gn * tau1, tau1 + self.root_n * Theta1)
-        count = self.count + 1
-        self.count = count
-        if count >= RESEED:
+        self.count = i + 1
+        if i + 1 >= RESEED:
             self.reseed()
         if beta_extra is None:
             return {"residual": r}
@@ -417,6 +418,9 @@ class OnlineBatch:
         self.steps = 0  # batch steps committed here
         self.checked = 0  # trajectory-steps among them not certified: computed and tested as checked
         self.handed_over = 0  # batch steps handed to the checked update
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (OnlineBatch, (self.n, self.B))
 
     def seed(self, state: dict[str, Any]) -> None:
         n, B = self.n, self.B

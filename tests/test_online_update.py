@@ -213,9 +213,9 @@ def test_accepted_input_forms():
 
 def test_states_are_snapshots_and_residuals_fresh_arrays():
     # the state is never written in place: a P read at step k keeps its value; the residual of
-    # each step is its own slot, also across the pool's rollover
+    # each step is its own slot, also across the re-seeds that start a new pool
     est = E.CRF(np.zeros(4), np.eye(4), 0.99)
-    phis, ys = data(4, _online._POOL + 10)
+    phis, ys = data(4, 3 * _online.RESEED + 10)
     P3 = None
     residuals = []
     for k in range(len(phis)):
@@ -238,6 +238,26 @@ def test_lam_reassigned_between_updates_takes_effect():
     assert lockstep(est, phis[20:], ys[20:]) == (None, None)
     with pytest.raises(ValueError):
         est.lam[...] = 0.7  # read-only: a value is changed by assignment, never in place
+
+
+@pytest.mark.parametrize("B", [None, 2])
+def test_copies_and_pickles_continue_the_same_recursion(B):
+    import pickle
+
+    theta0 = np.zeros(3) if B is None else np.zeros((B, 3))
+    P0 = np.eye(3) if B is None else np.broadcast_to(np.eye(3), (B, 3, 3))
+    phis, ys = data(14, 40, n=3, B=B)
+    est = E.VRF(theta0, P0, beta=SaturatedResidual())
+    for k in range(20):
+        est.update(phis[k], ys[k])
+    copies = [copy.deepcopy(est), pickle.loads(pickle.dumps(est)), copy.copy(est)]
+    for k in range(20, 40):
+        est.update(phis[k], ys[k])
+        for c in copies:
+            c.update(phis[k], ys[k])
+    for c in copies:
+        assert np.array_equal(c.theta, est.theta) and np.array_equal(c.P, est.P)
+        assert c._online.steps > 0
 
 
 def test_subclasses_that_change_the_update_run_the_checked_update():
