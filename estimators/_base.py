@@ -400,7 +400,14 @@ def gain_update(L: np.ndarray, phi: np.ndarray, e: np.ndarray, C: np.ndarray | f
       definite but can be singular in float64 for repeated huge rows -- and yields a positive
       definite, exactly symmetric result.
     * p >= 2, matrix ``C``: ``S`` is solved directly and the result symmetrised with :func:`sym`.
+
+    ``L`` and ``phi`` are made contiguous first: numpy's matrix products take different kernels
+    (with different roundings) for strided operands, and the result must depend on the values
+    alone -- the online update of a batch recomputes some entries with this function and relies on
+    getting the checked update's numbers.
     """
+    L = np.ascontiguousarray(L)
+    phi = np.ascontiguousarray(phi)
     p = phi.shape[-2]
     C = np.asarray(C, dtype=float)
     if p > 1 and not (C.ndim >= 2 and C.shape[-2:] == (p, p)):
@@ -422,5 +429,5 @@ def gain_update(L: np.ndarray, phi: np.ndarray, e: np.ndarray, C: np.ndarray | f
 
 
 def residual(phi: np.ndarray, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """A-priori residual ``y_k - phi_k theta_k``, shape ``(..., p)``."""
-    return y - (phi @ theta[..., None])[..., 0]
+    """A-priori residual ``y_k - phi_k theta_k``, shape ``(..., p)`` (layout-independent, see :func:`gain_update`)."""
+    return y - (np.ascontiguousarray(phi) @ np.ascontiguousarray(theta)[..., None])[..., 0]

@@ -413,8 +413,10 @@ class OnlineBatch:
         z = np.zeros(B)
         self.bounds: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = (z, z, z, np.zeros(B, dtype=bool))
         self.count = 0
-        self.wait = 0
+        self.wait = 0  # steps before re-seeding entries that were not certified
         self.backoff = 1
+        self.hold = 0  # steps handed to the checked update without trying, after most were not certified
+        self.hold_backoff = 1
         self.steps = 0  # batch steps committed here
         self.checked = 0  # trajectory-steps among them not certified: computed and tested as checked
         self.handed_over = 0  # batch steps handed to the checked update
@@ -430,7 +432,6 @@ class OnlineBatch:
         self.H = H
         self.seen = state
         self.wait = 0
-        self.backoff = 1
         self.reseed(None)
 
     def reseed(self, idx: np.ndarray | None) -> None:
@@ -468,6 +469,9 @@ class OnlineBatch:
             return None
         st = est._state
         if st is not self.seen:
+            if self.hold > 0:  # most entries not certifiable lately: hand over without trying
+                self.hold -= 1
+                return None
             self.seed(st)
         H = self.H
         assert H is not None
@@ -555,8 +559,10 @@ class OnlineBatch:
             if not all_ok:
                 # the entries not certified: the checked update's arithmetic and tests, on them alone
                 idx = np.flatnonzero(~ok)
-                if 2 * idx.size > B:
+                if 2 * idx.size > B:  # the checked update, for this step and (backing off) the next
                     self.handed_over += 1
+                    self.hold = self.hold_backoff
+                    self.hold_backoff = min(2 * self.hold_backoff, RESEED)
                     return None
                 sub = est._substep(st["theta"][idx], st["P"][idx], phi[idx], y[idx], coef, idx)
                 reason, _ = est._diverged(sub)
@@ -576,6 +582,7 @@ class OnlineBatch:
         self.bounds = (ell1, tau1, Theta1, ok)
         self.steps += 1
         self.count += 1
+        self.hold_backoff = 1
         if not all_ok:
             self.checked += idx.size
         if self.count >= RESEED:

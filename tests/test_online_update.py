@@ -520,6 +520,43 @@ def test_batch_entries_not_certified_run_the_checked_arithmetic():
     assert est._online.checked >= 1 and est._online.steps == 60
 
 
+def test_checked_arithmetic_depends_on_values_not_memory_layout():
+    # the batch online path recomputes entries it cannot certify with the checked update's own
+    # arithmetic on contiguous copies; the checked update runs on the batch-last state's strided
+    # views: numpy's products take other kernels (other roundings) for strided operands, so the
+    # shared functions work on contiguous copies and agree to the last bit
+    from estimators._base import gain_update, residual
+
+    rng = np.random.default_rng(16)
+    B, n = 64, 4
+    A = rng.standard_normal((B, n, n))
+    P = np.ascontiguousarray(np.moveaxis(np.moveaxis(A @ np.swapaxes(A, 1, 2), 0, -1), -1, 0))
+    P_strided = np.moveaxis(np.ascontiguousarray(np.moveaxis(P, 0, -1)), -1, 0)
+    assert not P_strided.flags.c_contiguous and np.array_equal(P, P_strided)
+    phi = rng.standard_normal((B, 1, n)) * 1e3
+    theta = rng.standard_normal((B, n))
+    theta_strided = np.ascontiguousarray(theta.T).T
+    y = rng.standard_normal((B, 1))
+    e, e_s = residual(phi, y, theta), residual(phi, y, theta_strided)
+    assert np.array_equal(e, e_s)
+    for lam in (0.9, 1e-9):
+        full = gain_update(P_strided, phi, e, lam)
+        idx = np.array([3, 17, 40])
+        sub = gain_update(P_strided[idx], phi[idx], e[idx], lam)
+        assert all(np.array_equal(f[idx], g) for f, g in zip(full, sub))
+        assert all(np.array_equal(f, g) for f, g in zip(full, gain_update(P, phi, e, lam)))
+
+
+def test_batch_mostly_not_certified_goes_to_the_checked_update():
+    B = 3
+    P0 = np.broadcast_to(np.diag([1.0, 1.0, 1e-15]), (B, 3, 3)).copy()
+    P0[0] = np.eye(3)
+    est = E.CRF(np.zeros((B, 3)), P0, 0.99)
+    phis, ys = data(15, 40, n=3, B=B)
+    assert lockstep(est, phis, ys) == (None, None)
+    assert est._online.handed_over >= 1 and est._online.hold_backoff > 1
+
+
 def test_beta_k_errors_are_the_checked_updates():
     est = E.VRF(np.zeros(2), np.eye(2), beta=lambda k: 1.0 if k < 3 else -1.0)
     phis, ys = data(13, 5, n=2)
