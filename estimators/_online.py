@@ -58,7 +58,7 @@ bounds' own evaluation; ``2^-1060`` is added for underflow.  A step is *certifie
 
 The checked update computes the same downdate with rounding errors of the same kind and size
 (``gamma_3`` to ``gamma_4`` per entry, ``gamma_n`` in ``P phi^T``; VRF also rounds
-``L = beta P``, a relative perturbation ``u`` of an ``ell`` that exceeds ``1280 u tau``), all within
+``L = beta P``, a relative perturbation ``u`` of an ``ell`` above ``64 n (n+1) u tau``), all within
 the doubled terms of the bound: on a state the online path certifies, the checked update would
 also find ``theta`` and ``P`` finite, ``P``'s Cholesky factorisation successful and its smallest
 eigenvalue normal.  So the online path accepts a step only where the checked update accepts it.
@@ -85,9 +85,11 @@ A batch of ``B`` trajectories is certified entry by entry with the same bounds, 
 the batch, in the layout ``(n+1, n, B)`` (batch last: every operation on contiguous length-B
 vectors) exposed as ``(B, n, n)`` and ``(B, n)`` views; ``tau`` is recomputed from the diagonal
 every step.  The entries a step does not certify are computed by the checked update's own
-arithmetic (``_substep``) and tested by its own test (``_diverged``); if one fails (or more than
-half are not certified) the whole step goes to the checked update, which raises its error with
-the indices of every diverged trajectory.  For a forgetting law, ``beta_k`` is the law's value on
+arithmetic (``_substep``, on contiguous copies: ``gain_update`` and ``residual`` make their
+operands contiguous, so that their roundings depend on the values alone and not on the strided
+views of this layout) and tested by its own test (``_diverged``); if one fails (or more than half
+are not certified) the whole step goes to the checked update, which raises its error with the
+indices of every diverged trajectory.  For a forgetting law, ``beta_k`` is the law's value on
 the residual computed here (it may differ from the checked update's in the last bits).
 """
 
@@ -144,9 +146,6 @@ def _inner(n: int) -> Any:
 
 
 _NO_LAW = object()
-_dot = np.dot
-_multiply = np.multiply
-_subtract = np.subtract
 _hypot = math.hypot
 
 
