@@ -16,8 +16,13 @@ recursion with ``phi(k)`` producing ``theta_k`` for ``k >= 1``; the examples are
 the chapter-4 indexing.
 
 Updates are transactional: the new state is computed aside, checked (finite ``theta`` and ``P``,
-``P`` positive definite by a Cholesky factorisation) and only then committed.  A rejected
-update (bad input or divergence) leaves the state as it was.
+``P`` positive definite by a Cholesky factorisation, its smallest eigenvalue a normal number) and
+only then committed.  A rejected update (bad input or divergence) leaves the state as it was.
+
+CRF and VRF with p = 1 run a faster online update (:mod:`estimators._online`) that certifies
+the same properties of every new state from bounds carried along, in O(n) scalar operations,
+and falls back to these checks (and to this checked update for every error) when the
+certificate is inconclusive.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ from ._validation import (
     as_float_array,
     check_finite,
     check_ndim_shape,
-    not_positive_definite,
+    definiteness,
     symmetric_positive_definite,
 )
 from .errors import DivergenceError, InputError, ShapeError
@@ -190,6 +195,11 @@ class Estimator:
     has_P: ClassVar[bool] = True
     #: Whether the estimator accepts p >= 2 outputs per measurement.
     multi_output: ClassVar[bool] = True
+    #: The fast online update (:mod:`estimators._online`), for the estimators that have one, and
+    #: its cached per-step coefficients and extra (``None``: asked of ``_online_coef`` every step).
+    _online: Any = None
+    _oc: Any = None
+    _oc_beta: Any = None
 
     def __init__(self, theta0: Any, P0: Any = None):
         theta = as_float_array(theta0, "theta0")
@@ -257,12 +267,29 @@ class Estimator:
 
         Raises
         ------
-        ShapeError, NonFiniteError
+        ShapeError, NonFiniteError, NotRealError
             Bad ``phi`` or ``y``; the state is unchanged.
         DivergenceError
-            The update produced non-finite numbers or a ``P`` that is not positive definite; the
-            state is unchanged.
+            The update produced non-finite numbers, a ``P`` that is not positive definite or whose
+            smallest eigenvalue underflowed (below the smallest normal number); the state is
+            unchanged.
+
+        Notes
+        -----
+        For CRF and VRF with p = 1 the update runs the online path of :mod:`estimators._online`:
+        each new state is certified finite, positive definite (its Cholesky factorisation would
+        succeed) and free of underflow from bounds carried along; a state it cannot certify is
+        tested as here, and every error is raised by this checked update.
         """
+        online = self._online
+        if online is not None:
+            extras = online.step(self, phi, y)
+            if extras is not None:
+                return extras
+        return self._update_checked(phi, y)
+
+    def _update_checked(self, phi: Any, y: Any) -> dict[str, np.ndarray]:
+        """The checked update: validate, compute aside with :meth:`_step`, test, commit."""
         phi_a, y_a = self._measurement(phi, y)
         try:
             with np.errstate(all="ignore"):
@@ -321,9 +348,11 @@ class Estimator:
             bad = ~np.all(np.isfinite(P), axis=(-2, -1))
             if np.any(bad):
                 return "non-finite P", bad
-            bad = not_positive_definite(P)
+            bad, under = definiteness(P)
             if np.any(bad):
                 return "P not positive definite", bad
+            if np.any(under):
+                return "P underflow (smallest eigenvalue below the smallest normal number)", under
         return None, bad
 
     def _fast_extras(self, steps: int) -> dict[str, np.ndarray]:
@@ -333,6 +362,21 @@ class Estimator:
     def __repr__(self) -> str:
         b = "" if self._batch is None else f", batch={self._batch}"
         return f"{type(self).__name__}(n={self._n}{b}, k={self._k})"
+
+
+def online_eligible(cls: type, own_step: Callable[..., Any]) -> bool:
+    """Whether ``cls`` keeps the update machinery the online path replaces.
+
+    A subclass that overrides ``_step`` (here ``own_step`` is the defining class's), the divergence
+    test, the validation or the checked update itself runs the checked update, so that what it
+    changes takes effect.
+    """
+    return (
+        getattr(cls, "_step", None) is own_step
+        and getattr(cls, "_diverged", None) is Estimator._diverged
+        and getattr(cls, "_measurement", None) is Estimator._measurement
+        and getattr(cls, "_update_checked", None) is Estimator._update_checked
+    )
 
 
 def sym(M: np.ndarray) -> np.ndarray:
@@ -356,7 +400,14 @@ def gain_update(L: np.ndarray, phi: np.ndarray, e: np.ndarray, C: np.ndarray | f
       definite but can be singular in float64 for repeated huge rows -- and yields a positive
       definite, exactly symmetric result.
     * p >= 2, matrix ``C``: ``S`` is solved directly and the result symmetrised with :func:`sym`.
+
+    ``L`` and ``phi`` are made contiguous first: numpy's matrix products take different kernels
+    (with different roundings) for strided operands, and the result must depend on the values
+    alone -- the online update of a batch recomputes some entries with this function and relies on
+    getting the checked update's numbers.
     """
+    L = np.ascontiguousarray(L)
+    phi = np.ascontiguousarray(phi)
     p = phi.shape[-2]
     C = np.asarray(C, dtype=float)
     if p > 1 and not (C.ndim >= 2 and C.shape[-2:] == (p, p)):
@@ -378,5 +429,5 @@ def gain_update(L: np.ndarray, phi: np.ndarray, e: np.ndarray, C: np.ndarray | f
 
 
 def residual(phi: np.ndarray, y: np.ndarray, theta: np.ndarray) -> np.ndarray:
-    """A-priori residual ``y_k - phi_k theta_k``, shape ``(..., p)``."""
-    return y - (phi @ theta[..., None])[..., 0]
+    """A-priori residual ``y_k - phi_k theta_k``, shape ``(..., p)`` (layout-independent, see :func:`gain_update`)."""
+    return y - (np.ascontiguousarray(phi) @ np.ascontiguousarray(theta)[..., None])[..., 0]
