@@ -46,6 +46,10 @@ __all__ = [
     "worst",
     "fq",
     "fl",
+    "FuzzedScaled",
+    "PERSISTENT_KINDS",
+    "SHORT",
+    "scaled_problems",
 ]
 
 Q = flint.fmpq
@@ -330,12 +334,14 @@ def problems(
     theta: bool = False,
     decades: int = 3,
     extra: Mapping[str, Any] | None = None,
+    square: bool = False,
 ) -> Any:
     """Exact problems ``{"P0", "theta0", "phis", "N", "alpha"[, "ys"][, "theta"][, "betas"]}``.
 
     ``betas``: ``None`` (no forgetting rates), ``"any"`` (every kind of
     :func:`theorems.maths.sequences.forgetting_rates`) or a kind; ``beta_extra`` more rates than data
-    (the sums ``s_u``, ``q_u`` of Theorem 6 look ahead to ``rho_{xi(k,N)(N+1)+N}``).
+    (the sums ``s_u``, ``q_u`` of Theorem 6 look ahead to ``rho_{xi(k,N)(N+1)+N}``); ``square``: ``p = n``
+    (``n`` drawn from its range).
     """
     from hypothesis import strategies as st
 
@@ -345,7 +351,11 @@ def problems(
 
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
-        reg = draw(SQ.regressor_sequences(n, p, length=length, window=window, **kw))
+        if square:
+            m = draw(st.integers(*n))
+            reg = draw(SQ.regressor_sequences(m, m, length=length, window=window, **kw))
+        else:
+            reg = draw(SQ.regressor_sequences(n, p, length=length, window=window, **kw))
         nn, pp, K = reg["n"], reg["p"], len(reg["phis"])
         out: dict[str, Any] = {
             "P0": draw(SQ.spd_matrices(nn, decades=decades)),
@@ -371,6 +381,59 @@ def problems(
         return out
 
     return build()
+
+
+#: horizons of the termwise justifications of limsup displays (their failures come at small k): 10/20/40
+SHORT = (10, 20, 40)
+#: regressor kinds for claims about persistent data (``"subspace"`` is never persistent; ``"cyclic"``,
+#: persistent by construction, is drawn twice as often as the others)
+PERSISTENT_KINDS = ("cyclic", "cyclic", "integer", "oracle")
+
+
+def scaled_problems(
+    *,
+    length: tuple[int, int, int] = (10, 50, 100),
+    window: tuple[int, int, int] = (3, 12, 24),
+    min_length: int = 2,
+    min_window: int = 1,
+    **kw: Any,
+) -> Any:
+    """A strategy factory ``budget -> problems(...)`` whose horizon and window grow with the budget
+    (the termwise justifications of limsup displays use ``length=SHORT``):
+    up to ``length[tier]`` regressors (50 at the standard budget, so trajectory claims reach long
+    horizons) and windows ``N`` in ``min_window..window[tier]`` (Definition 3: ``N >= 1``; the
+    longest windows the horizon allows).  For :class:`FuzzedScaled`."""
+
+    kw.setdefault("kinds", PERSISTENT_KINDS)
+
+    def factory(budget: Any) -> Any:
+        return problems(length=(min_length, budget.scaled(*length)), window=(min_window, budget.scaled(*window)), **kw)
+
+    return factory
+
+
+_SCALED: dict[tuple[Any, int], Any] = {}
+
+
+class FuzzedScaled:
+    """:class:`~theorems.thesis.common.checks.Fuzzed` over a strategy the budget chooses: ``factory(budget)``
+    returns the strategy (sizes through ``budget.scaled``; see :func:`scaled_problems`).  Options and ``role``
+    as for ``Fuzzed``."""
+
+    def __init__(self, relation: Any, factory: Any, *, role: str = "statement", **options: Any):
+        self.relation, self.factory, self.role, self.options = relation, factory, role, dict(options)
+
+    @property
+    def relations(self) -> tuple[Any, ...]:
+        return (self.relation,)
+
+    def evidence(self, ctx: Any) -> Any:
+        from theorems.thesis.common.checks import Fuzzed
+
+        key = (self.factory, int(ctx.budget.tier))
+        if key not in _SCALED:
+            _SCALED[key] = self.factory(ctx.budget)
+        yield from Fuzzed(self.relation, _SCALED[key], role=self.role, **self.options).evidence(ctx)
 
 
 EXACT_FUZZ = "hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)"
