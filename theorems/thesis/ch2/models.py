@@ -34,15 +34,22 @@ def _vec_columns(A: flint.fmpq_mat) -> flint.fmpq_mat:
     return flint.fmpq_mat([[A[i, j]] for j in range(A.ncols()) for i in range(A.nrows())])
 
 
-@guarded
-def _mimo(b: Any, inputs: Mapping[str, Any]) -> Measure:
-    A = qmat(inputs["A"])
-    x = qvec(inputs["x"])
-    p = A.nrows()
-    # the only well-formed reading of I_n is I_p (n x nq times pq)
-    lhs = A * x
-    rhs = _kron(eye(p), x.transpose()) * _vec_columns(A)
-    return Measure(margin=fro2(lhs - rhs), test="==0", quantities={"A x": lhs, "(I kron x^T) vec(A)": rhs})
+def _vec_rows(A: flint.fmpq_mat) -> flint.fmpq_mat:
+    return flint.fmpq_mat([[A[i, j]] for i in range(A.nrows()) for j in range(A.ncols())])
+
+
+def _mimo_with(vec: Any):
+    @guarded
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        A = qmat(inputs["A"])
+        x = qvec(inputs["x"])
+        p = A.nrows()
+        # the only well-formed reading of I_n is I_p (n x nq times pq): n is the number of rows of A
+        lhs = A * x
+        rhs = _kron(eye(p), x.transpose()) * vec(A)
+        return Measure(margin=fro2(lhs - rhs), test="==0", quantities={"A x": lhs, "(I kron x^T) vec(A)": rhs})
+
+    return fn
 
 
 @guarded
@@ -68,8 +75,15 @@ def _mimo_inputs() -> Any:
 
 R_MIMO = Relation(
     "mimo-identity",
+    "A x = (I kron x^T) vec(A), vec stacking the rows of A (vec(A) = [a_1^T; ...; a_p^T] for the rows a_i)",
+    _mimo_with(_vec_rows),
+    trust="exact rational arithmetic",
+)
+
+R_MIMO_COL = Relation(
+    "mimo-identity-column-vec",
     "A x = (I kron x^T) vec(A), vec stacking the columns of A (the vec of [70])",
-    _mimo,
+    _mimo_with(_vec_columns),
     trust="exact rational arithmetic",
 )
 
@@ -80,21 +94,27 @@ R_MIMO_C = Relation(
     trust="exact rational arithmetic",
 )
 
+MIMO_SEC = {"chapter": 2, "section": "2.1.2", "label": "MIMO regressor identity", "equations": ("(2.9)",)}
+VEC_UNPRINTED = (
+    "The thesis does not define vec.  Stacking the rows of A (vec(A) = vec_columns(A^T), the convention of "
+    "estimators.systems) makes the printed identity hold; stacking the columns (the vec of [70], the matrix "
+    "reference the thesis cites elsewhere) makes it fail: a refutation would rest on our choice of convention, so "
+    "the printed claim is read with the row-stacking vec and the column-stacking reading is a labelled variant "
+    "(ch2.models.mimo-regressor.column-vec)."
+)
+
 
 @claim(
     "ch2.models.mimo-regressor",
-    chapter=2,
-    section="2.1.2",
-    label="MIMO regressor identity",
-    equations=("(2.9)",),
+    **MIMO_SEC,
     kind="remark",
     form="identity",
     statement="For the MIMO case, a similar regression form can be computed by the use of the identity "
     "Ax = (I_n kron x^T) vec(A).",
-    reading="A is p x q (p outputs), x in R^q; the product is defined only for I_n = I_p; vec is the usual "
-    "column-stacking vec of the matrix reference [70] the thesis cites for matrix facts.",
+    reading="A is p x q (p outputs), x in R^q; I_n is the identity of the size of A x (n = p, the only size for "
+    "which the product is defined); vec stacks the rows of A. " + VEC_UNPRINTED,
     checks=[
-        Given(R_MIMO, {"A": [[1, 2], [3, 4]], "x": [1, 0]}, "A = [[1, 2], [3, 4]], x = [1, 0]", instance=False),
+        Given(R_MIMO, {"A": [[1, 2], [3, 4]], "x": [1, 0]}, "A = [[1, 2], [3, 4]], x = [1, 0]"),
         Fuzzed(R_MIMO, _mimo_inputs()),
     ],
 )
@@ -105,9 +125,13 @@ def check_mimo_regressor(ctx: Any) -> Any:
     ---------
     As printed (section 2.1.2).
 
+    Reading
+    -------
+    vec stacking the rows of A (the thesis does not define vec; see the claim's reading).
+
     Checks
     ------
-    Both sides exactly on fuzzed A (1..3 x 1..3) and x.
+    Both sides exactly on fuzzed A (1..3 x 1..3) and x, and on A = [[1, 2], [3, 4]], x = e_1.
 
     Trust
     -----
@@ -115,24 +139,52 @@ def check_mimo_regressor(ctx: Any) -> Any:
 
     Notes
     -----
-    With column-stacking vec the identity is A x = (x^T kron I_p) vec(A); the printed form holds for the row-stacking vec (vec(A^T)), which estimators.systems uses and documents.
+    With the column-stacking vec the identity is A x = (x^T kron I_p) vec(A) (ch2.models.mimo-regressor.column-vec, a labelled variant, fails; ch2.models.mimo-regressor.corrected).
+    """
+
+
+@claim(
+    "ch2.models.mimo-regressor.column-vec",
+    **MIMO_SEC,
+    kind="remark",
+    form="identity",
+    statement="Variant: Ax = (I_n kron x^T) vec(A) with vec stacking the columns of A (the vec of [70]).",
+    reading="As ch2.models.mimo-regressor, with the column-stacking vec, which the thesis does not print.",
+    variant="vec read as stacking the columns of A (the vec of [70]); the thesis does not define vec",
+    about=("ch2.models.mimo-regressor",),
+    checks=[
+        Given(R_MIMO_COL, {"A": [[1, 2], [3, 4]], "x": [1, 0]}, "A = [[1, 2], [3, 4]], x = [1, 0]", instance=False),
+        Fuzzed(R_MIMO_COL, _mimo_inputs()),
+    ],
+)
+def check_mimo_regressor_column_vec(ctx: Any) -> Any:
+    """The Kronecker identity with the column-stacking vec (a variant).
+
+    Statement
+    ---------
+    The printed identity with vec stacking columns.
+
+    Checks
+    ------
+    Both sides exactly on A = [[1, 2], [3, 4]], x = e_1 (the witness: [1 2] for [1 3]) and on fuzzed A, x.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
     """
 
 
 @claim(
     "ch2.models.mimo-regressor.corrected",
-    chapter=2,
-    section="2.1.2",
-    label="MIMO regressor identity",
-    equations=("(2.9)",),
+    **MIMO_SEC,
     kind="remark",
     form="identity",
-    statement="Corrected: A x = (x^T kron I_p) vec(A) = (I_p kron x^T) vec(A^T) (vec stacking columns).",
-    corrects="ch2.models.mimo-regressor",
+    statement="With vec stacking columns: A x = (x^T kron I_p) vec(A) = (I_p kron x^T) vec(A^T).",
+    corrects="ch2.models.mimo-regressor.column-vec",
     checks=[Fuzzed(R_MIMO_C, _mimo_inputs())],
 )
 def check_mimo_regressor_corrected(ctx: Any) -> Any:
-    """The identity with the correct Kronecker order.
+    """The identity with the Kronecker order that the column-stacking vec needs.
 
     Statement
     ---------

@@ -12,10 +12,12 @@ from collections.abc import Mapping
 from typing import Any
 
 import flint
+from hypothesis import strategies as st
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.thesis.common.checks import Fuzzed
 from theorems.thesis.common.costs import fro2
+from theorems.thesis.common.hypotheses24 import P0_PD, P_EQUALS_N
 from theorems.thesis.common.problems import (
     Q,
     eye,
@@ -31,6 +33,8 @@ from theorems.thesis.common.problems import (
 SEC = {"chapter": 2, "section": "2.2"}
 
 DATA = problems(n=(1, 3), p=(1, 3), length=(1, 7))
+#: square regressors (p = n): where (2.18) as printed, with I_n, typechecks
+SQUARE = st.one_of(*(problems(n=(m, m), p=(m, m), length=(1, 7)) for m in (1, 2, 3)))
 
 
 def _J211(pr: Any, k: int):
@@ -89,6 +93,7 @@ R213 = Relation(
     statement="With (2.12) and P_0 positive definite, (2.11) is a strictly convex quadratic form whose unique "
     "global minimiser is given by the normal equations (2.13): theta_{k+1} = (P_0^{-1} + sum_{i=0}^k "
     "phi_i^T phi_i)^{-1} (sum_{i=0}^k phi_i^T y_i + P_0^{-1} theta_0).",
+    hypotheses=[P0_PD],
     checks=[Fuzzed(R213, DATA)],
 )
 def check_normal_equations(ctx: Any) -> Any:
@@ -154,7 +159,7 @@ R_DEF = Relation(
     form="identity",
     statement="To do so, set P_k^{-1} = P_0^{-1} + sum_{i=0}^k phi_i^T phi_i. We obtain the recursion equation for "
     "the inverse P_{k+1}^{-1} = P_k^{-1} + phi_k^T phi_k (2.14).",
-    uses=("ch2.rls.normal-equations",),
+    hypotheses=[P0_PD],
     checks=[Fuzzed(R_DEF0, DATA), Fuzzed(R_DEF, DATA)],
 )
 def check_2_14(ctx: Any) -> Any:
@@ -208,6 +213,7 @@ R_DEFC = Relation(
     statement="Corrected: set P_k^{-1} = P_0^{-1} + sum_{i=0}^{k-1} phi_i^T phi_i (as (7.12)); then (2.14) "
     "P_{k+1}^{-1} = P_k^{-1} + phi_k^T phi_k, and the matrix inverted in (2.13) is P_{k+1}^{-1}.",
     corrects="ch2.rls.2-14",
+    hypotheses=[P0_PD],
     checks=[Fuzzed(R_DEFC, DATA)],
 )
 def check_2_14_corrected(ctx: Any) -> Any:
@@ -256,7 +262,6 @@ R215S = Relation(
     form="well-formed",
     statement="By the matrix inversion lemma, P_{k+1} = P_k - P_k phi_k^T (I_n + phi_k P_k phi_k^T)^{-1} phi_k P_k "
     "(2.15); the same formula is (2.18).",
-    uses=("ch2.rls.2-14",),
     checks=[Fuzzed(R215S, DATA)],
 )
 def check_2_15(ctx: Any) -> Any:
@@ -276,7 +281,7 @@ def check_2_15(ctx: Any) -> Any:
 
     Notes
     -----
-    phi_k P_k phi_k^T is p x p: the identity must be I_p (as in (4.12) and (7.8)); I_n is defined only when p = n.
+    phi_k P_k phi_k^T is p x p: the identity must be I_p (as in (4.12) and (7.8)); I_n is defined only when p = n.  A claim about the formula's well-formedness uses nothing (the derivation from (2.14) is ch2.rls.2-15.corrected); the printed algorithm (2.17)-(2.18) rests on it (ch2.rls.algorithm).
     """
 
 
@@ -311,6 +316,7 @@ R215 = Relation(
     "P_k^{-1} + phi_k^T phi_k (matrix inversion lemma).",
     corrects="ch2.rls.2-15",
     uses=("ch2.rls.2-14.corrected",),
+    hypotheses=[P0_PD],
     checks=[Fuzzed(R215, DATA)],
 )
 def check_2_15_corrected(ctx: Any) -> Any:
@@ -366,6 +372,7 @@ R216 = Relation(
     reading="P_{k+1} is the matrix inverted in (2.13), P_{k+1}^{-1} = P_0^{-1} + sum_{i=0}^k phi_i^T phi_i (the "
     "corrected definition, see ch2.rls.2-14); theta_0 is the regularisation's theta_0.",
     uses=("ch2.rls.normal-equations", "ch2.rls.2-14.corrected"),
+    hypotheses=[P0_PD],
     checks=[Fuzzed(R216, DATA)],
 )
 def check_2_16(ctx: Any) -> Any:
@@ -399,7 +406,13 @@ def _algorithm(b: Any, inputs: Mapping[str, Any]) -> Measure:
 
 R217 = Relation(
     "2.17-2.18-equal-2.13",
-    "the recursion (2.17)-(2.18) (with I_p) from theta_0, P_0 gives the theta_{k+1} of (2.13) for k = 0..K-1",
+    "the recursion (2.17)-(2.18) from theta_0, P_0 gives the theta_{k+1} of (2.13) for k = 0..K-1 (I_n = I_p: p = n)",
+    _algorithm,
+    trust="exact rational arithmetic",
+)
+R217C = Relation(
+    "2.17-2.18-with-I_p-equal-2.13",
+    "the recursion (2.17)-(2.18) with I_p from theta_0, P_0 gives the theta_{k+1} of (2.13) for k = 0..K-1",
     _algorithm,
     trust="exact rational arithmetic",
 )
@@ -413,22 +426,60 @@ R217 = Relation(
     kind="proposition",
     form="identity",
     statement="Thus we have derived the ordinary RLS algorithm theta_{k+1} = theta_k + P_{k+1} phi_k^T (y_k - phi_k "
-    "theta_k) (2.17), P_{k+1} = P_k - P_k phi_k^T (I + phi_k P_k phi_k^T)^{-1} phi_k P_k (2.18), where theta_0 and "
+    "theta_k) (2.17), P_{k+1} = P_k - P_k phi_k^T (I_n + phi_k P_k phi_k^T)^{-1} phi_k P_k (2.18), where theta_0 and "
     "P_0 are specified by the regularisation term.",
-    reading="I_p in (2.18) (see ch2.rls.2-15).",
-    uses=("ch2.rls.2-15.corrected", "ch2.rls.2-16"),
-    checks=[Fuzzed(R217, DATA)],
+    reading="As printed (2.18) has I_n, which typechecks only for p = n (ch2.rls.2-15): the claim rests on that "
+    "formula, and its own evidence is the recursion on square regressors, where the print is defined.  The meaningful "
+    "reading, I_p, is ch2.rls.algorithm.corrected.",
+    uses=("ch2.rls.2-15", "ch2.rls.2-16"),
+    hypotheses=[P0_PD, P_EQUALS_N],
+    checks=[Fuzzed(R217, SQUARE)],
 )
 def check_algorithm(ctx: Any) -> Any:
-    """The RLS recursion computes the minimisers (2.13).
+    """The RLS recursion (2.17)-(2.18) as printed computes the minimisers (2.13).
 
     Statement
     ---------
-    As printed, with I_p.
+    As printed, with I_n.
 
     Checks
     ------
-    Run (2.17)-(2.18) exactly and compare with (2.13) at every step.
+    Run (2.17)-(2.18) exactly and compare with (2.13) at every step, on square regressors (p = n = 1..3), the only ones for which I_n + phi_k P_k phi_k^T is defined.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
+
+    Notes
+    -----
+    Headline ill-formed: it rests on ch2.rls.2-15 (I_n + phi_k P_k phi_k^T is not defined for p != n).
+    """
+
+
+@claim(
+    "ch2.rls.algorithm.corrected",
+    **SEC,
+    label="(2.17)-(2.18)",
+    equations=("(2.13)", "(2.17)", "(2.18)"),
+    kind="proposition",
+    form="identity",
+    statement="Corrected: the RLS algorithm (2.17) with P_{k+1} = P_k - P_k phi_k^T (I_p + phi_k P_k phi_k^T)^{-1} "
+    "phi_k P_k computes the minimisers theta_{k+1} (2.13) of (2.11)-(2.12).",
+    corrects="ch2.rls.algorithm",
+    uses=("ch2.rls.2-15.corrected", "ch2.rls.2-16"),
+    hypotheses=[P0_PD],
+    checks=[Fuzzed(R217C, DATA)],
+)
+def check_algorithm_corrected(ctx: Any) -> Any:
+    """The RLS recursion with I_p computes the minimisers (2.13).
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    Run (2.17)-(2.18) with I_p exactly and compare with (2.13) at every step; n, p = 1..3.
 
     Trust
     -----

@@ -27,7 +27,9 @@ from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat
 from theorems.thesis.common.checks import Fuzzed, Given, reduction
 from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors, tail_evidence
 from theorems.thesis.common.gaussian import lemma4_evidence
+from theorems.thesis.common.hypotheses24 import NOISE_V, P0_PD, THEOREM1, noise_variances, on
 from theorems.thesis.common.problems import (
+    FuzzedScaled,
     Q,
     eye,
     guarded,
@@ -35,13 +37,21 @@ from theorems.thesis.common.problems import (
     problem,
     problems,
     rls_step,
+    scaled_problems,
     sqn,
     worst,
     xi,
 )
 
 SEC = {"chapter": 2, "section": "2.2.1"}
-PE = problems(n=(1, 3), p=(1, 2), length=(1, 10), window=(0, 4), ys=False, theta=True)
+#: persistent data as (1.3) allows: windows N >= 1 up to the longest the horizon allows, horizons up to 10 (quick),
+#: 60 (standard), 100 (deep) steps; rank-deficient single regressors (p < n), spread and tiny window eigenvalues
+PE = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True)
+REACH = (
+    "reach: persistent sequences (1.3) with windows N = 1 up to 3/12/24 (quick/standard/deep), horizons up to "
+    "10/50/100 steps, p < n (rank-one regressors), window eigenvalues over six decades and lower bounds alpha up to the "
+    "tight one; hypothesis.target toward the smallest slack"
+)
 GIVEN = {  # a persistent sequence: phi cycles through [1, 0], [0, 1], [1, 1]; window N = 2, alpha = 1
     "P0": [[1, 0], [0, 1]],
     "theta0": [0, 0],
@@ -113,13 +123,14 @@ LIM_PARAMS = st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(
     "the (corrected) proof establishes, ||theta~_k|| <= ||P_0^{-1} theta~_0|| / (lambda_min(P_0^{-1}) + xi(k, N) "
     "alpha), together with the exact limit 0 of that bound.",
     uses=(
-        "ch2.rls.algorithm",
+        "ch2.rls.2-16",
         "ch2.rls.thm1.proof.error-recursion",
         "ch2.rls.thm1.proof.divergent-sum",
     ),
+    hypotheses=on(THEOREM1, R_T1),
     checks=[
         Given(R_T1, _given(60), "phi cycling [1 0], [0 1], [1 1], N = 2, alpha = 1, 60 steps"),
-        Fuzzed(R_T1, PE),
+        FuzzedScaled(R_T1, PE, note=REACH),
         Fuzzed(R_T1_LIM, LIM_PARAMS, examples=10),
     ],
 )
@@ -132,7 +143,7 @@ def check_thm1(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k inequality, fuzzed (persistency decided exactly on each drawn sequence); (b) the same on a given persistent sequence over 60 steps, exactly; (c) sympy: the bound tends to 0 as xi(k, N) -> oo, quick-checked on numeric instances.
+    (a) the finite-k inequality, fuzzed (persistency decided exactly on each drawn sequence); (b) the same on a given persistent sequence over 60 steps, exactly; (c) sympy: the bound tends to 0 as xi(k, N) -> oo, quick-checked on numeric instances.  Reach: windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight lower bound.
 
     Trust
     -----
@@ -177,7 +188,8 @@ def _err_links(which: str):
     return fn
 
 
-ANY = problems(n=(1, 3), p=(1, 2), length=(1, 6), ys=False, theta=True)
+#: the proof belongs to Theorem 1: persistent data ((1.3), windows N >= 1), nu_k = 0
+ANY = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, length=(6, 50, 80))
 R_E1 = Relation(
     "error-recursion.link1",
     "theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k",
@@ -207,7 +219,8 @@ R_E3 = Relation(
     form="identity",
     statement="From (2.17) and the recursion P_{k+1}^{-1} = P_k^{-1} + phi_k^T phi_k, it follows that "
     "theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k = P_{k+1} P_0^{-1} theta_0.",
-    checks=[Fuzzed(R_E1, ANY), Fuzzed(R_E2, ANY)],
+    hypotheses=THEOREM1,
+    checks=[FuzzedScaled(R_E1, ANY), FuzzedScaled(R_E2, ANY)],
 )
 def check_thm1_proof_error_recursion(ctx: Any) -> Any:
     """The error recursion in the proof of Theorem 1, link by link.
@@ -218,7 +231,7 @@ def check_thm1_proof_error_recursion(ctx: Any) -> Any:
 
     Checks
     ------
-    Both links exactly along fuzzed noise-free sequences (theta, theta_0 drawn independently).
+    Both links exactly along fuzzed noise-free persistent sequences (Theorem 1's hypotheses: (1.3) with N >= 1; theta, theta_0 drawn independently), horizons up to 6/50/80 steps.
 
     Trust
     -----
@@ -239,7 +252,8 @@ def check_thm1_proof_error_recursion(ctx: Any) -> Any:
     form="identity",
     statement="Corrected: theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k = P_{k+1} P_0^{-1} theta~_0 (as (7.11)).",
     corrects="ch2.rls.thm1.proof.error-recursion",
-    checks=[Fuzzed(R_E1, ANY), Fuzzed(R_E3, ANY)],
+    hypotheses=THEOREM1,
+    checks=[FuzzedScaled(R_E1, ANY), FuzzedScaled(R_E3, ANY)],
 )
 def check_thm1_proof_error_recursion_corrected(ctx: Any) -> Any:
     """The error recursion unrolled correctly.
@@ -317,29 +331,51 @@ R_P5 = Relation(
     form="inequality",
     statement="Since (phi_k) is persistent, there exists alpha > 0 such that sum_{k=0}^oo phi_k^T phi_k >= "
     "sum_{k=0}^oo alpha = oo and thus P_k -> 0.",
-    reading="The comparison of two series with the same index is read termwise on partial sums: "
-    "sum_{i=0}^k phi_i^T phi_i >= (k+1) alpha I for every k.",
-    checks=[Fuzzed(R_DIV, PE)],
+    reading="The display compares two series: as printed it says that sum_k phi_k^T phi_k diverges in every "
+    "direction (lambda_min of its partial sums -> oo) and that P_k -> 0, which is decided through the finite-k bound "
+    "persistency gives, sum_{i=0}^k phi_i^T phi_i >= floor((k+1)/(N+1)) alpha I and lambda_max(P_{k+1}) <= "
+    "1/(lambda_min(P_0^{-1}) + floor((k+1)/(N+1)) alpha) -> 0.  The justification offered, the comparison with "
+    "sum alpha term by term (sum_{i=0}^k phi_i^T phi_i >= (k+1) alpha I for every k), is decided separately "
+    "(role justification).",
+    hypotheses=on(THEOREM1, R_P5, R_DIV),
+    relations=[R_T1_LIM],
+    checks=[FuzzedScaled(R_P5, PE, note=REACH), FuzzedScaled(R_DIV, PE, role="justification")],
 )
 def check_thm1_proof_divergent_sum(ctx: Any) -> Any:
     """The divergence step of the proof of Theorem 1.
 
     Statement
     ---------
-    As printed, read termwise.
+    As printed.
+
+    Reading
+    -------
+    The series comparison as a statement about the series (they diverge, P_k -> 0); its termwise justification separately.
 
     Checks
     ------
-    The largest alpha the termwise comparison allows on the data, decided with Arb eigenvalues of the exact partial sums; persistency of each drawn sequence decided exactly.
+    Statement: the window count persistency gives, sum_{i<=k} phi_i^T phi_i >= floor((k+1)/(N+1)) alpha I (exact Loewner order) and the bound on lambda_max(P_{k+1}) (Arb eigenvalues), fuzzed, with the sympy limit 0 of the bound.  Justification: the largest alpha the termwise comparison allows on the data, decided with Arb eigenvalues of the exact partial sums; persistency of each drawn sequence decided exactly.  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors.
 
     Trust
     -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
 
     Notes
     -----
-    With a persistency window N >= 1 (which (1.3) requires) single terms need not be positive definite, so no alpha > 0 works termwise; what persistency gives is floor((k+1)/(N+1)) alpha I (Proposition 5 of chapter 7), which still diverges and gives P_k -> 0.
+    With a persistency window N >= 1 (which (1.3) requires) single terms need not be positive definite, so no alpha > 0 works termwise: the display is true but its justification is not (unjustified).  What persistency gives is floor((k+1)/(N+1)) alpha I (Proposition 5 of chapter 7), which still diverges and gives P_k -> 0.
     """
+    yield reduction(
+        prove_limit(
+            R_T1_LIM.name,
+            R_T1_LIM.text,
+            T1_LIMIT_EXPR,
+            x_,
+            sp.Integer(0),
+            assumptions="a = lambda_min(P_0^{-1}) > 0, alpha > 0, c >= 0",
+        ),
+        "the limit of the bound on lambda_max(P_{k+1})",
+    )
+    yield fuzz(ctx, R_T1_LIM, LIM_PARAMS, statement=R_T1_LIM.name, examples=6)
 
 
 @claim(
@@ -352,7 +388,8 @@ def check_thm1_proof_divergent_sum(ctx: Any) -> Any:
     statement="Corrected: sum_{i=0}^k phi_i^T phi_i >= floor((k+1)/(N+1)) alpha I, hence lambda_max(P_{k+1}) <= "
     "1/(lambda_min(P_0^{-1}) + floor((k+1)/(N+1)) alpha) -> 0.",
     corrects="ch2.rls.thm1.proof.divergent-sum",
-    checks=[Fuzzed(R_P5, PE)],
+    hypotheses=THEOREM1,
+    checks=[FuzzedScaled(R_P5, PE, note=REACH)],
 )
 def check_thm1_proof_divergent_sum_corrected(ctx: Any) -> Any:
     """The window count that persistency gives.
@@ -395,26 +432,28 @@ def _mse_bound(random_theta0: bool):
     return fn
 
 
-def _v_strategy():
-    from theorems.maths import sequences as SQ
-
-    return st.one_of(st.just([[0]]), SQ.spd_matrices(1, decades=2))
-
-
 def _with_v(base: Any) -> Any:
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
-        from theorems.maths import sequences as SQ
-
         d = draw(base)
         p = len(d["phis"][0]) if d["phis"] else 1
-        d["V"] = draw(st.one_of(st.just([[0] * p for _ in range(p)]), SQ.spd_matrices(p, decades=2)))
+        d["V"] = draw(noise_variances(p))
         return d
 
     return build()
 
 
-PE_V = _with_v(problems(n=(1, 3), p=(1, 2), length=(1, 8), window=(0, 3), ys=False, theta=True))
+def _pe_v(budget: Any) -> Any:
+    """Theorem 2's data: persistent (1.3) with the noise variance V of :func:`noise_variances` (ill-conditioned,
+    tiny and huge, singular but nonzero for p = 2); horizons 8/50/80."""
+    return _with_v(scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, length=(8, 50, 80))(budget))
+
+
+REACH_V = (
+    REACH.replace("10/50/100", "8/50/80")
+    + "; noise variances V positive definite over twelve decades (condition up to 1e12), tiny and huge multiples of I, "
+    "and singular but nonzero (rank one, diagonal with zeros) for p = 2"
+)
 R_T2_DET = Relation(
     "thm2-mse-bound",
     "theta_0 deterministic: E||theta~_k||^2 <= ||P_0^{-1} theta~_0||^2 / l_k^2 + n lambda_max(V) / l_k, "
@@ -445,12 +484,13 @@ def _mc_setup(K: int) -> dict[str, Any]:
     form="asymptotic",
     statement="If the regressor sequence is persistent and (nu_k) is a zero-mean Gaussian white noise process, then "
     "the sequence of RLS estimates (theta_k) is consistent with respect to the true parameters theta.",
-    reading="Stationary noise variance V (positive semidefinite).  theta_0 is read both as deterministic (the "
+    reading="Stationary noise variance V in N^p, V != 0 (singular allowed).  theta_0 is read both as deterministic (the "
     "regularisation's theta_0) and as theta_0 ~ N(theta, P_0) (Theorem 6, of which Theorem 2 is said to be a "
     "corollary).  Consistency (2.19) follows by Chebyshev from E||theta_k - theta||^2 -> 0; the finite-k bound on "
     "E||theta_k - theta||^2 is what is checked, with exact moments.",
     uses=("ch4.consistency.thm6", "ch4.lemmas.lemma4"),
-    checks=[Fuzzed(R_T2_DET, PE_V), Fuzzed(R_T2_RND, PE_V)],
+    hypotheses=[*on(THEOREM1, R_T2_DET, R_T2_RND), *on([NOISE_V], R_T2_DET, R_T2_RND)],
+    checks=[FuzzedScaled(R_T2_DET, _pe_v, note=REACH_V), FuzzedScaled(R_T2_RND, _pe_v, note=REACH_V)],
 )
 def check_thm2(ctx: Any) -> Any:
     """Theorem 2: consistency of RLS.
@@ -461,7 +501,7 @@ def check_thm2(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k mean-square-error bound, with the exact moments of theta_k from covariance propagation of theta~_{k+1} = (I - P_{k+1} phi_k^T phi_k) theta~_k + P_{k+1} phi_k^T nu_k, fuzzed (V = 0 included); (b) Monte Carlo: tail probabilities P(||theta_k - theta|| >= 0.1) at two horizons of a long run, with Wilson intervals at 95%, and the sampled mean-square error against the exact one.
+    (a) the finite-k mean-square-error bound, with the exact moments of theta_k from covariance propagation of theta~_{k+1} = (I - P_{k+1} phi_k^T phi_k) theta~_k + P_{k+1} phi_k^T nu_k, fuzzed; reach: persistent data (1.3) with windows N = 1 up to 3/12/24 and horizons up to 8/50/80 steps, V positive definite over twelve decades, tiny and huge, and singular but nonzero (p = 2); (b) Monte Carlo: tail probabilities P(||theta_k - theta|| >= 0.1) at two horizons of a long run, with Wilson intervals at 95%, and the sampled mean-square error against the exact one.
 
     Trust
     -----
@@ -547,6 +587,7 @@ R_VP = Relation(
     statement="If theta_k ~ N(theta, P_k) for all k >= 0, it is straightforward to show that (theta_k) is consistent "
     "if and only if P_k -> 0 as k -> oo.",
     uses=("ch4.lemmas.lemma4",),
+    hypotheses=on([P0_PD], R_VP),
     checks=[Fuzzed(R_VP, problems(n=(1, 3), p=(1, 2), length=(1, 6), ys=False, theta=True))],
 )
 def check_gaussian_consistency(ctx: Any) -> Any:
