@@ -17,13 +17,17 @@ from typing import Any
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles import exact_strategies as S
 from oracles.shared import THESIS, shared_path
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.common.checks import Fuzzed, Given, reduction
+from theorems.thesis.common.hypotheses24 import SQUARE_REGRESSOR, THEOREM4, on
 from theorems.thesis.common.problems import (
+    SHORT,
+    FuzzedScaled,
     M_sum,
     Q,
     eye,
@@ -31,10 +35,10 @@ from theorems.thesis.common.problems import (
     guarded,
     outer,
     problem,
-    problems,
     rho_at,
     rho_seq,
     s_l,
+    scaled_problems,
     sqn,
     vrf_errors,
     worst,
@@ -42,7 +46,17 @@ from theorems.thesis.common.problems import (
 )
 
 SEC = {"chapter": 4, "section": "4.5.1"}
-PE = problems(n=(1, 3), p=(1, 2), length=(1, 10), window=(0, 4), ys=False, theta=True, betas="any")
+#: Theorem 4's data: persistent (Definition 3, N >= 1 up to the longest window the horizon allows), beta_k >= 1 of
+#: every kind (exactly 1, near 1, large, huge, convergent and divergent products), horizons 10/50/100
+PE = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any")
+#: the same with square regressors (p = n), where Theorem 4 as printed typechecks
+PE_SQUARE = scaled_problems(n=(1, 2), ys=False, theta=True, betas="any", square=True)
+REACH = (
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps "
+    "(quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight "
+    "lower bound, beta_k exactly 1, 1 + 2^-60, up to 1000, with convergent and divergent products; "
+    "hypothesis.target toward the smallest slack"
+)
 
 
 # ---- shapes of Definition 3 / Theorem 4 -----------------------------------------------------------------------------
@@ -156,6 +170,22 @@ R_T4_LIM = limit_relation(
 
 
 K_GIVEN = 60
+LIM_IN = st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)})
+THM4_STATEMENT = (
+    "Let (phi_k) in R^{n x m} be persistent, let theta in R^n, and, for all k >= 0, let y_k = phi_k theta. "
+    "Furthermore, let a > 1 and, for all k >= 0, let beta_k >= 1. Finally, let theta_0 in R^n, P_0 in P^n, and define "
+    "theta_{k+1} by (4.11)-(4.13). Then lim theta_k = theta."
+)
+
+
+def _limit_evidence(ctx: Any) -> Any:
+    from theorems.engine.fuzz import fuzz
+
+    yield fuzz(ctx, R_T4_LIM, LIM_IN, statement=R_T4_LIM.name, examples=6)
+    yield reduction(
+        prove_limit(R_T4_LIM.name, R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0, c >= 0"),
+        "the limit of the finite-k bound",
+    )
 
 
 @claim(
@@ -165,51 +195,82 @@ K_GIVEN = 60
     equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
     kind="theorem",
     form="limit",
-    statement="Let (phi_k) be persistent, theta in R^n, y_k = phi_k theta. Furthermore, let a > 1 and, for all k >= 0, "
-    "let beta_k >= 1. Finally, let theta_0 in R^n, P_0 in P^n, and define theta_{k+1} by (4.11)-(4.13). Then "
-    "lim theta_k = theta.",
-    reading="Decided in the finite-k form the corrected proof establishes, with the exact limit of its bound.",
+    statement=THM4_STATEMENT,
+    reading="As printed, (phi_k) in R^{n x m} with y_k = phi_k theta, theta in R^n, typechecks only for m = n "
+    "(ch4.convergence.regressor-shape): the theorem rests on that formula, and its own evidence is on square "
+    "regressors (p = n), where the print is defined.  Decided in the finite-k form the corrected proof establishes, "
+    "with the exact limit of its bound.  The meaningful reading, phi_k in R^{p x n}, is ch4.convergence.thm4.corrected.",
     uses=(
-        "ch4.vrf.thm3.corrected",
+        "ch4.convergence.regressor-shape",
         "ch4.convergence.thm4.proof.error-recursion",
         "ch4.convergence.thm4.proof.chain",
-        "ch4.convergence.thm4.hypothesis-a",
     ),
-    checks=[
-        Given(R_T4, given_data(K_GIVEN, "crf"), f"phi cycling [1 0], [0 1], [1 1], beta_k = 2, {K_GIVEN} steps"),
-        Given(R_T4, given_data(K_GIVEN, "harmonic"), f"same data, beta_k = 1 + 1/(k+1), {K_GIVEN} steps"),
-        Fuzzed(R_T4, PE),
-    ],
+    relations=[R_T4_LIM],
+    hypotheses=on([*THEOREM4, SQUARE_REGRESSOR], R_T4),
+    checks=[FuzzedScaled(R_T4, PE_SQUARE, note=REACH.replace("rank-one regressors (p < n)", "square regressors"))],
 )
 def check_thm4(ctx: Any) -> Any:
-    """Theorem 4: VRF converges under persistency for every beta_k >= 1.
+    """Theorem 4 as printed: VRF converges under persistency for every beta_k >= 1.
 
     Statement
     ---------
-    As printed.
+    As printed, (phi_k) in R^{n x m}.
 
     Checks
     ------
-    (a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).
+    (a) the finite-k bound on fuzzed persistent square regressors (p = n = 1, 2; persistency decided exactly), beta_k >= 1 of every kind; (b) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps (quick/standard/deep).
+
+    Trust
+    -----
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
+
+    Notes
+    -----
+    Headline ill-formed: it rests on ch4.convergence.regressor-shape.  The hypothesis 'let a > 1' is never used (ch4.convergence.thm4.hypothesis-a).
+    """
+    yield from _limit_evidence(ctx)
+
+
+@claim(
+    "ch4.convergence.thm4.corrected",
+    **SEC,
+    label="Theorem 4",
+    equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
+    kind="theorem",
+    form="limit",
+    statement="Corrected: Theorem 4 with (phi_k) in R^{p x n} (as in section 4.3): persistent, y_k = phi_k theta, "
+    "beta_k >= 1, theta_0 in R^n, P_0 in P^n, theta_{k+1} by (4.11)-(4.13). Then lim theta_k = theta.",
+    reading="Decided in the finite-k form the corrected proof establishes, with the exact limit of its bound.",
+    corrects="ch4.convergence.thm4",
+    uses=(
+        "ch4.convergence.regressor-shape.corrected",
+        "ch4.convergence.thm4.proof.error-recursion",
+        "ch4.convergence.thm4.proof.chain",
+    ),
+    relations=[R_T4_LIM],
+    hypotheses=on(THEOREM4, R_T4),
+    checks=[
+        Given(R_T4, given_data(K_GIVEN, "crf"), f"phi cycling [1 0], [0 1], [1 1], beta_k = 2, {K_GIVEN} steps"),
+        Given(R_T4, given_data(K_GIVEN, "harmonic"), f"same data, beta_k = 1 + 1/(k+1), {K_GIVEN} steps"),
+        FuzzedScaled(R_T4, PE, note=REACH),
+    ],
+)
+def check_thm4_corrected(ctx: Any) -> Any:
+    """Theorem 4 with p x n regressors: VRF converges under persistency for every beta_k >= 1.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    (a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
 
     Trust
     -----
     hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
     """
-    from oracles import exact_strategies as S
-    from theorems.engine.fuzz import fuzz
-
-    yield fuzz(
-        ctx,
-        R_T4_LIM,
-        st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)}),
-        statement=R_T4_LIM.name,
-        examples=6,
-    )
-    yield reduction(
-        prove_limit(R_T4_LIM.name, R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0, c >= 0"),
-        "the limit of the finite-k bound",
-    )
+    yield from _limit_evidence(ctx)
 
 
 # ---- the proof: error recursion -------------------------------------------------------------------------------------
@@ -235,7 +296,8 @@ def _err(link: int):
     return fn
 
 
-ANY = problems(n=(1, 3), p=(1, 2), length=(1, 7), ys=False, theta=True, betas="any")
+#: the proof belongs to Theorem 4: its hypotheses (persistent, beta_k >= 1), horizons 7/50/80
+ANY = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any", length=(7, 50, 80))
 R_ER = [
     Relation("4.5.1-error.link1", "theta~_{k+1} = (I_n - P_{k+1} phi_k^T phi_k) theta~_k", _err(1), trust="exact"),
     Relation(
@@ -258,7 +320,8 @@ R_ER = [
     statement="Using (4.11) and (4.14), theta~_{k+1} = (I_n - P_{k+1} phi_k^T phi_k) theta~_k = (1/beta_k) P_{k+1} "
     "P_k^{-1} theta~_k, thus theta~_k = (1/rho_{k-1}) P_k P_0^{-1} theta~_0.",
     uses=("ch4.vrf.lemma1",),
-    checks=[Fuzzed(r, ANY) for r in R_ER],
+    hypotheses=THEOREM4,
+    checks=[FuzzedScaled(r, ANY) for r in R_ER],
 )
 def check_thm4_proof_error_recursion(ctx: Any) -> Any:
     """The error recursion of VRF.
@@ -269,7 +332,7 @@ def check_thm4_proof_error_recursion(ctx: Any) -> Any:
 
     Checks
     ------
-    Each display exactly.
+    Each display exactly, on Theorem 4's data (persistent, beta_k >= 1 of every kind), horizons up to 7/50/80 steps.
 
     Trust
     -----
@@ -301,6 +364,16 @@ def _chain(link: str):
             elif link == "link3-xi(k,N)":
                 d = lmax0 + xi(k, pr.N) * pr.alpha
                 lhs, rhs = c_printed / lam_max(A) ** 2, c_printed / (d * d)
+            elif link == "vanish":  # every member of the chain is at most C / (lambda_min(P_0^{-1}) + alpha s_l)^2
+                bound = max(c_true, c_printed) / (lmin0 + pr.alpha * s_l(xi(k, pr.N), rho, pr.N)) ** 2
+                members = {  # the last member, c / [lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2, is the sympy limit's form
+                    "||theta~_k||^2": sqn(errs[k]),
+                    "lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2": lam_max(Ps[k] * Ps[k]) / r2 * c_printed,
+                    "||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + M_{k-1})": c_printed / lam_max(A) ** 2,
+                }
+                for name, v in members.items():
+                    items.append((bound - v, v, bound, {"k": k, "member": name}))
+                continue
             elif link == "c1":  # corrected: ||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta~_0||^2
                 lhs, rhs = sqn(errs[k]), lam_max(Ps[k] * Ps[k]) / r2 * c_true
             else:  # "c3": 1/lambda_min^2(P_0^{-1} + M_{k-1}) <= 1/[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2
@@ -342,6 +415,12 @@ R_CH = {
         "[lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2 (termwise)",
     ),
     "link3-xi(k,N)": _rel("link3-xi(k,N)", "the same with xi(k, N) in place of xi(k, N+1) (termwise)"),
+    "vanish": _rel(
+        "members-vanish",
+        "each of the first three members of the chain is at most C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2 "
+        "with C = max(||P_0^{-1} theta_0||^2, ||P_0^{-1} theta~_0||^2) and s_{l,xi(k,N)} >= xi(k, N) -> oo; the last is "
+        "c / (a + alpha xi(k, N+1))^2 itself: every limsup of the chain is 0, so the chain holds as printed",
+    ),
     "c1": _rel("c1", "||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta~_0||^2"),
     "c2": Relation(
         "thm4-chain.c2",
@@ -355,7 +434,9 @@ R_CH = {
         "1/lambda_min^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= 1/[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2",
     ),
 }
-PE_T = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="any")
+PE_T = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any")
+#: the termwise justifications: horizons 10/20/40 (a termwise failure comes at small k)
+PE_T_SHORT = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any", length=SHORT)
 z_ = sp.Symbol("z", positive=True)
 EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
 
@@ -370,60 +451,65 @@ EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
     statement="From (4.15): limsup ||theta~_k||^2 <= limsup lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2 "
     "<= limsup ||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + sum_{i=0}^{k-1} rho_i phi_i^T phi_i) <= limsup "
     "||P_0^{-1} theta_0||^2 / [lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2 = 0.",
-    reading="Each limsup inequality is read as the termwise inequality it is derived from (k >= 1).  As limsup "
-    "statements the members are all 0 under the hypotheses, so the displayed limsups agree; the termwise "
-    "inequalities are what the argument establishes.",
+    reading="As printed the chain compares limsups.  Under Theorem 4's hypotheses every member tends to 0 (the first "
+    "three are at most C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, the last is c / (a + alpha xi(k, N+1))^2, "
+    "both -> 0), so every link holds as printed: 0 <= 0 <= 0 <= 0 = 0.  The justification the proof gives is the termwise inequality behind each link (k >= 1), decided separately "
+    "(role justification).",
     uses=("ch4.convergence.thm4.proof.error-recursion", "ch4.vrf.lemma1"),
     relations=[R_T4_LIM],
+    hypotheses=on(THEOREM4, *(R_CH[k] for k in ("vanish", "link1", "link2", "link3", "link3-xi(k,N)"))),
     checks=[
+        FuzzedScaled(R_CH["vanish"], PE_T, note=REACH),
         Given(
             R_CH["link1"],
             {**given_data(6, "rls"), "theta0": [0, 0], "theta": [1, -1]},
             "the given cyclic data, theta_0 = 0",
             instance=False,
+            role="justification",
         ),
         Given(
             R_CH["link2"],
             {**given_data(6, "rls"), "theta0": [1, 0], "theta": [0, 0]},
             "the given cyclic data, theta_0 = [1 0]",
             instance=False,
+            role="justification",
         ),
-        *[Fuzzed(R_CH[k], PE_T) for k in ("link1", "link2", "link3", "link3-xi(k,N)")],
+        *[
+            FuzzedScaled(R_CH[k], PE_T_SHORT, role="justification")
+            for k in ("link1", "link2", "link3", "link3-xi(k,N)")
+        ],
     ],
 )
 def check_thm4_proof_chain(ctx: Any) -> Any:
-    """The limsup chain of the proof of Theorem 4, link by link.
+    """The limsup chain of the proof of Theorem 4.
 
     Statement
     ---------
-    As printed, termwise.
+    As printed.
+
+    Reading
+    -------
+    The limsups as printed (statement); the termwise inequalities they are derived from (justification).
 
     Checks
     ------
-    Each link on fuzzed persistent data (beta_k >= 1 of every kind), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); the final limit with sympy.
+    Statement: every member of the chain is bounded by C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, fuzzed on Theorem 4's data, and that bound tends to 0 (sympy), so each limsup is 0.  Justification: each link termwise on fuzzed persistent data (beta_k >= 1 of every kind, horizons up to 10/20/40 steps), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); two given witnesses.  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors, beta_k from exactly 1 to 1000.
 
     Trust
     -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
 
     Notes
     -----
-    Link 1 has theta_0 where the recursion gives theta~_0 = theta_0 - theta (it fails, e.g., for theta_0 = 0).  Link 2 has the direction wrong: lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(P_0^{-1} + M_{k-1}) >= 1/lambda_max^2(...); it must be lambda_min.  Link 3 holds, with xi(k, N+1) and also with the larger xi(k, N) (k terms hold floor(k/(N+1)) full windows).
+    Unjustified, not refuted: the limsups all vanish, but link 1 has theta_0 where the recursion gives theta~_0 = theta_0 - theta (termwise it fails, e.g., for theta_0 = 0, where its right side is 0), and link 2 has the direction wrong: lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(P_0^{-1} + M_{k-1}) >= 1/lambda_max^2(...); it must be lambda_min.  Link 3 holds termwise, with xi(k, N+1) and also with the larger xi(k, N).
     """
     yield reduction(
         prove_limit("thm4-bound-limit", R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0"),
-        "the final '= 0' (xi(k, N+1) -> oo)",
+        "the members' bound and the final '= 0' (xi -> oo)",
     )
-    from oracles import exact_strategies as S
     from theorems.engine.fuzz import fuzz
 
-    yield fuzz(
-        ctx,
-        R_T4_LIM,
-        st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)}),
-        statement="thm4-bound-limit",
-        examples=4,
-    )
+    yield fuzz(ctx, R_T4_LIM, LIM_IN, statement="thm4-bound-limit", examples=4)
 
 
 @claim(
@@ -437,7 +523,8 @@ def check_thm4_proof_chain(ctx: Any) -> Any:
     "theta~_0||^2 / lambda_min^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta~_0||^2 / "
     "[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2 -> 0.",
     corrects="ch4.convergence.thm4.proof.chain",
-    checks=[Fuzzed(R_CH[k], PE_T) for k in ("c1", "c2", "c3")],
+    hypotheses=THEOREM4,
+    checks=[FuzzedScaled(R_CH[k], PE_T) for k in ("c1", "c2", "c3")],
 )
 def check_thm4_proof_chain_corrected(ctx: Any) -> Any:
     """The chain with theta~_0 and lambda_min.
@@ -480,6 +567,7 @@ def thesis_text() -> tuple[str, str]:
     form="statement",
     statement="Theorem 4's hypothesis 'let a > 1' is never used: a occurs in no other formula of the theorem or of "
     "its proof.",
+    about=("ch4.convergence.thm4",),
 )
 def check_thm4_hypothesis_a(ctx: Any) -> Any:
     """The stray hypothesis of Theorem 4.

@@ -19,6 +19,7 @@ from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qvec
 from theorems.thesis.common.checks import Fuzzed
 from theorems.thesis.common.costs import J41, LAM, residual_sq
+from theorems.thesis.common.hypotheses24 import LAMBDA, P0_PD
 from theorems.thesis.common.problems import (
     Q,
     crf_step,
@@ -104,6 +105,7 @@ R_P1K = Relation(
     "(theta - theta_0)^T P_0^{-1} (theta - theta_0) with e_k = y_k - phi_k theta. Then its minimiser theta_{k+1} is "
     "given by theta_{k+1} = theta_k + P_{k+1} phi_k^T (y_k - phi_k theta_k) (4.2), P_{k+1} = P_k/lambda - P_k "
     "phi_k^T (lambda I_p + phi_k P_k phi_k^T)^{-1} phi_k P_k / lambda (4.3).",
+    hypotheses=[P0_PD, LAMBDA],
     checks=[Fuzzed(R_P1, CRF_DATA)],
 )
 def check_prop1(ctx: Any) -> Any:
@@ -137,6 +139,7 @@ def check_prop1(ctx: Any) -> Any:
     statement="Corrected: with J_k(theta) = sum_{i=0}^k lambda^{k-i} ||y_i - phi_i theta||^2 + lambda^{k+1} (theta - "
     "theta_0)^T P_0^{-1} (theta - theta_0), the minimiser theta_{k+1} is given by (4.2)-(4.3).",
     corrects="ch4.crf.prop1",
+    hypotheses=[P0_PD, LAMBDA],
     checks=[Fuzzed(R_P1C, CRF_DATA)],
 )
 def check_prop1_corrected(ctx: Any) -> Any:
@@ -198,6 +201,7 @@ R_RE = Relation(
     reading="The summand read as ||e_i||^2 (see ch4.crf.prop1).",
     uses=("ch4.crf.prop1.corrected",),
     relations=[R_P1K],
+    hypotheses=[P0_PD, LAMBDA],
     checks=[Fuzzed(R_RE, CRF_DATA), Fuzzed(R_P1C, CRF_DATA)],
 )
 def check_cost_weight(ctx: Any) -> Any:

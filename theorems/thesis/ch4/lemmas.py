@@ -18,7 +18,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import limit_relation, prove_limit
@@ -26,9 +26,71 @@ from theorems.maths.spectra import is_psd, lam, lam_max, lam_min, qmat
 from theorems.maths.stochastic import bonferroni, wilson, z_value
 from theorems.thesis.common.checks import Fuzzed, reduction
 from theorems.thesis.common.gaussian import MC_CONF, R_L4L, R_L4M, R_L4S, fl_matrix, lemma4_evidence, psd_matrices
+from theorems.thesis.common.hypotheses24 import on
 from theorems.thesis.common.problems import eye, fl, guarded, rmax, rmin, worst
 
 SEC = {"chapter": 4, "section": "4.8"}
+
+
+def _psd(M: Any, definite: bool = False) -> bool:
+    A = qmat(M)
+    return A == A.transpose() and is_psd(A) and (not definite or A.det() != 0)
+
+
+@hypothesis("P in N^n", "Lemma 3: X ~ N(mu, P), P a covariance (positive semidefinite)")
+def H_P_COV(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return _psd(inputs["P"])
+
+
+@hypothesis("eps > 0", "Lemma 4 / (4.21): for all eps > 0")
+def H_EPS(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return Fraction(inputs["eps"]) > 0
+
+
+@hypothesis("Sigma_k in N^n", "Lemma 4: X_k ~ N(theta, Sigma_k), Sigma_k a covariance (s2 > 0 for n = 1)")
+def H_SIGMA(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return _psd(inputs["Sigma"]) if "Sigma" in inputs else Fraction(inputs["s2"]) > 0
+
+
+@hypothesis("A_k, B_k in N^n", "Lemma 5: (A_k), (B_k) in N^n")
+def H_L5(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return all(_psd(M) for M in (*inputs["As"], *inputs["Bs"]))
+
+
+@hypothesis("A in N^n", "Lemma 6: A in N^n (positive semidefinite)")
+def H_A_N(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return _psd(inputs["A"])
+
+
+@hypothesis("A in P^n", "Lemma 6, second part: now assume A in P^n")
+def H_A_P(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return _psd(inputs["A"], definite=True)
+
+
+@hypothesis("B in P^n", "Lemma 6: B in P^n (positive definite)")
+def H_B_P(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return _psd(inputs["B"], definite=True) and qmat(inputs["B"]).nrows() == qmat(inputs["A"]).nrows()
+
+
+@hypothesis("i in {1, ..., n}", "Lemma 6: for all i = 1, ..., n")
+def H_INDEX(b: Any, inputs: Mapping[str, Any]) -> bool:
+    i = Fraction(inputs["i"])
+    return i.denominator == 1 and 1 <= i <= qmat(inputs["A"]).nrows()
+
+
+@hypothesis("a >= 0, p >= 0", "Lemma 7: a in [0, oo), p >= 0")
+def H_L7_AP(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return Fraction(inputs["a"]) >= 0 and Fraction(inputs["p"]) >= 0
+
+
+@hypothesis(
+    "b_k -> oo, c_k >= 0",
+    "Lemma 7: (b_k), (c_k) in [0, oo) and lim b_k = oo (the family b_k = B k^s with B, s > 0; c_k = C_{k mod 2} k^r, "
+    "C_0, C_1 >= 0)",
+)
+def H_L7_SEQ(b: Any, inputs: Mapping[str, Any]) -> bool:
+    q = {k: Fraction(inputs[k]) for k in ("B", "s", "C0", "C1")}
+    return q["B"] > 0 and q["s"] > 0 and q["C0"] >= 0 and q["C1"] >= 0
 
 
 # ---- Lemma 3 -------------------------------------------------------------------------------------------------------
@@ -104,6 +166,7 @@ def _l3_inputs(samples: int) -> Any:
     form="statement",
     statement="Let A in R^{n x n} and b in R^n. Let X ~ N(mu, P) and define Y = AX + b. Then Y ~ N(A mu + b, A P A^T).",
     relations=[R_L3],
+    hypotheses=[H_P_COV],
 )
 def check_lemma3(ctx: Any) -> Any:
     """Lemma 3: affine images of Gaussian vectors.
@@ -137,6 +200,7 @@ def check_lemma3(ctx: Any) -> Any:
     "tr(Sigma)/eps^2 (so Sigma_k -> 0 implies consistency), and P(||X - theta|| < eps) <= erf(eps / sqrt(2 "
     "lambda_max(Sigma))), which stays below erf(eps/sqrt(2c)) < 1 along a subsequence with lambda_max >= c > 0.",
     relations=[R_L4S, R_L4M, R_L4L],
+    hypotheses=[*on([H_EPS], R_L4S, R_L4M, R_L4L), *on([H_SIGMA], R_L4S, R_L4M)],
 )
 def check_lemma4(ctx: Any) -> Any:
     """Lemma 4: Gaussian estimators are consistent iff their covariance vanishes.
@@ -209,6 +273,7 @@ R_L5 = Relation(
     "lambda_max(B_k) and liminf lambda_min(A_k + B_k) >= liminf lambda_min(A_k) + liminf lambda_min(B_k).",
     reading="Decided exactly on periodic sequences (limsup and liminf are the max and min over one period) and "
     "termwise (Weyl's inequalities, from which the lemma follows by sub-/superadditivity of limsup/liminf).",
+    hypotheses=[H_L5],
     checks=[Fuzzed(R_L5, _l5_inputs())],
 )
 def check_lemma5(ctx: Any) -> Any:
@@ -315,6 +380,7 @@ def _l6_check(corrected: bool):
     "lambda_i(B^{-1} A B^{-1}) <= lambda_max(A)/lambda_i(B)^2 (4.30).",
     reading="lambda_i is the i-th largest eigenvalue (section 4.2).",
     relations=[L6[("lower", False)], L6[("upper", False)]],
+    hypotheses=[H_A_N, H_B_P, H_INDEX],
 )
 def check_lemma6(ctx: Any) -> Any:
     """Lemma 6 (4.30): eigenvalues of B^{-1} A B^{-1}, index by index.
@@ -351,6 +417,7 @@ def check_lemma6(ctx: Any) -> Any:
     "lambda_min(B^{-1} A B^{-1}) >= lambda_min(A)/lambda_max(B)^2.",
     corrects="ch4.lemmas.lemma6",
     relations=[L6[("lower", True)], L6[("upper", True)]],
+    hypotheses=[H_A_N, H_B_P, H_INDEX],
 )
 def check_lemma6_corrected(ctx: Any) -> Any:
     """(4.30) with the reversed index of B.
@@ -460,6 +527,7 @@ R_L6B = Relation(
     statement="Now assume that A in P^n. Then there exist 0 < b_1 <= b_2 and 0 < a_1 <= a_2 such that (4.31) "
     "a_1 I <= A <= a_2 I and (4.32) b_1 I <= B <= b_2 I; for all such numbers, (4.33) (a_1/b_2^2) I <= B^{-1} A "
     "B^{-1} <= (a_2/b_1^2) I.",
+    hypotheses=[H_A_P, H_B_P],
     checks=[Fuzzed(R_L6B, _l6b_inputs())],
 )
 def check_lemma6_bounds(ctx: Any) -> Any:
@@ -543,6 +611,7 @@ L7_IN = st.fixed_dictionaries(
     statement="Let a in [0, oo), (b_k), (c_k) in [0, oo), and assume lim b_k = oo. Then, for all p >= 0, "
     "liminf c_k/(a + b_k)^p = liminf c_k/b_k^p (4.34).",
     relations=[R_L7C],
+    hypotheses=[H_L7_AP, *on([H_L7_SEQ], R_L7)],
     checks=[Fuzzed(R_L7, L7_IN, examples=lambda ctx: ctx.budget.scaled(10, 40, 200))],
 )
 def check_lemma7(ctx: Any) -> Any:

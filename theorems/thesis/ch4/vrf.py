@@ -18,6 +18,7 @@ from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qvec
 from theorems.thesis.common.checks import Fuzzed
 from theorems.thesis.common.costs import J41, LAM, residual_sq
+from theorems.thesis.common.hypotheses24 import LAMBDA, P0_PD, THEOREM3
 from theorems.thesis.common.problems import (
     Q,
     crf_step,
@@ -126,6 +127,7 @@ R_QFC = Relation(
     statement="Note that (4.5), J_k(theta) = sum_{i=0}^k (rho_i/rho_k) ||e_k||^2 + (1/rho_k)(theta - theta_0)^T "
     "P_0^{-1} (theta - theta_0), can be written as J_k(theta) = theta^T A_k theta - 2 b_k^T theta + c_k (4.6), with "
     "A_k, b_k, c_k given by (4.7)-(4.9).",
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_QF, VRF_TH)],
 )
 def check_quadratic_form(ctx: Any) -> Any:
@@ -158,6 +160,7 @@ def check_quadratic_form(ctx: Any) -> Any:
     form="identity",
     statement="Corrected: (4.5) with ||y_i - phi_i theta||^2 in the sum equals (4.6) with (4.7)-(4.9).",
     corrects="ch4.vrf.quadratic-form",
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_QFC, VRF_TH)],
 )
 def check_quadratic_form_corrected(ctx: Any) -> Any:
@@ -251,6 +254,7 @@ R_L1 = {
     statement="Let P_0 in P^n, beta_k > 0, rho_k by (4.4), P_k by (4.10). Then for all k >= 0, P_{k+1}^{-1} = "
     "(1/beta_k) P_k^{-1} + phi_k^T phi_k (4.14) = (1/rho_k)(P_0^{-1} + sum_{i=0}^k rho_i phi_i^T phi_i) (4.15).",
     uses=("ch4.vrf.lemma1.proof",),
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_L1["4.14"], VRF_DATA), Fuzzed(R_L1["4.15"], VRF_DATA)],
 )
 def check_lemma1(ctx: Any) -> Any:
@@ -281,6 +285,7 @@ def check_lemma1(ctx: Any) -> Any:
     "(4.14). (4.14) implies P_1^{-1} = (1/rho_0)(P_0^{-1} + rho_0 phi_0^T phi_0). Induction: P_{k+1}^{-1} = "
     "(1/beta_k) P_k^{-1} + phi_k^T phi_k = (1/rho_k)(P_0^{-1} + sum_{i=0}^{k-1} rho_i phi_i^T phi_i) + (rho_k/rho_k) "
     "phi_k^T phi_k = (1/rho_k)(P_0^{-1} + sum_{i=0}^k rho_i phi_i^T phi_i).",
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_L1[p], VRF_DATA) for p in ("A-recursion", "base", "induction.link1", "induction.link2")],
 )
 def check_lemma1_proof(ctx: Any) -> Any:
@@ -340,6 +345,7 @@ R_T3C = Relation(
     "theta_{k+1} of (4.5) is given by theta_{k+1} = theta_k + P_{k+1} phi_k^T (y_k - phi_k theta_k) (4.11), "
     "P_{k+1} = L_k - L_k phi_k^T (I_p + phi_k L_k phi_k^T)^{-1} phi_k L_k (4.12), L_k = beta_k P_k (4.13).",
     uses=("ch4.vrf.quadratic-form", "ch4.vrf.lemma1", "ch4.vrf.thm3.proof.4-12", "ch4.vrf.thm3.proof.4-11"),
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_T3, VRF_DATA)],
 )
 def check_thm3(ctx: Any) -> Any:
@@ -379,6 +385,7 @@ def check_thm3(ctx: Any) -> Any:
         "ch4.vrf.thm3.proof.4-12",
         "ch4.vrf.thm3.proof.4-11",
     ),
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_T3C, VRF_DATA)],
 )
 def check_thm3_corrected(ctx: Any) -> Any:
@@ -429,6 +436,7 @@ R_412 = Relation(
     statement="It follows from (4.13), (4.14), and the matrix inversion lemma that P_{k+1} = ((1/beta_k) P_k^{-1} + "
     "phi_k^T phi_k)^{-1} = L_k - L_k phi_k^T (I_p + phi_k L_k phi_k^T)^{-1} phi_k L_k.",
     uses=("ch4.vrf.lemma1",),
+    hypotheses=THEOREM3,
     checks=[Fuzzed(R_412, VRF_DATA)],
 )
 def check_thm3_proof_4_12(ctx: Any) -> Any:
@@ -513,6 +521,7 @@ R_411 = [
     "theta_k).",
     reading="theta_k is the minimiser of J_{k-1} (theta_0 at k = 0), theta_{k+1} = A_k^{-1} b_k.",
     uses=("ch4.vrf.lemma1", "ch4.vrf.quadratic-form.corrected"),
+    hypotheses=THEOREM3,
     checks=[Fuzzed(r, VRF_DATA) for r in R_411],
 )
 def check_thm3_proof_4_11(ctx: Any) -> Any:
@@ -570,7 +579,8 @@ R_SP = Relation(
     form="identity",
     statement="For all k >= 0, let beta_k = 1/lambda. Then (4.5) specializes to (4.1), and (4.11)-(4.13) specialize "
     "to (4.3) and (4.2). Theorem 3 thus includes Proposition 1 as a special case.",
-    uses=("ch4.vrf.thm3", "ch4.crf.prop1"),
+    about=("ch4.vrf.thm3", "ch4.crf.prop1"),
+    hypotheses=[P0_PD, LAMBDA],
     checks=[Fuzzed(R_SP, problems(n=(1, 3), p=(1, 2), length=(1, 6), theta=True, extra={"lam": LAM}))],
 )
 def check_specialisation(ctx: Any) -> Any:

@@ -23,12 +23,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.evidence import Evidence
 from theorems.maths.limits import exact_value, rational_limit, to_fmpq
 from theorems.maths.symbolic import Statement
 from theorems.thesis.common.checks import Fuzzed, Given, instance, prove_and_fuzz, reduction, rel
 from theorems.thesis.common.consistency import float_problem, mc_errors, tail_evidence
+from theorems.thesis.common.hypotheses24 import NOISE_V, NOISE_V_PD, WINDOW_DEF3, noise_variances, on
 from theorems.thesis.common.problems import Q, fq, given_data, guarded, problem, q_l, q_u, rho_seq, s_l, s_u, xi
 
 SEC = {"chapter": 4, "section": "4.6"}
@@ -146,12 +147,19 @@ def var_closed(fam: str, q: Mapping[str, sp.Expr], p0: sp.Expr, v: sp.Expr) -> t
     return expr, var, to
 
 
+def noise_entering(inputs: Mapping[str, Any]) -> Fraction:
+    """The variance of the noise that enters theta_k: V_11 (the data phi_k = 1 for p = 1, phi_k = [1 0]^T in
+    R^{2 x 1} for p = 2, so phi_k^T V phi_k = V_11)."""
+    return Fraction(inputs["V"][0][0])
+
+
 def family_limits(inputs: Mapping[str, Any]) -> dict[str, sp.Expr]:
-    """Exact i) limsup q_u/s_l^2, iii) liminf q_l/s_u^2 and lim var(theta_k) (scalar data) of a family."""
+    """Exact i) limsup q_u/s_l^2, iii) liminf q_l/s_u^2 and lim var(theta_k) of a family on the data
+    phi_k = 1 (p = 1) or phi_k = [1 0]^T (p = 2)."""
     fam = FAMILIES[int(Fraction(inputs["family"]))]
     par = Fraction(inputs["gamma"]) if fam == "crf" else Fraction(inputs["R"]) if fam == "convergent" else None
     i_val, iii_val = _sum_limits(fam, par, int(Fraction(inputs["N"])))
-    v = _var_limit(fam, par, Fraction(inputs["p0"]), Fraction(inputs["v"]))
+    v = _var_limit(fam, par, Fraction(inputs["p0"]), noise_entering(inputs))
     return {"family": fam, "i": i_val, "iii": iii_val, "var": v}
 
 
@@ -185,11 +193,31 @@ def _fam_outside(inputs: Mapping[str, Any], need_v_positive: bool) -> str | None
         return "gamma > 1"
     if fam == "convergent" and not Fraction(inputs["R"]) > 1:
         return "R > 1"
-    if Fraction(inputs["v"]) < 0 or Fraction(inputs["p0"]) <= 0:
-        return "V >= 0, P_0 > 0"
-    if need_v_positive and not Fraction(inputs["v"]) > 0:
+    if Fraction(inputs["p0"]) <= 0:
+        return "P_0 > 0"
+    V = inputs["V"]
+    if len(V) not in (1, 2) or any(len(r) != len(V) for r in V):
+        return "V 1 x 1 or 2 x 2 (the families' data have p = 1 or 2)"
+    if need_v_positive and not noise_entering(inputs) > 0:
         return "lambda_min(V) > 0"
     return None
+
+
+@hypothesis(
+    "family data",
+    "Theorem 6 on the families' data: phi_k = 1 (p = 1) or [1 0]^T (p = 2), persistent with window N >= 1 and "
+    "alpha = beta = N + 1 (Definitions 3 and 4); P_0 = p0 > 0; beta_k >= 1 (constant gamma >= 1, beta_0 = 1 and "
+    "1 + 1/k, or the increasing rho_k = R - (R - 1) 2^{-(k+1)} with R > 1)",
+)
+def FAMILY_DATA(b: Any, inputs: Mapping[str, Any]) -> bool:
+    fam = FAMILIES[int(Fraction(inputs["family"]))]
+    N = Fraction(inputs["N"])
+    ok = N.denominator == 1 and N >= 1 and Fraction(inputs["p0"]) > 0
+    if fam == "crf":
+        ok = ok and Fraction(inputs["gamma"]) >= 1
+    if fam == "convergent":
+        ok = ok and Fraction(inputs["R"]) > 1
+    return ok
 
 
 def _q(x: sp.Expr) -> flint.fmpq:
@@ -223,16 +251,37 @@ _GAMMAS = st.one_of(
 _RS = st.one_of(st.sampled_from([Fraction(2), Fraction(3, 2), Fraction(5)]), S.interval(1, 10))
 
 
+_V_ENTER = st.sampled_from([Fraction(1, 20), Fraction(1), Fraction(1, 1000), Fraction(10) ** 6, Fraction(1, 10**6)])
+
+
 @st.composite
-def _families(draw: Any, fams: tuple[str, ...] = FAMILIES, v_zero: bool = True) -> dict[str, Any]:
+def _variance(draw: Any, definite: bool) -> list[list[Fraction]]:
+    """V for the families: p = 1 (V = v > 0) or p = 2: positive definite (ill-conditioned), or -- unless ``definite``
+    -- singular but nonzero, the noise entering theta_k (V_11 > 0) or not (V = diag(0, w), rank one [0 0; 0 w])."""
+    if draw(st.booleans()):
+        return [[draw(_V_ENTER)]]
+    if definite:
+        return draw(noise_variances(2, definite=True))
+    kind = draw(st.sampled_from(["spd", "singular-entering", "singular-not-entering"]))
+    if kind == "spd":
+        return draw(noise_variances(2, definite=True))
+    v = draw(_V_ENTER)
+    if kind == "singular-entering":  # rank one v [1 c; c c^2]
+        c = draw(st.sampled_from([Fraction(0), Fraction(1), Fraction(-2), Fraction(1, 3)]))
+        return [[v, v * c], [v * c, v * c * c]]
+    return [[Fraction(0), Fraction(0)], [Fraction(0), v]]
+
+
+@st.composite
+def _families(draw: Any, fams: tuple[str, ...] = FAMILIES, singular: bool = True) -> dict[str, Any]:
+    """A family of forgetting rates with its data, and the noise variance V (``singular``: singular V != 0 allowed,
+    whose noise may not enter theta_k; else V positive definite)."""
     fam = draw(st.sampled_from(fams))
     out: dict[str, Any] = {
         "family": FAMILIES.index(fam),
         "N": draw(st.integers(1, 3)),
         "p0": draw(st.sampled_from([Fraction(1), Fraction(1, 10), Fraction(100)])),
-        "v": draw(st.one_of(st.just(Fraction(0)), st.sampled_from([Fraction(1, 20), Fraction(1), Fraction(1, 1000)])))
-        if v_zero
-        else draw(st.sampled_from([Fraction(1, 20), Fraction(1), Fraction(1, 1000)])),
+        "V": draw(_variance(not singular)),
         # mostly a few values (exact limits are cached across claims), sometimes anywhere in the interval
         "gamma": draw(_GAMMAS),
         "R": draw(_RS),
@@ -241,7 +290,7 @@ def _families(draw: Any, fams: tuple[str, ...] = FAMILIES, v_zero: bool = True) 
 
 
 FAM_ALL = _families()
-FAM_V = _families(v_zero=False)
+FAM_V = _families(singular=False)
 TRUST = (
     "exact limits of closed forms (theorems.maths.limits.rational_limit: degrees and leading coefficients of rational "
     "functions of X = x^j or j, with z^j -> 0 only in lower-order terms); closed forms checked against the direct "
@@ -255,7 +304,7 @@ def _rel(name: str, text: str, which: str, vpos: bool) -> Relation:
 
 R_I_II = _rel("i=>ii", "i) limsup q_u/s_l^2 = 0 => ii) lim var(theta_k) = 0 (consistent by Lemma 4)", "i=>ii", False)
 R_II_III = _rel(
-    "ii=>iii", "ii) lim var(theta_k) = 0 => iii) liminf q_l/s_u^2 = 0 (V >= 0 as printed)", "ii=>iii", False
+    "ii=>iii", "ii) lim var(theta_k) = 0 => iii) liminf q_l/s_u^2 = 0 (V in N^p, V != 0, as printed)", "ii=>iii", False
 )
 R_II_III_V = _rel("ii=>iii(V>0)", "ii) => iii) with lambda_min(V) > 0", "ii=>iii", True)
 R_I_II_V = _rel("i=>ii(V>0)", "i) => ii) with lambda_min(V) > 0", "i=>ii", True)
@@ -304,6 +353,10 @@ def _struct_inputs(which: str) -> Any:
     return build()
 
 
+FAM_HYP = [FAMILY_DATA, NOISE_V]
+SINGULAR_WITNESS = {"family": 0, "gamma": 2, "N": 1, "p0": 1, "V": [[0, 0], [0, 1]], "R": 2}
+
+
 @claim(
     "ch4.consistency.cor41",
     **COR1,
@@ -312,14 +365,16 @@ def _struct_inputs(which: str) -> Any:
     form="statement",
     statement="Under the notation and assumptions of Theorem 6, consider i) limsup q_{u,xi}/s_{l,xi}^2 = 0; ii) "
     "(theta_k) is consistent; iii) liminf q_{l,xi}/s_{u,xi}^2 = 0. Then i) => ii) => iii).",
-    reading="Theorem 6 allows any stationary variance V >= 0 (a degenerate Gaussian for singular V); the "
-    "implications are decided on families with closed forms, consistency by the exact limit of var(theta_k).",
+    reading="Theorem 6 allows any stationary variance V in N^p (a degenerate Gaussian for singular V); V = 0 is "
+    "excluded (ch4.consistency hypotheses).  The implications are decided on families with closed forms on the data "
+    "phi_k = 1 (p = 1) or [1 0]^T (p = 2), consistency by the exact limit of var(theta_k) (Lemma 4).",
     uses=("ch4.consistency.thm6", "ch4.lemmas.lemma4"),
+    hypotheses=FAM_HYP,
     checks=[
         Given(
             R_II_III,
-            {"family": 0, "gamma": 2, "N": 1, "p0": 1, "v": 0, "R": 2},
-            "constant gamma = 2, phi_k = 1, N = 1, P_0 = 1, V = 0",
+            SINGULAR_WITNESS,
+            "constant gamma = 2, phi_k = [1 0]^T, N = 1, P_0 = 1, V = diag(0, 1) (singular, nonzero)",
             instance=False,
         ),
         Fuzzed(R_I_II, FAM_ALL, examples=8),
@@ -335,7 +390,7 @@ def check_cor41(ctx: Any) -> Any:
 
     Checks
     ------
-    Exact limits on the families (constant gamma > 1 and = 1, 1 + 1/k, a convergent product) with V = 0 included, on scalar data phi_k = 1.
+    Exact limits on the families (constant gamma > 1 and = 1, 1 + 1/k, a convergent product) with V positive definite (ill-conditioned, tiny, huge) and singular but nonzero, on the data phi_k = 1 or [1 0]^T.
 
     Trust
     -----
@@ -343,8 +398,42 @@ def check_cor41(ctx: Any) -> Any:
 
     Notes
     -----
-    ii) => iii) needs lambda_min(V) > 0: with V = 0 (no noise) var(theta_k) = H_{0,k} -> 0 for every beta_k >= 1 (Theorem 4), so CRF with gamma > 1 is consistent while liminf q_l/s_u^2 = gamma^{-(4N+2)}(gamma^{N+1} - 1)/(gamma^{N+1} + 1) > 0.  The proof divides (4.22) by alpha lambda_min(V)/beta^2.
+    ii) => iii) needs lambda_min(V) > 0: with a singular V != 0 whose noise never enters the estimate (V = diag(0, 1) with phi_k = [1 0]^T: phi_k^T V phi_k = 0), var(theta_k) = H_{0,k} -> 0 for every beta_k >= 1 (Theorem 4), so CRF with gamma > 1 is consistent while liminf q_l/s_u^2 = gamma^{-(4N+2)}(gamma^{N+1} - 1)/(gamma^{N+1} + 1) > 0.  The proof divides (4.22) by alpha lambda_min(V)/beta^2.  (V = 0, excluded here, fails the same way.)
     """
+
+
+@claim(
+    "ch4.consistency.cor41.i-implies-ii",
+    **COR1,
+    equations=("(4.22)", "(4.23)"),
+    kind="corollary",
+    form="statement",
+    statement="Under the notation and assumptions of Theorem 6: i) limsup q_{u,xi}/s_{l,xi}^2 = 0 implies ii) "
+    "(theta_k) is consistent [the first implication of the corollary; its proof: lim lambda_max(var theta_k) = 0 by "
+    "(4.23), then Lemma 4].",
+    reading="As for ch4.consistency.cor41: the implication on its own, which Corollary 4.2 i) and ii) use.",
+    uses=("ch4.consistency.thm6", "ch4.lemmas.lemma4"),
+    hypotheses=on(FAM_HYP, R_I_II),
+    relations=[IMPL_I.relation()],
+    checks=[Fuzzed(R_I_II, FAM_ALL, examples=8)],
+)
+def check_cor41_i_implies_ii(ctx: Any) -> Any:
+    """The first implication of the consistency corollary, i) => ii).
+
+    Statement
+    ---------
+    As printed.
+
+    Checks
+    ------
+    (a) exact limits on the families with V positive definite and singular but nonzero; (b) z3: i) => ii) follows from (4.23) and Lemma 4 as real arithmetic (a reduction).
+
+    Trust
+    -----
+    exact limits of closed forms (theorems.maths.limits.rational_limit: degrees and leading coefficients of rational functions of X = x^j or j, with z^j -> 0 only in lower-order terms); closed forms checked against the direct sums at small indices; z3
+    """
+    for e in prove_and_fuzz(ctx, IMPL_I, _struct_inputs("i"), try_exact=True):
+        yield reduction(e, "the implication as real arithmetic on (4.23)") if e.method == "decision" else e
 
 
 @claim(
@@ -357,6 +446,7 @@ def check_cor41(ctx: Any) -> Any:
     corrects="ch4.consistency.cor41",
     uses=("ch4.consistency.thm6", "ch4.lemmas.lemma4"),
     relations=[IMPL_I.relation(), IMPL_II.relation()],
+    hypotheses=[*on([FAMILY_DATA, NOISE_V_PD], R_I_II_V, R_II_III_V)],
     checks=[Fuzzed(R_I_II_V, FAM_V, examples=8), Fuzzed(R_II_III_V, FAM_V, examples=8)],
 )
 def check_cor41_corrected(ctx: Any) -> Any:
@@ -440,7 +530,7 @@ E426_IN = st.fixed_dictionaries(
         "R": st.one_of(st.just(Fraction(2)), S.interval(1, 10)),
         "decay": st.integers(0, 1),
         "e": st.integers(1, 3),
-        "N": st.integers(0, 3),
+        "N": st.integers(1, 3),
         "eps": st.sampled_from([Fraction(1, 2), Fraction(1, 4), Fraction(1, 10), Fraction(1, 100)]),
     }
 )
@@ -530,7 +620,8 @@ FAM_CONV = _families(fams=("convergent",))
     "(theta_k) is consistent.",
     reading="Decided on the convergent family rho_k = R - (R - 1) 2^{-(k+1)}: statement i) of the corollary above "
     "(exact limit), consistency (exact limit of var(theta_k), scalar data) and Monte Carlo on the given data.",
-    uses=("ch4.consistency.cor41", "ch4.consistency.cor42-i.proof"),
+    uses=("ch4.consistency.cor41.i-implies-ii", "ch4.consistency.cor42-i.proof"),
+    hypotheses=FAM_HYP,
     checks=[Fuzzed(R_I0, FAM_CONV, examples=4), Fuzzed(R_CONS, FAM_CONV, examples=4)],
 )
 def check_cor42_i(ctx: Any) -> Any:
@@ -542,7 +633,7 @@ def check_cor42_i(ctx: Any) -> Any:
 
     Checks
     ------
-    Exact limits on the convergent family (R drawn up to 10, V = 0 included); Monte Carlo tail probabilities at two horizons with Wilson intervals (95% family-wise).
+    Exact limits on the convergent family (R drawn up to 10, V positive definite and singular but nonzero); Monte Carlo tail probabilities at two horizons with Wilson intervals (95% family-wise).
 
     Trust
     -----
@@ -570,6 +661,7 @@ def check_cor42_i(ctx: Any) -> Any:
     ">= K, B_eps = sum_{i=0}^{xi(k_eps,N)} rho_{i(N+1)+N}^2, C_eps = sum_{i=0}^{xi(k_eps,N)} rho_{i(N+1)}. Then for all "
     "k > k_eps, q_{u,xi}/s_{l,xi}^2 <= (B_eps + (rho + eps)^2 (xi(k,N) - xi(k_eps,N) - 1)) / (C_eps + (rho - eps)"
     "(xi(k,N) - xi(k_eps,N) - 1))^2 (4.26).",
+    hypotheses=[WINDOW_DEF3],
     checks=[Fuzzed(R_426, E426_IN, examples=12)],
 )
 def check_cor42_i_proof(ctx: Any) -> Any:
@@ -602,6 +694,7 @@ def check_cor42_i_proof(ctx: Any) -> Any:
     statement="Corrected: for all k with xi(k, N) >= xi(k_eps, N) + 1, q_{u,xi}/s_{l,xi}^2 <= (B_eps + (rho + eps)^2 "
     "(xi - xi_eps)) / (C_eps + (rho - eps)(xi - xi_eps - 1))^2, whose limit is 0.",
     corrects="ch4.consistency.cor42-i.proof",
+    hypotheses=[WINDOW_DEF3],
     checks=[Fuzzed(R_426C, E426_IN, examples=12)],
 )
 def check_cor42_i_proof_corrected(ctx: Any) -> Any:
@@ -677,10 +770,11 @@ FAM_H = _families(fams=("harmonic",))
     form="asymptotic",
     statement="ii) let beta_0 = 1 and for all k > 0, beta_k = 1 + 1/k. Then (theta_k) is consistent [proof: rho_i = "
     "i + 1, and thus q_{u,xi} and s_{l,xi}^2 are polynomials of degree three and four, respectively].",
-    uses=("ch4.consistency.cor41",),
+    uses=("ch4.consistency.cor41.i-implies-ii",),
+    hypotheses=[*on([WINDOW_DEF3], R_DEG), *on(FAM_HYP, R_I0, R_CONS)],
     checks=[
         Fuzzed(R_RH, st.fixed_dictionaries({"I": st.integers(0, 60)}), examples=10),
-        Fuzzed(R_DEG, st.fixed_dictionaries({"N": st.integers(0, 5)}), examples=4),
+        Fuzzed(R_DEG, st.fixed_dictionaries({"N": st.integers(1, 5)}), examples=4),
         Fuzzed(R_I0, FAM_H, examples=4),
         Fuzzed(R_CONS, FAM_H, examples=4),
     ],
@@ -749,7 +843,7 @@ def _crf_display(which: str):
         N = int(Fraction(inputs["N"]))
         if not g > 1:
             return Measure(outside="gamma > 1")
-        L = family_limits({"family": 0, "gamma": inputs["gamma"], "N": N, "p0": 1, "v": 1})
+        L = family_limits({"family": 0, "gamma": inputs["gamma"], "N": N, "p0": 1, "V": [[1]]})
         x = g ** (N + 1)
         printed1 = (1 / g ** (2 * N)) * (1 - x) ** 2 / (1 - x**2)  # times lim (1 - x^{2(xi+1)})/(1 - x^{xi+1})^2 = 1
         printed2 = (1 / g ** (2 * N)) * (x - 1) / (x + 1)
@@ -767,7 +861,7 @@ def _crf_display(which: str):
 CRF_IN = st.fixed_dictionaries(
     {
         "gamma": st.one_of(st.sampled_from([Fraction(2), Fraction(3, 2)]), S.interval(1, 5)),
-        "N": st.integers(0, 3),
+        "N": st.integers(1, 3),
     }
 )
 R_D1 = Relation(
@@ -793,7 +887,7 @@ R_D3 = Relation(
 
 def _g1_display(b: Any, inputs: Mapping[str, Any]) -> Measure:
     N = int(Fraction(inputs["N"]))
-    L = family_limits({"family": 1, "N": N, "p0": 1, "v": 1})
+    L = family_limits({"family": 1, "N": N, "p0": 1, "V": [[1]]})
     lim_inv = sp.limit(1 / js, js, sp.oo)
     return Measure(margin=_q(L["i"] - lim_inv), test="==0", quantities={"limsup q_u/s_l^2": sp.sstr(L["i"])})
 
@@ -816,13 +910,15 @@ FAM_RLS = _families(fams=("rls",))
     form="statement",
     statement="iii) let gamma in [1, oo), and, for all k >= 0, let beta_k = gamma. Then (theta_k) is consistent if and "
     "only if gamma = 1 [and thus RLS with a constant, nontrivial forgetting factor is not consistent].",
-    reading="Under the assumptions of Theorem 6 as printed, which allow V = 0.",
+    reading="Under the assumptions of Theorem 6 as printed, which allow a singular noise variance V != 0; decided by "
+    "exact limits of var(theta_k) on the data phi_k = 1 (p = 1) or [1 0]^T (p = 2).",
     uses=("ch4.consistency.cor41", "ch4.consistency.cor42-iii.proof"),
+    hypotheses=FAM_HYP,
     checks=[
         Given(
             R_NOTC,
-            {"family": 0, "gamma": 2, "N": 1, "p0": 1, "v": 0, "R": 2},
-            "gamma = 2, phi_k = 1, V = 0",
+            SINGULAR_WITNESS,
+            "gamma = 2, phi_k = [1 0]^T, V = diag(0, 1) (singular, nonzero)",
             instance=False,
         ),
         Fuzzed(R_CONS, FAM_RLS, examples=4),
@@ -838,7 +934,7 @@ def check_cor42_iii(ctx: Any) -> Any:
 
     Checks
     ------
-    Exact limits of var(theta_k) (scalar data, closed forms) for gamma = 1 and gamma > 1, V = 0 included.
+    Exact limits of var(theta_k) (closed forms) for gamma = 1 and gamma > 1, V positive definite (ill-conditioned, tiny, huge) and singular but nonzero.
 
     Trust
     -----
@@ -846,7 +942,7 @@ def check_cor42_iii(ctx: Any) -> Any:
 
     Notes
     -----
-    Without noise (V = 0, allowed as printed) CRF with gamma > 1 is consistent: var(theta_k) = H_{0,k} -> 0. With V > 0 the limit is V (gamma - 1)/(gamma + 1) > 0 (scalar data) and the corollary holds.
+    With a singular V != 0 whose noise never enters the estimate (V = diag(0, 1), phi_k = [1 0]^T) CRF with gamma > 1 is consistent: var(theta_k) = H_{0,k} -> 0 (so also without noise, V = 0, which is excluded here).  With V_11 > 0 the limit is V_11 (gamma - 1)/(gamma + 1) > 0 and the corollary holds.
     """
 
 
@@ -859,7 +955,11 @@ def check_cor42_iii(ctx: Any) -> Any:
     statement="Corrected: with V positive definite, CRF (beta_k = gamma) is consistent iff gamma = 1.",
     corrects="ch4.consistency.cor42-iii",
     uses=("ch4.consistency.cor41.corrected",),
-    checks=[Fuzzed(R_CONS, FAM_RLS, examples=4), Fuzzed(R_NOTC_V, _families(fams=("crf",), v_zero=False), examples=8)],
+    hypotheses=[FAMILY_DATA, NOISE_V_PD],
+    checks=[
+        Fuzzed(R_CONS, FAM_RLS, examples=4),
+        Fuzzed(R_NOTC_V, _families(fams=("crf",), singular=False), examples=8),
+    ],
 )
 def check_cor42_iii_corrected(ctx: Any) -> Any:
     """iii) with a nondegenerate noise.
@@ -898,8 +998,9 @@ def check_cor42_iii_corrected(ctx: Any) -> Any:
     statement="gamma = 1: limsup q_u/s_l^2 = limsup xi^{-1} = 0. gamma > 1: rho_i = gamma^{i+1}, and liminf q_l/s_u^2 = "
     "(1/gamma^{2N}) ((1 - gamma^{N+1})^2/(1 - gamma^{2(N+1)})) liminf (1 - gamma^{2(N+1)(xi+1)})/(1 - gamma^{(N+1)"
     "(xi+1)})^2 = (1/gamma^{2N}) (gamma^{N+1} - 1)/(gamma^{N+1} + 1), which is positive because gamma > 1.",
+    hypotheses=[WINDOW_DEF3],
     checks=[
-        Fuzzed(R_G1, st.fixed_dictionaries({"N": st.integers(0, 3)}), examples=3),
+        Fuzzed(R_G1, st.fixed_dictionaries({"N": st.integers(1, 3)}), examples=3),
         Fuzzed(R_D1, CRF_IN, examples=6),
         Fuzzed(R_D2, CRF_IN, examples=6),
     ],
@@ -913,7 +1014,7 @@ def check_cor42_iii_proof(ctx: Any) -> Any:
 
     Checks
     ------
-    The exact liminf (closed forms, sympy limit in X = gamma^{(N+1) xi}) against each printed expression.
+    The exact liminf (closed forms, sympy limit in X = gamma^{(N+1) xi}) against each printed expression, windows N = 1..3 (Definition 3).
 
     Trust
     -----
@@ -936,6 +1037,7 @@ xg, gg = sp.symbols("x gamma", positive=True)
     form="limit",
     statement="Corrected: for gamma > 1, liminf q_{l,xi}/s_{u,xi}^2 = gamma^{-(4N+2)} (gamma^{N+1} - 1)/(gamma^{N+1} + 1) > 0.",
     corrects="ch4.consistency.cor42-iii.proof",
+    hypotheses=[WINDOW_DEF3],
     checks=[Fuzzed(R_D3, CRF_IN, examples=6)],
 )
 def check_cor42_iii_proof_corrected(ctx: Any) -> Any:

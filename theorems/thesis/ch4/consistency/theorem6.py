@@ -20,13 +20,15 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat, qvec
 from theorems.maths.stochastic import bonferroni, mean_interval, montecarlo_evidence
 from theorems.thesis.common.checks import Fuzzed, Given
 from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors
+from theorems.thesis.common.hypotheses24 import THEOREM4, THEOREM6, noise_variances, on
 from theorems.thesis.common.problems import (
+    FuzzedScaled,
     M_sum,
     Q,
     eye,
@@ -34,12 +36,12 @@ from theorems.thesis.common.problems import (
     given_data,
     guarded,
     problem,
-    problems,
     q_l,
     q_u,
     rho_seq,
     s_l,
     s_u,
+    scaled_problems,
     sqn,
     vrf_step,
     worst,
@@ -55,14 +57,15 @@ def _fro2(A: flint.fmpq_mat) -> flint.fmpq:
 
 
 def _with_v_beta(base: Any) -> Any:
-    """Add a noise variance V (zero, or positive definite over four decades) and an upper bound
-    beta of the window sums (4.17) (drawn up to 10 times the float estimate; checked exactly)."""
+    """Add a noise variance V (:func:`~theorems.thesis.common.hypotheses24.noise_variances`: positive definite over
+    twelve decades, tiny and huge multiples of I, singular but nonzero for p = 2) and an upper bound beta of the
+    window sums (4.17) (the float estimate or 3 times it; checked exactly)."""
 
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
         d = draw(base)
         p = len(d["phis"][0]) if d["phis"] else 1
-        d["V"] = draw(st.one_of(st.just([[0] * p for _ in range(p)]), SQ.spd_matrices(p, decades=2)))
+        d["V"] = draw(noise_variances(p))
         W = SQ.window_sums(d["phis"], d["N"])
         lmax = max((float(np.linalg.eigvalsh(0.5 * (w + w.T))[-1]) for w in W), default=1.0)
         d["beta_up"] = Fraction(lmax) * (1 + Fraction(1, 2**30)) * draw(st.sampled_from([Fraction(1), Fraction(3)]))
@@ -86,7 +89,29 @@ def periodic_data(K: int, gamma: Fraction = Fraction(2), s: Fraction = Fraction(
     }
 
 
-DATA = _with_v_beta(problems(n=(1, 2), p=(1, 2), length=(2, 8), window=(0, 2), ys=False, theta=True, betas="any"))
+def DATA(budget: Any) -> Any:
+    """Theorem 6's data: persistent (Definition 3, windows N = 1 up to 2/8/16), 8/50/80 regressors, beta_k >= 1 of
+    every kind, an upper bound beta, the noise variance V."""
+    base = scaled_problems(
+        n=(1, 2), p=(1, 2), ys=False, theta=True, betas="any", length=(8, 50, 80), window=(2, 8, 16)
+    )(budget)
+    return _with_v_beta(base)
+
+
+def DATA_SHORT(budget: Any) -> Any:
+    """Theorem 6's data for the termwise justifications of limsup/liminf displays: horizons 8/20/40."""
+    base = scaled_problems(
+        n=(1, 2), p=(1, 2), ys=False, theta=True, betas="any", length=(8, 20, 40), window=(2, 6, 12)
+    )(budget)
+    return _with_v_beta(base)
+
+
+REACH = (
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 2/8/16 and horizons up to 8/50/80 steps "
+    "(quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k exactly 1, "
+    "1 + 2^-60, up to 1000 with convergent and divergent products, an exactly checked upper bound beta; noise "
+    "variances V positive definite over twelve decades, tiny and huge, and singular but nonzero (p = 2)"
+)
 
 
 def _setup(inputs: Mapping[str, Any]) -> tuple[Any, Any, Any, Any]:
@@ -171,6 +196,7 @@ R_T6L = Relation(
     reading="'mean theta-bar' is read as mean theta (the proof's conclusion; theta-bar is not defined).  (4.22)-(4.23) "
     "are decided in the finite-k forms whose liminf/limsup are their two sides (Lemma 7 with s_l, s_u -> oo), with "
     "var(theta_k) propagated exactly.",
+    hypotheses=on(THEOREM6, "4.23-finite-k", "4.22-finite-k"),
     uses=(
         "ch4.consistency.thm6.proof.recursions",
         "ch4.consistency.thm6.proof.var-closed-form",
@@ -193,8 +219,8 @@ R_T6L = Relation(
         ),
         Given(R_T6L, {**given_data(30, "crf"), "V": [[Fraction(1, 20)]], "beta_up": 3}, "the same"),
         Given(R_T6U, {**given_data(30, "harmonic"), "V": [[Fraction(1, 20)]], "beta_up": 3}, "beta_k = 1 + 1/(k+1)"),
-        Fuzzed(R_T6U, DATA),
-        Fuzzed(R_T6L, DATA),
+        FuzzedScaled(R_T6U, DATA, note=REACH),
+        FuzzedScaled(R_T6L, DATA, note=REACH),
     ],
 )
 def check_thm6(ctx: Any) -> Any:
@@ -206,7 +232,7 @@ def check_thm6(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k bounds with var(theta_{k+1}) from exact covariance propagation, on fuzzed persistent data with V = 0 or positive definite, beta_k >= 1 of every kind, and an exactly checked upper bound beta; (b) the same on the given cyclic data over 30 steps, exactly; (c) Monte Carlo: the sample mean of theta_k - theta and its mean-square error against the exact covariance, intervals at 99% family-wise confidence.
+    (a) the finite-k bounds with var(theta_{k+1}) from exact covariance propagation, on fuzzed persistent data, beta_k >= 1 of every kind, and an exactly checked upper bound beta; reach: windows N = 1 up to 2/8/16, horizons up to 8/50/80 steps, noise variances V positive definite over twelve decades, tiny and huge, and singular but nonzero (p = 2); (b) the same on the given cyclic data over 30 steps, exactly; (c) Monte Carlo: the sample mean of theta_k - theta and its mean-square error against the exact covariance, intervals at 99% family-wise confidence.
 
     Trust
     -----
@@ -304,9 +330,11 @@ def _with_nus(base: Any) -> Any:
     return build()
 
 
-NU_DATA = _with_nus(
-    problems(n=(1, 3), p=(1, 2), length=(1, 6), ys=False, theta=True, betas="any", allow_below_one=True)
-)
+def NU_DATA(budget: Any) -> Any:
+    """Theorem 4's data (Theorem 6 needs them; V enters only through the drawn realisations nu_k), 6/50/80 steps."""
+    return _with_nus(scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any", length=(6, 50, 80))(budget))
+
+
 R_REC = [
     Relation(
         "error-recursion",
@@ -332,7 +360,8 @@ R_REC = [
     statement="From (4.11), theta~_{k+1} = beta_k^{-1} P_{k+1} P_k^{-1} theta~_k + P_{k+1} phi_k^T nu_k. Next, define "
     "z_k = P_k^{-1} theta~_k ... Furthermore, z_{k+1} = beta_k^{-1} z_k + phi_k^T nu_k.",
     uses=("ch4.vrf.lemma1",),
-    checks=[Fuzzed(r, NU_DATA) for r in R_REC],
+    hypotheses=THEOREM4,
+    checks=[FuzzedScaled(r, NU_DATA) for r in R_REC],
 )
 def check_thm6_proof_recursions(ctx: Any) -> Any:
     """The error and z recursions of the proof of Theorem 6.
@@ -343,7 +372,7 @@ def check_thm6_proof_recursions(ctx: Any) -> Any:
 
     Checks
     ------
-    Exactly for drawn noise realisations nu_k (the identities are pathwise).
+    Exactly for drawn noise realisations nu_k (the identities are pathwise), on Theorem 6's data (persistent, beta_k >= 1), horizons up to 6/50/80 steps.
 
     Trust
     -----
@@ -404,7 +433,8 @@ R_VZ = [
     "theta_{k+1} ~ N(theta, P_{k+1} var(z_{k+1}) P_{k+1}). Since var(z_0) = P_0^{-1} P_0 P_0^{-1} = P_0^{-1}, "
     "var(z_{k+1}) = rho_k^{-2}(P_0^{-1} + sum_{i=0}^k rho_i^2 phi_i^T V phi_i).",
     uses=("ch4.consistency.thm6.proof.recursions", "ch4.lemmas.lemma3"),
-    checks=[Fuzzed(r, DATA) for r in R_VZ],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(r, DATA) for r in R_VZ],
 )
 def check_thm6_proof_var_closed_form(ctx: Any) -> Any:
     """The covariance of z_k, recursively and in closed form.
@@ -462,7 +492,8 @@ R_DECC = Relation(
     "sum_{i=0}^k rho_i^2 phi_i^T V phi_i, H_{0,k} = (P_0^{-1} + M_k)^{-1} P_0^{-1} (P_0^{-1} + M_k)^{-1}, H_{nu,k} = "
     "(P_0^{-1} + M_k)^{-1} M_{nu,k} (P_0^{-1} + M_k)^{-1}.",
     uses=("ch4.consistency.thm6.proof.var-closed-form",),
-    checks=[Fuzzed(R_DEC, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(R_DEC, DATA)],
 )
 def check_thm6_proof_var_decomposition(ctx: Any) -> Any:
     """The decomposition of var(theta_k).
@@ -494,7 +525,8 @@ def check_thm6_proof_var_decomposition(ctx: Any) -> Any:
     statement="Corrected: var(theta_{k+1}) = H_{0,k} + H_{nu,k}.",
     corrects="ch4.consistency.thm6.proof.var-decomposition",
     uses=("ch4.consistency.thm6.proof.var-closed-form",),
-    checks=[Fuzzed(R_DECC, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(R_DECC, DATA)],
 )
 def check_thm6_proof_var_decomposition_corrected(ctx: Any) -> Any:
     """The decomposition with the right index.
@@ -569,7 +601,8 @@ R_DIV = Relation(
     statement="For all k >= 0, it follows from Lemma 2 that alpha s_{l,xi(k,N)} I <= M_k <= beta s_{u,xi(k,N)} I "
     "(4.24) and alpha lambda_min(V) q_{l,xi(k,N)} I <= M_{nu,k} <= beta lambda_max(V) q_{u,xi(k,N)} I (4.25).",
     uses=("ch4.rate.lemma2",),
-    checks=[Fuzzed(R_424, DATA), Fuzzed(R_425, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(R_424, DATA), FuzzedScaled(R_425, DATA)],
 )
 def check_thm6_proof_4_24_4_25(ctx: Any) -> Any:
     """(4.24) and (4.25).
@@ -598,7 +631,8 @@ def check_thm6_proof_4_24_4_25(ctx: Any) -> Any:
     reading="Finite-k forms: q_{l,xi} >= xi and lambda_max(M_k) >= alpha xi (the second from (4.24); it does not "
     "follow from the first, as 'thus' says, but from s_{l,xi} >= xi).",
     uses=("ch4.consistency.thm6.proof.4-24-4-25",),
-    checks=[Fuzzed(R_DIV, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(R_DIV, DATA)],
 )
 def check_thm6_proof_divergence(ctx: Any) -> Any:
     """The divergence of the sums.
@@ -628,6 +662,15 @@ def _h0(which: str):
             H0, _ = _H(pr, rho, V, k)
             lhs = lam_max(H0)
             M = M_sum(pr, rho, k)
+            if which == "vanish":  # both members are at most c / (a + alpha s_l)^2, which -> 0
+                sl = s_l(xi(k, pr.N), rho, pr.N)
+                b1 = lmax0 / (lmin0 + pr.alpha * sl) ** 2
+                items.append((b1 - lhs, lhs, b1, {"k": k, "member": "lambda_max(H_{0,k})"}))
+                lm = lam_max(M)
+                if xi(k, pr.N) >= 1 and lm > 0:
+                    m2, b2 = lmax0 / lm**2, lmax0 / (pr.alpha * sl) ** 2
+                    items.append((b2 - m2, m2, b2, {"k": k, "member": "lambda_max(P_0^{-1}) / lambda_max(M_k)^2"}))
+                continue
             if which == "printed":
                 lm = lam_max(M)
                 if not lm > 0:
@@ -646,6 +689,59 @@ R_H0 = Relation(
     "lambda_max(H_{0,k}) <= lambda_max(P_0^{-1}) / lambda_max(M_k)^2 (termwise; Lemma 6 (4.30) with i = 1)",
     _h0("printed"),
 )
+R_H0V = Relation(
+    "h0-members-vanish",
+    "lambda_max(H_{0,k}) <= lambda_max(P_0^{-1}) / (lambda_min(P_0^{-1}) + alpha s_{l,xi})^2 and, for xi(k, N) >= 1, "
+    "lambda_max(P_0^{-1}) / lambda_max(M_k)^2 <= lambda_max(P_0^{-1}) / (alpha s_{l,xi})^2, with s_{l,xi} >= xi -> oo: "
+    "both limsups of the display are 0, so it holds as printed",
+    _h0("vanish"),
+)
+a6, al6, c6, x6 = sp.symbols("a alpha c xi", nonnegative=True)
+EXPR6 = c6 / (a6 + al6 * x6) ** 2
+
+
+def _lim6(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    from theorems.maths.limits import exact_value, to_fmpq
+
+    q = {k: exact_value(v) for k, v in inputs.items()}
+    if not q["alpha"] > 0:
+        return Measure(outside="alpha > 0")
+    lim = sp.limit(EXPR6.subs({a6: q["a"], al6: q["alpha"], c6: q["c"]}), x6, sp.oo)
+    return Measure(margin=to_fmpq(sp.nsimplify(lim)), test="==0", quantities={"limit": sp.sstr(lim)})
+
+
+R_LIM6 = Relation(
+    "bound-limit",
+    "lim_{xi -> oo} c / (a + alpha xi)^2 = 0 for a, c >= 0, alpha > 0 (the members' bounds, s_{l,xi} >= xi)",
+    _lim6,
+    trust=f"sympy {sp.__version__} limit",
+)
+LIM6_IN = st.fixed_dictionaries(
+    {"a": st.one_of(st.just(Fraction(0)), S.positive(-6, 6)), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)}
+)
+
+
+def _vanishing_limit(ctx: Any) -> Any:
+    """The bound of the members tends to 0: sympy, quick-checked on instances (a proof of a reduction)."""
+    from theorems.engine.evidence import Evidence
+    from theorems.engine.fuzz import fuzz
+    from theorems.thesis.common.checks import reduction
+
+    yield fuzz(ctx, R_LIM6, LIM6_IN, statement=R_LIM6.name, examples=6)
+    lim = sp.limit(EXPR6.subs({a6: sp.Symbol("a", nonnegative=True)}), x6, sp.oo)
+    yield reduction(
+        Evidence(
+            "symbolic",
+            "holds" if lim == 0 else "inconclusive",
+            f"sympy: lim_{{xi -> oo}} c / (a + alpha xi)^2 = {lim} (a, c >= 0, alpha > 0 symbolic)",
+            scope="universal",
+            trusts=(f"sympy {sp.__version__} limit",),
+            statement=R_LIM6.name,
+        ),
+        "the limit of the members' bound",
+    )
+
+
 R_H0C = Relation(
     "h0-termwise-corrected",
     "lambda_max(H_{0,k}) <= lambda_max(P_0^{-1}) / (lambda_min(P_0^{-1}) + lambda_min(M_k))^2",
@@ -661,30 +757,42 @@ R_H0C = Relation(
     form="limit",
     statement="From this result and Lemma 6 it follows that limsup lambda_max(H_{0,k}) <= limsup lambda_max(P_0^{-1}) / "
     "lambda_max(M_k)^2 = 0.",
-    reading="Termwise, as derived (Lemma 6's (4.30) at i = 1).  In the limit both sides are 0 (lambda_min(M_k) -> oo "
-    "by (4.24)), so the conclusion limsup lambda_max(H_{0,k}) = 0 stands; the termwise inequality does not.",
+    reading="As printed: both limsups are 0 under Theorem 6's hypotheses (lambda_min(M_k) >= alpha s_{l,xi} -> oo by "
+    "(4.24)), so the display holds.  Its justification, Lemma 6's (4.30) at i = 1 used termwise, lambda_max(H_{0,k}) "
+    "<= lambda_max(P_0^{-1}) / lambda_max(M_k)^2, is decided separately (role justification).",
     uses=("ch4.lemmas.lemma6", "ch4.consistency.thm6.proof.divergence"),
-    checks=[Given(R_H0, periodic_data(12), "the periodic example, s = 2, gamma = 2, 12 steps"), Fuzzed(R_H0, DATA)],
+    relations=[R_LIM6],
+    hypotheses=on(THEOREM6, R_H0V, R_H0),
+    checks=[
+        FuzzedScaled(R_H0V, DATA, note=REACH),
+        Given(R_H0, periodic_data(12), "the periodic example, s = 2, gamma = 2, 12 steps", role="justification"),
+        FuzzedScaled(R_H0, DATA_SHORT, role="justification"),
+    ],
 )
 def check_thm6_proof_h0_limit(ctx: Any) -> Any:
     """The vanishing of H_{0,k}.
 
     Statement
     ---------
-    As read.
+    As printed.
+
+    Reading
+    -------
+    The limsups as printed (statement); the termwise inequality from Lemma 6 (justification).
 
     Checks
     ------
-    Termwise on fuzzed persistent data with spread eigenvalues.
+    Statement: both members bounded by c / (a + alpha s_{l,xi})^2 on fuzzed data within Theorem 6's hypotheses, and that bound tends to 0 (sympy).  Justification: the termwise inequality on the periodic example and on fuzzed data (horizons up to 8/20/40 steps).  Reach: windows N = 1 up to 2/8/16, horizons up to 8/50/80 steps, spread eigenvalues.
 
     Trust
     -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
+    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
 
     Notes
     -----
-    Inherits the index error of (4.30): the bound needs lambda_min(P_0^{-1} + M_k)^2 in the denominator.
+    Unjustified, not refuted: the termwise bound inherits the index error of (4.30) (it needs lambda_min(P_0^{-1} + M_k)^2 in the denominator) and fails, but both limsups are 0.
     """
+    yield from _vanishing_limit(ctx)
 
 
 @claim(
@@ -696,7 +804,8 @@ def check_thm6_proof_h0_limit(ctx: Any) -> Any:
     statement="Corrected: lambda_max(H_{0,k}) <= lambda_max(P_0^{-1}) / (lambda_min(P_0^{-1}) + lambda_min(M_k))^2 -> 0.",
     corrects="ch4.consistency.thm6.proof.h0-limit",
     uses=("ch4.lemmas.lemma6.corrected", "ch4.consistency.thm6.proof.4-24-4-25"),
-    checks=[Fuzzed(R_H0C, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(R_H0C, DATA, note=REACH)],
 )
 def check_thm6_proof_h0_limit_corrected(ctx: Any) -> Any:
     """The H_0 bound with lambda_min.
@@ -839,6 +948,20 @@ def _periodic(link: str):
     return fn
 
 
+@hypothesis("beta_k = gamma >= 1", "Theorem 6: beta_k >= 1 (the periodic example's CRF rate beta_k = gamma)")
+def GAMMA_GE_1(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return Fraction(inputs["gamma"]) >= 1
+
+
+@hypothesis(
+    "s != 0",
+    "the periodic example phi_{2j} = [s 0], phi_{2j+1} = [0 1] is persistent (Definition 3, N = 1, alpha = min(1, s^2)) "
+    "with upper bound beta = max(1, s^2) (Definition 4); V = 1 in P^1, P_0 = I",
+)
+def S_NONZERO(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return Fraction(inputs["s"]) != 0
+
+
 PER_IN = st.fixed_dictionaries(
     {
         "gamma": st.one_of(st.sampled_from([Fraction(2), Fraction(3, 2)]), S.interval(1, 4)),
@@ -870,18 +993,24 @@ R_L4_LIM = Relation(
     statement="limsup lambda_max(var theta_k) <= limsup lambda_max(H_{0,k}) + limsup lambda_max(H_{nu,k}) = limsup "
     "lambda_max(H_{nu,k}) <= limsup lambda_max(M_{nu,k}) / lambda_max(P_0^{-1} + M_k)^2 <= limsup lambda_max(M_{nu,k}) "
     "/ lambda_max(M_k)^2 <= (beta lambda_max(V)/alpha^2) limsup q_{u,xi}/s_{l,xi}^2.",
-    reading="Each inequality termwise (as derived) with var(theta_{k+1}) = H_{0,k} + H_{nu,k}; the third also in the "
-    "limit, where it fails too.",
+    reading="As printed the chain compares limsups: the third link is decided as a limsup inequality by exact limits on "
+    "the periodic example (phi alternating [s 0], [0 1], CRF beta_k = gamma, P_0 = I, V = 1: inside Theorem 6's "
+    "hypotheses), where it fails (statement).  The termwise inequalities each link is derived from, with "
+    "var(theta_{k+1}) = H_{0,k} + H_{nu,k}, are decided separately (role justification).",
     uses=(
         "ch4.lemmas.lemma5",
         "ch4.lemmas.lemma6",
         "ch4.consistency.thm6.proof.4-24-4-25",
         "ch4.consistency.thm6.proof.h0-limit",
     ),
+    hypotheses=[
+        *on(THEOREM6, *(CH[k] for k in ("U1", "U3", "U4", "U5"))),
+        *on([GAMMA_GE_1, S_NONZERO], R_U3_LIM),
+    ],
     checks=[
-        Given(CH["U3"], periodic_data(20), "the periodic example, s = 2, gamma = 2, 20 steps"),
-        *[Fuzzed(CH[k], DATA) for k in ("U1", "U3", "U4", "U5")],
         Fuzzed(R_U3_LIM, PER_IN, examples=6),
+        Given(CH["U3"], periodic_data(20), "the periodic example, s = 2, gamma = 2, 20 steps", role="justification"),
+        *[FuzzedScaled(CH[k], DATA_SHORT, role="justification") for k in ("U1", "U3", "U4", "U5")],
     ],
 )
 def check_thm6_proof_upper_chain(ctx: Any) -> Any:
@@ -893,7 +1022,7 @@ def check_thm6_proof_upper_chain(ctx: Any) -> Any:
 
     Checks
     ------
-    Termwise on fuzzed persistent data; the third link also as a limsup inequality by exact limits on the periodic example (the data are persistent with alpha = min(1, s^2), beta = max(1, s^2)).
+    Statement: the third link as a limsup inequality by exact limits on the periodic example (persistent with N = 1, alpha = min(1, s^2), beta = max(1, s^2); gamma > 1, V = 1).  Justification: each link termwise on fuzzed persistent data (windows N = 1 up to 2/6/12, horizons up to 8/20/40 steps, V positive definite over twelve decades and singular but nonzero).
 
     Trust
     -----
@@ -914,13 +1043,19 @@ def check_thm6_proof_upper_chain(ctx: Any) -> Any:
     statement="(alpha lambda_min(V)/beta^2) liminf q_{l,xi}/s_{u,xi}^2 <= liminf lambda_min(M_{nu,k})/lambda_min(M_k)^2 = "
     "liminf lambda_min(M_{nu,k})/[lambda_max(P_0^{-1}) + lambda_min(M_k)]^2 <= liminf lambda_max(M_{nu,k})/"
     "lambda_min(P_0^{-1} + M_k)^2 <= liminf [lambda_min(H_{0,k}) + lambda_min(H_{nu,k})] = liminf lambda_min(var theta_k).",
-    reading="Each inequality termwise; the '=' by Lemma 7 (a limit statement, checked there); the last inequality "
-    "also as a liminf inequality, where it fails too.",
+    reading="As printed the chain compares liminfs: the link into liminf [lambda_min(H_{0,k}) + lambda_min(H_{nu,k})] "
+    "is decided as a liminf inequality by exact limits on the periodic example (inside Theorem 6's hypotheses), where "
+    "it fails (statement); the '=' by Lemma 7 (a limit statement, checked there).  The termwise inequalities are "
+    "decided separately (role justification).",
     uses=("ch4.lemmas.lemma5", "ch4.lemmas.lemma6", "ch4.lemmas.lemma7", "ch4.consistency.thm6.proof.4-24-4-25"),
+    hypotheses=[
+        *on(THEOREM6, *(CH[k] for k in ("L1", "L3", "L4", "L5"))),
+        *on([GAMMA_GE_1, S_NONZERO], R_L4_LIM),
+    ],
     checks=[
-        Given(CH["L4"], periodic_data(20), "the periodic example, s = 2, gamma = 2, 20 steps"),
-        *[Fuzzed(CH[k], DATA) for k in ("L1", "L3", "L4", "L5")],
         Fuzzed(R_L4_LIM, PER_IN, examples=6),
+        Given(CH["L4"], periodic_data(20), "the periodic example, s = 2, gamma = 2, 20 steps", role="justification"),
+        *[FuzzedScaled(CH[k], DATA_SHORT, role="justification") for k in ("L1", "L3", "L4", "L5")],
     ],
 )
 def check_thm6_proof_lower_chain(ctx: Any) -> Any:
@@ -932,7 +1067,7 @@ def check_thm6_proof_lower_chain(ctx: Any) -> Any:
 
     Checks
     ------
-    Termwise on fuzzed persistent data; the link into liminf [lambda_min(H_0) + lambda_min(H_nu)] also by exact limits on the periodic example.
+    Statement: the link into liminf [lambda_min(H_0) + lambda_min(H_nu)] by exact limits on the periodic example.  Justification: each link termwise on fuzzed persistent data (windows N = 1 up to 2/6/12, horizons up to 8/20/40 steps, V positive definite over twelve decades and singular but nonzero).
 
     Trust
     -----
@@ -954,7 +1089,8 @@ def check_thm6_proof_lower_chain(ctx: Any) -> Any:
     "q_{u,xi}/(lambda_min(P_0^{-1}) + alpha s_{l,xi})^2; with H_{0,k} -> 0, Lemma 5 and Lemma 7 this gives (4.23).",
     corrects="ch4.consistency.thm6.proof.upper-chain",
     uses=("ch4.lemmas.lemma6.corrected", "ch4.consistency.thm6.proof.4-24-4-25", "ch4.lemmas.lemma7"),
-    checks=[Fuzzed(CH["C-upper"], DATA), Fuzzed(R_T6U, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(CH["C-upper"], DATA, note=REACH), FuzzedScaled(R_T6U, DATA, note=REACH)],
 )
 def check_thm6_proof_upper_chain_corrected(ctx: Any) -> Any:
     """The upper chain with lambda_min(P_0^{-1} + M_k).
@@ -983,7 +1119,8 @@ def check_thm6_proof_upper_chain_corrected(ctx: Any) -> Any:
     "+ M_k)^2 >= alpha lambda_min(V) q_{l,xi}/(lambda_max(P_0^{-1}) + beta s_{u,xi})^2; with Lemma 7 this gives (4.22).",
     corrects="ch4.consistency.thm6.proof.lower-chain",
     uses=("ch4.lemmas.lemma6.corrected", "ch4.consistency.thm6.proof.4-24-4-25", "ch4.lemmas.lemma7"),
-    checks=[Fuzzed(CH["C-lower"], DATA), Fuzzed(R_T6L, DATA)],
+    hypotheses=THEOREM6,
+    checks=[FuzzedScaled(CH["C-lower"], DATA, note=REACH), FuzzedScaled(R_T6L, DATA, note=REACH)],
 )
 def check_thm6_proof_lower_chain_corrected(ctx: Any) -> Any:
     """The lower chain with lambda_max(P_0^{-1} + M_k).

@@ -19,12 +19,14 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.limits import limit_relation
 from theorems.maths.rates import fit_geometric, fit_power, rate_evidence
 from theorems.maths.symbolic import Statement
 from theorems.thesis.common.checks import Fuzzed, prove_and_fuzz, reduction, rel
+from theorems.thesis.common.hypotheses24 import BETA_GE_1, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3, on
 from theorems.thesis.common.problems import (
+    FuzzedScaled,
     Q,
     fq,
     guarded,
@@ -32,6 +34,7 @@ from theorems.thesis.common.problems import (
     problems,
     rho_seq,
     s_l,
+    scaled_problems,
     sqn,
     vrf_errors,
     worst,
@@ -83,11 +86,17 @@ R_C2 = Relation(
     trust="exact",
 )
 
-PE1 = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="one")
-
-PEG = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="constant")
-
-PEG2 = problems(n=(1, 2), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="huge")
+#: Theorem 4's data with beta_k = gamma constant: gamma = 1, gamma in [1, 10] (1 + 2^-60 included), 100 and 1000
+PE1 = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="one")
+PEG = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="constant")
+PEG2 = scaled_problems(n=(1, 2), p=(1, 2), ys=False, theta=True, betas="huge")
+PEG_NEAR = scaled_problems(n=(1, 2), p=(1, 2), ys=False, theta=True, betas="near-one")
+PE1_SQ = scaled_problems(n=(1, 2), ys=False, theta=True, betas="one", square=True)
+PEG_SQ = scaled_problems(n=(1, 2), ys=False, theta=True, betas="constant", square=True)
+REACH = (
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps "
+    "(quick/standard/deep), rank-one regressors (p < n), gamma = 1, 1 + 2^-60, in (1, 10], 100, 1000"
+)
 
 
 def _float_run(gamma: float, K: int) -> tuple[np.ndarray, np.ndarray]:
@@ -106,21 +115,24 @@ def _float_run(gamma: float, K: int) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(1, K + 1), np.array(out)
 
 
+COR41 = {**SEC, "label": "Corollary 4.1 (rate)", "equations": ("(4.20)",), "kind": "corollary", "form": "asymptotic"}
+
+
 @claim(
     "ch4.rate.cor41",
-    **SEC,
-    label="Corollary 4.1 (rate)",
-    equations=("(4.20)",),
-    kind="corollary",
-    form="asymptotic",
-    statement="Under the assumptions of Theorem 4, assume beta_k = gamma in [1, oo). Then ||theta~_k|| ~ O(1/xi(k, N)) "
-    "for gamma = 1 and O(gamma^{-(N+1) xi(k,N)}) for gamma > 1 (4.20).",
-    reading="O(.) with the constants of the proof: M for gamma = 1, M_0 gamma^N with K = N + 1 for gamma > 1.",
+    **COR41,
+    statement="Under the assumptions and notation of Theorem 4, assume that there exists gamma in [1, oo) such that "
+    "beta_k = gamma for all k. Then ||theta~_k|| ~ O(1/xi(k, N)) for gamma = 1 and O(gamma^{-(N+1) xi(k,N)}) for "
+    "gamma > 1 (4.20).",
+    reading="O(.) with the constants of the proof: M for gamma = 1, M_0 gamma^N with K = N + 1 for gamma > 1.  It "
+    "rests on Theorem 5 (its proof starts from it) and so on Theorem 4's printed assumptions (square regressors only, "
+    "ch4.convergence.regressor-shape); its own evidence is on p = n, the meaningful reading is ch4.rate.cor41.corrected.",
     uses=("ch4.rate.thm5", "ch4.rate.cor41.proof"),
-    checks=[Fuzzed(R_C1, PE1), Fuzzed(R_C2, PEG), Fuzzed(R_C2, PEG2)],
+    hypotheses=[*THEOREM4, SQUARE_REGRESSOR],
+    checks=[FuzzedScaled(R_C1, PE1_SQ), FuzzedScaled(R_C2, PEG_SQ)],
 )
 def check_cor41(ctx: Any) -> Any:
-    """Corollary 4.1 (4.20): the rates of RLS and CRF.
+    """Corollary 4.1 (4.20) as printed: the rates of RLS and CRF.
 
     Statement
     ---------
@@ -128,15 +140,48 @@ def check_cor41(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k bounds with the proof's constants, exactly (gamma rational up to 10, and 100, 1000); (b) the rates fitted over long float64 runs on the given cyclic sequence with 95% t intervals: slope -1 in log xi (gamma = 1) and -(N+1) log gamma per unit xi (gamma = 1.05).
+    The finite-k bounds with the proof's constants, exactly, on persistent square regressors (p = n = 1, 2), gamma = 1 and gamma rational up to 10; horizons up to 10/50/100 steps, windows N = 1 up to 3/12/24.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
+
+    Notes
+    -----
+    The chapter prints two results labelled 'Corollary 4.1'; this one is the rate corollary of section 4.5.2.  The proof writes 'for all k >= K' before K is defined (K_0 is meant).  Headline ill-formed: it rests on Theorem 5 and so on ch4.convergence.regressor-shape.
+    """
+
+
+@claim(
+    "ch4.rate.cor41.corrected",
+    **COR41,
+    statement="Corrected: with (phi_k) in R^{p x n} (ch4.rate.thm5.corrected), beta_k = gamma in [1, oo): "
+    "||theta~_k|| ~ O(1/xi(k, N)) for gamma = 1 and O(gamma^{-(N+1) xi(k,N)}) for gamma > 1 (4.20).",
+    reading="O(.) with the constants of the proof: M for gamma = 1, M_0 gamma^N with K = N + 1 for gamma > 1.",
+    corrects="ch4.rate.cor41",
+    uses=("ch4.rate.thm5.corrected", "ch4.rate.cor41.proof"),
+    hypotheses=on(THEOREM4, R_C1, R_C2),
+    checks=[
+        FuzzedScaled(R_C1, PE1, note=REACH),
+        FuzzedScaled(R_C2, PEG, note=REACH, examples=lambda ctx: ctx.budget.scaled(40, 150, 1500)),
+        FuzzedScaled(R_C2, PEG2, note=REACH),
+        FuzzedScaled(R_C2, PEG_NEAR, note=REACH),
+    ],
+)
+def check_cor41_corrected(ctx: Any) -> Any:
+    """Corollary 4.1 (4.20) with p x n regressors: the rates of RLS and CRF.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    (a) the finite-k bounds with the proof's constants, exactly (gamma = 1, 1 + 2^-60, rational up to 10, 100, 1000); reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors; (b) the rates fitted over long float64 runs on the given cyclic sequence with 95% t intervals: slope -1 in log xi (gamma = 1) and -(N+1) log gamma per unit xi (gamma = 1.05).
 
     Trust
     -----
     hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat); least-squares rate fits
-
-    Notes
-    -----
-    The chapter prints two results labelled 'Corollary 4.1'; this one is the rate corollary of section 4.5.2.  The proof writes 'for all k >= K' before K is defined (K_0 is meant).
     """
     K = ctx.budget.scaled(3000, 10000, 100000)
     ks, e = _float_run(1.0, K)
@@ -203,7 +248,7 @@ G_IN = st.fixed_dictionaries(
         "gamma": st.one_of(
             S.interval(1, 10), st.sampled_from([Fraction(2), Fraction(1000)]), st.just(1 + Fraction(1, 2**40))
         ),
-        "N": st.integers(0, 6),
+        "N": st.integers(1, 6),
         "k": st.integers(0, 8),
         "xi": st.integers(0, 8),
     }
@@ -226,6 +271,12 @@ R_LAST = Relation(
     _last_step,
     trust="exact",
 )
+
+
+@hypothesis("gamma > 1", "the case gamma > 1 of the proof of Corollary 4.1 (beta_k = gamma)")
+def _GAMMA_GT_1(b: Any, inputs: Mapping[str, Any]) -> bool:
+    return Fraction(inputs["gamma"]) > 1
+
 
 # z3: with X = gamma^{N+1} = gamma G (G = gamma^N >= 1) and Y = gamma^{(N+1) xi} >= X (xi >= 1)
 g_, G_, Y_ = sp.symbols("g G Y", real=True)
@@ -257,6 +308,7 @@ CORE_IN = st.tuples(S.interval(1, 10), S.interval(1, 100, lo_closed=True), S.int
     statement="Since rho_{k(N+1)} = gamma^{k(N+1)+1}, for all k >= K: ||theta~_k|| <= M_0 / sum_{i=0}^{xi-1} "
     "gamma^{i(N+1)+1} = (M_0/gamma)(gamma^{N+1} - 1)/(gamma^{(N+1) xi} - 1) = ... <= M / gamma^{(N+1) xi}, with "
     "M = M_0 gamma^N and K = max(K_0, N + 1).",
+    hypotheses=on([_GAMMA_GT_1, WINDOW_DEF3], R_RHO, R_GEO, R_LAST),
     checks=[Fuzzed(R_RHO, G_IN), Fuzzed(R_GEO, G_IN), Fuzzed(R_LAST, G_IN)],
 )
 def check_cor41_proof(ctx: Any) -> Any:
@@ -348,7 +400,8 @@ R_XI = Relation(
     form="inequality",
     statement="Since generally, for all k >= 0, beta_k >= 1, it follows that 1/sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= "
     "1/xi(k, N).",
-    checks=[Fuzzed(R_XI, problems(n=(1, 1), p=(1, 1), length=(2, 16), window=(0, 4), betas="any"))],
+    hypotheses=[BETA_GE_1, WINDOW_DEF3],
+    checks=[Fuzzed(R_XI, problems(n=(1, 1), p=(1, 1), length=(2, 16), window=(1, 4), betas="any"))],
 )
 def check_remark_faster(ctx: Any) -> Any:
     """The bound of (4.19) is below RLS's.
@@ -408,7 +461,7 @@ R_FAST_C = {
 }
 
 FAM_IN = st.fixed_dictionaries(
-    {"R": st.one_of(st.just(Fraction(2)), S.interval(1, 20)), "N": st.integers(0, 3), "gamma": S.interval(1, 5)}
+    {"R": st.one_of(st.just(Fraction(2)), S.interval(1, 20)), "N": st.integers(1, 3), "gamma": S.interval(1, 5)}
 )
 
 
@@ -423,6 +476,7 @@ FAM_IN = st.fixed_dictionaries(
     "asymptotic convergence rate of VRF is faster than the asymptotic convergence rate of RLS without forgetting.",
     reading="'Faster asymptotic rate' read as: the bound of (4.19) is o(1/xi(k, N)), i.e. xi / sum_{i<xi} "
     "rho_{i(N+1)} -> 0 (a constant factor is not a faster rate).",
+    hypotheses=[WINDOW_DEF3],
     checks=[Fuzzed(R_FAST, FAM_IN, examples=6)],
 )
 def check_remark_faster_rate(ctx: Any) -> Any:
@@ -456,6 +510,7 @@ def check_remark_faster_rate(ctx: Any) -> Any:
     statement="Corrected: if prod beta_k = oo (rho_k -> oo), the bound of (4.19) is o(1/xi(k, N)); with a convergent "
     "product it is only smaller by the factor 1/prod beta_k.",
     corrects="ch4.rate.remark-faster-rate",
+    hypotheses=[WINDOW_DEF3],
     checks=[Fuzzed(R_FAST_C[f], FAM_IN, examples=4) for f in ("harmonic", "constant")],
 )
 def check_remark_faster_rate_corrected(ctx: Any) -> Any:

@@ -19,11 +19,14 @@ import numpy as np
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd
-from theorems.thesis.common.checks import Fuzzed, instance
+from theorems.thesis.common.checks import instance
+from theorems.thesis.common.hypotheses24 import PERSISTENT_DEF3, UPPER_BOUND, WINDOW_DEF3
 from theorems.thesis.common.problems import (
+    PERSISTENT_KINDS,
+    FuzzedScaled,
     Q,
     eye,
     fl,
@@ -114,10 +117,15 @@ def _fl(B: flint.fmpq_mat) -> np.ndarray:
     return np.array([[fl(B[i, j]) for j in range(B.ncols())] for i in range(B.nrows())])
 
 
-def _l2_inputs() -> Any:
+def _l2_inputs(budget: Any) -> Any:
+    """Persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors), an exactly checked upper bound beta (up to
+    10 times the float estimate) and a_i = rho_i of every forgetting kind or nondecreasing sums of increments."""
+    length = (2, budget.scaled(14, 50, 80))
+    window = (1, budget.scaled(3, 12, 24))
+
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
-        reg = draw(SQ.regressor_sequences((1, 3), (1, 2), length=(2, 14), window=(0, 3)))
+        reg = draw(SQ.regressor_sequences((1, 3), (1, 2), length=length, window=window, kinds=PERSISTENT_KINDS))
         K, N = len(reg["phis"]), reg["N"]
         W = SQ.window_sums(reg["phis"], N)
         lmax = max((float(np.linalg.eigvalsh(0.5 * (w + w.T))[-1]) for w in W), default=1.0)
@@ -140,7 +148,16 @@ def _l2_inputs() -> Any:
     return build()
 
 
-L2_IN = _l2_inputs()
+L2_IN = _l2_inputs
+
+
+@hypothesis("(a_i) nondecreasing, a_i >= 0", "Lemma 2: (a_i) a nondecreasing sequence of nonnegative numbers")
+def A_NONDECREASING(b: Any, inputs: Mapping[str, Any]) -> bool:
+    a = [Fraction(v) for v in inputs["a"]]
+    return all(x >= 0 for x in a) and all(a[i + 1] >= a[i] for i in range(len(a) - 1))
+
+
+LEMMA2 = [WINDOW_DEF3, PERSISTENT_DEF3, UPPER_BOUND, A_NONDECREASING]
 
 R_L2 = {
     w: Relation(f"4.18-{w}", t, _lemma2(w), trust="exact Loewner order (rational arithmetic)")
@@ -200,7 +217,8 @@ ALT_GIVEN = {
     "lies in the data (beta is the upper bound (4.17) over those windows).",
     uses=("ch4.rate.lemma2.proof", "ch4.rate.definition4"),
     relations=R_L2_ALT,
-    checks=[Fuzzed(R_L2["lower"], L2_IN), Fuzzed(R_L2["upper"], L2_IN)],
+    hypotheses=LEMMA2,
+    checks=[FuzzedScaled(R_L2["lower"], L2_IN), FuzzedScaled(R_L2["upper"], L2_IN)],
 )
 def check_lemma2(ctx: Any) -> Any:
     """Lemma 2 (4.18) and its indices.
@@ -211,7 +229,7 @@ def check_lemma2(ctx: Any) -> Any:
 
     Checks
     ------
-    Both bounds in the exact Loewner order on fuzzed persistent data with a_i = rho_i of every forgetting kind or nondecreasing sums of increments (zeros included); one exact instance each showing that the printed indices are the tight ones (l_{xi} and r_{xi-1} fail).
+    Both bounds in the exact Loewner order on fuzzed persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors) with a_i = rho_i of every forgetting kind or nondecreasing sums of increments (zeros included); one exact instance each showing that the printed indices are the tight ones (l_{xi} and r_{xi-1} fail).
 
     Trust
     -----
@@ -310,7 +328,8 @@ R_L2P = [
     "I <= a_j sum S_{i+j} <= sum a_{i+j} S_{i+j}, thus alpha l_{xi-1} I <= sum_{q=0}^{xi-1} sum_{i=0}^N a_{i+q(N+1)} "
     "S_{i+q(N+1)} <= sum_{i=0}^k a_i S_i. Similarly sum a_{i+j} S_{i+j} <= a_{N+j} sum S_{i+j} <= a_{N+j} beta I, and "
     "thus sum_{i=0}^k a_i S_i <= sum_{q=0}^{xi-1} a_{q(N+1)+N} beta I + a_k beta I <= beta r_{xi} I.",
-    checks=[Fuzzed(r, L2_IN) for r in R_L2P],
+    hypotheses=LEMMA2,
+    checks=[FuzzedScaled(r, L2_IN) for r in R_L2P],
 )
 def check_lemma2_proof(ctx: Any) -> Any:
     """The displays of the proof of Lemma 2.

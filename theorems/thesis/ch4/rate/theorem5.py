@@ -18,7 +18,9 @@ import flint
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.thesis.common.hypotheses24 import PERSISTENT_DEF3, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3
 from theorems.thesis.common.problems import (
+    FuzzedScaled,
     M_sum,
     Q,
     given_data,
@@ -28,6 +30,7 @@ from theorems.thesis.common.problems import (
     problems,
     rho_seq,
     s_l,
+    scaled_problems,
     sqn,
     vrf_errors,
     worst,
@@ -37,7 +40,16 @@ from theorems.thesis.common.problems import (
 SEC = {"chapter": 4, "section": "4.5.2"}
 
 # ---- Theorem 5 -------------------------------------------------------------------------------------------------------
-PE = problems(n=(1, 3), p=(1, 2), length=(2, 10), window=(0, 3), ys=False, theta=True, betas="any")
+#: Theorem 4's data (Theorem 5 and its proof are "under the assumptions of Theorem 4"): persistent, N >= 1 up to the
+#: longest window the horizon allows, beta_k >= 1 of every kind, horizons 10/50/100
+PE = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any")
+PE_SQUARE = scaled_problems(n=(1, 2), ys=False, theta=True, betas="any", square=True)
+REACH = (
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps "
+    "(quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight "
+    "lower bound, beta_k exactly 1, 1 + 2^-60, up to 1000, with convergent and divergent products; "
+    "hypothesis.target toward the smallest slack"
+)
 
 
 @guarded
@@ -66,26 +78,36 @@ R_T5 = Relation(
 )
 
 
+THM5 = {
+    **SEC,
+    "label": "Theorem 5",
+    "equations": ("(4.19)",),
+    "kind": "theorem",
+    "form": "asymptotic",
+}
+
+
 @claim(
     "ch4.rate.thm5",
-    **SEC,
-    label="Theorem 5",
-    equations=("(4.19)",),
-    kind="theorem",
-    form="asymptotic",
+    **THM5,
     statement="Under the assumptions and notation of Theorem 4, ||theta~_k|| ~ O(1 / sum_{i=0}^{xi(k,N)-1} "
     "rho_{i(N+1)}) (4.19) [proof: with M = ||P_0^{-1} theta~_0|| / alpha].",
     reading="O(.) as defined in section 4.2 (exists M, K with a_k <= M b_k for k >= K), checked with the printed "
-    "M and K = N + 1 (the bound is infinite before).",
-    uses=("ch4.convergence.thm4", "ch4.rate.lemma2", "ch4.rate.thm5.proof.lemma2-bound", "ch4.rate.thm5.proof.chain"),
-    checks=[
-        Given(R_T5, given_data(60, "crf"), "the given cyclic sequence, beta_k = 2, 60 steps"),
-        Given(R_T5, given_data(60, "rls"), "the given cyclic sequence, beta_k = 1, 60 steps"),
-        Fuzzed(R_T5, PE),
-    ],
+    "M and K = N + 1 (the bound is infinite before).  Theorem 4's assumptions as printed, (phi_k) in R^{n x m} with "
+    "y_k = phi_k theta, typecheck only for square regressors (ch4.convergence.regressor-shape): the theorem rests on "
+    "that formula and its own evidence is on p = n; the meaningful reading is ch4.rate.thm5.corrected.",
+    uses=(
+        "ch4.convergence.regressor-shape",
+        "ch4.convergence.thm4.proof.error-recursion",
+        "ch4.rate.lemma2",
+        "ch4.rate.thm5.proof.lemma2-bound",
+        "ch4.rate.thm5.proof.chain",
+    ),
+    hypotheses=[*THEOREM4, SQUARE_REGRESSOR],
+    checks=[FuzzedScaled(R_T5, PE_SQUARE, note=REACH.replace("rank-one regressors (p < n)", "square regressors"))],
 )
 def check_thm5(ctx: Any) -> Any:
-    """Theorem 5 (4.19) with its constant M.
+    """Theorem 5 (4.19) as printed, with its constant M.
 
     Statement
     ---------
@@ -93,7 +115,49 @@ def check_thm5(ctx: Any) -> Any:
 
     Checks
     ------
-    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.
+    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent square regressors (p = n = 1, 2), beta_k >= 1 of every kind; horizons up to 10/50/100 steps, windows N = 1 up to 3/12/24.
+
+    Trust
+    -----
+    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
+
+    Notes
+    -----
+    Headline ill-formed: it rests on ch4.convergence.regressor-shape through Theorem 4's assumptions.
+    """
+
+
+@claim(
+    "ch4.rate.thm5.corrected",
+    **THM5,
+    statement="Corrected: under the assumptions of Theorem 4 with (phi_k) in R^{p x n} (ch4.convergence.thm4.corrected), "
+    "||theta~_k|| ~ O(1 / sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)}) (4.19), with M = ||P_0^{-1} theta~_0|| / alpha.",
+    reading="O(.) as defined in section 4.2, checked with the printed M and K = N + 1 (the bound is infinite before).",
+    corrects="ch4.rate.thm5",
+    uses=(
+        "ch4.convergence.regressor-shape.corrected",
+        "ch4.convergence.thm4.proof.error-recursion",
+        "ch4.rate.lemma2",
+        "ch4.rate.thm5.proof.lemma2-bound",
+        "ch4.rate.thm5.proof.chain",
+    ),
+    hypotheses=THEOREM4,
+    checks=[
+        Given(R_T5, given_data(60, "crf"), "the given cyclic sequence, beta_k = 2, 60 steps"),
+        Given(R_T5, given_data(60, "rls"), "the given cyclic sequence, beta_k = 1, 60 steps"),
+        FuzzedScaled(R_T5, PE, note=REACH),
+    ],
+)
+def check_thm5_corrected(ctx: Any) -> Any:
+    """Theorem 5 (4.19) with p x n regressors and its constant M.
+
+    Statement
+    ---------
+    As stated.
+
+    Checks
+    ------
+    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
 
     Trust
     -----
@@ -148,7 +212,8 @@ R_LBC = Relation(
     statement="From Lemma 2, for all k >= 0, lambda_min(P_0^{-1}) + alpha sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= "
     "lambda_min(P_0^{-1} + sum_{i=0}^k rho_i phi_k^T phi_k).",
     uses=("ch4.rate.lemma2",),
-    checks=[Fuzzed(R_LB, PE)],
+    hypotheses=THEOREM4,
+    checks=[FuzzedScaled(R_LB, PE, note=REACH)],
 )
 def check_thm5_proof_lemma2_bound(ctx: Any) -> Any:
     """The Lemma-2 bound in the proof of Theorem 5.
@@ -181,7 +246,8 @@ def check_thm5_proof_lemma2_bound(ctx: Any) -> Any:
     statement="Corrected: lambda_min(P_0^{-1}) + alpha sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= lambda_min(P_0^{-1} + "
     "sum_{i=0}^k rho_i phi_i^T phi_i).",
     corrects="ch4.rate.thm5.proof.lemma2-bound",
-    checks=[Fuzzed(R_LBC, PE)],
+    hypotheses=THEOREM4,
+    checks=[FuzzedScaled(R_LBC, PE, note=REACH)],
 )
 def check_thm5_proof_lemma2_bound_corrected(ctx: Any) -> Any:
     """The bound with phi_i.
@@ -267,14 +333,23 @@ R_T5C = {
     "rho_{i(N+1)})^{-1} <= M (sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)})^{-1}.",
     reading="'lambda_min ||P_k^{-1}||' is read as lambda_min(P_k^{-1}).",
     uses=("ch4.rate.thm5.proof.lemma2-bound",),
+    hypotheses=THEOREM4,
     checks=[
         Given(
             R_T5C["link3-le"],
-            {"P0": [[1]], "theta0": [0], "theta": [1], "phis": [[[1]], [[1]]], "N": 0, "alpha": 1, "betas": [10, 10]},
-            "n = p = 1, phi_k = 1, beta_k = 10, N = 0, alpha = 1, theta~_0 = -1",
+            {
+                "P0": [[1]],
+                "theta0": [0],
+                "theta": [1],
+                "phis": [[[1]], [[1]], [[1]]],
+                "N": 1,
+                "alpha": 2,
+                "betas": [10, 10, 10],
+            },
+            "n = p = 1, phi_k = 1, beta_k = 10, N = 1, alpha = 2, theta~_0 = -1",
             instance=False,
         ),
-        *[Fuzzed(R_T5C[k], PE) for k in ("link1", "link2", "link3-eq", "link3-le", "link4")],
+        *[FuzzedScaled(R_T5C[k], PE, note=REACH) for k in ("link1", "link2", "link3-eq", "link3-le", "link4")],
     ],
 )
 def check_thm5_proof_chain(ctx: Any) -> Any:
@@ -309,7 +384,8 @@ def check_thm5_proof_chain(ctx: Any) -> Any:
     "= ||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta~_0|| / "
     "(lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)}) <= M / s_{l,xi(k,N)}.",
     corrects="ch4.rate.thm5.proof.chain",
-    checks=[Fuzzed(R_T5C[k], PE) for k in ("c1", "c2", "link4")],
+    hypotheses=THEOREM4,
+    checks=[FuzzedScaled(R_T5C[k], PE, note=REACH) for k in ("c1", "c2", "link4")],
 )
 def check_thm5_proof_chain_corrected(ctx: Any) -> Any:
     """The chain with 1/rho_{k-1} kept.
@@ -359,7 +435,8 @@ R_D4 = Relation(
     form="well-formed",
     statement="Let (S_i) in N^n be persistent with lower bound alpha and window N. Then the upper bound beta in "
     "(0, oo) or beta = oo of (S_i) is beta = sup_j lambda_max(sum_{i=0}^N S_{i+j}) (4.17).",
-    checks=[Fuzzed(R_D4, problems(n=(1, 3), p=(1, 2), length=(1, 12), window=(0, 4), ys=False))],
+    hypotheses=[WINDOW_DEF3, PERSISTENT_DEF3],
+    checks=[Fuzzed(R_D4, problems(n=(1, 3), p=(1, 2), length=(2, 12), window=(1, 4), ys=False))],
 )
 def check_definition4(ctx: Any) -> Any:
     """Definition 4: the upper bound is positive.
