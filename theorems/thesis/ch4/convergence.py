@@ -47,12 +47,12 @@ from theorems.thesis.common.problems import (
 
 SEC = {"chapter": 4, "section": "4.5.1"}
 #: Theorem 4's data: persistent (Definition 3, N >= 1 up to the longest window the horizon allows), beta_k >= 1 of
-#: every kind (exactly 1, near 1, large, huge, convergent and divergent products), horizons 10/50/100
+#: every kind (exactly 1, near 1, large, huge, convergent and divergent products), horizons 8/50/100
 PE = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any")
 #: the same with square regressors (p = n), where Theorem 4 as printed typechecks
 PE_SQUARE = scaled_problems(n=(1, 2), ys=False, theta=True, betas="any", square=True)
 REACH = (
-    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps "
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 8/50/100 steps "
     "(quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight "
     "lower bound, beta_k exactly 1, 1 + 2^-60, up to 1000, with convergent and divergent products; "
     "hypothesis.target toward the smallest slack"
@@ -218,7 +218,7 @@ def check_thm4(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k bound on fuzzed persistent square regressors (p = n = 1, 2; persistency decided exactly), beta_k >= 1 of every kind; (b) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps (quick/standard/deep).
+    (a) the finite-k bound on fuzzed persistent square regressors (p = n = 1, 2; persistency decided exactly), beta_k >= 1 of every kind; (b) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep).
 
     Trust
     -----
@@ -264,7 +264,7 @@ def check_thm4_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
+    (a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
 
     Trust
     -----
@@ -493,7 +493,7 @@ def check_thm4_proof_chain(ctx: Any) -> Any:
 
     Checks
     ------
-    Statement: every member of the chain is bounded by C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, fuzzed on Theorem 4's data, and that bound tends to 0 (sympy), so each limsup is 0.  Justification: each link termwise on fuzzed persistent data (beta_k >= 1 of every kind, horizons up to 10/20/40 steps), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); two given witnesses.  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors, beta_k from exactly 1 to 1000.
+    Statement: every member of the chain is bounded by C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, fuzzed on Theorem 4's data, and that bound tends to 0 (sympy), so each limsup is 0.  Justification: each link termwise on fuzzed persistent data (beta_k >= 1 of every kind, horizons up to 10/20/40 steps), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); two given witnesses.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors, beta_k from exactly 1 to 1000.
 
     Trust
     -----

@@ -278,6 +278,8 @@ def _family_relation(scen: str, key: str, statement: str, text: str) -> Any:
             best_lo, best_hi = los[0], his[0]
             for lo, hi in zip(los[1:], his[1:]):
                 best_lo, best_hi = best_lo.max(lo), best_hi.max(hi)
+            top = max(range(len(los)), key=lambda i: float(los[i].mid()))  # the reading reported (most seeds)
+            q["Wilson interval lo"], q["Wilson interval hi"] = los[top], his[top]
             q["largest Wilson lower bound"], q["largest Wilson upper bound"] = best_lo, best_hi
             if holding:
                 return Measure(margin=best_lo - half, test=">0", quantities=q)
@@ -579,7 +581,7 @@ def check_vrf_4_29(ctx: Any) -> Any:
 
     Notes
     -----
-    Under the scenarios' 5 %/10 criterion VRF converges before k = 100 in a third of the seeds and reconverges in a median of about 50 samples (the labelled variant ch4.example.vrf-4-29.criterion-5pc fails); the reconvergence time is spread (quartiles 21-30 at 20 %), so no reading with the band 25..35 holds, while with 20..40 and a 20 % threshold most seeds do.
+    Under the scenarios' 5 %/10 criterion VRF converges before k = 100 in a third of the seeds and reconverges in a median of about 55 samples (the labelled variant ch4.example.vrf-4-29.criterion-5pc fails); the reconvergence time is spread (quartiles 21-30 at 20 %), so no reading with the band 25..35 holds, while with 20..40 and a 20 % threshold most seeds do.
     """
     yield from _family(FR["vrf-429"], "VRF (4.29): converges, then reconverges in roughly 30 samples", BANDS_30)(ctx)
 

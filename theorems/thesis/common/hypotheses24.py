@@ -48,6 +48,7 @@ __all__ = [
     "THEOREM6",
     "on",
     "noise_variances",
+    "pe_lower_bound_cached",
 ]
 
 
@@ -71,6 +72,12 @@ def _upper(phis: tuple, N: int, beta: Fraction) -> bool:
     from theorems.maths.sequences import pe_upper_bound_holds
 
     return pe_upper_bound_holds([[list(r) for r in ph] for ph in phis], N, beta)
+
+
+def pe_lower_bound_cached(phis: Any, N: int, alpha: Fraction) -> bool:
+    """:func:`theorems.maths.sequences.pe_lower_bound_holds`, cached on the exact data (the hypothesis and the
+    relation's own guard decide the same persistency)."""
+    return _pe(_key(phis), int(N), _fr(alpha))
 
 
 def _is_int(x: Any) -> bool:

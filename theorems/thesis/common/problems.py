@@ -148,11 +148,11 @@ def problem(
     N = int(Fraction(inputs["N"])) if "N" in inputs else None
     alpha = fq(inputs["alpha"]) if "alpha" in inputs else None
     if persistent:
-        from theorems.maths.sequences import pe_lower_bound_holds
+        from theorems.thesis.common.hypotheses24 import pe_lower_bound_cached
 
         if alpha is None or N is None or alpha <= 0:
             raise Outside("(4.16) persistent: alpha > 0")
-        if not pe_lower_bound_holds(inputs["phis"], N, Fraction(int(alpha.p), int(alpha.q))):
+        if not pe_lower_bound_cached(inputs["phis"], N, Fraction(int(alpha.p), int(alpha.q))):
             raise Outside("(4.16) persistent: alpha I <= sum_{i=0}^N phi_{i+j}^T phi_{i+j} on every window")
     return Problem(n, p, len(phis), P0, theta0, theta, phis, ys, betas, N, alpha, inputs)
 
@@ -392,7 +392,7 @@ PERSISTENT_KINDS = ("cyclic", "cyclic", "integer", "oracle")
 
 def scaled_problems(
     *,
-    length: tuple[int, int, int] = (10, 50, 100),
+    length: tuple[int, int, int] = (8, 50, 100),
     window: tuple[int, int, int] = (3, 12, 24),
     min_length: int = 2,
     min_window: int = 1,

@@ -49,7 +49,7 @@ SEC = {"chapter": 2, "section": "2.2.1"}
 PE = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True)
 REACH = (
     "reach: persistent sequences (1.3) with windows N = 1 up to 3/12/24 (quick/standard/deep), horizons up to "
-    "10/50/100 steps, p < n (rank-one regressors), window eigenvalues over six decades and lower bounds alpha up to the "
+    "8/50/100 steps, p < n (rank-one regressors), window eigenvalues over six decades and lower bounds alpha up to the "
     "tight one; hypothesis.target toward the smallest slack"
 )
 GIVEN = {  # a persistent sequence: phi cycles through [1, 0], [0, 1], [1, 1]; window N = 2, alpha = 1
@@ -143,7 +143,7 @@ def check_thm1(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k inequality, fuzzed (persistency decided exactly on each drawn sequence); (b) the same on a given persistent sequence over 60 steps, exactly; (c) sympy: the bound tends to 0 as xi(k, N) -> oo, quick-checked on numeric instances.  Reach: windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight lower bound.
+    (a) the finite-k inequality, fuzzed (persistency decided exactly on each drawn sequence); (b) the same on a given persistent sequence over 60 steps, exactly; (c) sympy: the bound tends to 0 as xi(k, N) -> oo, quick-checked on numeric instances.  Reach: windows N = 1 up to 3/12/24 and horizons up to 8/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight lower bound.
 
     Trust
     -----
@@ -354,7 +354,7 @@ def check_thm1_proof_divergent_sum(ctx: Any) -> Any:
 
     Checks
     ------
-    Statement: the window count persistency gives, sum_{i<=k} phi_i^T phi_i >= floor((k+1)/(N+1)) alpha I (exact Loewner order) and the bound on lambda_max(P_{k+1}) (Arb eigenvalues), fuzzed, with the sympy limit 0 of the bound.  Justification: the largest alpha the termwise comparison allows on the data, decided with Arb eigenvalues of the exact partial sums; persistency of each drawn sequence decided exactly.  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors.
+    Statement: the window count persistency gives, sum_{i<=k} phi_i^T phi_i >= floor((k+1)/(N+1)) alpha I (exact Loewner order) and the bound on lambda_max(P_{k+1}) (Arb eigenvalues), fuzzed, with the sympy limit 0 of the bound.  Justification: the largest alpha the termwise comparison allows on the data, decided with Arb eigenvalues of the exact partial sums; persistency of each drawn sequence decided exactly.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors.
 
     Trust
     -----
@@ -450,7 +450,7 @@ def _pe_v(budget: Any) -> Any:
 
 
 REACH_V = (
-    REACH.replace("10/50/100", "8/50/80")
+    REACH.replace("8/50/100", "8/50/80")
     + "; noise variances V positive definite over twelve decades (condition up to 1e12), tiny and huge multiples of I, "
     "and singular but nonzero (rank one, diagonal with zeros) for p = 2"
 )

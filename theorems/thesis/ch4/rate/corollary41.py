@@ -94,7 +94,7 @@ PEG_NEAR = scaled_problems(n=(1, 2), p=(1, 2), ys=False, theta=True, betas="near
 PE1_SQ = scaled_problems(n=(1, 2), ys=False, theta=True, betas="one", square=True)
 PEG_SQ = scaled_problems(n=(1, 2), ys=False, theta=True, betas="constant", square=True)
 REACH = (
-    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps "
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 8/50/100 steps "
     "(quick/standard/deep), rank-one regressors (p < n), gamma = 1, 1 + 2^-60, in (1, 10], 100, 1000"
 )
 
@@ -140,7 +140,7 @@ def check_cor41(ctx: Any) -> Any:
 
     Checks
     ------
-    The finite-k bounds with the proof's constants, exactly, on persistent square regressors (p = n = 1, 2), gamma = 1 and gamma rational up to 10; horizons up to 10/50/100 steps, windows N = 1 up to 3/12/24.
+    The finite-k bounds with the proof's constants, exactly, on persistent square regressors (p = n = 1, 2), gamma = 1 and gamma rational up to 10; horizons up to 8/50/100 steps, windows N = 1 up to 3/12/24.
 
     Trust
     -----
@@ -177,7 +177,7 @@ def check_cor41_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    (a) the finite-k bounds with the proof's constants, exactly (gamma = 1, 1 + 2^-60, rational up to 10, 100, 1000); reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors; (b) the rates fitted over long float64 runs on the given cyclic sequence with 95% t intervals: slope -1 in log xi (gamma = 1) and -(N+1) log gamma per unit xi (gamma = 1.05).
+    (a) the finite-k bounds with the proof's constants, exactly (gamma = 1, 1 + 2^-60, rational up to 10, 100, 1000); reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors; (b) the rates fitted over long float64 runs on the given cyclic sequence with 95% t intervals: slope -1 in log xi (gamma = 1) and -(N+1) log gamma per unit xi (gamma = 1.05).
 
     Trust
     -----

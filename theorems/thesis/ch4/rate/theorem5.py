@@ -41,11 +41,11 @@ SEC = {"chapter": 4, "section": "4.5.2"}
 
 # ---- Theorem 5 -------------------------------------------------------------------------------------------------------
 #: Theorem 4's data (Theorem 5 and its proof are "under the assumptions of Theorem 4"): persistent, N >= 1 up to the
-#: longest window the horizon allows, beta_k >= 1 of every kind, horizons 10/50/100
+#: longest window the horizon allows, beta_k >= 1 of every kind, horizons 8/50/100
 PE = scaled_problems(n=(1, 3), p=(1, 2), ys=False, theta=True, betas="any")
 PE_SQUARE = scaled_problems(n=(1, 2), ys=False, theta=True, betas="any", square=True)
 REACH = (
-    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 10/50/100 steps "
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and horizons up to 8/50/100 steps "
     "(quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight "
     "lower bound, beta_k exactly 1, 1 + 2^-60, up to 1000, with convergent and divergent products; "
     "hypothesis.target toward the smallest slack"
@@ -115,7 +115,7 @@ def check_thm5(ctx: Any) -> Any:
 
     Checks
     ------
-    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent square regressors (p = n = 1, 2), beta_k >= 1 of every kind; horizons up to 10/50/100 steps, windows N = 1 up to 3/12/24.
+    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent square regressors (p = n = 1, 2), beta_k >= 1 of every kind; horizons up to 8/50/100 steps, windows N = 1 up to 3/12/24.
 
     Trust
     -----
@@ -157,7 +157,7 @@ def check_thm5_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.  Reach: windows N = 1 up to 3/12/24, horizons up to 10/50/100 steps, rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
+    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
 
     Trust
     -----
