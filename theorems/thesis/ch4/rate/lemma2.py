@@ -158,6 +158,11 @@ def A_NONDECREASING(b: Any, inputs: Mapping[str, Any]) -> bool:
 
 
 LEMMA2 = [WINDOW_DEF3, PERSISTENT_DEF3, UPPER_BOUND, A_NONDECREASING]
+L2_REACH = (
+    "reach: persistent sequences (Definition 3) with windows N = 1 up to 3/12/24 and 14/50/80 regressors, rank-one "
+    "S_i (p < n), an exactly checked upper bound beta up to 10 times the tight one, a_i = rho_i of every forgetting "
+    "kind or nondecreasing sums of increments with zeros"
+)
 
 R_L2 = {
     w: Relation(f"4.18-{w}", t, _lemma2(w), trust="exact Loewner order (rational arithmetic)")
@@ -218,7 +223,7 @@ ALT_GIVEN = {
     uses=("ch4.rate.lemma2.proof", "ch4.rate.definition4"),
     relations=R_L2_ALT,
     hypotheses=LEMMA2,
-    checks=[FuzzedScaled(R_L2["lower"], L2_IN), FuzzedScaled(R_L2["upper"], L2_IN)],
+    checks=[FuzzedScaled(R_L2["lower"], L2_IN, note=L2_REACH), FuzzedScaled(R_L2["upper"], L2_IN, note=L2_REACH)],
 )
 def check_lemma2(ctx: Any) -> Any:
     """Lemma 2 (4.18) and its indices.
