@@ -20,6 +20,8 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "show": ("theorems.engine.cmd_show", "show one claim: declaration, relations, how it is checked"),
     "verify": ("theorems.engine.cmd_verify", "check the thesis's claims and report computed verdicts"),
     "replay": ("theorems.engine.cmd_replay", "recompute a refutation witness; exit 0 iff it stands"),
+    "report": ("theorems.engine.cmd_report", "the reviewer's site: static HTML pages, graphs and search from reports"),
+    "reproduce": ("theorems.engine.cmd_reproduce", "draw the thesis's figures and print the claims measured on them"),
     "strd": ("oracles.strd", "NIST StRD linear regression: LRE of the reference RLS and of float64"),
     "conform": ("oracles.conform", "conformance test vectors and trace checking for implementations in any language"),
     "excitation": (
