@@ -361,3 +361,33 @@ def test_the_site_replaces_a_previous_site_but_never_a_users_folder(tmp_path, ca
     assert "neither empty nor a site" in capsys.readouterr().err
     assert (mine / "notes.txt").read_text() == "keep" and not (mine / "index.html").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "no temporary folder is left behind"
+
+
+# ---- without a report; with the figures drawn ----------------------------------------------------------------
+def test_without_a_report_ltf_verify_runs_first(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    cid = "ch3.efra.update-well-formed"
+    assert ltf(["report", "--html", "s", "--claim", cid, "--budget", "quick"]) == 0
+    data = json.loads((tmp_path / "s" / "reports" / "report-1.json").read_text())
+    assert data["schema"] == "ltf-report/1" and data["run"]["budget"] == "quick"
+    assert cid in {c["id"] for c in data["claims"]}
+    page = (tmp_path / "s" / "claims" / f"{cid}.html").read_text(encoding="utf-8")
+    assert "ill-formed" in page and "ltf verify --budget quick --claim " + cid in page
+    w = next(c["witness"]["file"] for c in data["claims"] if c["id"] == cid)
+    assert (tmp_path / w).is_file() and f"ltf replay {w}" in page  # the witness, written by the run, copied
+    assert (tmp_path / "s" / "witnesses" / Path(w).name).is_file()
+    assert "claim pages" in capsys.readouterr().out
+
+
+def test_drawn_figures_are_embedded_in_the_figures_page(tmp_path, report):
+    from theorems.engine.claims import load_all
+    from theorems.engine.cmd_report import figure_entries
+
+    entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "6.1"])
+    assert [e.name for e in entries if e.image] == ["3.3"]  # 6.1 is not available yet
+    build_site([report], tmp_path / "s", thesis=None, figures=entries)
+    page = parse(tmp_path / "s" / "figures.html")
+    assert [u for tag, _, u in page.links if tag == "img"] == ["figures/figure-3.3.png"]
+    assert (tmp_path / "s" / "figures" / "figure-3.3.png").read_bytes().startswith(b"\x89PNG")
+    html = (tmp_path / "s" / "figures.html").read_text()
+    assert "horizon shortened to 200 samples" in html and "ltf reproduce 3.1 --out figure-3.1.png" in html

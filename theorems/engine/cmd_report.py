@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 import tempfile
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -34,14 +35,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("without a report: run ltf verify first")
     g.add_argument("--budget", choices=("quick", "standard", "deep"), default="standard")
     g.add_argument("--chapter", type=int, help="only chapter N (and the claims it uses)")
+    g.add_argument("--claim", action="append", metavar="ID", help="only this claim (repeatable; with what it uses)")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--witness-dir", metavar="DIR", default="witnesses", help="where refutation witnesses go")
 
 
-def figure_entries(registry: Any, *, draw_into: Path | None = None, seed: int = 0) -> list[Any]:
+def figure_entries(
+    registry: Any,
+    *,
+    draw_into: Path | None = None,
+    seed: int = 0,
+    horizon: int | None = None,
+    only: Iterable[str] | None = None,
+) -> list[Any]:
     """The figures page's entries from :data:`theorems.engine.figures.FIGURES`: captions, scenarios,
     derived variants and the claims measured on each (found from the code); ``draw_into`` draws the
-    available ones there."""
+    available ones there (``only`` those named; ``horizon``: shorter runs than the scenarios', said
+    under each image)."""
     from theorems.engine.figures import FIGURES, claims_on
     from theorems.engine.site import FigureEntry
 
@@ -52,12 +62,13 @@ def figure_entries(registry: Any, *, draw_into: Path | None = None, seed: int = 
             drawn = fig.configurations(name)
             scenarios.append((name, tuple(fig.scenarios[name]), tuple((k, why) for k, why in drawn if why)))
         image, note = None, ""
-        if draw_into is not None and fig.available:
+        if draw_into is not None and fig.available and (only is None or fig.name in set(only)):
             path = draw_into / f"figure-{fig.name}.png"
             print(f"ltf report: drawing {fig.title} ...", file=sys.stderr)
             try:
-                image = str(fig.build(path, seed=seed))
-                note = f"ltf reproduce {fig.name} --seed {seed}: the scenario's full horizon"
+                image = str(fig.build(path, seed=seed, horizon=horizon))
+                span = "the scenario's full horizon" if horizon is None else f"horizon shortened to {horizon} samples"
+                note = f"ltf reproduce {fig.name} --seed {seed}: {span}"
             except Exception as exc:  # a figure that cannot be drawn here is said so on the page, not fatal
                 note = f"could not be drawn: {type(exc).__name__}: {exc}"
         out.append(
@@ -84,10 +95,13 @@ def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
     from theorems.engine.run import run_claims
 
     reg = load_all()
-    claims = reg.select(chapter=args.chapter)
+    try:
+        claims = reg.select(chapter=args.chapter, ids=args.claim)
+    except KeyError as exc:
+        raise ValueError(f"--claim: {exc.args[0]}") from None
     if not claims:
         raise ValueError(f"--chapter {args.chapter}: no claims")
-    requested = {c.id for c in reg.select(chapter=args.chapter, closure=False)}
+    requested = {c.id for c in reg.select(chapter=args.chapter, ids=args.claim, closure=False)}
     print(f"ltf report: running ltf verify on {len(claims)} claims at the {args.budget} budget ...", file=sys.stderr)
     rep = run_claims(claims, budget=args.budget, seed=args.seed, witness_dir=args.witness_dir, requested=requested)
     return to_json(rep)
@@ -105,7 +119,11 @@ def main(args: argparse.Namespace) -> int:
             names = [Path(p).name for p in args.reports]
         else:
             reports = [_run_verify(args)]
-            names = [f"ltf verify --budget {args.budget}" + (f" --chapter {args.chapter}" if args.chapter else "")]
+            names = [
+                f"ltf verify --budget {args.budget}"
+                + (f" --chapter {args.chapter}" if args.chapter else "")
+                + "".join(f" --claim {i}" for i in args.claim or ())
+            ]
         tpath = Path(args.thesis) if args.thesis else thesis_path()
         thesis, note = None, ""
         try:
