@@ -93,14 +93,15 @@ def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
     from theorems.engine.claims import load_all
     from theorems.engine.report import to_json
     from theorems.engine.run import run_claims
+    from theorems.engine.site import ReportError
 
     reg = load_all()
     try:
         claims = reg.select(chapter=args.chapter, ids=args.claim)
     except KeyError as exc:
-        raise ValueError(f"--claim: {exc.args[0]}") from None
+        raise ReportError(f"--claim: {exc.args[0]}") from None
     if not claims:
-        raise ValueError(f"--chapter {args.chapter}: no claims")
+        raise ReportError(f"--chapter {args.chapter}: no claims")
     requested = {c.id for c in reg.select(chapter=args.chapter, ids=args.claim, closure=False)}
     print(f"ltf report: running ltf verify on {len(claims)} claims at the {args.budget} budget ...", file=sys.stderr)
     rep = run_claims(claims, budget=args.budget, seed=args.seed, witness_dir=args.witness_dir, requested=requested)
@@ -144,7 +145,7 @@ def main(args: argparse.Namespace) -> int:
                 figures=entries,
                 copy_witnesses=not args.no_witnesses,
             )
-    except (ReportError, SiteError, ValueError) as exc:
+    except (ReportError, SiteError) as exc:
         print(f"ltf report: error: {exc}", file=sys.stderr)
         return 2
     graphs = ", ".join(f"chapter {ch}: {n} nodes, {e} edges" for ch, (n, e) in res.graphs.items())

@@ -8,14 +8,14 @@ verdicts: computed now at ``--budget`` (quick by default), or read from a saved 
 (``--report FILE``), or not at all (``--no-verdicts``).  ``ltf reproduce --all --out DIR`` writes
 every available figure as ``DIR/figure-<name>.png``; ``--list`` lists them.
 
-Exit codes: 0 written; 2 bad usage, an unknown figure, or a figure that is not available yet
-("not available yet: <reason>").
+Exit codes: 0 written; 1 a figure could not be drawn in this installation (an estimator it needs
+is not importable; ``--all`` draws the others); 2 bad usage, an unknown figure, or a figure that is
+not available yet ("not available yet: <reason>").
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -121,6 +121,8 @@ def _draw(fig: Any, out: Path, args: argparse.Namespace, claims: list[str]) -> N
 
 def main(args: argparse.Namespace) -> int:
     from theorems.engine.claims import load_all
+    from theorems.engine.cmd_simulate import UnavailableError
+    from theorems.engine.cmd_simulate import UsageError as SimulateUsage
     from theorems.engine.figures import FIGURES, FigureError, claims_on, figure
 
     try:
@@ -149,12 +151,17 @@ def main(args: argparse.Namespace) -> int:
                 raise UsageError(f"--out {outdir}: not a directory")
             outdir.mkdir(parents=True, exist_ok=True)
             reg = load_all()
+            status = 0
             for fig in FIGURES.values():
                 if not fig.available:
                     print(f"{fig.title}: not available yet: {fig.pending}")
                     continue
-                _draw(fig, outdir / f"figure-{fig.name}.png", args, claims_on(fig, reg))
-            return 0
+                try:
+                    _draw(fig, outdir / f"figure-{fig.name}.png", args, claims_on(fig, reg))
+                except UnavailableError as exc:
+                    print(f"{fig.title}: cannot be drawn in this installation: {exc}")
+                    status = 1
+            return status
         fig = figure(args.figure)
         if not fig.available:
             print(f"ltf reproduce: {fig.title}: not available yet: {fig.pending}", file=sys.stderr)
@@ -162,10 +169,10 @@ def main(args: argparse.Namespace) -> int:
         out = Path(args.out or f"figure-{fig.name}.png")
         _check_out(out)
         _draw(fig, out, args, claims_on(fig, load_all()))
-    except (UsageError, FigureError) as exc:
+    except (UsageError, SimulateUsage, FigureError) as exc:
         print(f"ltf reproduce: error: {exc}", file=sys.stderr)
         return 2
-    except json.JSONDecodeError as exc:  # pragma: no cover - load_report reports these as ReportError
-        print(f"ltf reproduce: error: --report: {exc}", file=sys.stderr)
-        return 2
+    except UnavailableError as exc:
+        print(f"ltf reproduce: cannot be drawn in this installation: {exc}", file=sys.stderr)
+        return 1
     return 0

@@ -18,7 +18,7 @@ from typing import Any
 
 from theorems.engine.evidence import FINDINGS, VERDICTS
 
-__all__ = ["ReportError", "load_report", "check_report", "Site", "MAX_BYTES"]
+__all__ = ["ReportError", "load_report", "check_report", "Site", "MAX_BYTES", "counts", "is_finding"]
 
 #: Largest report read (a full deep run is a few MB).
 MAX_BYTES = 256 * 1024 * 1024
