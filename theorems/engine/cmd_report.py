@@ -3,7 +3,8 @@
 With report files (``ltf verify --format json``), the first is the primary report (its evidence is
 shown) and every report adds its verdicts to each claim's table of runs (e.g. quick, standard and
 deep runs side by side).  Without one, ``ltf verify`` runs first (``--budget``, ``--chapter``,
-``--seed``, ``--witness-dir`` as for ``ltf verify``) and its report is the site's.
+``--claim``, ``--seed``, ``--witness-dir``, ``--jobs`` as for ``ltf verify``) and its report is the
+site's.
 
 The thesis text is found as the other commands find it (``../shared`` or ``$LTF_SHARED``; ``--thesis``
 overrides).  ``--figures`` also draws the reproducible figures into the site (``ltf reproduce``;
@@ -15,6 +16,7 @@ Exit codes: 0 written; 2 bad usage, a bad report file, or a folder that is not a
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 from collections.abc import Iterable
@@ -38,6 +40,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--claim", action="append", metavar="ID", help="only this claim (repeatable; with what it uses)")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--witness-dir", metavar="DIR", default="witnesses", help="where refutation witnesses go")
+    g.add_argument(
+        "--jobs", type=int, default=os.cpu_count() or 1, metavar="N", help="worker processes (as ltf verify)"
+    )
 
 
 def figure_entries(
@@ -104,7 +109,16 @@ def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
         raise ReportError(f"--chapter {args.chapter}: no claims")
     requested = {c.id for c in reg.select(chapter=args.chapter, ids=args.claim, closure=False)}
     print(f"ltf report: running ltf verify on {len(claims)} claims at the {args.budget} budget ...", file=sys.stderr)
-    rep = run_claims(claims, budget=args.budget, seed=args.seed, witness_dir=args.witness_dir, requested=requested)
+    if args.jobs < 1:
+        raise ReportError(f"--jobs: expected a positive number of worker processes, found {args.jobs}")
+    rep = run_claims(
+        claims,
+        budget=args.budget,
+        seed=args.seed,
+        witness_dir=args.witness_dir,
+        requested=requested,
+        jobs=args.jobs,
+    )
     return to_json(rep)
 
 

@@ -253,7 +253,11 @@ def figures_of(registry: Iterable[Any], figures: Iterable[Figure] | None = None)
 
 # ---- the figures of the thesis ---------------------------------------------------------------------------
 _CH6 = "the chapter-6 claims of section 6.6 are being written (branch ch56, not merged yet)"
-_CH7 = "the chapter-7 window diagrams and their claims are being written (branch ch7-toolkit, not merged yet)"
+_CH7 = (
+    "the chapter-7 claims are being written (not merged yet); meanwhile the excitation toolkit draws window "
+    "diagrams of a sequence's certificates: `ltf excitation decide SPEC.json --out FILE.json --plot FILE.png` "
+    "(README, Chapter 7)"
+)
 _CH8 = "the chapter-8 scenarios and claims are being written (branch ch8, not merged yet)"
 
 for _fig in (
