@@ -135,12 +135,12 @@ class Browser:
             if "method" in m:
                 self.events.append(m)
 
-    def wait_for(self, event: str, *, since: int = 0) -> dict[str, Any]:
-        """The first event named ``event`` at or after index ``since`` of :attr:`events`."""
+    def wait_for(self, *events: str, since: int = 0) -> dict[str, Any]:
+        """The first event named one of ``events`` at or after index ``since`` of :attr:`events`."""
         deadline = time.monotonic() + self.timeout
         while True:
             for m in self.events[since:]:
-                if m.get("method") == event:
+                if m.get("method") in events:
                     return m
             m = self._read(deadline)
             if "method" in m:
@@ -148,12 +148,12 @@ class Browser:
 
     # ---- page --------------------------------------------------------------------------------------
     def goto(self, url: str) -> None:
-        """Navigate and wait for the load event."""
+        """Navigate and wait for the load event (or, for a fragment of the page shown, the scroll to it)."""
         mark = len(self.events)
         res = self.call("Page.navigate", session=True, url=url)
         if res.get("errorText"):
             raise CDPError(f"{url}: {res['errorText']}")
-        self.wait_for("Page.loadEventFired", since=mark)
+        self.wait_for("Page.loadEventFired", "Page.navigatedWithinDocument", since=mark)
 
     def eval(self, expression: str) -> Any:
         """The value of a JavaScript expression in the page (exceptions raise :class:`CDPError`)."""

@@ -124,9 +124,14 @@ def test_the_graph_renders_and_responds(browser, site):
     )
     hits = browser.eval("document.querySelectorAll('svg.graph a.node.hit').length")
     assert hits >= 5 and "found" in browser.eval("document.getElementById('graph-found').textContent")
-    # a node links to its claim's page
+    # a node links to its claim's page, and a claim's page to its node
     href = browser.eval("document.querySelector('svg.graph a.node').getAttribute('href')")
     assert (site / href).is_file()
+    cid = "ch3.ex2.sim.quick-convergence"
+    _open(browser, (site / "index.html").as_uri())
+    problems, _ = _open(browser, (site / "graph-3.html").as_uri() + f"#n-{cid}")
+    assert not problems
+    assert browser.eval(f"document.getElementById('n-{cid}').classList.contains('hit')")
 
 
 def test_search_filters_by_id_label_equation_and_verdict(browser, site):

@@ -34,6 +34,7 @@ main{padding:1em 1.4em;max-width:1400px}
 main.wide{max-width:none}
 footer{color:#57606a;font-size:.85em;padding:1em 1.4em;border-top:1px solid #d0d7de;margin-top:2em}
 h1{font-size:1.5em;margin:.4em 0}
+h1.mono{font-size:1.35em;word-break:break-all}
 h2{font-size:1.2em;margin-top:1.6em;border-bottom:1px solid #d8dee4;padding-bottom:.2em}
 h3{font-size:1.05em;margin-top:1.2em}
 a{color:#0969da}
@@ -178,6 +179,13 @@ JS = r"""
       });
       n.addEventListener("mouseleave", function () { edges.forEach(function (e) { e.classList.remove("hot"); }); });
     });
+    if (window.location.hash.length > 1) {  // graph-N.html#n-<id>: the claim a page links from
+      var target = byId(decodeURIComponent(window.location.hash.slice(1)));
+      if (target && target.classList) {
+        target.classList.add("hit");
+        if (target.scrollIntoView) { target.scrollIntoView({block: "center", inline: "center"}); }
+      }
+    }
     var find = byId("graph-find"), found = byId("graph-found");
     if (find) {
       find.addEventListener("input", function () {

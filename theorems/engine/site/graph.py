@@ -231,7 +231,7 @@ def chapter_graph(
         if c is not None and i in members and c.get("proof_gap"):
             gap = f'<circle cx="{x + NODE_W - 6:.1f}" cy="{y + 6:.1f}" r="4" fill="#cf222e"/>'
         out.append(
-            f'<a href="{escape(href(i))}" class="{cls}" data-id="{escape(i)}">'
+            f'<a href="{escape(href(i))}" id="n-{escape(i)}" class="{cls}" data-id="{escape(i)}">'
             f"<title>{escape(title)}</title>{shape}{gap}"
             f'<text x="{x + 9:.1f}" y="{y + NODE_H / 2 + 4:.1f}" font-family="sans-serif" font-size="11.5" '
             f'fill="#1f2328">{escape(text)}</text></a>'

@@ -369,6 +369,8 @@ class Pages:
             f"<dt>headline verdict</dt><dd>{_badge(c['verdict'])} (with the claims it uses)</dd>"
             f"<dt>own verdict</dt><dd>{_badge(c['own_verdict'])} (its own evidence)</dd>"
             f"<dt>declared at</dt><dd class=mono>{_e(c.get('origin', ''))}</dd>"
+            f'<dt>graph</dt><dd><a href="../graph-{_e(r["chapter"])}.html#n-{_e(cid)}">this claim in the '
+            f"dependency graph of chapter {_e(r['chapter'])}</a></dd>"
             "</dl>",
         ]
         if c.get("variant"):
