@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -81,8 +82,12 @@ def test_reproduce_draws_figure_3_3_and_prints_its_claims_with_verdicts(tmp_path
     text = capsys.readouterr().out
     assert "Figure 3.3 (section 3.9): Example 2: Sudden change of parameters." in text
     assert "labelled variant (not the thesis) efra@nu" in text and "(3.8)" in text
-    assert "ch3.ex2.sim.reconvergence-20000            refuted" in text
-    assert "ch3.ex2.sim.reconvergence-20000.corrected  supported" in text
+    saved = {c["id"]: c for c in json.loads(REPORT.read_text())["claims"]}
+    listed = dict(line.split(None, 1) for line in text.split("claims measured on it")[1].splitlines()[1:] if line)
+    assert list(listed) == claims_on(FIGURES["3.3"], REG)
+    for cid, verdict in listed.items():  # as the saved report has them (labelled as ltf verify does)
+        assert verdict.split()[0] == (saved[cid]["verdict"] if cid in saved else "not"), cid
+        assert ("[variant]" in verdict) == bool(cid in saved and saved[cid]["variant"])
 
 
 def test_reproduce_all_writes_every_available_figure(tmp_path, capsys):

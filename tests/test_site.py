@@ -244,19 +244,26 @@ def test_the_chapter_page_puts_findings_first_then_unjustified_steps_and_proof_g
 
 def test_a_claim_page_shows_everything_a_reviewer_needs(site, report):
     claims = {c["id"]: c for c in report["claims"]}
-    cid = "ch3.ex2.sim.reconvergence-20000"
+    fixed = {o["corrects"]: i for i, o in claims.items() if o["corrects"]}
+    cid = next(i for i, c in claims.items() if i in fixed and c["reading"] and c["hypotheses"] and c["witness"])
     c = claims[cid]
     page = parse(site / "claims" / f"{cid}.html")
     text = " ".join(" ".join(page.text).split())
     assert " ".join(c["statement"].split()) in text
-    assert c["reading"][:80] in text
+    assert " ".join(c["reading"].split())[:80] in text
+    for h in c["hypotheses"]:
+        assert " ".join(h["text"].split()) in text
     for e in c["evidence"]:
         for t in e["trusts"]:
             assert " ".join(t.split()) in text
-    fix = next(i for i, o in claims.items() if o["corrects"] == cid)
-    assert f"../claims/{fix}.html" in {u for _, _, u in page.links}
-    assert "../figures.html#figure-3.3" in {u for _, _, u in page.links}
+    links = {u for _, _, u in page.links}
+    assert f"../claims/{fixed[cid]}.html" in links  # its corrected form, and back
+    assert f"../claims/{cid}.html" in {u for _, _, u in parse(site / "claims" / f"{fixed[cid]}.html").links}
+    assert f"ltf replay {c['witness']['file']}" in text
+    assert f"../graph-3.html#n-{cid}" in links
     assert "Verdicts of the runs" in text
+    on_figure = parse(site / "claims" / "ch3.ex2.sim.quick-convergence.html")
+    assert "../figures.html#figure-3.3" in {u for _, _, u in on_figure.links}
     # uses and used by, both ways
     user = next(o for o in claims.values() if o["uses"])
     used = user["uses"][0]
@@ -391,3 +398,20 @@ def test_drawn_figures_are_embedded_in_the_figures_page(tmp_path, report):
     assert (tmp_path / "s" / "figures" / "figure-3.3.png").read_bytes().startswith(b"\x89PNG")
     html = (tmp_path / "s" / "figures.html").read_text()
     assert "horizon shortened to 200 samples" in html and "ltf reproduce 3.1 --out figure-3.1.png" in html
+
+
+def test_the_graph_does_not_depend_on_the_random_state(report):
+    """igraph draws from Python's random module; the layout of a chapter must not (results depend on the
+    report alone)."""
+    import random
+
+    claims = {c["id"]: c for c in report["claims"]}
+    state = random.getstate()
+    try:
+        svgs = set()
+        for seed in range(6):
+            random.seed(seed)
+            svgs.add(chapter_graph(3, claims, href=lambda i: i).svg)
+    finally:
+        random.setstate(state)
+    assert len(svgs) == 1

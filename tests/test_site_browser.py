@@ -28,6 +28,8 @@ pytestmark = pytest.mark.skipif(
 )
 
 FIXTURES = Path(__file__).parent / "fixtures"
+REPORT = load_report(FIXTURES / "report-ch3-quick.json")
+IDS = [c["id"] for c in REPORT["claims"]]
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +38,7 @@ def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
     here = os.getcwd()
     os.chdir(FIXTURES)
     try:
-        build_site([load_report(FIXTURES / "report-ch3-quick.json")], out, names=["report-ch3-quick.json"])
+        build_site([REPORT], out, names=["report-ch3-quick.json"])
     finally:
         os.chdir(here)
     return out
@@ -114,7 +116,7 @@ def test_the_graph_renders_and_responds(browser, site):
         " s.querySelectorAll('path.edge').length]; })()"
     )
     width, height, nodes, nw, nh, edges = size
-    assert width > 1000 and height > 300 and nodes >= 96 and nw > 100 and nh > 10 and edges > 50
+    assert width > 1000 and height > 300 and nodes >= len(IDS) and nw > 100 and nh > 10 and edges > 50
     # zoom changes the drawn size; find highlights matching nodes
     browser.eval("document.getElementById('zoom-out').click()")
     assert browser.eval("document.querySelector('svg.graph').getBoundingClientRect().width") < width
@@ -138,15 +140,16 @@ def test_search_filters_by_id_label_equation_and_verdict(browser, site):
     problems, _ = _open(browser, (site / "search.html").as_uri() + "?q=3.15")
     assert not problems
     rows = browser.eval("document.querySelectorAll('#search-results tr').length")
-    assert 0 < rows < 96
-    assert browser.eval("document.getElementById('search-count').textContent").endswith("of 96 claims")
+    assert 0 < rows < len(IDS)
+    assert browser.eval("document.getElementById('search-count').textContent").endswith(f"of {len(IDS)} claims")
     set_query = (
         "(q, v) => { const b = document.getElementById('search-box'); b.value = q;"
         " document.getElementById('search-verdict').value = v;"
         " b.dispatchEvent(new Event('input')); return document.querySelectorAll('#search-results tr').length; }"
     )
-    assert browser.eval(f"({set_query})('', '')") == 96
+    assert browser.eval(f"({set_query})('', '')") == len(IDS)
     refuted = browser.eval(f"({set_query})('', 'refuted')")
-    assert 0 < refuted < 96
-    assert browser.eval(f"({set_query})('ch3.ex2.sim.reconvergence-20000', '')") == 2  # printed and corrected
+    assert refuted == sum(c["verdict"] == "refuted" for c in REPORT["claims"]) and refuted > 0
+    assert browser.eval(f"({set_query})('ch3.ex2.sim.', '')") == sum(i.startswith("ch3.ex2.sim.") for i in IDS)
     assert browser.eval(f"({set_query})('Theorem 3.1 (MRLS)', 'finding')") > 0
+    assert browser.eval(f"({set_query})('', 'variant')") == sum(bool(c["variant"]) for c in REPORT["claims"])

@@ -93,9 +93,13 @@ def _layout(
     import igraph
 
     g = igraph.Graph(n=n, edges=list(edges), directed=True)
-    lay = g.layout_sugiyama(hgap=1, vgap=1, maxiter=200)
+    try:  # igraph 0.11: the layout of the extended graph, whose dummy vertices route the long edges
+        lay, ext = g.layout_sugiyama(hgap=1, vgap=1, maxiter=200, return_extended_graph=True)
+        routing = _routes(ext, n, len(edges), lay.coords)
+    except TypeError:  # igraph >= 1.0 returns the routing with the layout
+        lay = g.layout_sugiyama(hgap=1, vgap=1, maxiter=200)
+        routing = [[[float(p[0]), float(p[1])] for p in pts] for pts in lay.edge_routing]
     coords = [[float(c[0]), float(c[1])] for c in lay.coords[:n]]
-    routing = [[[float(p[0]), float(p[1])] for p in pts] for pts in lay.edge_routing]
     layers: dict[float, list[list[float]]] = {}
     for item in [*coords, *(p for pts in routing for p in pts)]:
         layers.setdefault(item[1], []).append(item)
@@ -105,6 +109,23 @@ def _layout(
             b[0] = max(b[0], a[0] + 1.0)
     low = min(p[0] for items in layers.values() for p in items)
     return [(x - low, y) for x, y in coords], [[(x - low, y) for x, y in pts] for pts in routing]
+
+
+def _routes(ext: Any, n: int, m: int, coords: Sequence[Sequence[float]]) -> list[list[list[float]]]:
+    """Per original edge, the coordinates of the dummy vertices its chain in igraph's extended graph
+    passes through (edges carry ``_original_eid``; vertices from ``n`` on are dummies), in order."""
+    step: list[dict[int, int]] = [{} for _ in range(m)]
+    for e in ext.es:
+        step[e["_original_eid"]][e.source] = e.target
+    out = []
+    for chain in step:
+        v = next((chain[s] for s in chain if s < n), None)  # from the edge's real source
+        pts = []
+        while v is not None and v >= n:
+            pts.append([float(coords[v][0]), float(coords[v][1])])
+            v = chain.get(v)
+        out.append(pts)
+    return out
 
 
 def chapter_graph(
