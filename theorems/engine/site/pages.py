@@ -216,6 +216,14 @@ class Pages:
             "none",
             lambda c: "rests on a failing step: " + ", ".join(c.get("proof_gap", [])),
         )
+        undecided = [c for c in cs if c["verdict"] in ("error", "unchecked")]
+        if undecided:  # a bug or a claim without evidence: never a verdict about the thesis, but never hidden
+            block(
+                "Not decided: errors and unchecked claims",
+                undecided,
+                "none",
+                lambda c: (c.get("errors") or ["no evidence"])[0],
+            )
         block(
             "Labelled variants (not the thesis; never findings)",
             variants,
