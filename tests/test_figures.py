@@ -23,7 +23,7 @@ def test_every_figure_of_the_issue_is_registered():
         "8.ex3",
         "8.ex4",
     }
-    assert {n for n, f in FIGURES.items() if f.available} == {"3.1", "3.2", "3.3", "3.4", "4.1", "4.2"}
+    assert {n for n, f in FIGURES.items() if f.available} == {"3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1"}
     assert all(f.pending for f in FIGURES.values() if not f.available)
     assert figure("Figure 3.3") is figure("fig3.3") is FIGURES["3.3"]
     with pytest.raises(FigureError, match="known figures: 3.1"):
@@ -68,11 +68,14 @@ def test_the_claims_measured_on_a_figure_come_from_the_code():
 
 
 def test_a_chapter_registers_its_figure_with_one_entry(tmp_path):
-    """What branch ch56 will do for Figure 6.1: one Figure with the scenario's printed configurations."""
+    """Figure 6.1 is one Figure: the scenario's printed configurations; its claims are found by themselves."""
     fig = Figure("6.1", 6, "6.6", FIGURES["6.1"].caption, {"sec6.6": ("crf", "vdf", "vrdf")})
+    assert fig == FIGURES["6.1"]
     out = fig.build(tmp_path / "f.png", horizon=300)
     assert out.read_bytes().startswith(PNG)
-    assert claims_on(fig, REG) == []  # no chapter-6 claim on main yet
+    on = claims_on(fig, REG)
+    assert on and set(on) == {c.id for c in REG if any(s == "sec6.6" for s, _ in scenario_runs(c))}
+    assert all(i.startswith("ch6.example.") for i in on)
 
 
 def test_reproduce_draws_figure_3_3_and_prints_its_claims_with_verdicts(tmp_path, capsys):
@@ -93,9 +96,9 @@ def test_reproduce_draws_figure_3_3_and_prints_its_claims_with_verdicts(tmp_path
 def test_reproduce_all_writes_every_available_figure(tmp_path, capsys):
     assert ltf(["reproduce", "--all", "--out", str(tmp_path), "--horizon", "250", "--no-verdicts"]) == 0
     written = sorted(p.name for p in tmp_path.glob("*.png"))
-    assert written == [f"figure-{n}.png" for n in ("3.1", "3.2", "3.3", "3.4", "4.1", "4.2")]
+    assert written == [f"figure-{n}.png" for n in ("3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1")]
     text = capsys.readouterr().out
-    for n in ("6.1", "7.2", "7.3", "7.4"):
+    for n in ("7.2", "7.3", "7.4"):
         assert f"Figure {n}: not available yet: " in text
     assert "Chapter 8, Example 3: not available yet: " in text
 
@@ -103,8 +106,8 @@ def test_reproduce_all_writes_every_available_figure(tmp_path, capsys):
 @pytest.mark.parametrize(
     "args, expect",
     [
-        (["6.1"], "Figure 6.1: not available yet: the chapter-6 claims"),
-        (["7.3"], "not available yet"),
+        (["7.2"], "Figure 7.2: not available yet: the chapter-7 claims"),
+        (["8.ex3"], "Chapter 8, Example 3: not available yet"),
         (["9.9"], "unknown figure '9.9'"),
         (["3.3", "--out", "f.txt"], "unsupported file type"),
         (["3.3", "--out", "no/such/dir/f.png"], "does not exist"),

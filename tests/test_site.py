@@ -287,8 +287,10 @@ def test_the_figures_page_links_each_figure_to_the_claims_measured_on_it(site):
     part = html[html.index('id="figure-3.3"') : html.index('id="figure-3.4"')]
     assert "claims/ch3.ex2.sim.quick-convergence.html" in part and "efra@nu" in part
     assert "ltf reproduce 3.3" in part
-    part = html[html.index('id="figure-6.1"') : html.index('id="figure-7.2"')]
+    part = html[html.index('id="figure-7.2"') : html.index('id="figure-7.3"')]
     assert "Not available yet" in part
+    part = html[html.index('id="figure-6.1"') : html.index('id="figure-7.2"')]
+    assert "ch6.example.sim.crf-diverges" in part and "(not in this report)" in part  # a chapter-3 report
 
 
 @pytest.mark.skipif(not HAS_THESIS, reason="the thesis text is not at ../shared (set LTF_SHARED)")
@@ -390,8 +392,8 @@ def test_drawn_figures_are_embedded_in_the_figures_page(tmp_path, report):
     from theorems.engine.claims import load_all
     from theorems.engine.cmd_report import figure_entries
 
-    entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "6.1"])
-    assert [e.name for e in entries if e.image] == ["3.3"]  # 6.1 is not available yet
+    entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "7.2"])
+    assert [e.name for e in entries if e.image] == ["3.3"]  # 7.2 is not available yet
     build_site([report], tmp_path / "s", thesis=None, figures=entries)
     page = parse(tmp_path / "s" / "figures.html")
     assert [u for tag, _, u in page.links if tag == "img"] == ["figures/figure-3.3.png"]

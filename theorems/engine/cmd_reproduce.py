@@ -1,7 +1,7 @@
 """``ltf reproduce``: draw the thesis's figures from the printed configurations, with their claims' verdicts.
 
 ``ltf reproduce FIGURE [--out FILE]`` draws one figure of :data:`theorems.engine.figures.FIGURES`
-(``3.1``-``3.4``, ``4.1``, ``4.2``; ``6.1``, ``7.2``-``7.4`` and the chapter-8 examples once their
+(``3.1``-``3.4``, ``4.1``, ``4.2``, ``6.1``; ``7.2``-``7.4`` and the chapter-8 examples once their
 chapters land) from its scenario's printed configurations, with the labelled variants beside a
 printed configuration that breaks a hypothesis, and prints the claims measured on it with their
 verdicts: computed now at ``--budget`` (quick by default), or read from a saved report

@@ -18,9 +18,10 @@ configuration keys of its ``ScenarioRuns`` sources and of its simulation relatio
 configurations the figure draws.  A figure that is not drawn from a scenario may name its claims
 with ``claims=``.
 
-Figures whose chapters are not merged yet are registered with ``pending=`` (the reason): ``ltf
-reproduce`` prints "not available yet: <reason>" for them.  A chapter registers its figure by
-replacing its pending entry with one :class:`Figure` (see the README, "ltf reproduce").
+Figures whose chapters are not merged yet (7.2-7.4, the chapter-8 examples) are registered with
+``pending=`` (the reason): ``ltf reproduce`` prints "not available yet: <reason>" for them.  A
+chapter registers its figure by replacing its pending entry with one :class:`Figure`, as Figure
+6.1's entry is (see the README, "ltf reproduce").
 """
 
 from __future__ import annotations
@@ -252,7 +253,6 @@ def figures_of(registry: Iterable[Any], figures: Iterable[Figure] | None = None)
 
 
 # ---- the figures of the thesis ---------------------------------------------------------------------------
-_CH6 = "the chapter-6 claims of section 6.6 are being written (branch ch56, not merged yet)"
 _CH7 = (
     "the chapter-7 claims are being written (not merged yet); meanwhile the excitation toolkit draws window "
     "diagrams of a sequence's certificates: `ltf excitation decide SPEC.json --out FILE.json --plot FILE.png` "
@@ -321,7 +321,7 @@ for _fig in (
         "input is persistently exciting are shaded in light green, while the interval where persistency is lost "
         "is shaded in light red. The input and output signals are shown in the middle of the bottom figure for "
         "reference.",
-        pending=_CH6 + "; meanwhile `ltf simulate sec6.6 --plot FILE.png` draws the scenario",
+        {"sec6.6": ("crf", "vdf", "vrdf")},
     ),
     Figure(
         "7.2",
