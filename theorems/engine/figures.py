@@ -18,7 +18,8 @@ configuration keys of its ``ScenarioRuns`` sources and of its simulation relatio
 configurations the figure draws.  A figure that is not drawn from a scenario may name its claims
 with ``claims=``.
 
-Figures whose chapters are not merged yet (7.2-7.4, the chapter-8 examples) are registered with
+Figures that cannot be drawn yet (7.2-7.4: the chapter-7 claims are not merged; the chapter-8
+examples: no scenario or builder yet) are registered with
 ``pending=`` (the reason): ``ltf reproduce`` prints "not available yet: <reason>" for them.  A
 chapter registers its figure by replacing its pending entry with one :class:`Figure`, as Figure
 6.1's entry is (see the README, "ltf reproduce").
@@ -258,7 +259,11 @@ _CH7 = (
     "diagrams of a sequence's certificates: `ltf excitation decide SPEC.json --out FILE.json --plot FILE.png` "
     "(README, Chapter 7)"
 )
-_CH8 = "the chapter-8 scenarios and claims are being written (branch ch8, not merged yet)"
+_CH8 = (
+    "chapter 8 prints no figure, and its examples have claims (ch8.ex2-ch8.ex4) but no scenario of "
+    "estimators.scenarios or builder to draw yet (the error ||x_k - x*|| and the step sizes against their bounds); "
+    "one Figure entry registers it when one lands"
+)
 
 for _fig in (
     Figure(
