@@ -27,16 +27,20 @@ REG = load_all()
 
 
 def _witness(tmp_path, claim_id: str, relation: str, inputs: dict) -> str:
+    """A witness file for ``inputs``, with the margin and test the relation computes (replay compares
+    them with the file's)."""
     from theorems.engine.numeric import input_strings
 
+    rel = REG.get(claim_id).relations[relation]
+    d = decide(rel, inputs, start_prec=256, max_prec=4096, try_exact=True, refine_equalities=True)
     path = tmp_path / "w.json"
     raw = {
         "schema": "ltf-witness/1",
         "claim": claim_id,
         "relation": relation,
         "inputs": input_strings(inputs),
-        "test": ">=0",
-        "margin": "-1",
+        "test": d.test or ">=0",
+        "margin": str(d.margin) if d.status in ("fails", "holds") else "-1",
     }
     path.write_text(json.dumps(raw))
     return str(path)
