@@ -23,7 +23,8 @@ def test_every_figure_of_the_issue_is_registered():
         "8.ex3",
         "8.ex4",
     }
-    assert {n for n, f in FIGURES.items() if f.available} == {"3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1"}
+    available = {"3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1", "8.ex2", "8.ex3", "8.ex4"}
+    assert {n for n, f in FIGURES.items() if f.available} == available
     assert all(f.pending for f in FIGURES.values() if not f.available)
     assert figure("Figure 3.3") is figure("fig3.3") is FIGURES["3.3"]
     with pytest.raises(FigureError, match="known figures: 3.1"):
@@ -59,12 +60,18 @@ def test_the_claims_measured_on_a_figure_come_from_the_code():
     assert set(on["3.4"]) == {c.id for c in REG if c.id.startswith("ch3.ex3.sim.")}
     assert "ch3.ex1.sim.similarity-3-45" in on["3.1"] and "ch3.ex1.sim.similarity-3-45" not in on["3.2"]
     assert "ch3.ex1.sim.difference-3-46-at-sigma0" in on["3.2"] and not any("3-46" in i for i in on["3.1"])
-    assert set(on["4.1"]) == {"ch4.example.vrf-4-28", "ch4.example.crf-noise-free"}
-    assert set(on["4.2"]) == {"ch4.example.vrf-4-29", "ch4.example.crf-noisy"}
+
+    def family(*ids):  # a claim with its labelled variants (ch4.example.vrf-4-28.criterion-5pc, ...)
+        return {c.id for c in REG if any(c.id == i or c.id.startswith(i + ".") for i in ids) and not c.corrects}
+
+    assert set(on["4.1"]) == family("ch4.example.vrf-4-28", "ch4.example.crf-noise-free")
+    assert set(on["4.2"]) == family("ch4.example.vrf-4-29", "ch4.example.crf-noisy")
     # every claim whose checks run a scenario some figure draws is measured on one
     drawn = {s for f in FIGURES.values() for s in f.scenarios}
     runners = {c.id for c in REG if any(s in drawn for s, _ in scenario_runs(c))}
-    assert runners == {i for ids in on.values() for i in ids}
+    assert runners == {i for n, ids in on.items() if FIGURES[n].scenarios for i in ids}
+    # the chapter-8 examples (no figure printed) show every claim of their example
+    assert set(on["8.ex4"]) == {c.id for c in REG if c.id.startswith("ch8.ex4.")}
 
 
 def test_a_chapter_registers_its_figure_with_one_entry(tmp_path):
@@ -96,18 +103,18 @@ def test_reproduce_draws_figure_3_3_and_prints_its_claims_with_verdicts(tmp_path
 def test_reproduce_all_writes_every_available_figure(tmp_path, capsys):
     assert ltf(["reproduce", "--all", "--out", str(tmp_path), "--horizon", "250", "--no-verdicts"]) == 0
     written = sorted(p.name for p in tmp_path.glob("*.png"))
-    assert written == [f"figure-{n}.png" for n in ("3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1")]
+    assert written == sorted(
+        f"figure-{n}.png" for n in ("3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1", "8.ex2", "8.ex3", "8.ex4")
+    )
     text = capsys.readouterr().out
     for n in ("7.2", "7.3", "7.4"):
         assert f"Figure {n}: not available yet: " in text
-    assert "Chapter 8, Example 3: not available yet: " in text
 
 
 @pytest.mark.parametrize(
     "args, expect",
     [
         (["7.2"], "Figure 7.2: not available yet: the chapter-7 claims"),
-        (["8.ex3"], "Chapter 8, Example 3: not available yet"),
         (["9.9"], "unknown figure '9.9'"),
         (["3.3", "--out", "f.txt"], "unsupported file type"),
         (["3.3", "--out", "no/such/dir/f.png"], "does not exist"),

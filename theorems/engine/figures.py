@@ -27,6 +27,7 @@ chapter registers its figure by replacing its pending entry with one :class:`Fig
 
 from __future__ import annotations
 
+import functools
 import importlib
 import re
 from collections.abc import Callable, Iterable, Mapping
@@ -75,7 +76,8 @@ class Figure:
         ``builder(figure, out, *, seed, horizon) -> Path``, or ``"module:function"`` resolved when
         drawing; default :func:`draw_scenario`.
     claims : tuple of str
-        Claim ids measured on a figure not drawn from a scenario (others are found from the code).
+        Claim ids measured on a figure not drawn from a scenario, or prefixes ending in ``"."`` (every
+        claim whose id starts with it); the others are found from the code.
     pending : str
         Non-empty when the figure is not available yet: the reason.
     """
@@ -184,6 +186,16 @@ def draw_scenario(fig: Figure, out: Path, *, seed: int = 0, horizon: int | None 
     return plot(replace(result, scenario=replace(sc, title=title), runs=runs), out)
 
 
+def draw_sgd_scenario(fig: Figure, out: Path, *, seed: int = 0, horizon: int | None = None, scenario: str) -> Path:
+    """A chapter-8 example (no figure is printed): run its scenario of
+    :data:`estimators.scenarios.SGD_SCENARIOS` -- the printed step sizes and the labelled variants -- and
+    draw the error ``||x_k - x*||`` and the step sizes against their bounds with
+    :func:`theorems.engine.cmd_simulate.plot_sgd`."""
+    from theorems.engine.cmd_simulate import plot_sgd, run_sgd_scenario
+
+    return plot_sgd(run_sgd_scenario(scenario, seed=seed, horizon=horizon), out)
+
+
 # ---- the claims measured on a figure -------------------------------------------------------------------
 def _scenario_of(obj: Any) -> tuple[str, frozenset[str]] | None:
     s, keys = getattr(obj, "scenario", None), getattr(obj, "keys", None)
@@ -243,8 +255,12 @@ def _measured_on(fig: Figure, runs: Iterable[tuple[str, frozenset[str]]]) -> boo
 def claims_on(fig: Figure, registry: Iterable[Any]) -> list[str]:
     """Ids of the claims measured on ``fig``: those whose checks run its scenarios on configurations it
     draws (every configuration of the scenario that the claim runs is drawn), plus ``fig.claims``."""
+    registry = list(registry)
     ids = [c.id for c in registry if fig.scenarios and _measured_on(fig, scenario_runs(c))]
-    return ids + [i for i in fig.claims if i not in ids]
+    for entry in fig.claims:  # an id, or a prefix ending in "." (every claim of that example)
+        more = [c.id for c in registry if c.id.startswith(entry)] if entry.endswith(".") else [entry]
+        ids += [i for i in more if i not in ids]
+    return ids
 
 
 def figures_of(registry: Iterable[Any], figures: Iterable[Figure] | None = None) -> dict[str, list[str]]:
@@ -258,11 +274,6 @@ _CH7 = (
     "the chapter-7 claims are being written (not merged yet); meanwhile the excitation toolkit draws window "
     "diagrams of a sequence's certificates: `ltf excitation decide SPEC.json --out FILE.json --plot FILE.png` "
     "(README, Chapter 7)"
-)
-_CH8 = (
-    "chapter 8 prints no figure, and its examples have claims (ch8.ex2-ch8.ex4) but no scenario of "
-    "estimators.scenarios or builder to draw yet (the error ||x_k - x*|| and the step sizes against their bounds); "
-    "one Figure entry registers it when one lands"
 )
 
 for _fig in (
@@ -364,14 +375,16 @@ for _fig in (
         "$\\mu_k = \\min(1, \\lambda_{\\max}^{-1}(A))$ , and let  "
         "$(U_k) = (\\{0, 1\\}, \\{2, 3\\}, \\{4, 5\\}, \\dots)$ . "
         "Then Theorem 14 implies that  $x^* = 0$  is the GAS equilibrium of (8.5)–(8.6).",
-        pending=_CH8,
+        builder=functools.partial(draw_sgd_scenario, scenario="ch8-example2"),
+        claims=("ch8.ex2.",),
     ),
     Figure(
         "8.ex3",
         8,
         "8.6",
         "**Example 3.** Let  $\\theta = [1 \\ 2]^T$ , and, for all  $k \\in \\mathbb{N}_0$ , define",
-        pending=_CH8,
+        builder=functools.partial(draw_sgd_scenario, scenario="ch8-example3"),
+        claims=("ch8.ex3.",),
     ),
     Figure(
         "8.ex4",
@@ -380,7 +393,8 @@ for _fig in (
         "**Example 4.** Let  $\\theta \\in \\mathbb{R}^n$ , let  $N_w \\geq 0$ , let  $(\\phi_k) \\subset "
         "\\mathbb{R}^{p \\times n}$  be weakly ultimately positive, and assume that  $\\beta \\triangleq \\sup_{j "
         "\\geq 0} \\lambda_{\\max}(\\phi_j^T \\phi_j) < \\infty$ .",
-        pending=_CH8,
+        builder=functools.partial(draw_sgd_scenario, scenario="ch8-example4"),
+        claims=("ch8.ex4.",),
     ),
 ):
     register(_fig)
