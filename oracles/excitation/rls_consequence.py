@@ -40,7 +40,7 @@ from . import series as SR
 from .kernel import Certificate, Kernel, _bip, bip_windows
 from .sequences import ExcitationFormatError, Family
 
-__all__ = ["error_trajectory", "consequence", "verify_consequence", "direction_witness"]
+__all__ = ["error_step", "error_trajectory", "consequence", "verify_consequence", "direction_witness"]
 
 _PREC = 256
 
@@ -49,6 +49,14 @@ def _dec(x: Any, digits: int = 12) -> str:
     if isinstance(x, Fraction):
         return f"{float(x):.{digits}g}"
     return x.str(digits, radius=False)
+
+
+def error_step(b: Any, theta: Any, Pinv: Any, S: Any) -> tuple[Any, Any]:
+    """One step of the RLS error recursion as printed, over the backend ``b``: (7.10)
+    ``P_{k+1}^{-1} = P_k^{-1} + S_k`` and (7.9) ``theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k``.
+    Returns ``(theta~_{k+1}, P_{k+1}^{-1})`` (backend matrices; ``theta`` a column)."""
+    Pn = b.add(Pinv, S)  # (7.10)
+    return b.solve(Pn, b.mul(Pinv, theta)), Pn  # (7.9)
 
 
 def error_trajectory(
@@ -76,10 +84,10 @@ def error_trajectory(
         rhs = b.mul(Pinv0, th0)
         for M in pre.mats:
             Sm = b.matrix([[b.num(x) for x in r] for r in M]) if not isinstance(M, flint.arb_mat) else M
-            Pn = b.add(Pinv, Sm)  # (7.10)
             if exact:
-                th = b.solve(Pn, b.mul(Pinv, th))  # (7.9): theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k
+                th, Pn = error_step(b, th, Pinv, Sm)  # (7.9)-(7.10)
             else:
+                Pn = b.add(Pinv, Sm)  # (7.10)
                 th = b.solve(Pn, rhs)  # (7.11)-(7.12)
             Pinv = Pn
             out.append(_sq(b, th))
