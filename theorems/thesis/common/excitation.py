@@ -51,9 +51,9 @@ from oracles.excitation import Family, Kernel, decide
 from oracles.excitation import grammar as G
 from oracles.excitation import linalg as XL
 from oracles.excitation import series as SR
-from oracles.excitation.rls_consequence import error_step
 from oracles.excitation.definitions import TITLES
 from oracles.excitation.kernel import _bip, bip_windows
+from oracles.excitation.rls_consequence import error_step
 from theorems.engine.claims import Hypothesis, Measure, Relation
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz, witness_from
@@ -96,6 +96,12 @@ __all__ = [
     "scalar_spec",
     "pulse_spec",
     "fl",
+    "generated_spec",
+    "GENERATED_QUICK",
+    "GENERATED_MORE",
+    "Instances",
+    "verified",
+    "check_safe",
 ]
 
 Q = flint.fmpq
@@ -847,3 +853,135 @@ class Certified:
             role=self.role,
             details={"certificate": cert.to_json()},
         )
+
+
+# ---- families of the generator, and theorems checked on certified families ------------------------------------
+def generated_spec(level: int, kind: str, n: int, seed: int = 0) -> Spec:
+    """The generator's seeded family ``kind`` at ``level`` in ``N^n`` (:func:`oracles.excitation.generator.build`)."""
+    import numpy as np
+
+    from oracles.excitation.generator import FAMILIES, build
+
+    kinds = FAMILIES[level]
+
+    def make(q: Mapping[str, Any]) -> Family:
+        lv, kd, nn, sd = (int(Fraction(q[x])) for x in ("level", "kind", "n", "seed"))
+        if lv not in FAMILIES or not (0 <= kd < len(FAMILIES[lv])) or not (1 <= nn <= 3) or not (0 <= sd < 2**16):
+            raise ValueError("level, kind, n in 1..3, seed in 0..65535")
+        fam, _ = build(lv, FAMILIES[lv][kd], nn, np.random.default_rng([sd, lv, nn, 0]), {})
+        return fam
+
+    params = {"level": level, "kind": kinds.index(kind), "n": n, "seed": seed}
+    return Spec(f"gen-{level}-{kind}-n{n}-s{seed}", f"the generator's {kind} family (level {level}, n = {n})", make, params)
+
+
+#: one family per level of the hierarchy, n = 2 (quick), and n = 1, 2 of every kind (standard and deep)
+GENERATED_QUICK = (
+    generated_spec(5, "periodic", 2),
+    generated_spec(4, "pulses", 2),
+    generated_spec(3, "summable", 2),
+    generated_spec(2, "fast", 2),
+    generated_spec(1, "finite", 2),
+)
+GENERATED_MORE = (
+    generated_spec(5, "periodic", 1),
+    generated_spec(5, "rotation", 2),
+    generated_spec(4, "decay", 1),
+    generated_spec(4, "decay", 2),
+    generated_spec(4, "pulses", 1),
+    generated_spec(4, "rotation-decay", 2),
+    generated_spec(3, "summable", 1),
+    generated_spec(2, "fast", 1),
+    generated_spec(1, "finite", 1),
+)
+
+Check = Callable[[Family, Any, Any], tuple[bool | None, str, frozenset[str]]]
+
+
+def _instance_relation(spec: Spec, check: Check, name: str, what: str) -> Relation:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        fam = spec.family(inputs)
+        d = _decision(fam)
+        kern = Kernel(fam, {(c.cls, c.holds): c for c in d.certificates.values()})
+        ok, note, _ = check(fam, d, kern)
+        if ok is None:
+            raise UndecidableError(note)
+        return Measure(margin=Fraction(1 if ok else -1), test=">0", quantities={"family": fam.describe(), "check": note})
+
+    return Relation(name, f"{what}: {spec.label}", fn, trust="the excitation kernel and exact prefixes")
+
+
+@dataclass(frozen=True)
+class Instances:
+    """Evidence source: a statement about every sequence checked on certified families (the thesis's and the
+    generator's), each by ``check(family, decision, kernel) -> (ok, note, trust tags)``; scope ``instances``
+    (supported at best).  ``more`` families join at the standard and deep budgets."""
+
+    specs: tuple[Spec, ...]
+    check: Check
+    statement: str
+    what: str
+    more: tuple[Spec, ...] = ()
+
+    @property
+    def relations(self) -> tuple[Relation, ...]:
+        return tuple(
+            _instance_relation(s, self.check, f"{self.statement}@{s.key}", self.what) for s in self.specs + self.more
+        )
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        specs = self.specs + (self.more if ctx.budget.scaled(0, 1, 1) else ())
+        tags: set[str] = set()
+        notes, failed = [], None
+        for s in specs:
+            fam = s.family()
+            d = _decision(fam)
+            kern = Kernel(fam, {(c.cls, c.holds): c for c in d.certificates.values()})
+            ok, note, tr = check_safe(self.check, fam, d, kern)
+            tags |= set(tr)
+            notes.append(f"{s.label}: {note}")
+            if ok is False:
+                failed = s
+                break
+        trusts = tuple(KERNEL_TRUST[t] for t in sorted(tags) if t in KERNEL_TRUST) + (
+            "certificates verified by oracles.excitation.kernel.Kernel; exact prefixes",
+        )
+        method = kernel_method(sorted(tags))
+        if failed is not None:
+            rel = ctx.guarded(_instance_relation(failed, self.check, f"{self.statement}@{failed.key}", self.what))
+            w = witness_from(ctx.claim_id, rel, dict(failed.params), found_by="the excitation kernel on a family")
+            yield Evidence(
+                method,
+                "fails" if w is not None else "inconclusive",
+                f"{self.what} fails on {notes[-1]}",
+                scope="instances",
+                trusts=trusts,
+                statement=self.statement,
+                witness=w,
+            )
+            return
+        yield Evidence(
+            method,
+            "holds",
+            f"{self.what}: holds on {len(specs)} certified families ({'; '.join(notes)})",
+            scope="instances",
+            trusts=trusts,
+            statement=self.statement,
+            cases=len(specs),
+        )
+
+
+def check_safe(check: Check, fam: Family, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]:
+    try:
+        return check(fam, d, kern)
+    except UndecidableError as exc:
+        return None, str(exc), frozenset()
+
+
+def verified(kern: Any, d: Any, cls: str) -> tuple[Any, frozenset[str]] | None:
+    """The decision's certificate of ``cls`` with its kernel trust, if the kernel accepts it."""
+    c = d.certificates.get(cls)
+    if c is None:
+        return None
+    v = kern.verify(c)
+    return (c, frozenset(v.trust)) if v.ok else None
