@@ -391,6 +391,8 @@ def _tail(b: Any, inputs: Mapping[str, Any]) -> Measure:
     P = partial(S)
     items = []
     for k in range(1, len(S)):
+        if P[k - 1] == 0 * P[k - 1]:
+            continue  # nothing precedes k: the tail is the partial sum
         lmh = lam_max(P[k - 1])
         for m in range(k, len(S)):
             items.append(lam_min(window(S, k, m)) - lam_min(P[m]) + lmh)

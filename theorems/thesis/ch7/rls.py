@@ -556,6 +556,8 @@ def _lower_links(b: Any, inputs: Mapping[str, Any], link: int) -> Measure:
         nX * nX / (1 + nX * nX) * t2,
         n0 * n0 / (1 + n0 * n0) * t2,
     ]
+    if link == 4 and X == P0inv:  # k = 0: the two sides coincide
+        return Measure(margin=flint.fmpq(0), test=">=0", quantities={"k": 0})
     if link == 2:  # an equality: lambda_min((I + X^2)^{-1}) = ||I + X^2||^{-1}
         m = lmB * lam_max(eye(n) + X * X) - 1
         return Measure(margin=m, test="==0", quantities={"lambda_min(B) ||I + X^2||": m + 1})

@@ -166,7 +166,7 @@ def _hseq(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P = partial(S)
     h = [lam_min(M) for M in P]
-    items = [h[i + 1] - h[i] for i in range(len(h) - 1)]  # nondecreasing
+    items = [h[i + 1] - h[i] for i in range(len(h) - 1) if S[i + 1] != 0 * S[i + 1]]  # nondecreasing (S = 0: equal)
     if not items:
         return Measure(outside="prefix of one term")
     return Measure(margin=rmin(items), test=">=0", quantities={"h_K": h[-1]})

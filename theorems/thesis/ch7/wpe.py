@@ -194,7 +194,11 @@ def _suff(b: Any, inputs: Mapping[str, Any], link: int) -> Measure:
         Kn = max((m for m, (_, c) in enumerate(wins) if c <= n), default=-1)  # max of the empty set: the empty sum
         s_lam = sum(lams[: Kn + 1], flint.fmpq(0))
         s_al = sum((flint.fmpq(a.numerator, a.denominator) for a in alphas[: Kn + 1]), flint.fmpq(0))
+        if link == 1 and Kn == 0 and wins[0][1] == n:
+            continue  # sum_{k<=n} S_k is the window W_0 itself: an equality
         items.append(lam_min(P[n]) - s_lam if link == 1 else s_lam - s_al)
+    if not items:
+        return Measure(outside="no n beyond the first window")
     return Measure(margin=rmin(items), test=">=0", quantities={"K": len(S), "windows": len(wins)})
 
 

@@ -762,6 +762,8 @@ def _quick_strategy(spec: Spec, cls: str, horizon: int) -> Any:
         )
     top = {"bip": 40, "growing-windows": 200, "summable-direction": horizon, "weighted-summable-direction": horizon}
     hi = top.get(cert.method if cert is not None else "", 200)
+    if cert is not None and cert.method == "bip" and cert.data.get("bip", {}).get("kind") == "dyadic":
+        return st.fixed_dictionaries({"i": st.integers(0, 5)})  # dyadic groups double: W_6 is beyond the horizon
     return st.fixed_dictionaries({"i": st.one_of(st.integers(0, 12), st.integers(0, hi))})
 
 
@@ -872,7 +874,9 @@ def generated_spec(level: int, kind: str, n: int, seed: int = 0) -> Spec:
         return fam
 
     params = {"level": level, "kind": kinds.index(kind), "n": n, "seed": seed}
-    return Spec(f"gen-{level}-{kind}-n{n}-s{seed}", f"the generator's {kind} family (level {level}, n = {n})", make, params)
+    return Spec(
+        f"gen-{level}-{kind}-n{n}-s{seed}", f"the generator's {kind} family (level {level}, n = {n})", make, params
+    )
 
 
 #: one family per level of the hierarchy, n = 2 (quick), and n = 1, 2 of every kind (standard and deep)
@@ -906,7 +910,9 @@ def _instance_relation(spec: Spec, check: Check, name: str, what: str) -> Relati
         ok, note, _ = check(fam, d, kern)
         if ok is None:
             raise UndecidableError(note)
-        return Measure(margin=Fraction(1 if ok else -1), test=">0", quantities={"family": fam.describe(), "check": note})
+        return Measure(
+            margin=Fraction(1 if ok else -1), test=">0", quantities={"family": fam.describe(), "check": note}
+        )
 
     return Relation(name, f"{what}: {spec.label}", fn, trust="the excitation kernel and exact prefixes")
 
