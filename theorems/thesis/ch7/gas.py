@@ -27,9 +27,11 @@ from theorems.thesis.common.excitation import (
     H_P0,
     H_PSD,
     Instances,
+    Scaled,
     as_mats,
     col,
     fl,
+    horizon,
     mat,
     partial,
     rls_cases,
@@ -42,6 +44,10 @@ from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.5", "label": "Theorem 10"}
 CASES = rls_cases(n=(1, 3), length=(1, 10), start=False)
+REACH = (
+    "n = 1..3; rank-one, zero, full-rank, tiny and huge terms, rank-deficient and barely persistent sums; P_0 of condition "
+    "up to 2^24; horizons of 10 (quick), 60 (standard), 120 (deep) steps"
+)
 
 
 def _suff(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -149,8 +155,8 @@ THESIS = (
     uses=("ch7.gas.theorem10.proof.weyl", "ch7.gas.theorem10.proof.limits", "ch7.rls.proposition4"),
     hypotheses=[H_PSD, H_P0],
     checks=[
-        Fuzzed(R_SUFF, CASES),
-        Fuzzed(R_NEC, CASES),
+        Scaled(R_SUFF, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx)), start=False), note=REACH),
+        Scaled(R_NEC, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx)), start=False), note=REACH),
         Instances(
             THESIS + GENERATED_QUICK,
             _not_ga,

@@ -28,10 +28,12 @@ from theorems.thesis.common.excitation import (
     H_PE,
     H_PSD,
     Certified,
+    Scaled,
     as_mats,
     col,
     eye,
     fl,
+    horizon,
     mat,
     partial,
     pe_cases,
@@ -49,8 +51,8 @@ HARMONIC = scalar_spec("harmonic", "S_k = 1/(k+1)", p=1)
 
 
 @st.composite
-def _pe_rls(draw: Any) -> dict[str, Any]:
-    case = draw(pe_cases())
+def _pe_rls(draw: Any, steps: int = 12) -> dict[str, Any]:
+    case = draw(pe_cases(length=(2, max(steps, 12))))
     n = len(case["S"][0])
     th = [Fraction(draw(st.integers(-3, 3))) for _ in range(n)]
     if not any(th):
@@ -59,6 +61,10 @@ def _pe_rls(draw: Any) -> dict[str, Any]:
 
 
 PE_RLS = _pe_rls()
+REACH = (
+    "prefixes inside Definition 7 (n = 1..3, windows N = n - 1..n + 3, alpha at the smallest window bound, halved or "
+    "1/1000 of it, weights 2^-8..2^8); P_0 of condition up to 2^24; horizons of 12 (quick), 60 (standard), 120 (deep) steps"
+)
 
 
 # ---- Definition 7 -----------------------------------------------------------------------------------------
@@ -250,7 +256,7 @@ _c, _a, _N, _k = sp.symbols("c alpha N k", positive=True)
     "attractive; both limits in the finite form the proof's bounds give.",
     uses=("ch7.pe.proposition5", "ch7.pe.theorem9.proof.stability", "ch7.pe.theorem9.proof.attractivity"),
     hypotheses=[H_PSD, H_PE, H_P0],
-    checks=[Fuzzed(R_THM9, PE_RLS)],
+    checks=[Scaled(R_THM9, lambda ctx: _pe_rls(horizon(ctx)), note=REACH)],
 )
 def check_theorem9(ctx: Any) -> Any:
     """Theorem 9: PE gives P_k -> 0 and GAS.
@@ -365,7 +371,14 @@ R_STAB_PE = Relation(
     corrects="ch7.pe.theorem9.proof.stability",
     uses=("ch7.rls.proposition4.corrected",),
     hypotheses=[H_PSD, H_PE, H_P0],
-    checks=[Fuzzed(R_STAB_PE, PE_RLS, examples=lambda ctx: ctx.budget.scaled(80, 800, 8000))],
+    checks=[
+        Scaled(
+            R_STAB_PE,
+            lambda ctx: _pe_rls(horizon(ctx)),
+            examples=lambda ctx: ctx.budget.scaled(80, 800, 8000),
+            note=REACH,
+        )
+    ],
 )
 def check_theorem9_stability_corrected(ctx: Any) -> Any:
     """Theorem 9's stability step with Lyapunov stability.

@@ -33,10 +33,12 @@ from theorems.thesis.common.excitation import (
     H_P0,
     H_PSD,
     Pinv_at,
+    Scaled,
     as_mats,
     col,
     eye,
     fl,
+    horizon,
     mat,
     rls_cases,
     rls_path,
@@ -51,6 +53,11 @@ EX = ExactBackend()
 RLS_DATA = problems(n=(1, 3), p=(1, 2), length=(1, 6), ys=False, theta=True)
 CASES = rls_cases(n=(1, 3), length=(1, 8))
 TRAJ = lambda ctx: ctx.budget.scaled(120, 800, 8000)  # noqa: E731 - trajectory searches get more cases
+REACH = (
+    "n = 1..3; rank-one, zero and full-rank terms (weights 2^-40..2^40), one fixed direction (rank-deficient sums), "
+    "directions turning toward each other (barely persistent); P_0 of condition up to 2^24; every start k_0; horizons of 10 "
+    "(quick), 60 (standard), 120 (deep) steps; target: the largest growth relative to the bound"
+)
 
 
 def _rls_run(pr: Any) -> tuple[list[Any], list[Any]]:
@@ -439,7 +446,7 @@ R_STABLE = Relation(
     "theta~_{k_0}| and P_k <= P_0); for n = 1 it is uniformly Lyapunov stable with delta = eps (P_k / P_{k_0} <= 1).",
     corrects="ch7.rls.proposition4",
     hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_STABLE, CASES, examples=TRAJ)],
+    checks=[Scaled(R_STABLE, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx))), examples=TRAJ, note=REACH)],
 )
 def check_proposition4_corrected(ctx: Any) -> Any:
     """Proposition 4 corrected: Lyapunov stable for every n, uniformly for n = 1.
@@ -949,7 +956,7 @@ R_CONCL = Relation(
     "k >= k_0.",
     uses=(UPPER_ID, LOWER_ID, DEC_ID, "ch7.stability.theorem8", "ch7.stability.definition6"),
     hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_CONCL, CASES, examples=TRAJ)],
+    checks=[Scaled(R_CONCL, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx))), examples=TRAJ, note=REACH)],
 )
 def check_conclusion(ctx: Any) -> Any:
     """Proposition 4's proof: the bound Theorem 8 would give -- exceeded by trajectories for n >= 2.

@@ -29,6 +29,7 @@ from theorems.thesis.common.excitation import (
     FUZZ_TRUST,
     H_P0,
     H_PSD,
+    Scaled,
     as_mats,
     col,
     mat,
@@ -242,20 +243,18 @@ R_T8 = Relation(
 
 
 @st.composite
-def lyapunov_systems(draw: Any) -> dict[str, Any]:
+def lyapunov_systems(draw: Any, steps: int = 6) -> dict[str, Any]:
     """``x_{k+1} = A_k x_k`` with ``A_k = rho_k M_{k+1}^{-1} R_k M_k`` (``R_k`` rational orthogonal, ``rho_k in
     (0, 1]``, often exactly 1: the boundary of iii)) and ``Q_k = M_k^T M_k``; ``a``, ``b`` exact bounds."""
     n = draw(st.integers(1, 3))
-    K = draw(st.integers(1, 6))
+    K = draw(st.integers(1, steps))
     Ms = []
-    for _ in range(K + 1):
-        M = [[Fraction(draw(st.integers(-3, 3))) for _ in range(n)] for _ in range(n)]
+    for _ in range(K + 1):  # lower triangular with a nonzero diagonal: invertible
+        M = [[Fraction(draw(st.integers(-3, 3))) if j < i else Fraction(0) for j in range(n)] for i in range(n)]
         for i in range(n):
-            M[i][i] += Fraction(2) ** draw(st.integers(-6, 6)) * draw(st.sampled_from([1, -1])) * 4
+            M[i][i] = Fraction(2) ** draw(st.integers(-6, 6)) * draw(st.sampled_from([1, -1])) * 4
         Ms.append(M)
     Mq = [mat(M) for M in Ms]
-    if any(M.det() == 0 for M in Mq):
-        Mq = [M + 8 * flint.fmpq_mat([[int(i == j) for j in range(n)] for i in range(n)]) for M in Mq]
     Qs = [M.transpose() * M for M in Mq]
     As = []
     for k in range(K):
@@ -301,7 +300,15 @@ def lyapunov_systems(draw: Any) -> dict[str, Any]:
     reading="Checked on linear time-varying systems with quadratic V (g(r) = a r^2, h(r) = b r^2), where the "
     "conclusion takes the form the proof gives: delta(eps) = h^{-1}(g(eps)) for every k_0.",
     hypotheses=[H_T8],
-    checks=[Fuzzed(R_T8, lyapunov_systems(), examples=lambda ctx: ctx.budget.scaled(60, 400, 4000))],
+    checks=[
+        Scaled(
+            R_T8,
+            lambda ctx: lyapunov_systems(ctx.budget.scaled(6, 50, 100)),
+            examples=lambda ctx: ctx.budget.scaled(60, 400, 4000),
+            note="n = 1..3, rho_k = 1 (Delta V = 0), 99/100, 1/2; condition of Q_k up to 2^24; horizons of 6 (quick), 50 "
+            "(standard), 100 (deep) steps",
+        )
+    ],
 )
 def check_theorem8(ctx: Any) -> Any:
     """Theorem 8: a Lyapunov function with class K bounds gives uniform Lyapunov stability.

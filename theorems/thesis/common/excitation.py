@@ -102,6 +102,8 @@ __all__ = [
     "Instances",
     "verified",
     "check_safe",
+    "Scaled",
+    "horizon",
 ]
 
 Q = flint.fmpq
@@ -991,3 +993,38 @@ def verified(kern: Any, d: Any, cls: str) -> tuple[Any, frozenset[str]] | None:
         return None
     v = kern.verify(c)
     return (c, frozenset(v.trust)) if v.ok else None
+
+
+@dataclass(frozen=True)
+class Scaled:
+    """Evidence source: fuzz ``relation`` over ``make(ctx)``, a strategy whose sizes follow the budget (trajectory
+    horizons: ``ctx.budget.scaled(10, 60, 120)`` steps), with the regime reached stated in ``note``."""
+
+    relation: Relation
+    make: Callable[[Any], Any]
+    note: str = ""
+    examples: Callable[[Any], int] | None = None
+    role: str = "statement"
+
+    @property
+    def relations(self) -> tuple[Relation, ...]:
+        return (self.relation,)
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        from dataclasses import replace
+
+        ev = fuzz(
+            ctx,
+            self.relation,
+            self.make(ctx),
+            statement=self.relation.name,
+            examples=self.examples(ctx) if self.examples else None,
+            note=self.note,
+            shrink_steps=ctx.budget.shrink_steps,
+        )
+        yield replace(ev, role=self.role) if self.role != ev.role else ev
+
+
+def horizon(ctx: Any) -> int:
+    """Trajectory horizon of the budget: 10 steps (quick), 60 (standard), 120 (deep)."""
+    return ctx.budget.scaled(10, 60, 120)
