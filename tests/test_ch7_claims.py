@@ -99,7 +99,7 @@ def test_theorem_11_construction_gives_consecutive_windows_above_eps():
     S = [X.mat([[1, 0], [0, Fraction(1, 4)]]), X.mat([[0, 0], [0, 1]])] * 8
     wins = T11.construction(S, flint.fmpq(1))
     assert wins and wins[0][0] == 0
-    for (a, c, _, _), (a2, _, _, _) in zip(wins, wins[1:]):
+    for (_, c, _, _), (a2, _, _, _) in zip(wins, wins[1:]):
         assert a2 == c + 1
     for a, c, _, _ in wins:
         W = X.window(S, a, c)
