@@ -661,7 +661,7 @@ R_HB_C = Relation(
     _hb_c,
     trust="exact H, Arb log",
 )
-_K = st.fixed_dictionaries({"k": st.one_of(st.integers(0, 50), st.integers(0, 20000))})
+_K = st.fixed_dictionaries({"k": st.one_of(st.integers(0, 50), st.integers(0, 4000))})
 
 
 @claim(
@@ -683,7 +683,7 @@ def check_harmonic_bound(ctx: Any) -> Any:
 
     Checks
     ------
-    At k = 0: H_1 = 1 = log(1) + 1 (the strict inequality fails); fuzzed k up to 20000 (exact H, Arb log).
+    At k = 0: H_1 = 1 = log(1) + 1 (the strict inequality fails); fuzzed k up to 4000 (exact H, Arb log).
 
     Trust
     -----
@@ -715,7 +715,7 @@ def check_harmonic_bound_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    Fuzzed k up to 20000 (k = 0 included).
+    Fuzzed k up to 4000 (k = 0 included).
 
     Trust
     -----

@@ -840,7 +840,7 @@ class Certified:
                     q,
                     _quick_strategy(self.spec, self.cls, self.horizon),
                     statement=self.key,
-                    examples=max(8, ctx.budget.examples // 4),
+                    examples=ctx.budget.scaled(10, 40, 200),
                     note=f"quick-check of the {cert.method} certificate on the exact prefix",
                 )
             return
