@@ -27,6 +27,7 @@ from theorems.thesis.common.excitation import (
     GENERATED_QUICK,
     H_PE,
     H_PSD,
+    PE_REACH,
     Certified,
     Instances,
     Spec,
@@ -390,7 +391,7 @@ R_PE_MEOP = Relation(
     reading="This paragraph proves PE => a MEOP of constant-length windows, the necessity of the MEOP condition for PE "
     "(the labels 'sufficiency' and 'necessity' are swapped: a slip that leaves the proof meaningful).",
     hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(R_PE_MEOP, pe_cases())],
+    checks=[Fuzzed(R_PE_MEOP, pe_cases(), note=PE_REACH)],
 )
 def check_pe_to_meop(ctx: Any) -> Any:
     """Proposition 7's proof: PE gives a MEOP of windows of N + 1 steps.
@@ -500,7 +501,7 @@ def _uniform_cases(draw: Any) -> dict[str, Any]:
     reading="This paragraph proves a MEOP of constant-length windows => PE (labels swapped, as above); '>= alpha' read "
     ">= alpha I_n.",
     hypotheses=[H_PSD, H_UNIFORM],
-    checks=[Fuzzed(R_MEOP_PE, _uniform_cases())],
+    checks=[Fuzzed(R_MEOP_PE, _uniform_cases(), note=PE_REACH)],
 )
 def check_meop_to_pe(ctx: Any) -> Any:
     """Proposition 7's proof: a uniform MEOP gives PE with N = 2|U_0|.

@@ -26,6 +26,7 @@ from theorems.thesis.common.excitation import (
     GENERATED_QUICK,
     H_P0,
     H_PSD,
+    SEQ_REACH,
     Instances,
     Scaled,
     as_mats,
@@ -223,7 +224,7 @@ R_WEYL = Relation(
     statement="To prove the converse direction, note that, for all n in N_0, lambda_min(P_n^{-1}) <= "
     "lambda_max(P_0^{-1}) + lambda_min(sum_{k=0}^n S_k).",
     hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_WEYL, CASES)],
+    checks=[Fuzzed(R_WEYL, CASES, note=SEQ_REACH)],
 )
 def check_weyl(ctx: Any) -> Any:
     """Theorem 10's proof: Weyl's inequality on P_n^{-1} = P_0^{-1} + sum_{k<n} S_k.
@@ -285,7 +286,7 @@ R_LIMITS = Relation(
     reading="'From (7.9)' read as from (7.11) (its solution); 'hence' uses the vanishing for every theta~_0 (global "
     "attractivity); each step in the finite form its limit rests on.",
     hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_LIMITS, CASES)],
+    checks=[Fuzzed(R_LIMITS, CASES, note=SEQ_REACH)],
 )
 def check_limits(ctx: Any) -> Any:
     """Theorem 10's proof: from global attractivity to (7.15).

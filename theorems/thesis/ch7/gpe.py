@@ -28,6 +28,7 @@ from theorems.thesis.common.checks import Fuzzed, Given
 from theorems.thesis.common.excitation import (
     FUZZ_TRUST,
     H_PSD,
+    SEQ_REACH,
     Certified,
     as_mats,
     eye,
@@ -421,7 +422,7 @@ R_TAIL = Relation(
     "also necessary ...').",
     uses=("ch7.gpe.definition9.corrected",),
     hypotheses=[H_PSD],
-    checks=[Fuzzed(R_TAIL, sequences(n=(1, 3), length=(2, 8)))],
+    checks=[Fuzzed(R_TAIL, sequences(n=(1, 3), length=(2, 8)), note=SEQ_REACH)],
 )
 def check_necessary(ctx: Any) -> Any:
     """(7.15) implies GPE-2 (and GPE-1): not proved in the chapter, true.

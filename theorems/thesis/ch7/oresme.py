@@ -23,6 +23,7 @@ from theorems.maths.spectra import lam_min
 from theorems.maths.symbolic import Statement
 from theorems.thesis.common.checks import Fuzzed, Given, Proved, rel
 from theorems.thesis.common.excitation import (
+    BIP_REACH,
     FUZZ_TRUST,
     H_BIP,
     H_PSD,
@@ -281,7 +282,7 @@ R_P6 = Relation(
     form="statement",
     statement="If (a_k) subset [0, inf) has an OP, then sum_{k=0}^inf a_k = inf.",
     hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_P6, bip_cases(n=(1, 1)))],
+    checks=[Fuzzed(R_P6, bip_cases(n=(1, 1)), note=BIP_REACH)],
 )
 def check_proposition6(ctx: Any) -> Any:
     """Proposition 6: an Oresme partition forces divergence.
@@ -365,7 +366,13 @@ R_L10 = Relation(
     "that sum_{j=p}^n a_j >= a_0.",
     uses=("ch7.oresme.lemma10.proof",),
     hypotheses=[H_DIV],
-    checks=[Fuzzed(R_L10, st.fixed_dictionaries({"f": st.integers(0, len(DIVERGENT) - 1), "p": st.integers(0, 30)}))],
+    checks=[
+        Fuzzed(
+            R_L10,
+            st.fixed_dictionaries({"f": st.integers(0, len(DIVERGENT) - 1), "p": st.integers(0, 30)}),
+            note="divergent families 1/(k+1), 1/(k+3), pulses with growing gaps (weights 1 and 1/(m+1)); p up to 30",
+        )
+    ],
 )
 def check_lemma10(ctx: Any) -> Any:
     """Lemma 10: every tail of a divergent series reaches a_0.

@@ -27,6 +27,7 @@ from theorems.thesis.common.excitation import (
     H_P0,
     H_PE,
     H_PSD,
+    PE_REACH,
     Certified,
     Scaled,
     as_mats,
@@ -163,7 +164,7 @@ R_P5 = [
     reading="N and alpha are the window and bound of Definition 7.",
     uses=("ch7.pe.proposition5.proof",),
     hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(R_P5[0], pe_cases())],
+    checks=[Fuzzed(R_P5[0], pe_cases(), note=PE_REACH)],
 )
 def check_proposition5(ctx: Any) -> Any:
     """Proposition 5: a PE sequence's partial sums grow linearly.
@@ -196,7 +197,7 @@ def check_proposition5(ctx: Any) -> Any:
     statement="floor((k+1)/(N+1)) alpha I_n <= sum_{j=0}^{floor((k+1)/(N+1))-1} sum_{i=0}^N S_{i+j(N+1)} <= "
     "sum_{i=0}^{(N+1) floor((k+1)/(N+1))-1} S_i <= sum_{i=0}^k S_i.",
     hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(r, pe_cases()) for r in R_P5[1:]],
+    checks=[Fuzzed(r, pe_cases(), note=PE_REACH) for r in R_P5[1:]],
 )
 def check_proposition5_proof(ctx: Any) -> Any:
     """Proposition 5's chain, link by link.

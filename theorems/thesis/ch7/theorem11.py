@@ -29,6 +29,8 @@ from theorems.thesis.common.excitation import (
     GENERATED_MORE,
     GENERATED_QUICK,
     H_PSD,
+    PE_REACH,
+    SEQ_REACH,
     Instances,
     as_mats,
     eye,
@@ -133,7 +135,7 @@ R_716 = Relation(
     "h_{m_{k+1}} I_n - sum ... <= sum_{j=0}^{m_{k+1}} S_j - sum ... = sum_{j in U~_{k+1}} S_j (7.16).",
     reading="max U_l read max U~_l (the U_l are defined only later): a typo.",
     hypotheses=[H_PSD],
-    checks=[Fuzzed(R_716, GROWING)],
+    checks=[Fuzzed(R_716, GROWING, note=PE_REACH)],
 )
 def check_716(ctx: Any) -> Any:
     """Theorem 11's construction (7.16): each new window sums to at least eps I.
@@ -190,7 +192,7 @@ R_HSEQ = Relation(
     statement="To prove necessity, note that (7.15) is equivalent to the existence of a non-decreasing, unbounded sequence "
     "(h_k) subset [0, inf) such that, for all n in N_0, sum_{k=0}^n S_k >= h_n I_n.",
     hypotheses=[H_PSD],
-    checks=[Fuzzed(R_HSEQ, sequences(n=(1, 3), length=(2, 10)))],
+    checks=[Fuzzed(R_HSEQ, sequences(n=(1, 3), length=(2, 10)), note=SEQ_REACH)],
 )
 def check_h_sequence(ctx: Any) -> Any:
     """Theorem 11's proof: (7.15) as a nondecreasing unbounded lower bound.
@@ -243,7 +245,7 @@ R_MERGE = Relation(
     "Finally, since sum_{j in U_k} S_j >= sum_{j in U~_k} S_j >= eps I_n, setting alpha_k = eps for all k, it follows "
     "that (S_k) is WPE.",
     hypotheses=[H_PSD],
-    checks=[Fuzzed(R_MERGE, GROWING)],
+    checks=[Fuzzed(R_MERGE, GROWING, note=PE_REACH)],
 )
 def check_merge(ctx: Any) -> Any:
     """Theorem 11's proof: the windows form a BIP with the constant bound eps.
@@ -329,7 +331,7 @@ def _agree(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str
     ),
     hypotheses=[H_PSD],
     checks=[
-        Fuzzed(R_MERGE, GROWING),
+        Fuzzed(R_MERGE, GROWING, note=PE_REACH),
         Instances(THESIS + GENERATED_QUICK, _agree, "families", "(7.15) iff WPE", more=GENERATED_MORE),
     ],
 )

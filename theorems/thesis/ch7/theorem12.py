@@ -23,6 +23,7 @@ from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import is_psd, lam_min
 from theorems.thesis.common.checks import Fuzzed, Given
 from theorems.thesis.common.excitation import (
+    BIP_REACH,
     FUZZ_TRUST,
     GENERATED_MORE,
     GENERATED_QUICK,
@@ -40,6 +41,10 @@ from theorems.thesis.common.excitation import (
 from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.6", "label": "Theorem 12"}
+POS_REACH = (
+    "BIP prefixes with every window bound positive: windows of N + 1 to N + 3 steps over prefixes inside Definition 7 "
+    "(n = 1..3, alpha at the smallest window bound, weights 2^-8..2^8)"
+)
 
 
 def _certain_ge(x: Any, y: Any) -> bool:
@@ -158,7 +163,7 @@ def _positive_bips(draw: Any) -> dict[str, Any]:
     "assumption lambda_k > 0 for every k.",
     uses=("ch7.oresme.lemma10",),
     hypotheses=[H_PSD, H_POS],
-    checks=[Fuzzed(R_GROUPING, _positive_bips())],
+    checks=[Fuzzed(R_GROUPING, _positive_bips(), note=POS_REACH)],
 )
 def check_grouping(ctx: Any) -> Any:
     """Theorem 12's proof: the grouping and its display.
@@ -322,7 +327,7 @@ R_CORRECTED = Relation(
     "reach the threshold: inf g >= that bound > 0.",
     corrects="ch7.theorem12.proof.bip-choice",
     hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_CORRECTED, bip_cases(n=(1, 3), windows=(2, 8)))],
+    checks=[Fuzzed(R_CORRECTED, bip_cases(n=(1, 3), windows=(2, 8)), note=BIP_REACH)],
 )
 def check_bip_choice_corrected(ctx: Any) -> Any:
     """Theorem 12's construction from any WPE BIP.
@@ -367,7 +372,7 @@ R_SUFF = Relation(
     form="statement",
     statement="Let (g_k) be a MEOP of (S_k). Then sufficiency follows immediately from setting alpha_k = g_k for all k in N_0.",
     hypotheses=[H_PSD, H_POS],
-    checks=[Fuzzed(R_SUFF, _positive_bips())],
+    checks=[Fuzzed(R_SUFF, _positive_bips(), note=POS_REACH)],
 )
 def check_sufficiency(ctx: Any) -> Any:
     """Theorem 12's proof: a MEOP is WPE data.
@@ -426,7 +431,7 @@ def _t12(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]
     ),
     hypotheses=[H_PSD, H_BIP],
     checks=[
-        Fuzzed(R_CORRECTED, bip_cases(n=(1, 3), windows=(2, 8))),
+        Fuzzed(R_CORRECTED, bip_cases(n=(1, 3), windows=(2, 8)), note=BIP_REACH),
         Instances(THESIS + GENERATED_QUICK, _t12, "families", "WPE iff MEOP", more=GENERATED_MORE),
     ],
 )

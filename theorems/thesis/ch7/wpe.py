@@ -20,11 +20,13 @@ from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import is_psd, lam_min
 from theorems.thesis.common.checks import Fuzzed, Given
 from theorems.thesis.common.excitation import (
+    BIP_REACH,
     FUZZ_TRUST,
     GENERATED_MORE,
     H_BIP,
     H_PE,
     H_PSD,
+    PE_REACH,
     Certified,
     Instances,
     as_mats,
@@ -230,7 +232,7 @@ R_SUFF = [
     "W_l <= n}. Since K_n -> inf as n -> inf, lim lambda_min(sum_{k=0}^n S_k) >= sum_{k=0}^inf alpha_k = inf.",
     reading="For n < max W_0 the set defining K_n is empty; its max read as -1 (the empty sum, section 7.3's convention).",
     hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(r, bip_cases()) for r in R_SUFF],
+    checks=[Fuzzed(r, bip_cases(), note=BIP_REACH) for r in R_SUFF],
 )
 def check_sufficiency(ctx: Any) -> Any:
     """WPE implies (7.1): the display after Definition 10.
@@ -329,7 +331,7 @@ _PE_H = [Hypothesis(h.name, h.text, h.fn, relations=("pe-bip-windows",)) for h i
     "+ 4), ...",
     hypotheses=[*_PE_H, H_NAT],
     checks=[
-        Fuzzed(R_PE_WIN, pe_cases()),
+        Fuzzed(R_PE_WIN, pe_cases(), note=PE_REACH),
         Given(R_PRINTED_BIP, {"N": 0}, "N = 0", instance=False, role="justification"),
         Fuzzed(R_PRINTED_BIP, st.fixed_dictionaries({"N": st.integers(0, 50)}), role="justification"),
     ],
@@ -366,7 +368,10 @@ def check_pe_implies_wpe(ctx: Any) -> Any:
     statement="Corrected: every PE sequence is WPE with alpha_k = alpha and the BIP W_k = (k(N+1), ..., k(N+1) + N).",
     corrects="ch7.wpe.pe-implies-wpe",
     hypotheses=[*_PE_H, H_NAT_C],
-    checks=[Fuzzed(R_PE_WIN, pe_cases()), Fuzzed(R_CORR_BIP, st.fixed_dictionaries({"N": st.integers(0, 50)}))],
+    checks=[
+        Fuzzed(R_PE_WIN, pe_cases(), note=PE_REACH),
+        Fuzzed(R_CORR_BIP, st.fixed_dictionaries({"N": st.integers(0, 50)})),
+    ],
 )
 def check_pe_implies_wpe_corrected(ctx: Any) -> Any:
     """PE implies WPE with windows of N + 1 steps.
@@ -822,7 +827,7 @@ R_MERGE = Relation(
     "of windows with lambda_min = 0 into the next window with lambda_min > 0.",
     corrects="ch7.wpe.remark-positivity",
     hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_MERGE, bip_cases()), Fuzzed(R_INEQ_C, bip_cases())],
+    checks=[Fuzzed(R_MERGE, bip_cases(), note=BIP_REACH), Fuzzed(R_INEQ_C, bip_cases())],
 )
 def check_remark_positivity_corrected(ctx: Any) -> Any:
     """The remark for positive bounds, and Definition 10 after merging.

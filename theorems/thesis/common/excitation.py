@@ -104,6 +104,9 @@ __all__ = [
     "check_safe",
     "Scaled",
     "horizon",
+    "SEQ_REACH",
+    "PE_REACH",
+    "BIP_REACH",
 ]
 
 Q = flint.fmpq
@@ -1028,3 +1031,18 @@ class Scaled:
 def horizon(ctx: Any) -> int:
     """Trajectory horizon of the budget: 10 steps (quick), 60 (standard), 120 (deep)."""
     return ctx.budget.scaled(10, 60, 120)
+
+
+#: the regimes the strategies reach, for the evidence notes of claims about theorems
+SEQ_REACH = (
+    "prefixes in N^1..N^3: rank-one, zero and full-rank terms with weights 2^-40..2^40, one fixed direction (rank-deficient "
+    "sums), directions turning toward each other (barely persistent sums)"
+)
+PE_REACH = (
+    "prefixes inside Definition 7 (n = 1..3, windows N = n - 1..n + 3, cycles of spanning directions with weights "
+    "2^-8..2^8 plus extra terms, alpha at the smallest certified window bound, halved or 1/1000 of it)"
+)
+BIP_REACH = (
+    "BIP prefixes in N^1..N^3 (windows of 1-4 steps) with bounds alpha_m at a certified lower bound of lambda_min, half of "
+    "it or 0 (Definition 10 allows 0); the terms as in the sequence strategy (rank-deficient, tiny and huge)"
+)
