@@ -23,8 +23,7 @@ def test_every_figure_of_the_issue_is_registered():
         "8.ex3",
         "8.ex4",
     }
-    available = {"3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1", "8.ex2", "8.ex3", "8.ex4"}
-    assert {n for n, f in FIGURES.items() if f.available} == available
+    assert all(f.available for f in FIGURES.values())
     assert all(f.pending for f in FIGURES.values() if not f.available)
     assert figure("Figure 3.3") is figure("fig3.3") is FIGURES["3.3"]
     with pytest.raises(FigureError, match="known figures: 3.1"):
@@ -103,18 +102,12 @@ def test_reproduce_draws_figure_3_3_and_prints_its_claims_with_verdicts(tmp_path
 def test_reproduce_all_writes_every_available_figure(tmp_path, capsys):
     assert ltf(["reproduce", "--all", "--out", str(tmp_path), "--horizon", "250", "--no-verdicts"]) == 0
     written = sorted(p.name for p in tmp_path.glob("*.png"))
-    assert written == sorted(
-        f"figure-{n}.png" for n in ("3.1", "3.2", "3.3", "3.4", "4.1", "4.2", "6.1", "8.ex2", "8.ex3", "8.ex4")
-    )
-    text = capsys.readouterr().out
-    for n in ("7.2", "7.3", "7.4"):
-        assert f"Figure {n}: not available yet: " in text
+    assert written == sorted(f"figure-{n}.png" for n in FIGURES)
 
 
 @pytest.mark.parametrize(
     "args, expect",
     [
-        (["7.2"], "Figure 7.2: not available yet: the chapter-7 claims"),
         (["9.9"], "unknown figure '9.9'"),
         (["3.3", "--out", "f.txt"], "unsupported file type"),
         (["3.3", "--out", "no/such/dir/f.png"], "does not exist"),

@@ -288,7 +288,7 @@ def test_the_figures_page_links_each_figure_to_the_claims_measured_on_it(site):
     assert "claims/ch3.ex2.sim.quick-convergence.html" in part and "efra@nu" in part
     assert "ltf reproduce 3.3" in part
     part = html[html.index('id="figure-7.2"') : html.index('id="figure-7.3"')]
-    assert "Not available yet" in part
+    assert "ltf reproduce 7.2" in part and "ch7.gpe." in part
     part = html[html.index('id="figure-6.1"') : html.index('id="figure-7.2"')]
     assert "ch6.example.sim.crf-diverges" in part and "(not in this report)" in part  # a chapter-3 report
 
@@ -392,11 +392,11 @@ def test_drawn_figures_are_embedded_in_the_figures_page(tmp_path, report):
     from theorems.engine.claims import load_all
     from theorems.engine.cmd_report import figure_entries
 
-    entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "7.2"])
-    assert [e.name for e in entries if e.image] == ["3.3"]  # 7.2 is not available yet
+    entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "7.4"])
+    assert [e.name for e in entries if e.image] == ["3.3", "7.4"]
     build_site([report], tmp_path / "s", thesis=None, figures=entries)
     page = parse(tmp_path / "s" / "figures.html")
-    assert [u for tag, _, u in page.links if tag == "img"] == ["figures/figure-3.3.png"]
+    assert [u for tag, _, u in page.links if tag == "img"] == ["figures/figure-3.3.png", "figures/figure-7.4.png"]
     assert (tmp_path / "s" / "figures" / "figure-3.3.png").read_bytes().startswith(b"\x89PNG")
     html = (tmp_path / "s" / "figures.html").read_text()
     assert "horizon shortened to 200 samples" in html and "ltf reproduce 3.1 --out figure-3.1.png" in html

@@ -1,8 +1,8 @@
 """``ltf reproduce``: draw the thesis's figures from the printed configurations, with their claims' verdicts.
 
 ``ltf reproduce FIGURE [--out FILE]`` draws one figure of :data:`theorems.engine.figures.FIGURES`
-(``3.1``-``3.4``, ``4.1``, ``4.2``, ``6.1``, the chapter-8 examples ``8.ex2``-``8.ex4``; ``7.2``-``7.4``
-once the chapter-7 claims land) from its scenario's printed configurations, with the labelled variants beside a
+(``3.1``-``3.4``, ``4.1``, ``4.2``, ``6.1``, ``7.2``-``7.4``, the chapter-8 examples ``8.ex2``-``8.ex4``)
+from its scenario's printed configurations, with the labelled variants beside a
 printed configuration that breaks a hypothesis, and prints the claims measured on it with their
 verdicts: computed now at ``--budget`` (quick by default), or read from a saved report
 (``--report FILE``), or not at all (``--no-verdicts``).  ``ltf reproduce --all --out DIR`` writes

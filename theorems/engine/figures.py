@@ -18,11 +18,11 @@ configuration keys of its ``ScenarioRuns`` sources and of its simulation relatio
 configurations the figure draws.  A figure that is not drawn from a scenario may name its claims
 with ``claims=``.
 
-Figures that cannot be drawn yet (7.2-7.4: the chapter-7 claims are not merged; the chapter-8
-examples: no scenario or builder yet) are registered with
-``pending=`` (the reason): ``ltf reproduce`` prints "not available yet: <reason>" for them.  A
-chapter registers its figure by replacing its pending entry with one :class:`Figure`, as Figure
-6.1's entry is (see the README, "ltf reproduce").
+A figure that cannot be drawn yet is registered with ``pending=`` (the reason): ``ltf reproduce``
+prints "not available yet: <reason>" for it.  Figures 7.2-7.4 are drawn by
+:func:`draw_window_diagram` (the certificates of a sequence of chapter 7), the chapter-8 examples by
+:func:`draw_sgd_scenario`; a chapter registers a figure with one :class:`Figure` entry (see the
+README, "ltf reproduce").
 """
 
 from __future__ import annotations
@@ -196,6 +196,23 @@ def draw_sgd_scenario(fig: Figure, out: Path, *, seed: int = 0, horizon: int | N
     return plot_sgd(run_sgd_scenario(scenario, seed=seed, horizon=horizon), out)
 
 
+def draw_window_diagram(fig: Figure, out: Path, *, seed: int = 0, horizon: int | None = None, spec: str) -> Path:
+    """A window diagram of chapter 7 (Figures 7.2-7.4): decide the family given by ``spec`` (a JSON
+    sequence of :mod:`oracles.excitation.sequences`), build its certificate document with the RLS
+    consequence and draw it with :func:`oracles.excitation.plot.plot_document` (its windows are the
+    certificates' own: GPE's windows ``k..k+N_k`` that overlap, WPE's disjoint BIP windows)."""
+    import json
+
+    from oracles.excitation import decide, document, from_json
+    from oracles.excitation.plot import plot_document
+    from oracles.excitation.rls_consequence import consequence
+
+    fam = from_json(json.loads(spec), "figure")
+    certs = decide(fam).certificates
+    doc = document(fam, certs, extra={"consequence": consequence(fam, certs, K=horizon or 48)})
+    return plot_document(doc, out, K=min(horizon or 48, 120))
+
+
 # ---- the claims measured on a figure -------------------------------------------------------------------
 def _scenario_of(obj: Any) -> tuple[str, frozenset[str]] | None:
     s, keys = getattr(obj, "scenario", None), getattr(obj, "keys", None)
@@ -270,11 +287,6 @@ def figures_of(registry: Iterable[Any], figures: Iterable[Figure] | None = None)
 
 
 # ---- the figures of the thesis ---------------------------------------------------------------------------
-_CH7 = (
-    "the chapter-7 claims are being written (not merged yet); meanwhile the excitation toolkit draws window "
-    "diagrams of a sequence's certificates: `ltf excitation decide SPEC.json --out FILE.json --plot FILE.png` "
-    "(README, Chapter 7)"
-)
 
 for _fig in (
     Figure(
@@ -347,7 +359,11 @@ for _fig in (
         "bound are allowed to vary based on the position of the window in the sequence. The GPE-1 and GPE-2 "
         "conditions completely relax the uniformity in  $N$  and  $\\alpha$  demanded by PE, but lose sufficiency "
         "for guaranteeing GAS by doing so.",
-        pending=_CH7,
+        builder=functools.partial(
+            draw_window_diagram,
+            spec='{"type": "family", "n": 1, "terms": [{"kind": "smooth", "weight": "1/(k+1)^2", "repeat": 2}]}',
+        ),
+        claims=("ch7.gpe.",),
     ),
     Figure(
         "7.3",
@@ -355,7 +371,11 @@ for _fig in (
         "7.5",
         "The first five summation windows defined by  $N_k = k + 1$  for the GPE-2 sequence  $1, 1, 1/2^2, 1/2^2, "
         "1/3^2, 1/3^2, \\dots$ . Note the overcounting-like effect due to the intersecting windows.",
-        pending=_CH7,
+        builder=functools.partial(
+            draw_window_diagram,
+            spec='{"type": "family", "n": 1, "terms": [{"kind": "smooth", "weight": "1/(k+1)^2", "repeat": 2}]}',
+        ),
+        claims=("ch7.gpe.gpe2-example", "ch7.gpe.figure73"),
     ),
     Figure(
         "7.4",
@@ -365,7 +385,11 @@ for _fig in (
         "lower bound values are allowed to vary based on their position in the sequence. However, unlike GPE-1 "
         "and 2, WPE does not allow intersections between the windows. This diagram assumes that the  $n$ th "
         "window  $W_n$  begins at the  $k$ th element of the sequence.",
-        pending=_CH7,
+        builder=functools.partial(
+            draw_window_diagram,
+            spec='{"type": "family", "n": 1, "terms": [{"kind": "pulse", "at": "m*(m+3)/2", "weight": "1"}]}',
+        ),
+        claims=("ch7.wpe.",),
     ),
     Figure(
         "8.ex2",
