@@ -32,7 +32,8 @@ REG = load_all()
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
-    return run_claims(list(REG), budget="quick", seed=0, witness_dir=tmp_path_factory.mktemp("witnesses"))
+    # two worker processes: the report does not depend on it (tests/test_parallel.py), the wall time halves
+    return run_claims(list(REG), budget="quick", seed=0, witness_dir=tmp_path_factory.mktemp("witnesses"), jobs=2)
 
 
 def verdicts_of(report) -> dict[str, str]:
