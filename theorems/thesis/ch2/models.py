@@ -1,5 +1,4 @@
-"""Chapter 2, section 2.2: the RLS cost (2.11)-(2.12), the normal equations (2.13), the recursion
-(2.14)-(2.18), and the MIMO regressor identity of section 2.1.2.
+"""Chapter 2, section 2.1.2 (``ch2.models``): the model classes and the MIMO regressor identity.
 
 Each claim evaluates the printed formula in exact rational arithmetic on fuzzed data (rank-deficient
 and persistent regressors, p >= 2 outputs, P_0 with eigenvalues over six decades); a printed form

@@ -1,5 +1,5 @@
-"""Chapter 4, sections 4.3-4.4: the costs (4.1) and (4.5) as printed, Proposition 1, the quadratic
-form (4.6)-(4.9), Lemma 1 ((4.14), (4.15)) and Theorem 3 (VRF, (4.11)-(4.13)) with its proof.
+"""Chapter 4, section 4.3 (``ch4.crf``): the CRF cost (4.1) as printed and Proposition 1
+((4.2)-(4.3)).
 
 "theta_{k+1} is the minimiser of J_k" is decided as: the symmetric differences of J_k (evaluated as
 printed) vanish at theta_{k+1}, which for a strictly convex quadratic is exactly stationarity, i.e.

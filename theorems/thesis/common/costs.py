@@ -1,4 +1,5 @@
-"""Shared helpers."""
+"""The costs as printed, shared by chapters 2 and 4: the squared Frobenius norm, the residuals and
+the CRF cost (4.1) with its regulariser, evaluated exactly (flint ``fmpq_mat``)."""
 
 from __future__ import annotations
 

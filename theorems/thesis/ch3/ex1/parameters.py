@@ -1,6 +1,5 @@
-"""Sections 3.8-3.10, Examples 1-3: the parameter sets against their theorems' hypotheses, the
-covariance bounds the text states, and what the printed P_0 = 100 does to the bounded-covariance
-recursions in the first step.
+"""Example 1 (section 3.8): the parameter sets (3.45)-(3.46) against the hypotheses of Theorem 3.1
+(MRLS), the covariance bounds the text states, and the first update from the printed P_0 = 100 I.
 """
 
 from __future__ import annotations

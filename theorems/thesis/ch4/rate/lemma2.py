@@ -1,6 +1,4 @@
-"""Chapter 4, section 4.5.2: Definition 4, Lemma 2 (4.18) with its proof, Theorem 5 (4.19) with its
-constant M and proof chain, Corollary 4.1 (4.20) for gamma = 1 and gamma > 1 with its proof, and the
-remarks that follow.
+"""Chapter 4, section 4.5.2: Lemma 2 (4.18) with its proof.
 
 ``O(.)`` statements are decided in the finite-k form with the explicit constants the proofs give
 (M = ||P_0^{-1} theta~_0|| / alpha, K = N + 1), in exact rational arithmetic; the rates of
