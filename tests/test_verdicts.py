@@ -92,3 +92,20 @@ def test_every_witness_replays(report):
         if not res.stands:
             failures.append(f"{w}: {res.message}")
     assert not failures
+
+
+@pytest.mark.deep
+def test_every_witness_of_the_standard_budget_is_inside_its_hypotheses_and_replays(tmp_path):
+    """The same at the standard budget (a few minutes with two workers: run with --deep)."""
+    from theorems.engine.witness import hypotheses_broken, read_witness
+
+    rep = run_claims(list(REG), budget="standard", seed=0, witness_dir=tmp_path, jobs=2)
+    bad = []
+    for r in rep.results:
+        for w in r.witnesses:
+            raw, inputs = read_witness(w)
+            broken = hypotheses_broken(r.claim, raw["relation"], inputs)
+            res = replay(w, REG)
+            if broken or not res.stands:
+                bad.append(f"{w}: outside {broken}; {res.message}")
+    assert not bad

@@ -158,6 +158,9 @@ def check_model_4_27_force_input(ctx: Any) -> Any:
     """
 
 
+SEEDS_DEEP = 1000  # the seeds of the deep budget (60 quick, 300 standard)
+
+
 # ---- the behaviour: simulation over seeds (theorems.thesis.common.behaviour) ------------------------------------------
 #: the scenarios' criterion (estimators.systems.ReconvergenceCriterion), used by the labelled variants
 DEFAULT = {"threshold": Fraction(5, 100), "hold": 10}
@@ -222,7 +225,9 @@ def _per_seed(key: str, statement: str, lo: int = 0, hi: int = 0):
 def _sr(scen: str, key: str, statement: str, lo: int = 0, hi: int = 0, text: str = "") -> Any:
     from theorems.thesis.common.behaviour import seed_relation
 
-    return seed_relation(f"{scen}:{key}:{statement}", text, scen, (key,), _per_seed(key, statement, lo, hi))
+    return seed_relation(
+        f"{scen}:{key}:{statement}", text, scen, (key,), _per_seed(key, statement, lo, hi), max_seeds=SEEDS_DEEP
+    )
 
 
 def _readings(inputs: Mapping[str, Any]) -> list[dict[str, Any]]:
@@ -287,7 +292,9 @@ def _family_relation(scen: str, key: str, statement: str, text: str) -> Any:
                 return Measure(margin=best_hi - half, test=">0", quantities=q)
             return Measure(outside="inconclusive: no reading holds and not every reading fails", quantities=q)
 
-    return FamilyRelation(f"{scen}:{key}:{statement}:readings", text, scen, (key,), _per_seed(key, statement))
+    return FamilyRelation(
+        f"{scen}:{key}:{statement}:readings", text, scen, (key,), _per_seed(key, statement), max_seeds=SEEDS_DEEP
+    )
 
 
 def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon: int) -> str:
@@ -309,7 +316,7 @@ def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon:
 def seeds(ctx: Any, scen: str) -> tuple[int, ...]:
     """60 (quick), 300 (standard) or 1000 (deep) seeds: enough for a Wilson interval to separate a
     fraction of a third from 1/2 (theorems.thesis.common.behaviour's 8/32/64 are for fractions near 0 or 1)."""
-    n = ctx.budget.scaled(60, 300, 1000)
+    n = ctx.budget.scaled(60, 300, SEEDS_DEEP)
     base = ctx.seed_for(f"scenario:{scen}:ch4") % (1 << 20)
     return tuple(range(base, base + n))
 

@@ -341,6 +341,8 @@ class SeedRelation:
     keys: tuple[str, ...]
     per_seed: PerSeed
     test: str = ">0"  # the per-seed test
+    #: the most seeds the claim's largest budget uses (default: the deep budget's ``seeds``)
+    max_seeds: int | None = None
     relation: Relation = field(init=False)
 
     def __post_init__(self) -> None:
@@ -369,8 +371,9 @@ class SeedRelation:
         top = max(sc.horizon for sc in SCENARIOS.values())
         if not 1 <= K <= top:
             return f"horizon {K} outside 1..{top} (scenario {self.scenario!r})"
-        if not 1 <= n <= BUDGETS["deep"].seeds:
-            return f"{n} seeds outside 1..{BUDGETS['deep'].seeds} (the deep budget's)"
+        most = self.max_seeds or BUDGETS["deep"].seeds
+        if not 1 <= n <= most:
+            return f"{n} seeds outside 1..{most} (the claim's largest budget)"
         return None
 
     def runs(self, inputs: Mapping[str, Any]) -> dict[str, SimRun]:
@@ -417,10 +420,19 @@ class SeedRelation:
 
 
 def seed_relation(
-    name: str, text: str, scenario: str, keys: Sequence[str], per_seed: PerSeed, *, test: str = ">0"
+    name: str,
+    text: str,
+    scenario: str,
+    keys: Sequence[str],
+    per_seed: PerSeed,
+    *,
+    test: str = ">0",
+    max_seeds: int | None = None,
 ) -> SeedRelation:
-    """Declare a :class:`SeedRelation` (use its ``.relation`` in ``@claim(relations=...)``)."""
-    return SeedRelation(name, text, scenario, tuple(keys), per_seed, test)
+    """Declare a :class:`SeedRelation` (use its ``.relation`` in ``@claim(relations=...)``);
+    ``max_seeds``: the most seeds the claim uses at its largest budget (a witness asking for more is
+    refused by replay), by default the deep budget's ``seeds``."""
+    return SeedRelation(name, text, scenario, tuple(keys), per_seed, test, max_seeds)
 
 
 # ---- evidence -------------------------------------------------------------------------------
