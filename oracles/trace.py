@@ -421,12 +421,21 @@ def _decide(tr: Trace, case: Case, scale: float, max_prec: int, weaknesses: bool
         if arr is None or arr.size != int(np.prod(want)):
             return _fail("protocol", 0, f"the candidate did not report the extra {rep!r} at every step (shape {want})")
         arr = arr.reshape(want)
+        bad = ~np.isfinite(arr.reshape(K_c, -1)).all(axis=1) if K_c else np.zeros(0, dtype=bool)
+        if bad.any():  # a reported rate or matrix that is not a number: judged, never replayed
+            k = int(np.flatnonzero(bad)[0])
+            kind = "beta" if rep == "beta" else "rule"
+            return _fail(
+                kind, k, f"the candidate reported a non-finite {rep!r} at step {k} (a law or rule gives a finite one)"
+            )
         K_ref = K_c
         if stopped and K_c < case.steps and tr.theta.shape[0] >= K_c + 1:
             # the step the candidate could not complete: its rate / matrix from the law / rule on the
             # candidate's own trajectory, to decide whether stopping there was legitimate
             extra = _law_or_rule_value(case, tr, K_c)
-            if extra is not None:
+            # a law / rule that is not finite on the candidate's last state decides nothing: the
+            # stop is then judged against the reference's K_c steps alone
+            if extra is not None and np.isfinite(extra).all():
                 arr = np.concatenate([arr, extra[None]], axis=0)
                 K_ref = K_c + 1
         replay = {rep: arr}
