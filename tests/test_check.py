@@ -98,6 +98,16 @@ class ReturnsList(E.CRF):
         return [1, 2, 3]
 
 
+class InfBeta(E.VRF):
+    """Reports beta_k = inf from step 2 on (its state stays that of a correct VRF)."""
+
+    def _step(self, state, phi, y, k):
+        new, extra = super()._step(state, phi, y, k)
+        if k >= 2:
+            extra = {**extra, "beta": np.asarray(np.inf)}
+        return new, extra
+
+
 def always_raises(theta0, P0, lam):
     raise InputError("lam", "nothing", "anything")
 
@@ -121,6 +131,15 @@ def test_a_misbehaving_candidate_is_reported_clearly_without_crashing(factory, k
     kinds = {f.kind for f in report.failures}
     assert kind in kinds, report.summary()
     assert all(f.message for f in report.failures)
+
+
+def test_a_rate_that_is_not_finite_is_judged_not_replayed():
+    # a reported beta_k = inf fails at its step; a stopped candidate whose law gives no finite rate on
+    # its last state (the beta-after mutant, seed 2) is judged without the reference crashing
+    report = oracles.check(lambda th, P, beta: InfBeta(th, P, beta), "vrf", cases=30, seed=2, long_horizon=0)
+    assert not report.passed and "beta" in {f.kind for f in report.failures}, report.summary()
+    beta_after = next(m for m in MUTANTS if m.name == "beta-after")
+    assert not oracles.check(beta_after.factory, "vrf", seed=2).passed
 
 
 def test_efra_refusing_infeasible_parameters_passes_refusing_feasible_ones_fails():
