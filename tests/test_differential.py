@@ -101,7 +101,7 @@ def test_fast_estimators_agree_with_the_minimisers_of_their_costs(algorithm):
 
 
 # -- deep: the campaign of more than 10^4 cases -------------------------------------------------------
-DEEP_CASES = {"rls": 1500, "crf": 1600, "vrf": 1600, "efra": 1300, "mrls": 1300, "matrix": 1500, "sgd": 1400}
+DEEP_CASES = {"rls": 2000, "crf": 2100, "vrf": 2100, "efra": 1800, "mrls": 1800, "matrix": 2000, "sgd": 1900}
 
 
 @pytest.mark.deep
