@@ -96,7 +96,7 @@ the residual computed here (it may differ from the checked update's in the last 
 from __future__ import annotations
 
 import math
-from operator import mul
+from operator import index, mul
 from typing import Any
 
 import numpy as np
@@ -138,6 +138,7 @@ def _inner(n: int) -> Any:
     For n <= 32 the sum is written out (built from the integers ``0..n-1`` only): about twice as
     fast as ``sum(map(mul, p, u))``, which is used beyond.
     """
+    n = index(n)  # an integer, never text: the source below is built from 0..n-1 alone
     if n > 32:
         return lambda p, u: sum(map(mul, p, u))
     if n not in _INNER:
