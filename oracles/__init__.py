@@ -14,8 +14,8 @@
 * :mod:`oracles.conform` -- test vectors and trace checking for other languages (``ltf conform``).
 """
 
-from . import agreement, backends, cases, definitions, reference
-from .backends import (
+from oracles import agreement, backends, cases, definitions, reference
+from oracles.backends import (
     ArbBackend,
     Backend,
     ExactBackend,
@@ -27,7 +27,7 @@ from .backends import (
     certify,
     parse_exact,
 )
-from .campaign import CheckReport, Failure, check, replay
+from oracles.campaign import CheckReport, Failure, check, replay
 
 __all__ = [
     "check",

@@ -59,14 +59,14 @@ from hypothesis import HealthCheck, Phase, Verbosity, given, settings, target
 
 from estimators.errors import InputError
 
-from . import agreement as A
-from . import strategies as S
-from .cases import ALGORITHMS, Case, case_from_json, case_to_json, exact_decimal
-from .causes import diagnose
-from .files import read_json
-from .generation import reproducible_generation
-from .profiles import Profile
-from .trace import FAILURE_KINDS, FAILURE_SCHEMA, STATUSES, VERDICTS, Outcome, Trace, evaluate, run_candidate
+from oracles import agreement as A
+from oracles import strategies as S
+from oracles.cases import ALGORITHMS, Case, case_from_json, case_to_json, exact_decimal
+from oracles.causes import diagnose
+from oracles.files import read_json
+from oracles.generation import reproducible_generation
+from oracles.profiles import Profile
+from oracles.trace import FAILURE_KINDS, FAILURE_SCHEMA, STATUSES, VERDICTS, Outcome, Trace, evaluate, run_candidate
 
 __all__ = [
     "check",

@@ -46,10 +46,10 @@ from estimators import forgetting as FL
 from estimators import matrix as FM
 from estimators import sgd as FS
 
-from . import agreement as A
-from . import reference as R
-from .backends import ArbBackend, ExactBackend, PrecisionNotReached, SingularError, UndecidableError, parse_exact
-from .files import CaseFormatError
+from oracles import agreement as A
+from oracles import reference as R
+from oracles.backends import ArbBackend, ExactBackend, PrecisionNotReached, SingularError, UndecidableError, parse_exact
+from oracles.files import CaseFormatError
 
 __all__ = [
     "Case",
@@ -633,7 +633,7 @@ def _rel_rad(ex: A.ExactTrajectory) -> float:
 
 def _run_prefix(ref: Any, phis: np.ndarray, ys: np.ndarray) -> tuple[Any, BaseException | None]:
     """:func:`oracles.reference.run`, keeping the steps done before an undecidable comparison."""
-    from .reference.trajectory import RefTrajectory, _native_data
+    from oracles.reference.trajectory import RefTrajectory, _native_data
 
     b = ref.backend
     thetas = [ref.theta_matrix]

@@ -25,9 +25,9 @@ import numpy as np
 from estimators import forgetting as FL
 from estimators import matrix as FM
 
-from . import agreement as A
-from .cases import Case
-from .trace import _judge
+from oracles import agreement as A
+from oracles.cases import Case
+from oracles.trace import _judge
 
 __all__ = ["Cause", "CAUSES", "cause", "diagnose", "MATCH", "MARGIN", "CLOSER"]
 

@@ -48,11 +48,11 @@ import numpy as np
 
 from estimators.errors import InputError
 
-from . import agreement as A
-from . import strategies as S
-from .backends import parse_exact
-from .campaign import check
-from .cases import (
+from oracles import agreement as A
+from oracles import strategies as S
+from oracles.backends import parse_exact
+from oracles.campaign import check
+from oracles.cases import (
     ALGORITHMS,
     Case,
     CaseFormatError,
@@ -61,11 +61,11 @@ from .cases import (
     needs_replay,
     solve_reference,
 )
-from .causes import diagnose
-from .files import MAX_BYTES, MAX_NUMBER_CHARS, read_json
-from .generation import reproducible_generation
-from .profiles import P0_KINDS, THETA0_KINDS, Profile
-from .trace import VERDICTS, Outcome, Trace, decide
+from oracles.causes import diagnose
+from oracles.files import MAX_BYTES, MAX_NUMBER_CHARS, read_json
+from oracles.generation import reproducible_generation
+from oracles.profiles import P0_KINDS, THETA0_KINDS, Profile
+from oracles.trace import VERDICTS, Outcome, Trace, decide
 
 __all__ = [
     "add_arguments",

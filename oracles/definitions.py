@@ -57,8 +57,8 @@ import numpy as np
 
 from estimators.errors import InputError, ShapeError, SingularMatrixError
 
-from .backends import Backend, ExactBackend, is_native, resolve
-from .reference._base import StepParam, as_entries, positive, spd, to_matrix, to_scalar, to_vector
+from oracles.backends import Backend, ExactBackend, is_native, resolve
+from oracles.reference._base import StepParam, as_entries, positive, spd, to_matrix, to_scalar, to_vector
 
 __all__ = [
     "Minimum",

@@ -89,8 +89,8 @@ def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config
         return
     from estimators.errors import InputError
 
-    from .campaign import check
-    from .conform import load_factory
+    from oracles.campaign import check
+    from oracles.conform import load_factory
 
     try:
         factory = load_factory(spec)

@@ -41,7 +41,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from .backends import Backend, is_native
+from oracles.backends import Backend, is_native
 
 __all__ = [
     "residual",

@@ -65,7 +65,7 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
-from . import exact_strategies as exact
+from oracles import exact_strategies as exact
 
 __all__ = [
     "exact",
@@ -627,7 +627,7 @@ def singular_R_problems(draw: st.DrawFn, n: tuple[int, int] = (2, 3), length: tu
     (all exact in float64).  Returns ``theta0, P0, phis, ys, B`` and ``ranks`` (the ranks of
     ``R_k``, decided by the exact reference).
     """
-    from . import reference as R
+    from oracles import reference as R
 
     nn = draw(st.integers(*n))
     K = draw(st.integers(*length))
@@ -797,7 +797,7 @@ def cases(
     ``theta_0`` (``"scaled-identity"``: ``2^j I``; ``"diagonal"``; ``"zero"``); a scenario or an
     exactly singular problem outside it is replaced by a generic case.
     """
-    from .cases import Case
+    from oracles.cases import Case
 
     alg = algorithm
     labels: list[str] = []
@@ -993,7 +993,7 @@ def scenario_problems(
     ``"scenario:<name>"``, ``"config:<key>"``."""
     from estimators import scenarios
 
-    from .cases import Case
+    from oracles.cases import Case
 
     pairs = [pr for pr in _scenario_configs(algorithm) if laws or not _scenario_uses_objects(pr)]
     if not pairs:

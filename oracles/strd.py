@@ -59,8 +59,8 @@ from typing import Any
 
 import numpy as np
 
-from .backends import ArbBackend, ExactBackend, parse_exact
-from .shared import shared_path
+from oracles.backends import ArbBackend, ExactBackend, parse_exact
+from oracles.shared import shared_path
 
 __all__ = [
     "FLOAT_PRIOR",
@@ -413,7 +413,7 @@ def fit(ds: Dataset, *, backend: str = "arb", target: float = 1e-20, max_prec: i
     from estimators import RLS as FastRLS
     from estimators import run as fast_run
 
-    from .reference import RLS, certify_run, run
+    from oracles.reference import RLS, certify_run, run
 
     t0 = time.perf_counter()
     m, bound, th_ols = prior_scale(ds)

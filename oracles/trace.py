@@ -21,9 +21,9 @@ import numpy as np
 from estimators import forgetting as FL
 from estimators import matrix as FM
 
-from . import agreement as A
-from .cases import Case, feasible, needs_replay, solve_reference
-from .formulations import formulations_for, run
+from oracles import agreement as A
+from oracles.cases import Case, feasible, needs_replay, solve_reference
+from oracles.formulations import formulations_for, run
 
 _TINY = float(np.finfo(float).tiny)
 
@@ -743,7 +743,7 @@ def _first_unrepresentable(ex: A.ExactTrajectory, u: float, upto: int) -> int | 
 
 def _law_or_rule_value(case: Case, tr: Trace, k: int) -> np.ndarray | None:
     """``beta_k`` (a law) or ``B_k`` (a rule) evaluated in float64 on the candidate's trajectory."""
-    from .agreement import _residuals_exact
+    from oracles.agreement import _residuals_exact
 
     try:
         e = _residuals_exact(tr.theta[: k + 1], case.phis[: k + 1], case.ys[: k + 1])
@@ -785,7 +785,7 @@ def _check_extras(tr: Trace, case: Case, rr: Any, upto: int, scale: float = 1.0)
     res = tr.extra_array("residual")
     if res is not None and res.shape[0] >= K and res[:K].size == K * case.p:
         res = res[:K].reshape(K, case.p)
-        from .agreement import _gamma, _residuals_exact
+        from oracles.agreement import _gamma, _residuals_exact
 
         e = _residuals_exact(th, phis, ys)
         rho = np.abs(ys) + np.einsum("kpn,kn->kp", np.abs(phis), np.abs(th))

@@ -32,15 +32,15 @@ Example::
     assert check_document(document(f, d.certificates)).exit_code == 0
 """
 
-from . import constructions, definitions, grammar, series
-from .certificates import SCHEMA, CheckReport, check_document, check_file, document, write_document
-from .deciders import Decision, decide
-from .definitions import CLASSES, LEVEL
-from .generator import Generated, GenerationError, generate, separable_pairs
-from .kernel import Certificate, Kernel, Verdict
-from .prefix_evidence import evidence
-from .rls_consequence import consequence, error_trajectory
-from .sequences import ExcitationFormatError, Family, Pattern, Prefix, Term, from_json
+from oracles.excitation import constructions, definitions, grammar, series
+from oracles.excitation.certificates import SCHEMA, CheckReport, check_document, check_file, document, write_document
+from oracles.excitation.deciders import Decision, decide
+from oracles.excitation.definitions import CLASSES, LEVEL
+from oracles.excitation.generator import Generated, GenerationError, generate, separable_pairs
+from oracles.excitation.kernel import Certificate, Kernel, Verdict
+from oracles.excitation.prefix_evidence import evidence
+from oracles.excitation.rls_consequence import consequence, error_trajectory
+from oracles.excitation.sequences import ExcitationFormatError, Family, Pattern, Prefix, Term, from_json
 
 __all__ = [
     "Family",

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
 
-from . import grammar as G
-from . import linalg as L
-from . import series as SR
-from .sequences import Family, Term
+from oracles.excitation import grammar as G
+from oracles.excitation import linalg as L
+from oracles.excitation import series as SR
+from oracles.excitation.sequences import Family, Term
 
 __all__ = [
     "TermInfo",

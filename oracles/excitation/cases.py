@@ -19,9 +19,9 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
-from ..cases import Case
-from .generator import FAMILIES, build
-from .sequences import Family
+from oracles.cases import Case
+from oracles.excitation.generator import FAMILIES, build
+from oracles.excitation.sequences import Family
 
 __all__ = ["rls_case", "excitation_cases"]
 

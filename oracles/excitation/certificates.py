@@ -39,11 +39,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..files import MAX_BYTES, CaseFormatError, read_json
-from . import definitions as D
-from .kernel import Certificate, Entry, Kernel, Verdict
-from .prefix_evidence import verify_records
-from .sequences import ExcitationFormatError, Family, Prefix, from_json
+from oracles.files import MAX_BYTES, CaseFormatError, read_json
+from oracles.excitation import definitions as D
+from oracles.excitation.kernel import Certificate, Entry, Kernel, Verdict
+from oracles.excitation.prefix_evidence import verify_records
+from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix, from_json
 
 __all__ = [
     "SCHEMA",
@@ -179,7 +179,7 @@ def check_document(obj: Any, path: str = "file") -> CheckReport:
             for cls in names:
                 rep.entries.append(_entry(kernel, side, cls, certs, has, lacks, seq))
         if "consequence" in obj:
-            from .rls_consequence import verify_consequence
+            from oracles.excitation.rls_consequence import verify_consequence
 
             try:
                 ok, reason, details = verify_consequence(seq, obj["consequence"], kernel, f"{path}: consequence")

@@ -20,8 +20,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..files import MAX_BYTES, CaseFormatError, read_json
-from . import definitions as D
+from oracles.files import MAX_BYTES, CaseFormatError, read_json
+from oracles.excitation import definitions as D
 
 __all__ = ["add_arguments", "main"]
 
@@ -97,7 +97,7 @@ def main(args: argparse.Namespace) -> int:
     if cmd == "construct":
         return _construct(args)
     if cmd == "pairs":
-        from .generator import separable_pairs
+        from oracles.excitation.generator import separable_pairs
 
         for a, b in separable_pairs(args.n):
             print(f"--has {a} --lacks {b}")
@@ -106,7 +106,7 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from .certificates import check_file
+    from oracles.excitation.certificates import check_file
 
     worst = 0
     reports = []
@@ -125,13 +125,13 @@ def _check(args: argparse.Namespace) -> int:
 
 
 def _finish(doc: dict[str, Any], out: Path, plot: Path | None) -> int:
-    from .certificates import check_document, write_document
+    from oracles.excitation.certificates import check_document, write_document
 
     rep = check_document(json.loads(json.dumps(doc)), str(out))
     write_document(out, doc)
     print(rep.text())
     if plot is not None:
-        from .plot import plot_document
+        from oracles.excitation.plot import plot_document
 
         plot_document(doc, plot)
         print(f"window diagram: {plot}")
@@ -139,7 +139,7 @@ def _finish(doc: dict[str, Any], out: Path, plot: Path | None) -> int:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from .generator import GenerationError, generate
+    from oracles.excitation.generator import GenerationError, generate
 
     try:
         g = generate(
@@ -156,7 +156,7 @@ def _generate(args: argparse.Namespace) -> int:
 
 
 def _load_sequence(path: Path, max_bytes: int) -> Any:
-    from .sequences import from_json
+    from oracles.excitation.sequences import from_json
 
     obj = read_json(path, max_bytes)
     if isinstance(obj, dict) and "schema" in obj:
@@ -165,11 +165,11 @@ def _load_sequence(path: Path, max_bytes: int) -> Any:
 
 
 def _decide(args: argparse.Namespace) -> int:
-    from .certificates import document
-    from .deciders import decide
-    from .prefix_evidence import evidence
-    from .rls_consequence import consequence
-    from .sequences import Family
+    from oracles.excitation.certificates import document
+    from oracles.excitation.deciders import decide
+    from oracles.excitation.prefix_evidence import evidence
+    from oracles.excitation.rls_consequence import consequence
+    from oracles.excitation.sequences import Family
 
     try:
         seq = _load_sequence(args.spec, args.max_bytes)
@@ -188,18 +188,18 @@ def _decide(args: argparse.Namespace) -> int:
 
 
 def _construct(args: argparse.Namespace) -> int:
-    from . import constructions as C
-    from .certificates import document, read_document
+    from oracles.excitation import constructions as C
+    from oracles.excitation.certificates import document, read_document
 
     try:
         obj = read_json(args.file, args.max_bytes)
         seq, has, lacks, certs = read_document(obj, str(args.file))
     except CaseFormatError as exc:
         return _err(str(exc))
-    from .sequences import Family
+    from oracles.excitation.sequences import Family
 
     if not isinstance(seq, Family):
-        from .prefix_evidence import evidence
+        from oracles.excitation.prefix_evidence import evidence
 
         if args.construction != "theorem11":
             return _err(f"{args.file}: on a prefix only theorem11 (windows (7.16)) applies")
@@ -227,7 +227,7 @@ def _construct(args: argparse.Namespace) -> int:
             if new == certs:
                 return _err(f"{args.file}: no PE certificate and no MEOP of constant-length windows")
         else:
-            from .prefix_evidence import evidence
+            from oracles.excitation.prefix_evidence import evidence
 
             doc = document(seq, certs, has=has, lacks=lacks, extra={"evidence": evidence(seq)})
             return _finish(doc, args.out, None)

@@ -37,10 +37,10 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from . import series as SR
-from .kernel import Certificate, _dyadic_floor
-from .sequences import Family, Prefix
-from .windows import cumulative, greedy_windows, lam_lower, theorem11_windows, window_sum
+from oracles.excitation import series as SR
+from oracles.excitation.kernel import Certificate, _dyadic_floor
+from oracles.excitation.sequences import Family, Prefix
+from oracles.excitation.windows import cumulative, greedy_windows, lam_lower, theorem11_windows, window_sum
 
 __all__ = [
     "theorem12",

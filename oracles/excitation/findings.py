@@ -36,8 +36,8 @@ from typing import Any
 
 import flint
 
-from . import linalg as L
-from .constructions import theorem12_gap_witness
+from oracles.excitation import linalg as L
+from oracles.excitation.constructions import theorem12_gap_witness
 
 __all__ = [
     "gpe2_example_alphas",
@@ -76,8 +76,8 @@ def gpe2_example_alphas(count: int = 4) -> dict[str, Any]:
 
 def gpe1_example_is_gpe2(K: int = 64) -> dict[str, Any]:
     """``s_k = 1/(k+1)^2``: GPE-2 with ``N_k = k`` and ``alpha_k = (k+1)/(2k+1)^2 >= 1/(4(k+1))``."""
-    from .deciders import decide
-    from .sequences import Family
+    from oracles.excitation.deciders import decide
+    from oracles.excitation.sequences import Family
 
     d = decide(Family.scalar("1/(k+1)^2"))
     ok = all(
@@ -109,8 +109,8 @@ def is_bip_prefix(windows: list[tuple[int, int]]) -> tuple[bool, str]:
 
 def variable_alpha_example(K: int = 4000) -> dict[str, Any]:
     """The example after Corollary 4, in both readings of its values."""
-    from .deciders import decide
-    from .sequences import Family
+    from oracles.excitation.deciders import decide
+    from oracles.excitation.sequences import Family
 
     printed_bip = [(1, 2), (3, 5), (5, 8)]
     geo = decide(Family.pulses("m*(m+3)/2", "2^(-m)", name="1, 0, 1/2, 0, 0, 1/4, ..."))

@@ -38,13 +38,13 @@ from typing import Any
 
 import numpy as np
 
-from . import definitions as D
-from . import grammar as G
-from . import linalg as L
-from .certificates import document
-from .deciders import Decision, decide
-from .rls_consequence import consequence
-from .sequences import Family, Pattern, Term, validate
+from oracles.excitation import definitions as D
+from oracles.excitation import grammar as G
+from oracles.excitation import linalg as L
+from oracles.excitation.certificates import document
+from oracles.excitation.deciders import Decision, decide
+from oracles.excitation.rls_consequence import consequence
+from oracles.excitation.sequences import Family, Pattern, Term, validate
 
 __all__ = ["Generated", "GenerationError", "generate", "build", "FAMILIES", "level_of", "separable_pairs", "PARAMS"]
 

@@ -75,13 +75,13 @@ from typing import Any
 
 import flint
 
-from ..backends import parse_exact
-from . import analysis as AN
-from . import definitions as D
-from . import grammar as G
-from . import linalg as L
-from . import series as SR
-from .sequences import ExcitationFormatError, Family
+from oracles.backends import parse_exact
+from oracles.excitation import analysis as AN
+from oracles.excitation import definitions as D
+from oracles.excitation import grammar as G
+from oracles.excitation import linalg as L
+from oracles.excitation import series as SR
+from oracles.excitation.sequences import ExcitationFormatError, Family
 
 __all__ = [
     "Certificate",

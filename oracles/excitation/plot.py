@@ -21,10 +21,10 @@ from typing import Any
 
 import numpy as np
 
-from . import analysis as AN
-from . import series as SR
-from .kernel import Certificate, Kernel, _bip, bip_windows
-from .sequences import Family
+from oracles.excitation import analysis as AN
+from oracles.excitation import series as SR
+from oracles.excitation.kernel import Certificate, Kernel, _bip, bip_windows
+from oracles.excitation.sequences import Family
 
 __all__ = ["plot_document", "windows_of"]
 
@@ -84,7 +84,7 @@ def plot_document(doc: dict[str, Any], path: str | Path, *, K: int | None = None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .certificates import read_document
+    from oracles.excitation.certificates import read_document
 
     seq, has, lacks, certs = read_document(doc, "document")
     if not isinstance(seq, Family):

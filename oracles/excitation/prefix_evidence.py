@@ -27,11 +27,11 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from ..backends import parse_exact
-from .constructions import theorem12_groups
-from .kernel import Entry
-from .sequences import ExcitationFormatError, Family, Prefix
-from .windows import cumulative, ge, greedy_windows, lam_lower, q_text, theorem11_windows, window_sum
+from oracles.backends import parse_exact
+from oracles.excitation.constructions import theorem12_groups
+from oracles.excitation.kernel import Entry
+from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix
+from oracles.excitation.windows import cumulative, ge, greedy_windows, lam_lower, q_text, theorem11_windows, window_sum
 
 __all__ = [
     "evidence",

@@ -34,11 +34,11 @@ from typing import Any
 
 import flint
 
-from ..backends import ArbBackend, ExactBackend, parse_exact
-from . import linalg as L
-from . import series as SR
-from .kernel import Certificate, Kernel, _bip, bip_windows
-from .sequences import ExcitationFormatError, Family
+from oracles.backends import ArbBackend, ExactBackend, parse_exact
+from oracles.excitation import linalg as L
+from oracles.excitation import series as SR
+from oracles.excitation.kernel import Certificate, Kernel, _bip, bip_windows
+from oracles.excitation.sequences import ExcitationFormatError, Family
 
 __all__ = ["error_step", "error_trajectory", "consequence", "verify_consequence", "direction_witness"]
 
@@ -105,7 +105,7 @@ def _sq(b: Any, th: Any) -> Any:
 def reference_rls(family: Family, theta0: tuple[Fraction, ...], K: int, *, P0: L.QMat | None = None) -> list[flint.arb]:
     """``|theta_k|^2`` of :class:`oracles.reference.RLS` (Arb, covariance form (7.7)-(7.8)) on
     ``phi_k`` with ``phi_k^T phi_k = S_k`` and ``y_k = 0``."""
-    from ..reference import RLS
+    from oracles.reference import RLS
 
     n = family.n
     P0 = P0 or L.eye(n)

@@ -43,10 +43,10 @@ from typing import Any
 
 import flint
 
-from ..files import CaseFormatError
-from . import grammar as G
-from . import linalg as L
-from . import series as SR
+from oracles.files import CaseFormatError
+from oracles.excitation import grammar as G
+from oracles.excitation import linalg as L
+from oracles.excitation import series as SR
 
 __all__ = [
     "ExcitationFormatError",

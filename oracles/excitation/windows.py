@@ -15,9 +15,9 @@ from typing import Any
 import flint
 import numpy as np
 
-from . import linalg as L
-from .kernel import _add, _sub
-from .sequences import Prefix
+from oracles.excitation import linalg as L
+from oracles.excitation.kernel import _add, _sub
+from oracles.excitation.sequences import Prefix
 
 __all__ = ["lam_lower", "ge", "cumulative", "window_sum", "greedy_windows", "theorem11_windows", "q_text"]
 

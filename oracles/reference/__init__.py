@@ -18,14 +18,14 @@ One trajectory per object (no batch axis).  The exact backend's rationals grow w
 into ``beta_k``), so it is for short runs.
 """
 
-from . import efra, forgetting, matrix, mrls, sgd
-from ._base import Reference
-from .efra import EFRA
-from .matrix import VDF, VRDF, IllDefinedRuleError, MatrixForgetting
-from .mrls import MRLS
-from .rls import CRF, RLS, VRF
-from .sgd import SGD, InverseLambdaMax
-from .trajectory import CertifiedTrajectory, RefTrajectory, certify_run, run
+from oracles.reference import efra, forgetting, matrix, mrls, sgd
+from oracles.reference._base import Reference
+from oracles.reference.efra import EFRA
+from oracles.reference.matrix import VDF, VRDF, IllDefinedRuleError, MatrixForgetting
+from oracles.reference.mrls import MRLS
+from oracles.reference.rls import CRF, RLS, VRF
+from oracles.reference.sgd import SGD, InverseLambdaMax
+from oracles.reference.trajectory import CertifiedTrajectory, RefTrajectory, certify_run, run
 
 __all__ = [
     "Reference",

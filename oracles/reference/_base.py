@@ -28,7 +28,7 @@ from estimators.errors import (
     ShapeError,
 )
 
-from ..backends import Backend, is_native, resolve
+from oracles.backends import Backend, is_native, resolve
 
 __all__ = ["Reference", "StepParam", "as_entries", "to_matrix", "to_vector", "to_scalar", "spd"]
 

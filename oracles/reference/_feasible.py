@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from ..backends import ArbBackend, Backend, UndecidableError
+from oracles.backends import ArbBackend, Backend, UndecidableError
 
 __all__ = ["decide"]
 
@@ -40,8 +40,8 @@ def convert(b: Backend, a: Backend, x: Any) -> Any:
 
 def convert_matrix(b: Backend, a: Backend, M: Any) -> Any:
     """A matrix (native to ``b``, or any 2-D input) as a matrix of backend ``a``."""
-    from ..backends import is_native
-    from ._base import to_matrix
+    from oracles.backends import is_native
+    from oracles.reference._base import to_matrix
 
     if not is_native(M):
         M = to_matrix(b, M, "P0")

@@ -6,10 +6,10 @@ from typing import Any
 
 from estimators.errors import InfeasibleParametersError, InputError
 
-from ..backends import Backend, resolve
-from ..recursions import efra_step
-from ._base import Reference, State, to_scalar
-from ._feasible import convert, convert_matrix, decide
+from oracles.backends import Backend, resolve
+from oracles.recursions import efra_step
+from oracles.reference._base import Reference, State, to_scalar
+from oracles.reference._feasible import convert, convert_matrix, decide
 
 __all__ = ["EFRA", "bounds", "feasibility", "violations"]
 

@@ -25,7 +25,7 @@ from typing import Any
 
 from estimators import forgetting as fast_forgetting
 
-from ..backends import Backend
+from oracles.backends import Backend
 
 __all__ = [
     "ReferenceLaw",

@@ -73,10 +73,10 @@ import mpmath
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError, SingularMatrixError
 from estimators.forgetting import ForgettingLaw
 
-from ..backends import ArbBackend, Backend, ExactBackend, MpmathBackend, SingularError, UndecidableError
-from ..recursions import gain_update, residual, theorem7_regularisation
-from ._base import Reference, State, StepParam, positive, to_matrix, to_scalar
-from .forgetting import ReferenceLaw, as_reference_law
+from oracles.backends import ArbBackend, Backend, ExactBackend, MpmathBackend, SingularError, UndecidableError
+from oracles.recursions import gain_update, residual, theorem7_regularisation
+from oracles.reference._base import Reference, State, StepParam, positive, to_matrix, to_scalar
+from oracles.reference.forgetting import ReferenceLaw, as_reference_law
 
 __all__ = ["MatrixForgetting", "VDF", "VRDF", "MatrixRule", "IllDefinedRuleError", "as_reference_rule"]
 

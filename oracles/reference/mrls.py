@@ -6,10 +6,10 @@ from typing import Any
 
 from estimators.errors import InfeasibleParametersError
 
-from ..backends import Backend, resolve
-from ..recursions import mrls_step
-from ._base import Reference, State, StepParam, positive, to_scalar
-from ._feasible import convert, convert_matrix, decide
+from oracles.backends import Backend, resolve
+from oracles.recursions import mrls_step
+from oracles.reference._base import Reference, State, StepParam, positive, to_scalar
+from oracles.reference._feasible import convert, convert_matrix, decide
 
 __all__ = ["MRLS", "alpha_bar", "sigma", "feasibility", "violations"]
 

@@ -6,10 +6,10 @@ from typing import Any
 
 from estimators.forgetting import ForgettingLaw
 
-from ..backends import Backend
-from ..recursions import crf_a_priori, gain_update, residual
-from ._base import Reference, State, StepParam, in_interval, positive, to_scalar
-from .forgetting import ReferenceLaw, as_reference_law
+from oracles.backends import Backend
+from oracles.recursions import crf_a_priori, gain_update, residual
+from oracles.reference._base import Reference, State, StepParam, in_interval, positive, to_scalar
+from oracles.reference.forgetting import ReferenceLaw, as_reference_law
 
 __all__ = ["RLS", "CRF", "VRF"]
 

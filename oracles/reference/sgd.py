@@ -9,9 +9,9 @@ import numpy as np
 from estimators._base import Schedule
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError
 
-from ..backends import Backend, UndecidableError, is_native
-from ..recursions import gradient_step, ls_window, residual
-from ._base import Reference, State, StepParam, as_entries, positive, to_matrix, to_scalar
+from oracles.backends import Backend, UndecidableError, is_native
+from oracles.recursions import gradient_step, ls_window, residual
+from oracles.reference._base import Reference, State, StepParam, as_entries, positive, to_matrix, to_scalar
 
 __all__ = ["SGD", "InverseLambdaMax", "StepRule", "window_matrices"]
 

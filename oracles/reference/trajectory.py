@@ -18,8 +18,8 @@ import numpy as np
 
 from estimators.errors import ShapeError
 
-from ..backends import ArbBackend, Backend, PrecisionNotReached, certify
-from ._base import Reference, as_entries
+from oracles.backends import ArbBackend, Backend, PrecisionNotReached, certify
+from oracles.reference._base import Reference, as_entries
 
 __all__ = ["run", "RefTrajectory", "certify_run", "CertifiedTrajectory"]
 
