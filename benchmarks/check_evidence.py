@@ -30,7 +30,7 @@ sys.path[:0] = [str(_ROOT), str(_ROOT / "tests")]
 from mutants import CORRECT, MUTANTS  # noqa: E402
 
 import oracles  # noqa: E402
-from oracles.campaign import replay  # noqa: E402
+from oracles.conformance.campaign import replay  # noqa: E402
 
 
 def fixed_tolerance_passes(m, f, rtol: float) -> bool:

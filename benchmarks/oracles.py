@@ -1,6 +1,6 @@
 """Benchmark of the reference oracles (a script, not a test).  Run: ``PYTHONPATH=. python benchmarks/oracles.py``.
 
-1. The reference CRF (:class:`oracles.reference.CRF`, Arb backend at 50 digits, the default) against a
+1. The reference CRF (:class:`oracles.numerics.reference.CRF`, Arb backend at 50 digits, the default) against a
    naive mpmath-matrix CRF at 50 digits (``mpmath.matrix`` arithmetic, ``mpmath.inverse`` of the
    innovation matrix every step), same data, same run, n = 4, p = 1.  Target: >= 20x.  The
    reference's mpmath backend is timed too, for information.

@@ -1,21 +1,22 @@
 """High-precision and certified references, definition oracles and agreement checking.
 
-* :mod:`oracles.backends` -- number backends (mpmath, Arb balls, exact rationals), ``certify``.
-* :mod:`oracles.reference` -- the reference estimators, written once over a backend.
-* :mod:`oracles.definitions` -- minimisers and minimum values of the thesis's costs.
+* :mod:`oracles.numerics.backends` -- number backends (mpmath, Arb balls, exact rationals), ``certify``.
+* :mod:`oracles.numerics.reference` -- the reference estimators, written once over a backend.
+* :mod:`oracles.numerics.definitions` -- minimisers and minimum values of the thesis's costs.
 * :mod:`oracles.strd` -- the NIST StRD tier (``ltf strd``).
 * :mod:`oracles.strategies` -- hypothesis strategies.
-* :mod:`oracles.agreement` -- agreement of a candidate trajectory with the reference against a
+* :mod:`oracles.conformance.agreement` -- agreement of a candidate trajectory with the reference against a
   predicted tolerance (the forward-error model).
-* :mod:`oracles.cases` -- test cases, their exact JSON form, the certified reference of a case.
-* :func:`oracles.check` (module :mod:`oracles.campaign`) -- fuzz any implementation of the protocol;
-  :mod:`oracles.trace` runs and decides one case, :mod:`oracles.generation` seeds hypothesis
+* :mod:`oracles.conformance.cases` -- test cases, their exact JSON form, the certified reference of a case.
+* :func:`oracles.check` (module :mod:`oracles.conformance.campaign`) -- fuzz any implementation of the protocol;
+  :mod:`oracles.conformance.trace` runs and decides one case, :mod:`oracles.generation` seeds hypothesis
   reproducibly, :mod:`oracles.files` reads untrusted JSON.
-* :mod:`oracles.conform` -- test vectors and trace checking for other languages (``ltf conform``).
+* :mod:`oracles.conformance.conform` -- test vectors and trace checking for other languages (``ltf conform``).
 """
 
-from oracles import agreement, backends, cases, definitions, reference
-from oracles.backends import (
+from oracles.conformance import agreement, cases
+from oracles.numerics import backends, definitions, reference
+from oracles.numerics.backends import (
     ArbBackend,
     Backend,
     ExactBackend,
@@ -27,7 +28,7 @@ from oracles.backends import (
     certify,
     parse_exact,
 )
-from oracles.campaign import CheckReport, Failure, check, replay
+from oracles.conformance.campaign import CheckReport, Failure, check, replay
 
 __all__ = [
     "check",

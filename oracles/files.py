@@ -11,7 +11,7 @@ Every limit is checked before the work it protects:
   :data:`MAX_EXPONENT` in absolute value (``1e100000000`` is refused before anything is computed);
 * ``NaN``, ``Infinity`` and duplicate keys are refused;
 * non-integer numbers are kept as their text, read later, exactly and within the same limits, by
-  :func:`oracles.backends.parse_exact`.
+  :func:`oracles.numerics.backends.parse_exact`.
 
 A file that breaks a rule raises :class:`CaseFormatError` (a ``ValueError``) naming the file, the
 field when known, and the problem, so a command prints one line and exits 2.  This module imports

@@ -44,7 +44,7 @@ Parameters at the edges of the theorems (each confirmed by the project's exact f
   thresholds ``eps`` across the data's scales.
 * :func:`step_sizes`, :func:`windows` -- SGD step sizes (within and beyond (8.14), per step, the
   rule ``c / lambda_max(A_k)``) and windows ``l_k`` (constant or per step in ``[0, k]``).
-* :func:`cases` -- a whole :class:`oracles.cases.Case` for an algorithm (what :func:`oracles.check`
+* :func:`cases` -- a whole :class:`oracles.conformance.cases.Case` for an algorithm (what :func:`oracles.check`
   fuzzes), with labels naming the kinds drawn.
 * :func:`scenario_problems` -- the thesis's scenarios of ``estimators.scenarios``.
 
@@ -442,7 +442,7 @@ def _power_of_two_in(lo: float, hi: float) -> float:
 
 @st.composite
 def initial_covariances(draw: st.DrawFn, n: int, kind: str = "any", *, max_cond: float = 1e12) -> np.ndarray:
-    """``P_0`` of a profile (:mod:`oracles.profiles`): ``"any"`` (:func:`pd_matrices`),
+    """``P_0`` of a profile (:mod:`oracles.conformance.profiles`): ``"any"`` (:func:`pd_matrices`),
     ``"scaled-identity"`` (``2^j I``, ``j`` in ``[-20, 20]``: ``c`` and ``1/c`` exact) or
     ``"diagonal"`` (positive entries spread over up to ``max_cond``, off-diagonal exactly 0)."""
     if kind == "scaled-identity":
@@ -627,8 +627,7 @@ def singular_R_problems(draw: st.DrawFn, n: tuple[int, int] = (2, 3), length: tu
     (all exact in float64).  Returns ``theta0, P0, phis, ys, B`` and ``ranks`` (the ranks of
     ``R_k``, decided by the exact reference).
     """
-    from oracles import reference as R
-
+    from oracles.numerics import reference as R
     nn = draw(st.integers(*n))
     K = draw(st.integers(*length))
     m = draw(st.integers(-2, 2))
@@ -777,7 +776,7 @@ def cases(
     mode: str | None = None,
     profile: Any = None,
 ) -> Any:
-    """A :class:`oracles.cases.Case` for ``algorithm`` reaching where implementations break.
+    """A :class:`oracles.conformance.cases.Case` for ``algorithm`` reaching where implementations break.
 
     Regressors of every kind of :func:`regressors` (persistent, losing excitation, rank-deficient,
     tiny ``1e-8``, huge ``1e8``, zero), ``p >= 2``, ``P_0`` with ``kappa`` up to ``max_cond``,
@@ -793,11 +792,11 @@ def cases(
     short horizon and the first kind of each choice.
 
     ``mode`` fixes the kind of case (one of :func:`case_modes`); by default it is drawn first.
-    A ``profile`` (:class:`oracles.profiles.Profile`) restricts ``n``, ``p``, ``P_0`` and
+    A ``profile`` (:class:`oracles.conformance.profiles.Profile`) restricts ``n``, ``p``, ``P_0`` and
     ``theta_0`` (``"scaled-identity"``: ``2^j I``; ``"diagonal"``; ``"zero"``); a scenario or an
     exactly singular problem outside it is replaced by a generic case.
     """
-    from oracles.cases import Case
+    from oracles.conformance.cases import Case
 
     alg = algorithm
     labels: list[str] = []
@@ -986,14 +985,14 @@ def _scenario_configs(algorithm: str | None) -> list[tuple[str, str]]:
 def scenario_problems(
     draw: st.DrawFn, algorithm: str | None = None, horizon: tuple[int, int] = (10, 400), laws: bool = True
 ) -> Any:
-    """The thesis's scenarios (``estimators.scenarios.SCENARIOS``) as :class:`oracles.cases.Case`
+    """The thesis's scenarios (``estimators.scenarios.SCENARIOS``) as :class:`oracles.conformance.cases.Case`
     objects: one of a scenario's estimator configurations (optionally only those of
     ``algorithm``; without ``laws``, only configurations of numbers) on a seeded prefix of its
     data, with the configuration's ``P_0``.  Labels:
     ``"scenario:<name>"``, ``"config:<key>"``."""
     from estimators import scenarios
 
-    from oracles.cases import Case
+    from oracles.conformance.cases import Case
 
     pairs = [pr for pr in _scenario_configs(algorithm) if laws or not _scenario_uses_objects(pr)]
     if not pairs:

@@ -4,7 +4,7 @@
 ``../shared/data/nist-strd`` (certified values read from each file's header, never typed in),
 fits each dataset's linear model with
 
-* the reference RLS (:class:`oracles.reference.RLS`, ``lam = 1``) in certified Arb arithmetic,
+* the reference RLS (:class:`oracles.numerics.reference.RLS`, ``lam = 1``) in certified Arb arithmetic,
 * the float64 RLS of :mod:`estimators` with the same prior, and with the conventional float
   prior ``P_0 = 1e6 I`` (fixed, not tuned per dataset; a float64 RLS cannot use the reference's
   huge prior: its first update cancels catastrophically), and, as a float64 peer,
@@ -59,7 +59,7 @@ from typing import Any
 
 import numpy as np
 
-from oracles.backends import ArbBackend, ExactBackend, parse_exact
+from oracles.numerics.backends import ArbBackend, ExactBackend, parse_exact
 from oracles.shared import shared_path
 
 __all__ = [
@@ -413,7 +413,7 @@ def fit(ds: Dataset, *, backend: str = "arb", target: float = 1e-20, max_prec: i
     from estimators import RLS as FastRLS
     from estimators import run as fast_run
 
-    from oracles.reference import RLS, certify_run, run
+    from oracles.numerics.reference import RLS, certify_run, run
 
     t0 = time.perf_counter()
     m, bound, th_ols = prior_scale(ds)
@@ -526,7 +526,7 @@ def _table(fits: list[Fit]) -> str:
         f"Reference goal >= {TARGET_LRE:g}: {'met' if worst >= TARGET_LRE else 'MISSED'} "
         f"(worst {worst:.1f})."
     )
-    out.append("ref: oracles.reference.RLS (lam = 1, theta0 = 0, P0 = c I), certified in Arb to 'bits'; bias<=: bound")
+    out.append("ref: oracles.numerics.reference.RLS (lam = 1, theta0 = 0, P0 = c I), certified in Arb to 'bits'; bias<=: bound")
     out.append("on the prior's relative bias; f64 RLS: estimators.RLS with the same P0 (a diverged run counts 0) and")
     out.append("with P0 = 1e6 I; f64 lstsq: numpy.linalg.lstsq; exact OLS: the normal equations in rationals, i.e. the")
     out.append("ceiling set by NIST's rounding of the certified values to 15 digits.")

@@ -254,7 +254,7 @@ class Mutant:
     algorithm: str
     factory: Callable[..., Any]
     bug: str
-    cause: str = ""  # the cause oracles.causes names for it (most severe group)
+    cause: str = ""  # the cause oracles.conformance.causes names for it (most severe group)
 
 
 _MUTANTS: list[Mutant] = [
@@ -304,7 +304,7 @@ _MUTANTS: list[Mutant] = [
     ),
 ]
 
-#: The cause of oracles.causes each mutant is diagnosed as.
+#: The cause of oracles.conformance.causes each mutant is diagnosed as.
 CAUSES = {
     "gain-sign": "gain-sign",
     "lam-twice": "lambda-twice",

@@ -12,10 +12,10 @@ import pytest
 import estimators as E
 from estimators.forgetting import SaturatedResidual, WindowedResidual
 from estimators.matrix import VDF
-from oracles import agreement as A
-from oracles import reference as R
-from oracles.backends import ArbBackend
-from oracles.cases import Case, solve_reference
+from oracles.conformance import agreement as A
+from oracles.numerics import reference as R
+from oracles.numerics.backends import ArbBackend
+from oracles.conformance.cases import Case, solve_reference
 
 U64, U32 = 2.0**-53, 2.0**-24
 
@@ -126,7 +126,7 @@ def test_forgetting_contracts_the_accumulated_error_and_conditioning_enlarges_it
 def test_huge_regressors_put_the_covariance_beyond_working_precision_not_in_error():
     # n = 1, phi = 1e8: P_1 = P_0 lam / (lam + 1e16 P_0) loses every digit in covariance form; the
     # estimator reports P_1 not positive definite, which the model says is legitimate there
-    from oracles.trace import evaluate
+    from oracles.conformance.trace import evaluate
 
     case = crf_case(seed=6, n=1, K=5, lam=0.99, cond=1.0, scale=1e8)
     rr = solve_reference(case, U64)

@@ -14,7 +14,7 @@ import mpmath
 import numpy as np
 import pytest
 
-from oracles.backends import (
+from oracles.numerics.backends import (
     ArbBackend,
     ExactBackend,
     MpmathBackend,

@@ -1,4 +1,4 @@
-"""theorems.thesis.common.behaviour: simulated behaviours decided over seeds, and their replayable witnesses.
+"""theorems.engine.simulation: simulated behaviours decided over seeds, and their replayable witnesses.
 
 The engine feature under test: a per-seed relation on runs of a scenario, the Wilson interval over
 seeds, the runs shared through the cache (prefixes, batches, chunks equal to one run), and a
@@ -20,9 +20,7 @@ from estimators.systems import ReconvergenceCriterion
 from theorems.engine import BUDGETS, Context, run_registry
 from theorems.engine.claims import Registry, claim
 from theorems.engine.witness import replay
-from theorems.thesis.common import behaviour as bh
-
-
+from theorems.engine import simulation as bh
 def wilson_float(s, n, z=1.959963984540054):
     p = s / n
     den = 1 + z * z / n

@@ -1,4 +1,4 @@
-"""Chapters 5 and 6: the printed recursions of oracles.recursions against the reference and the definition
+"""Chapters 5 and 6: the printed recursions of oracles.numerics.recursions against the reference and the definition
 oracle, and the numbers behind the findings, recomputed independently (the verdicts themselves are pinned
 by tests/test_verdicts.py)."""
 
@@ -10,10 +10,10 @@ import flint
 import numpy as np
 import pytest
 
-from oracles import definitions as D
-from oracles import recursions as RC
-from oracles import reference as R
-from oracles.backends import ExactBackend
+from oracles.numerics import definitions as D
+from oracles.numerics import recursions as RC
+from oracles.numerics import reference as R
+from oracles.numerics.backends import ExactBackend
 from oracles.strategies import singular_R_problems
 
 EX = ExactBackend()

@@ -1,5 +1,5 @@
 """The claims of chapter 7: every result of the chapter has a claim, and the machinery they share
-(theorems.thesis.common.excitation) does what the claims say -- the sequence X that refutes Proposition 4, the
+(theorems.thesis.ch7._excitation) does what the claims say -- the sequence X that refutes Proposition 4, the
 kernel evidence, the constructions of Theorems 11 and 12 on prefixes, witnesses that replay and refuse edits."""
 
 from __future__ import annotations
@@ -13,8 +13,7 @@ import pytest
 from theorems.engine import load_all, run_claims
 from theorems.engine.budget import Context, budget_named
 from theorems.engine.witness import replay
-from theorems.thesis.common import excitation as X
-
+from theorems.thesis.ch7 import _excitation as X
 REG = load_all()
 
 #: issue 11, item 6: the chapter's results, each with (at least) this claim

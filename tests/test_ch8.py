@@ -1,4 +1,4 @@
-"""Chapter 8: the exact machinery of the claims (theorems.thesis.common.sgd, oracles.recursions), the
+"""Chapter 8: the exact machinery of the claims (theorems.thesis.ch8._sgd, oracles.numerics.recursions), the
 numbers behind the findings, and the chapter-8 scenarios of ``ltf simulate``."""
 
 from __future__ import annotations
@@ -11,12 +11,11 @@ import pytest
 
 import estimators as E
 from estimators.scenarios import SCENARIOS, SGD_SCENARIOS, scenario
-from oracles import recursions as R
-from oracles.backends import ArbBackend, ExactBackend
-from theorems.engine import cli
-from theorems.engine import cmd_simulate as simulate
-from theorems.thesis.common import sgd as G
-
+from oracles.numerics import recursions as R
+from oracles.numerics.backends import ArbBackend, ExactBackend
+from theorems.app import cli
+from theorems.app import cmd_simulate as simulate
+from theorems.thesis.ch8 import _sgd as G
 EX = ExactBackend()
 
 
@@ -41,8 +40,7 @@ def test_the_gradient_step_on_8_13_is_the_error_map_on_the_error():
 
 
 def test_the_reference_sgd_runs_the_same_recursion():
-    from oracles import reference as RF
-
+    from oracles.numerics import reference as RF
     rng = np.random.default_rng(2)
     phis = np.round(rng.standard_normal((12, 1, 3)) * 4) / 4
     ys = np.round(rng.standard_normal((12, 1)) * 4) / 4

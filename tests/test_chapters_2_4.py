@@ -21,8 +21,7 @@ from theorems.engine.budget import budget_named
 from theorems.engine.numeric import decide
 from theorems.engine.witness import hypotheses_broken, replay
 from theorems.maths import sequences as SQ
-from theorems.thesis.common import hypotheses24 as H
-
+from theorems.thesis.common import rls_hypotheses as H
 REG = load_all()
 
 

@@ -14,10 +14,10 @@ from references import MatrixForgettingCost, forgetting_matrix_for
 import estimators as E
 import oracles
 from estimators.errors import InputError
-from oracles.agreement import ALGORITHMS
-from oracles.campaign import load_failure, replay
-from oracles.cases import Case, case_from_json, case_to_json
-from oracles.trace import evaluate
+from oracles.conformance.agreement import ALGORITHMS
+from oracles.conformance.campaign import load_failure, replay
+from oracles.conformance.cases import Case, case_from_json, case_to_json
+from oracles.conformance.trace import evaluate
 
 ESCAPE: dict[str, float] = {}
 
@@ -205,7 +205,7 @@ def test_a_mixed_precision_candidate_is_held_to_its_least_precise_state():
 
     fac = lambda th, P, lam: Mixed(th, P, lam)  # noqa: E731
     case = Case("crf", np.ones(2), np.eye(2), np.ones((3, 1, 2)), np.ones((3, 1)), {"lam": 0.9})
-    from oracles.trace import run_candidate
+    from oracles.conformance.trace import run_candidate
 
     tr = run_candidate(fac, case)
     assert tr.u == 2.0**-53 and not tr.mixed_precision  # P_0 as given (float64)

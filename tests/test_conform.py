@@ -13,11 +13,11 @@ import pytest
 from mutants import CORRECT, MUTANTS
 from test_agreement import Float32CRF
 
-from oracles.cases import case_from_json
-from oracles.conform import write_trace
+from oracles.conformance.cases import case_from_json
+from oracles.conformance.conform import write_trace
 from oracles.files import read_json
-from oracles.trace import run_candidate
-from theorems.engine.cli import main as ltf
+from oracles.conformance.trace import run_candidate
+from theorems.app.cli import main as ltf
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +115,7 @@ def test_vectors_hold_no_duplicate_cases_and_follow_the_profile(tmp_path):
 def test_non_finite_states_in_any_json_spelling_are_judged(tmp_path, capsys):
     # lam = 1e-6 and no excitation: P_k = 1e6^k P_0 leaves binary64 at k ~ 52; a correct
     # implementation's trace holds NaN/Infinity there, written as null or as strings
-    from oracles.cases import Case, case_to_json
+    from oracles.conformance.cases import Case, case_to_json
 
     d = tmp_path / "v"
     d.mkdir()

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from estimators.errors import InputError, SingularMatrixError
-from oracles import definitions as D
-from oracles import reference as R
-from oracles.backends import ArbBackend, ExactBackend
+from oracles.numerics import definitions as D
+from oracles.numerics import reference as R
+from oracles.numerics.backends import ArbBackend, ExactBackend
 
 EX = ExactBackend()
 ARB = ArbBackend(prec=53)

@@ -21,12 +21,12 @@ from hypothesis import HealthCheck, given, settings
 from mutants import CORRECT, MUTANTS
 
 import oracles
-from oracles import agreement as A
-from oracles import definitions as D
+from oracles.conformance import agreement as A
+from oracles.numerics import definitions as D
 from oracles import strategies as S
-from oracles.backends import ExactBackend
-from oracles.cases import Case, solve_reference
-from oracles.trace import evaluate, run_candidate
+from oracles.numerics.backends import ExactBackend
+from oracles.conformance.cases import Case, solve_reference
+from oracles.conformance.trace import evaluate, run_candidate
 
 EX = ExactBackend()
 
@@ -41,7 +41,7 @@ def _dd(M) -> tuple[np.ndarray, np.ndarray]:
 
 def definition_trajectory(case: Case, steps: int) -> A.ExactTrajectory:
     """``theta_{k+1}`` = argmin of the k-th cost and ``P_{k+1}`` = the inverse of its Hessian, in
-    rationals, from :mod:`oracles.definitions`; state 0 is the input."""
+    rationals, from :mod:`oracles.numerics.definitions`; state 0 is the input."""
     th0, P0, phis, ys = case.theta0, case.P0, case.phis[:steps], case.ys[:steps]
     prm = case.params
     c = 1
@@ -173,14 +173,14 @@ def _rule_case(draw, kind: str):
 
 
 def _certified_rule_check(case, tr, u: float) -> tuple[int, int]:
-    """Each reported B_k against the certified rule (oracles.reference.matrix.direction_rule_matrix) on the
+    """Each reported B_k against the certified rule (oracles.numerics.reference.matrix.direction_rule_matrix) on the
     candidate's own P_k (exact binary values), within the float eigensolver's error: the projector of a
     cluster moves by gamma ||P_k|| / gap, so ||B_hat - B|| <= 8 |f - 1| gamma (1 + ||P_k|| / gap) + 8 gamma f.
     Steps where the rule is ill-defined (a repeated eigenvalue with mixed excitation) or the excitation test
     is closer to eps than the eigensolver can resolve are skipped.  Returns (steps compared, steps skipped)."""
     from estimators.matrix import VDF
-    from oracles.backends import PrecisionNotReached, certify
-    from oracles.reference.matrix import IllDefinedRuleError, direction_rule_matrix
+    from oracles.numerics.backends import PrecisionNotReached, certify
+    from oracles.numerics.reference.matrix import IllDefinedRuleError, direction_rule_matrix
 
     rule = case.params["B"]
     n = case.n

@@ -18,9 +18,8 @@ from theorems.engine.evidence import Evidence, claim_verdict
 from theorems.engine.report import render, to_json
 from theorems.engine.run import run_claims
 from theorems.engine.witness import WitnessError, read_witness, replay
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common import checks
-
+from theorems.engine.symbolic import Statement
+from theorems.engine import sources as checks
 x = sp.Symbol("x", real=True)
 H = (("x > 0", x > 0), ("x < 1", x < 1))
 FALSE = Statement("square-ge", "x^2 >= x", (x,), H, x**2 >= x)
@@ -74,7 +73,7 @@ def toy_registry() -> Registry:
 
     @decl("ch0.toy.unquickchecked", TRUE)
     def _unquickchecked(ctx):
-        from theorems.maths.decision import z3_prove
+        from theorems.engine.decision import z3_prove
 
         yield z3_prove(TRUE, timeout_ms=5000)[0]
 
@@ -256,7 +255,7 @@ def test_claim_declarations_are_validated():
 
 
 def test_printed_numbers_claim_the_digits_printed():
-    from theorems.thesis.common.checks import Printed
+    from theorems.engine.sources import Printed
 
     p = Printed.parse("1.011e4")
     assert p.value == 10110 and p.half_ulp == 5 and p.digits == 4
@@ -272,7 +271,7 @@ def test_huge_exact_rationals_are_reported_as_rounded_decimals():
     # Python refuses int -> str beyond 4300 digits; a margin of that size must still be reported.
     from fractions import Fraction
 
-    from oracles.backends import parse_exact
+    from oracles.numerics.backends import parse_exact
     from theorems.engine.numeric import to_str
 
     assert to_str(Fraction(-3, 7)) == "-3/7"
@@ -285,7 +284,7 @@ def test_huge_exact_rationals_are_reported_as_rounded_decimals():
 # ---- the soundness rules: hypotheses, unjustified, ill-formed, roll-up, variants --------------------
 def _rules_registry() -> Registry:
     from theorems.engine.claims import Measure, Relation, hypothesis
-    from theorems.thesis.common.checks import Fuzzed
+    from theorems.engine.sources import Fuzzed
 
     reg = Registry()
     common = dict(chapter=0, section="0.2", label="Rules", registry=reg)

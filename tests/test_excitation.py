@@ -13,7 +13,7 @@ import pytest
 from oracles.excitation import check_document, generate, separable_pairs
 from oracles.excitation.certificates import write_document
 from oracles.excitation.definitions import LEVEL
-from theorems.engine.cli import main as ltf
+from theorems.app.cli import main as ltf
 
 PAIRS = [(n, a, b) for n in (1, 2) for a, b in separable_pairs(n)]
 

@@ -1,5 +1,5 @@
 """Agreement on chapter-7 data: the fast RLS and CRF (``lam = 1``) of :mod:`estimators` against the
-certified reference, under the tolerance model of :mod:`oracles.agreement`, on sequences from the
+certified reference, under the tolerance model of :mod:`oracles.conformance.agreement`, on sequences from the
 generator that excite slowly (``P_k^{-1}`` growing like ``log k`` or ``k^(1-p)``) or lose
 excitation along a direction (a summable weight: one eigenvalue of ``P_k`` never falls)."""
 
@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 import estimators as E
 from oracles.excitation.cases import excitation_cases, rls_case
 from oracles.excitation.sequences import Family
-from oracles.trace import evaluate
+from oracles.conformance.trace import evaluate
 
 FACTORIES = {"rls": lambda th, P: E.RLS(th, P), "crf": lambda th, P, lam: E.CRF(th, P, lam)}
 OK = ("pass", "beyond-precision")

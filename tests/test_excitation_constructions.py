@@ -13,7 +13,7 @@ from oracles.excitation import Kernel, check_document, constructions, decide, do
 from oracles.excitation.certificates import write_document
 from oracles.excitation.prefix_evidence import evidence, verify_records
 from oracles.excitation.sequences import Family, Pattern, Prefix
-from theorems.engine.cli import main as ltf
+from theorems.app.cli import main as ltf
 
 
 def checks(family, certs):

@@ -15,7 +15,7 @@ from oracles.excitation import check_document, decide, document, generate, gramm
 from oracles.excitation.certificates import write_document
 from oracles.excitation.prefix_evidence import evidence
 from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix, from_json
-from theorems.engine.cli import main as ltf
+from theorems.app.cli import main as ltf
 
 
 def family(weight, **kw):

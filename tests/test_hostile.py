@@ -24,7 +24,7 @@ from theorems.engine import load_all, run_claims
 from theorems.engine.witness import WitnessError, atomic_write, read_witness
 
 REG = load_all()
-LTF = [sys.executable, "-m", "theorems.engine.cli"]
+LTF = [sys.executable, "-m", "theorems.app.cli"]
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -259,7 +259,7 @@ def vectors(tmp_path_factory) -> Path:
 
 
 def _trace(vectors: Path, case: str, out: Path, P_last: str | None = None) -> Path:
-    from oracles.conform import write_trace
+    from oracles.conformance.conform import write_trace
 
     c = json.loads((vectors / f"{case}.json").read_text())
     n, K = len(c["inputs"]["theta0"]), len(c["expected"]["theta"])

@@ -1,6 +1,6 @@
-"""The certified VDF/VRDF rule of the reference (oracles.reference.matrix.direction_rule_matrix):
+"""The certified VDF/VRDF rule of the reference (oracles.numerics.reference.matrix.direction_rule_matrix):
 enclosure of the exact B_k, basis independence, repeated and nearly repeated eigenvalues, and the
-printed rule (6.28)-(6.30) of oracles.recursions against it."""
+printed rule (6.28)-(6.30) of oracles.numerics.recursions against it."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ import flint
 import numpy as np
 import pytest
 
-from oracles import recursions as RC
-from oracles import reference as R
-from oracles.backends import ArbBackend, ExactBackend, UndecidableError, certify
-from oracles.reference.matrix import IllDefinedRuleError, certified_clusters, direction_rule_matrix
+from oracles.numerics import recursions as RC
+from oracles.numerics import reference as R
+from oracles.numerics.backends import ArbBackend, ExactBackend, UndecidableError, certify
+from oracles.numerics.reference.matrix import IllDefinedRuleError, certified_clusters, direction_rule_matrix
 
 EX = ExactBackend()
 

@@ -20,8 +20,8 @@ from estimators.errors import (
     SingularMatrixError,
 )
 from estimators.forgetting import ResidualPower, SaturatedResidual, WindowedResidual
-from oracles import reference as R
-from oracles.backends import ArbBackend, PrecisionNotReached, UndecidableError
+from oracles.numerics import reference as R
+from oracles.numerics.backends import ArbBackend, PrecisionNotReached, UndecidableError
 
 EPS = np.finfo(float).eps
 ARB = ArbBackend(prec=53)

@@ -205,7 +205,7 @@ def test_repeated_large_rows_keep_the_p2_update_accurate():
     # update (estimators._gain) never inverts it.  Compared with the exact minimiser of (4.1) in
     # rational arithmetic (a float64 normal-equation solve is itself wrong here by ~1e-3).  The SVD
     # form is accurate to a small multiple of n p eps whatever cond(S); 1e3 eps allows that.
-    from oracles.backends import ExactBackend
+    from oracles.numerics.backends import ExactBackend
 
     lam = 0.99
     phi = np.array([[1e7, 1e7, 0.0], [1e7, 1e7, 0.0]])

@@ -56,7 +56,7 @@ def _run(args, cwd):
 
 
 def test_ltf_conform_run_exit_codes(user_dir):
-    ltf = [sys.executable, "-m", "theorems.engine.cli", "conform", "run"]
+    ltf = [sys.executable, "-m", "theorems.app.cli", "conform", "run"]
     common = ["--algorithm", "crf", "--cases", "30", "--seed", "1"]
     ok = _run([*ltf, "mycrf:good", *common, "--json", "report.json"], user_dir)
     assert ok.returncode == 0, ok.stdout + ok.stderr
@@ -79,7 +79,7 @@ def test_the_pytest_plugin_runs_the_campaign_as_items(user_dir):
 
 @pytest.mark.skipif(shutil.which("node") is None, reason="node is not installed")
 def test_the_javascript_reference_client_conforms(tmp_path):
-    from theorems.engine.cli import main as ltf
+    from theorems.app.cli import main as ltf
 
     v, t = tmp_path / "v", tmp_path / "t"
     assert ltf(["conform", "vectors", "--algorithm", "crf", "--count", "30", "--seed", "11", "--out", str(v)]) == 0

@@ -1,5 +1,5 @@
-"""Chapter 8: the fast SGD (estimators.SGD) agrees with its reference (oracles.reference.SGD) over the
-same data, within the tolerance the agreement model of oracles.agreement predicts -- on fuzzed
+"""Chapter 8: the fast SGD (estimators.SGD) agrees with its reference (oracles.numerics.reference.SGD) over the
+same data, within the tolerance the agreement model of oracles.conformance.agreement predicts -- on fuzzed
 least-squares data at the edges of Theorem 14: windows l_k > 1 (constant and per step), weights
 W_{k,i} (ill-conditioned), the rule mu_k = c / lambda_max(A_k) at c = 1, rank-deficient and barely
 exciting regressors with entries from 1e-3 to 1e3, long horizons; and a wrong gradient is caught."""
@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 from mutants import CORRECT, WindowMissingTerm
 
 from estimators.sgd import InverseLambdaMax
-from oracles.cases import Case
-from oracles.trace import evaluate
+from oracles.conformance.cases import Case
+from oracles.conformance.trace import evaluate
 
 OK = ("pass", "beyond-precision")
 

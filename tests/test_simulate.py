@@ -10,9 +10,8 @@ from hypothesis import strategies as st
 from estimators.errors import InputError, ParameterRangeError
 from estimators.scenarios import SCENARIOS, scenario
 from estimators.systems import ReconvergenceCriterion, reconvergence
-from theorems.engine import cli
-from theorems.engine import cmd_simulate as simulate
-
+from theorems.app import cli
+from theorems.app import cmd_simulate as simulate
 SHORT = {"example1": 300, "example2": 300, "example3": 300, "sec4.7": 200, "sec4.7-noisy": 200, "sec6.6": 1300}
 
 
@@ -194,7 +193,7 @@ def test_cli_runs_every_scenario_at_its_default_horizon(name, capsys, tmp_path):
 
 def test_section_6_6_figure_shades_the_persistency_intervals_and_draws_the_input(tmp_path):
     """Figure 6.1's caption: persistently exciting intervals green, the loss red, input and output in a last row."""
-    from theorems.engine.cmd_simulate import persistency_spans, plot, run_scenario
+    from theorems.app.cmd_simulate import persistency_spans, plot, run_scenario
 
     res = run_scenario("sec6.6", horizon=1200)
     assert persistency_spans(res) == [(0, 100, True), (100, 1001, False), (1001, 1200, True)]

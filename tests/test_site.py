@@ -17,10 +17,10 @@ from urllib.parse import unquote, urlsplit
 
 import pytest
 
-from theorems.engine.cli import main as ltf
+from theorems.app.cli import main as ltf
 from theorems.engine.evidence import VERDICTS
-from theorems.engine.site import MARKER, ThesisText, build_site, load_report, thesis_path
-from theorems.engine.site.graph import NODE_H, NODE_W, chapter_graph
+from theorems.app.site import MARKER, ThesisText, build_site, load_report, thesis_path
+from theorems.app.site.graph import NODE_H, NODE_W, chapter_graph
 
 FIXTURES = Path(__file__).parent / "fixtures"
 REPORT = FIXTURES / "report-ch3-quick.json"
@@ -154,7 +154,7 @@ def test_the_graph_is_valid_svg_with_every_claim_of_the_chapter(site, report):
 
 def test_node_colours_follow_the_blueprint_convention(report):
     """Border = own verdict, fill = headline verdict (a claim whose uses weaken it shows both)."""
-    from theorems.engine.site.graph import COLORS
+    from theorems.app.site.graph import COLORS
 
     claims = {c["id"]: c for c in report["claims"]}
     g = chapter_graph(3, claims, href=lambda i: i)
@@ -390,7 +390,7 @@ def test_without_a_report_ltf_verify_runs_first(tmp_path, capsys, monkeypatch):
 
 def test_drawn_figures_are_embedded_in_the_figures_page(tmp_path, report):
     from theorems.engine.claims import load_all
-    from theorems.engine.cmd_report import figure_entries
+    from theorems.app.cmd_report import figure_entries
 
     entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "7.4"])
     assert [e.name for e in entries if e.image] == ["3.3", "7.4"]

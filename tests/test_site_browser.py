@@ -18,7 +18,7 @@ from urllib.parse import unquote, urlsplit
 import pytest
 from cdp import Browser, CDPError, find_browser
 
-from theorems.engine.site import build_site, load_report
+from theorems.app.site import build_site, load_report
 
 BROWSER = find_browser()
 pytestmark = pytest.mark.skipif(

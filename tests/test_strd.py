@@ -8,7 +8,7 @@ from fractions import Fraction as F
 
 import pytest
 
-from oracles import reference as R
+from oracles.numerics import reference as R
 from oracles import strd
 
 SETS = {s.name: s for s in strd.load_all()}

@@ -22,7 +22,7 @@ from theorems.maths.covariance import propagate
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.rates import fit_geometric, fit_power, t_quantile
 from theorems.maths.spectra import eigenvalues, is_psd, lam, lam_max, lam_min, loewner_le
-from theorems.maths.stochastic import bonferroni, compare, mean_interval, wilson, z_value
+from theorems.engine.stochastic import bonferroni, compare, mean_interval, wilson, z_value
 
 
 # ---- spectra --------------------------------------------------------------------------------------

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from theorems.engine.site.thesis import ThesisText, thesis_path
+from theorems.app.site.thesis import ThesisText, thesis_path
 
 TEXT = """\
 # TABLE OF CONTENTS

@@ -2,7 +2,7 @@
 
 Start at :mod:`theorems.engine.claims` (declaring claims, the registry), :mod:`theorems.engine.evidence`
 (evidence and the verdict rules), :mod:`theorems.engine.run` (running checks under a budget) and
-:mod:`theorems.thesis.common.checks` (helpers for writing checks).  The claims themselves live in
+:mod:`theorems.engine.sources` (helpers for writing checks).  The claims themselves live in
 :mod:`theorems.thesis`, one module per thesis topic.
 """
 

@@ -1,6 +1,6 @@
 """RLS test cases from chapter-7 sequences: slowly exciting and excitation-losing data.
 
-:func:`rls_case` turns a family into an :class:`oracles.cases.Case` for ``"rls"`` or ``"crf"``
+:func:`rls_case` turns a family into an :class:`oracles.conformance.cases.Case` for ``"rls"`` or ``"crf"``
 with ``lam = 1``: the regressors are ``phi_k`` with ``phi_k^T phi_k = S_k``
 (:meth:`~oracles.excitation.sequences.Family.regressor`, rounded to float64: the case's data is
 what a candidate receives, the reference then takes those floats exactly), the measurements
@@ -9,7 +9,7 @@ with growing gaps) make ``P_k^{-1}`` grow like ``log k`` or ``k^(1-p)``; excitat
 (summable weights along a direction) leave ``P_k`` with an eigenvalue that never falls.
 
 :func:`excitation_cases` is a hypothesis strategy of such cases over the generator's families
-(levels 2 to 4, ``n = 1..3``), for fuzzing an implementation with :func:`oracles.trace.evaluate`.
+(levels 2 to 4, ``n = 1..3``), for fuzzing an implementation with :func:`oracles.conformance.trace.evaluate`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
-from oracles.cases import Case
+from oracles.conformance.cases import Case
 from oracles.excitation.generator import FAMILIES, build
 from oracles.excitation.sequences import Family
 

@@ -75,7 +75,7 @@ from typing import Any
 
 import flint
 
-from oracles.backends import parse_exact
+from oracles.numerics.backends import parse_exact
 from oracles.excitation import analysis as AN
 from oracles.excitation import definitions as D
 from oracles.excitation import grammar as G

@@ -26,7 +26,7 @@ from typing import Any
 import flint
 import numpy as np
 
-from oracles.backends import ArbBackend, UndecidableError, parse_exact
+from oracles.numerics.backends import ArbBackend, UndecidableError, parse_exact
 
 __all__ = [
     "QMat",

@@ -27,7 +27,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from oracles.backends import parse_exact
+from oracles.numerics.backends import parse_exact
 from oracles.excitation.constructions import theorem12_groups
 from oracles.excitation.kernel import Entry
 from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix

@@ -5,7 +5,7 @@ With ``S_k = phi_k^T phi_k`` and no noise, RLS (7.7)-(7.8) moves its error
 ``P_{k+1}^{-1} = P_k^{-1} + S_k`` (closed forms (7.11)-(7.12)).  :func:`error_trajectory` runs
 this recursion once over a number backend (exact rationals, or Arb balls when the weights are
 irrational) and, as an independent cross-check, the covariance-form reference
-:class:`oracles.reference.RLS` on regressors ``phi_k`` with ``phi_k^T phi_k = S_k`` (Arb) and
+:class:`oracles.numerics.reference.RLS` on regressors ``phi_k`` with ``phi_k^T phi_k = S_k`` (Arb) and
 ``y_k = 0`` (true ``theta = 0``, so ``theta_k = theta~_k``).
 
 :func:`consequence` turns a file's certificates into the statement they imply:
@@ -34,7 +34,7 @@ from typing import Any
 
 import flint
 
-from oracles.backends import ArbBackend, ExactBackend, parse_exact
+from oracles.numerics.backends import ArbBackend, ExactBackend, parse_exact
 from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
 from oracles.excitation.kernel import Certificate, Kernel, _bip, bip_windows
@@ -103,9 +103,9 @@ def _sq(b: Any, th: Any) -> Any:
 
 
 def reference_rls(family: Family, theta0: tuple[Fraction, ...], K: int, *, P0: L.QMat | None = None) -> list[flint.arb]:
-    """``|theta_k|^2`` of :class:`oracles.reference.RLS` (Arb, covariance form (7.7)-(7.8)) on
+    """``|theta_k|^2`` of :class:`oracles.numerics.reference.RLS` (Arb, covariance form (7.7)-(7.8)) on
     ``phi_k`` with ``phi_k^T phi_k = S_k`` and ``y_k = 0``."""
-    from oracles.reference import RLS
+    from oracles.numerics.reference import RLS
 
     n = family.n
     P0 = P0 or L.eye(n)

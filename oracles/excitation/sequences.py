@@ -22,7 +22,7 @@ Chapter 7 states every condition on ``S_k = phi_k^T phi_k`` (section 7.4.1), a s
 
 Spec files (JSON, inside a certificate file's ``sequence``) are read by :func:`from_json`; every
 expression goes through :mod:`oracles.excitation.grammar`, every number through
-:func:`oracles.backends.parse_exact`; a bad field raises :class:`ExcitationFormatError` naming it.
+:func:`oracles.numerics.backends.parse_exact`; a bad field raises :class:`ExcitationFormatError` naming it.
 Each matrix must be symmetric positive semidefinite (decided exactly) and each weight is
 nonnegative where evaluated; whether it is nonnegative *everywhere* is proved when its
 :func:`~oracles.excitation.series.bounds` are found (the deciders need them).

@@ -466,7 +466,7 @@ class MonoSum:
     @staticmethod
     def from_json(v: Any) -> MonoSum:
         """Inverse of :meth:`to_json` (``ValueError`` naming the problem)."""
-        from oracles.backends import parse_exact
+        from oracles.numerics.backends import parse_exact
 
         if not isinstance(v, list) or len(v) > 32:
             raise ValueError("expected a list of at most 32 monomials")

@@ -1,5 +1,6 @@
 """The verdict engine: claims and their registry, evidence and verdicts, budgets, runs, witnesses,
-reports and the ``ltf`` command line.
+reports -- the verdict core.  The command line, the site and the figures are the application,
+:mod:`theorems.app`.
 
 Modules: :mod:`~theorems.engine.claims` (declaring a claim with :func:`claim`, relations, the
 registry, :func:`load_all`), :mod:`~theorems.engine.evidence` (evidence and the verdict rules),
@@ -7,7 +8,10 @@ registry, :func:`load_all`), :mod:`~theorems.engine.evidence` (evidence and the 
 :mod:`~theorems.engine.run` (running checks), :mod:`~theorems.engine.numeric` (deciding a relation
 rigorously), :mod:`~theorems.engine.fuzz` (searching for refutations),
 :mod:`~theorems.engine.witness` (witness files and replay), :mod:`~theorems.engine.report`
-(JSON, table, Markdown, JUnit), :mod:`~theorems.engine.cli` and the ``cmd_*`` subcommands.
+(JSON, table, Markdown, JUnit), :mod:`~theorems.engine.sources` (the evidence sources of a claim),
+:mod:`~theorems.engine.symbolic` and :mod:`~theorems.engine.decision` (sympy and z3 proofs),
+:mod:`~theorems.engine.simulation` (behaviours measured by seeded simulation) and
+:mod:`~theorems.engine.stochastic` (confidence intervals).
 """
 
 from theorems.engine.budget import BUDGETS, Budget, Context, Tier

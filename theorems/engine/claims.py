@@ -11,11 +11,11 @@ There is one way: the decorator :func:`claim` on the check function, in the modu
 ``theorems/thesis/ch<N>/<topic>.py`` (or the package ``ch<N>/<topic>/``) of the claim's id
 ``ch<N>.<topic>.<name>``.  Its docstring follows :data:`TEMPLATE`; ``checks=`` lists the
 declarative evidence sources (numbers decided as given, relations fuzzed, statements proved and
-quick-checked -- see :mod:`theorems.thesis.common.checks`), and the body yields any further
+quick-checked -- see :mod:`theorems.engine.sources`), and the body yields any further
 evidence.  The engine runs the sources in order, then the body::
 
     from theorems.engine import claim
-    from theorems.thesis.common.checks import Fuzzed, Given, Proved
+    from theorems.engine.sources import Fuzzed, Given, Proved
 
     @claim(
         "ch3.mrls.sigma-bounds",                      # stable id: ch<chapter>.<topic>.<name>
@@ -52,7 +52,7 @@ Fields (all in the JSON report, see the README section "Verifying the thesis: lt
 Relations
 ---------
 A :class:`Relation` maps exact inputs (``fractions.Fraction`` or nested lists of them) and a
-number backend (:mod:`oracles.backends`) to a :class:`Measure`: a signed margin and the test it
+number backend (:mod:`oracles.numerics.backends`) to a :class:`Measure`: a signed margin and the test it
 must pass (``"> 0"``, ``">= 0"`` or ``"== 0"``), plus named quantities for the report.  The same
 relation runs in the fuzzer (Arb balls, so each case is decided rigorously), in the certified
 check of given numbers, and in replay.  :func:`relation` is a decorator for writing one.
@@ -251,7 +251,7 @@ def hypothesis(name: str, text: str, *, relations: Iterable[str] = ()) -> Callab
 
 def hypothesis_holds(h: Hypothesis, b: Any, inputs: Mapping[str, Any]) -> bool:
     """Whether ``h`` certainly holds on ``inputs`` in backend ``b`` (raises
-    :class:`~oracles.backends.UndecidableError` when a ball cannot decide, so precision is raised)."""
+    :class:`~oracles.numerics.backends.UndecidableError` when a ball cannot decide, so precision is raised)."""
     from theorems.engine.numeric import hypothesis_status
 
     m = h.fn(b, inputs)
@@ -557,7 +557,8 @@ def claim_modules() -> list[str]:
         chap = importlib.import_module(f"theorems.thesis.{info.name}")
         out.append(chap.__name__)
         for sub in sorted(pkgutil.walk_packages(chap.__path__, prefix=chap.__name__ + "."), key=lambda m: m.name):
-            out.append(sub.name)
+            if not any(part.startswith("_") for part in sub.name.split(".")):  # chapter-only helpers
+                out.append(sub.name)
     return out
 
 

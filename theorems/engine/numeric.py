@@ -19,7 +19,7 @@ from typing import Any
 
 import flint
 
-from oracles.backends import ArbBackend, Backend, ExactBackend, SingularError, UndecidableError, parse_exact
+from oracles.numerics.backends import ArbBackend, Backend, ExactBackend, SingularError, UndecidableError, parse_exact
 
 __all__ = [
     "hypothesis_status",
@@ -189,7 +189,7 @@ def _sign_test(m: Any, test: str, exact: bool) -> str:
 
 def hypothesis_status(m: Any, test: str) -> bool:
     """Whether a hypothesis with margin ``m`` holds: True / False when certain; raises
-    :class:`~oracles.backends.UndecidableError` when a ball cannot decide (so that :func:`decide`
+    :class:`~oracles.numerics.backends.UndecidableError` when a ball cannot decide (so that :func:`decide`
     raises the precision instead of discarding the case)."""
     exact = isinstance(m, flint.fmpq | Fraction | int | float)
     st = _sign_test(m, test, exact)

@@ -7,7 +7,7 @@ A witness file is JSON with the fields of :class:`~theorems.engine.evidence.Witn
 * ``claim`` is looked up by id in the registry -- no module named in the file is ever imported;
 * ``relation`` must be one of that claim's declared relations;
 * ``inputs`` is an object whose keys are identifiers and whose values are decimal or rational
-  strings (or nested lists of them), parsed by :func:`oracles.backends.parse_exact` -- never
+  strings (or nested lists of them), parsed by :func:`oracles.numerics.backends.parse_exact` -- never
   ``eval``, ``sympify`` or ``pickle``.
 
 :func:`replay` recomputes the relation on the exact inputs with Arb balls at increasing precision
@@ -199,7 +199,7 @@ def replay(path: str | Path, registry: Registry, *, max_prec: int = 8192) -> Rep
 
 def _stored_mismatch(raw: Mapping[str, Any], d: Decision) -> str:
     """How the file's stored test and margin disagree with the recomputed ones ('' when they agree)."""
-    from oracles.backends import parse_exact
+    from oracles.numerics.backends import parse_exact
 
     if raw["test"] != d.test:
         return f"the file's test {raw['test']!r} is not the relation's {d.test!r}"

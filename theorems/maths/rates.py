@@ -23,7 +23,7 @@ import mpmath
 import numpy as np
 
 from theorems.engine.evidence import Evidence
-from theorems.maths.stochastic import z_value
+from theorems.engine.stochastic import z_value
 
 __all__ = ["Fit", "t_quantile", "fit_line", "fit_power", "fit_geometric", "rate_evidence"]
 

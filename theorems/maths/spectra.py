@@ -27,7 +27,7 @@ from typing import Any
 
 import flint
 
-from oracles.backends import UndecidableError, parse_exact
+from oracles.numerics.backends import UndecidableError, parse_exact
 
 __all__ = [
     "qmat",

@@ -22,7 +22,7 @@ from theorems.engine.fuzz import fuzz
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import exact_value
 from theorems.maths.spectra import qvec
-from theorems.thesis.common.checks import Fuzzed, Given, reduction
+from theorems.engine.sources import Fuzzed, Given, reduction
 from theorems.thesis.common.problems import Q, guarded, outer, problem, problems, quad, stationarity
 
 SEC = {"chapter": 2, "section": "2.2.2"}

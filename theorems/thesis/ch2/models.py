@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.costs import fro2
 from theorems.thesis.common.problems import (
     eye,

@@ -10,12 +10,12 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import claim
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import F, R, alpha, declared, lam, sigma, x, y
-from theorems.thesis.common.bounded import beta as B_
-from theorems.thesis.common.bounded import delta as D_
-from theorems.thesis.common.bounded import gamma as G_
-from theorems.thesis.common.checks import Proved, rel
+from theorems.engine.symbolic import Statement
+from theorems.thesis.ch3._bounded import F, R, alpha, declared, lam, sigma, x, y
+from theorems.thesis.ch3._bounded import beta as B_
+from theorems.thesis.ch3._bounded import delta as D_
+from theorems.thesis.ch3._bounded import gamma as G_
+from theorems.engine.sources import Proved, rel
 
 SEC = {"chapter": 3, "section": "3.7", "label": "Section 3.7 (coefficient selection for MRLS)"}
 gam = 1 / lam  # step i)

@@ -22,8 +22,8 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import (
+from theorems.engine.symbolic import Statement
+from theorems.thesis.ch3._bounded import (
     EFRA_H,
     EFRA_V,
     NU,
@@ -46,7 +46,7 @@ from theorems.thesis.common.bounded import (
     value,
     within,
 )
-from theorems.thesis.common.checks import Proved, prove_and_fuzz, rel
+from theorems.engine.sources import Proved, prove_and_fuzz, rel
 
 THM = {"chapter": 3, "section": "3.4", "label": "Theorem 3.1 (EFRA)"}
 TRUST_M = "Arb balls from exact inputs; eigenvalues by rigorous enclosure (acb_mat.eig)"

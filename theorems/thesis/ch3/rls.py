@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import check_given, fuzz
-from theorems.thesis.common.bounded import declared, lam, lam_min, mat, pd_hypothesis
+from theorems.thesis.ch3._bounded import declared, lam, lam_min, mat, pd_hypothesis
 
 REF = {"chapter": 3, "section": "3.3", "label": "Theorem 3.1 (RLS)"}
 

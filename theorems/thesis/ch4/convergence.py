@@ -23,8 +23,8 @@ from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import lam_max, lam_min
-from theorems.thesis.common.checks import Fuzzed, Given, reduction
-from theorems.thesis.common.hypotheses24 import SQUARE_REGRESSOR, THEOREM4, on
+from theorems.engine.sources import Fuzzed, Given, reduction
+from theorems.thesis.common.rls_hypotheses import SQUARE_REGRESSOR, THEOREM4, on
 from theorems.thesis.common.problems import (
     SHORT,
     FuzzedScaled,

@@ -17,9 +17,9 @@ import flint
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qvec
-from theorems.thesis.common.checks import Fuzzed
+from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.costs import J41, LAM, residual_sq
-from theorems.thesis.common.hypotheses24 import LAMBDA, P0_PD
+from theorems.thesis.common.rls_hypotheses import LAMBDA, P0_PD
 from theorems.thesis.common.problems import (
     Q,
     crf_step,
@@ -223,7 +223,7 @@ def check_cost_weight(ctx: Any) -> Any:
     -----
     lambda^{k+1} is right: (3.1) has k data i = 1..k and weight lambda^k; (4.1) has k + 1 data i = 0..k, so the same cost carries lambda^{k+1}.  With lambda^k, (4.2)-(4.3) would have to start from lambda P_0.
     """
-    from theorems.thesis.common.checks import given, instance
+    from theorems.engine.sources import given, instance
 
     inst = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "lam": Fraction(1, 2)}
     yield instance(given(ctx, R_P1K, inst, what="lambda = 1/2, one datum phi_0 = y_0 = 1, P_0 = 1, theta_0 = 0"))

@@ -5,7 +5,7 @@ describes (VRF reconverges in about 10 / roughly 30 samples, CRF has not reconve
 discretisation at T = 1 s of ``m x'' + b x' + k x = u`` computed with Arb (matrix exponential of
 the state matrix, certified).  The behaviour is measured by simulation with the scenarios
 ``sec4.7`` and ``sec4.7-noisy`` of :mod:`estimators.systems` over many seeds, under that module's
-reconvergence criterion, through :mod:`theorems.thesis.common.behaviour` (cached batch runs, per-seed relations,
+reconvergence criterion, through :mod:`theorems.engine.simulation` (cached batch runs, per-seed relations,
 the fraction of seeds with a 95% Wilson interval, replayable witnesses); 60/300/1000 seeds per
 budget, since the fractions here are far from 0 and 1.
 """
@@ -20,7 +20,7 @@ import flint
 import numpy as np
 
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.thesis.common.checks import Given, given, printed_relation
+from theorems.engine.sources import Given, given, printed_relation
 
 SEC = {"chapter": 4, "section": "4.7"}
 
@@ -161,7 +161,7 @@ def check_model_4_27_force_input(ctx: Any) -> Any:
 SEEDS_DEEP = 1000  # the seeds of the deep budget (60 quick, 300 standard)
 
 
-# ---- the behaviour: simulation over seeds (theorems.thesis.common.behaviour) ------------------------------------------
+# ---- the behaviour: simulation over seeds (theorems.engine.simulation) ------------------------------------------
 #: the scenarios' criterion (estimators.systems.ReconvergenceCriterion), used by the labelled variants
 DEFAULT = {"threshold": Fraction(5, 100), "hold": 10}
 #: the family of readings of the unprinted criterion the printed claims are decided over: relative-error thresholds
@@ -223,7 +223,7 @@ def _per_seed(key: str, statement: str, lo: int = 0, hi: int = 0):
 
 
 def _sr(scen: str, key: str, statement: str, lo: int = 0, hi: int = 0, text: str = "") -> Any:
-    from theorems.thesis.common.behaviour import seed_relation
+    from theorems.engine.simulation import seed_relation
 
     return seed_relation(
         f"{scen}:{key}:{statement}", text, scen, (key,), _per_seed(key, statement, lo, hi), max_seeds=SEEDS_DEEP
@@ -250,7 +250,7 @@ def _family_relation(scen: str, key: str, statement: str, text: str) -> Any:
     under every one, and is inconclusive otherwise."""
     from dataclasses import dataclass
 
-    from theorems.thesis.common.behaviour import CONFIDENCE, SeedRelation, wilson
+    from theorems.engine.simulation import CONFIDENCE, SeedRelation, wilson
 
     @dataclass(frozen=True)
     class FamilyRelation(SeedRelation):
@@ -300,7 +300,7 @@ def _family_relation(scen: str, key: str, statement: str, text: str) -> Any:
 def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon: int) -> str:
     """Not used for the verdict: the median (re)convergence steps under a looser criterion (10%)."""
     from estimators.systems import ReconvergenceCriterion
-    from theorems.thesis.common.behaviour import simulate
+    from theorems.engine.simulation import simulate
 
     r = simulate(scen, key, seeds, horizon)
     loose = ReconvergenceCriterion(threshold=0.1)
@@ -315,7 +315,7 @@ def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon:
 
 def seeds(ctx: Any, scen: str) -> tuple[int, ...]:
     """60 (quick), 300 (standard) or 1000 (deep) seeds: enough for a Wilson interval to separate a
-    fraction of a third from 1/2 (theorems.thesis.common.behaviour's 8/32/64 are for fractions near 0 or 1)."""
+    fraction of a third from 1/2 (theorems.engine.simulation's 8/32/64 are for fractions near 0 or 1)."""
     n = ctx.budget.scaled(60, 300, SEEDS_DEEP)
     base = ctx.seed_for(f"scenario:{scen}:ch4") % (1 << 20)
     return tuple(range(base, base + n))
@@ -326,7 +326,7 @@ def _behaviour(sr: Any, what: str, seg: int | None, *, criterion: Mapping[str, A
     in the witness."""
 
     def check(ctx: Any):
-        from theorems.thesis.common.behaviour import evidence
+        from theorems.engine.simulation import evidence
 
         sd = seeds(ctx, sr.scenario)
         inputs = {"seeds": list(sd), "horizon": 200, **(criterion or {})}
@@ -342,7 +342,7 @@ def _family(fr: Any, what: str, bands: list[tuple[int, int]]):
     """Evidence for a printed behaviour over the family of readings (thresholds x holds x bands)."""
 
     def check(ctx: Any):
-        from theorems.thesis.common.behaviour import evidence
+        from theorems.engine.simulation import evidence
 
         sd = seeds(ctx, fr.scenario)
         inputs = {

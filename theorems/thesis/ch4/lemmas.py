@@ -23,10 +23,10 @@ from theorems.engine.fuzz import fuzz
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import is_psd, lam, lam_max, lam_min, qmat
-from theorems.maths.stochastic import bonferroni, wilson, z_value
-from theorems.thesis.common.checks import Fuzzed, reduction
+from theorems.engine.stochastic import bonferroni, wilson, z_value
+from theorems.engine.sources import Fuzzed, reduction
 from theorems.thesis.common.gaussian import MC_CONF, R_L4L, R_L4M, R_L4S, fl_matrix, lemma4_evidence, psd_matrices
-from theorems.thesis.common.hypotheses24 import on
+from theorems.thesis.common.rls_hypotheses import on
 from theorems.thesis.common.problems import eye, fl, guarded, rmax, rmin, worst
 
 SEC = {"chapter": 4, "section": "4.8"}

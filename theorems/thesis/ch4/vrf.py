@@ -16,9 +16,9 @@ import flint
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qvec
-from theorems.thesis.common.checks import Fuzzed
+from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.costs import J41, LAM, residual_sq
-from theorems.thesis.common.hypotheses24 import LAMBDA, P0_PD, THEOREM3
+from theorems.thesis.common.rls_hypotheses import LAMBDA, P0_PD, THEOREM3
 from theorems.thesis.common.problems import (
     Q,
     crf_step,

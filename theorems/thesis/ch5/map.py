@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.sym import gauss_tail, quad_real_line, sympy_zero
 
 SEC = {"chapter": 5, "section": "5.1"}
@@ -1220,7 +1220,7 @@ MAP = _map_cases()
     "sigma_{k,j}^2 > 0, 1/sigma_{k,0}^2 > 0, P_0 positive definite",
 )
 def h_map(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.thesis.common.matrix6 import is_pd
+    from theorems.thesis.common.matrix_forgetting import is_pd
 
     return all(Fraction(v) > 0 for v in inputs["s2"]) and Fraction(inputs["w"]) > 0 and is_pd(qmat(inputs["P0"]))
 

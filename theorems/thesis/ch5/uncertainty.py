@@ -3,7 +3,7 @@ uncertainty sigma_{k,j}^2 (5.19), the covariance (5.20), the CRF table, and the 
 artificial uncertainty in k.
 
 (5.18) with (5.19) is compared with chapter 4's VRF cost (4.5) (with ||e_i||^2, the cost Theorem 3 is
-about) and with its recursion (4.11)-(4.13) (:func:`oracles.recursions.vrf_theorem3`), exactly, on
+about) and with its recursion (4.11)-(4.13) (:func:`oracles.numerics.recursions.vrf_theorem3`), exactly, on
 forgetting rates beta_k > 0 of every kind (below 1 included, as Theorem 3 allows).
 """
 
@@ -21,8 +21,8 @@ from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import qmat, qvec
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.checks import Fuzzed, Given, Proved, rel
+from theorems.engine.symbolic import Statement
+from theorems.engine.sources import Fuzzed, Given, Proved, rel
 from theorems.thesis.common.costs import residual_sq
 from theorems.thesis.common.problems import Q, fq, guarded, problem, problems, quad, rho_seq, stationarity, vrf_step
 
@@ -37,7 +37,7 @@ def h_beta(b: Any, inputs: Mapping[str, Any]) -> bool:
 
 @hypothesis("P_0 positive definite", "(5.18) and Theorem 3: P_0 positive definite")
 def h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.thesis.common.matrix6 import is_pd
+    from theorems.thesis.common.matrix_forgetting import is_pd
 
     return is_pd(qmat(inputs["P0"]))
 

@@ -17,13 +17,13 @@ from typing import Any
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles import recursions as RC
+from oracles.numerics import recursions as RC
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.matrix6 import EX, EXACT, fro2, is_pd, quad
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.common.matrix_forgetting import EX, EXACT, fro2, is_pd, quad
 from theorems.thesis.common.sym import sympy_zero
 
 SEC = {"chapter": 6, "section": "6 (appendix)"}

@@ -16,12 +16,12 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles import recursions as RC
+from oracles.numerics import recursions as RC
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.checks import Fuzzed
-from theorems.thesis.common.matrix6 import EX, H_THM7, eye, fro2, thm7_cases, thm7_minima
+from theorems.engine.sources import Fuzzed
+from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, thm7_cases, thm7_minima
 from theorems.thesis.common.problems import crf_step, problems
 
 SEC = {"chapter": 6, "section": "6.4", "label": "Corollary 2"}

@@ -1,7 +1,7 @@
 """Chapter 6, section 6.3: Proposition 2 ((6.1)-(6.7)) and the remark on the sign of its minimum.
 
 The cost (6.1) is evaluated as printed in exact rationals; ``A_k, b_k, c_k`` come from
-(6.2), (6.6), (6.7) (:func:`oracles.recursions.prop2_quadratic`).  The strategies draw ``R_k``
+(6.2), (6.6), (6.7) (:func:`oracles.numerics.recursions.prop2_quadratic`).  The strategies draw ``R_k``
 symmetric of every kind -- positive definite, singular, indefinite (also singular), negative
 semidefinite, zero, and ``R_k = A - sum_i phi_i^T Q_i phi_i`` for a random positive-definite ``A``,
 which reaches every admissible ``R_k`` -- with ``Q_i`` positive semidefinite (singular and zero
@@ -16,11 +16,11 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from oracles import recursions as RC
+from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import is_psd, qmat, qvec
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.matrix6 import EX, H_PROP2, cost61, eye, few, fro2, is_pd, prop2_cases, prop2_parts, quad
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.common.matrix_forgetting import EX, H_PROP2, cost61, eye, few, fro2, is_pd, prop2_cases, prop2_parts, quad
 
 SEC = {"chapter": 6, "section": "6.3"}
 PROP2 = "Proposition 2"
@@ -235,7 +235,7 @@ def check_codomain(ctx: Any) -> Any:
 def _with_r(kind: str) -> Any:
     """Proposition 2 cases with R_k positive semidefinite (``"psd"``) or definite (``"pd"``); half of them with
     data that fit alpha_k exactly (y_i = phi_i alpha_k)."""
-    from theorems.thesis.common.matrix6 import _rng, symmetric
+    from theorems.thesis.common.matrix_forgetting import _rng, symmetric
 
     kinds = ("pd", "psd-singular", "zero") if kind == "psd" else ("pd",)
 

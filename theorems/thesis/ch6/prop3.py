@@ -1,7 +1,7 @@
 """Chapter 6, section 6.3: Proposition 3 ((6.8)-(6.9)) and every display of its proof.
 
 ``theta_k`` (k >= 1) is the minimiser of ``J_{k-1}`` (Proposition 2), ``theta_0`` given.  The
-strategies (:func:`theorems.thesis.common.matrix6.prop3_cases`) draw each ``R_k`` symmetric of every
+strategies (:func:`theorems.thesis.common.matrix_forgetting.prop3_cases`) draw each ``R_k`` symmetric of every
 kind -- singular and indefinite included -- and ``R_{-1}`` singular with ``alpha_{-1} - theta_0`` in
 its kernel (the case the hypothesis ``R_{-1}(alpha_{-1} - theta_0) = 0`` allows besides
 ``alpha_{-1} = theta_0``); ``Q_i`` positive semidefinite (singular, zero); ``A_k`` positive
@@ -15,11 +15,11 @@ from typing import Any
 
 import flint
 
-from oracles import recursions as RC
+from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.checks import Fuzzed
-from theorems.thesis.common.matrix6 import EX, H_PROP3, few, fro2, prop3_cases
+from theorems.engine.sources import Fuzzed
+from theorems.thesis.common.matrix_forgetting import EX, H_PROP3, few, fro2, prop3_cases
 
 SEC = {"chapter": 6, "section": "6.3", "label": "Proposition 3"}
 CASES = prop3_cases()
@@ -96,7 +96,7 @@ def check_theorem(ctx: Any) -> Any:
 
     Checks
     ------
-    Exact, up to 4 steps: the minimisers from Proposition 2 against (6.8)-(6.9) (oracles.recursions.prop3_step); R_k singular and indefinite, R_{-1} singular with alpha_{-1} != theta_0.
+    Exact, up to 4 steps: the minimisers from Proposition 2 against (6.8)-(6.9) (oracles.numerics.recursions.prop3_step); R_k singular and indefinite, R_{-1} singular with alpha_{-1} != theta_0.
 
     Trust
     -----

@@ -2,7 +2,7 @@
 ((6.28)-(6.30)), VRDF ((6.31)-(6.32)) -- with their stated equivalences, and the preface's remark that
 one iteration minimises several costs.
 
-The rules are evaluated as printed by :func:`oracles.recursions.direction_matrix` for a *given*
+The rules are evaluated as printed by :func:`oracles.numerics.recursions.direction_matrix` for a *given*
 orthonormal eigenbasis ``U_k`` of ``P_k``, exactly: ``P_k = U diag(d) U^T`` with ``U`` rational
 orthogonal (Cayley transforms), eigenvalues with repetitions, and a second eigenbasis ``U G`` that
 rotates a repeated eigenvalue's eigenspace by a rational (Pythagorean) rotation; ``lambda = 1/c^2``
@@ -18,13 +18,13 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles import recursions as RC
+from oracles.numerics import recursions as RC
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd, qmat, qvec
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.matrix6 import EX, H_THM7, eye, fro2, is_pd, thm7_cases, thm7_minima
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, is_pd, thm7_cases, thm7_minima
 from theorems.thesis.common.problems import Q, guarded, problem, problems, rho_seq, stationarity, vrf_step
 
 SEC = {"chapter": 6, "section": "6.5"}
@@ -283,7 +283,7 @@ def _rel_two_costs(b: Any, inputs: Mapping[str, Any]) -> Measure:
 
         tot += fro2(th - m.theta) + stationarity(J45, th)
         # (6.1) minus (4.5) at two points: equal, i.e. the costs differ by a constant
-        from theorems.thesis.common.matrix6 import cost61
+        from theorems.thesis.common.matrix_forgetting import cost61
 
         t2 = th + qvec([1] * n)
         Qs = [eye(pr.p)] * (k + 1)
@@ -364,7 +364,7 @@ def rule_cases(draw: Any, *, repeated: bool | None = None) -> dict[str, Any]:
     """``P_k = U diag(d) U^T`` (``U`` rational orthogonal, the first two eigenvalues equal in about half the cases),
     a second eigenbasis ``U G`` (``G`` a rational rotation of the first two eigenvectors when they share an eigenvalue,
     else a sign flip), ``phi_k`` (p x n), ``eps > 0`` and ``c`` (``lambda = 1/c^2``, ``beta = c^2``)."""
-    from theorems.thesis.common.matrix6 import _rng, vector
+    from theorems.thesis.common.matrix_forgetting import _rng, vector
 
     n = draw(st.integers(2, 3))
     p = draw(st.integers(1, 2))
@@ -482,7 +482,7 @@ def check_vdf_definition(ctx: Any) -> Any:
 
     Notes
     -----
-    At a repeated eigenvalue whose eigenspace holds directions on both sides of eps, the columns psi_{k,i} depend on the basis chosen inside the eigenspace, and so does B_k: at P_0 = c I (the usual start) any phi_0 with ||phi_0|| > eps and n > p gives different B_0. The thesis does not say which basis; a float implementation uses its eigensolver's. Where every eigenspace is excited as a whole or not at all, B_k is well defined (ch6.spec.vdf-definition.corrected); the reference computes it basis-free (oracles.reference.matrix).
+    At a repeated eigenvalue whose eigenspace holds directions on both sides of eps, the columns psi_{k,i} depend on the basis chosen inside the eigenspace, and so does B_k: at P_0 = c I (the usual start) any phi_0 with ||phi_0|| > eps and n > p gives different B_0. The thesis does not say which basis; a float implementation uses its eigensolver's. Where every eigenspace is excited as a whole or not at all, B_k is well defined (ch6.spec.vdf-definition.corrected); the reference computes it basis-free (oracles.numerics.reference.matrix).
     """
 
 

@@ -3,9 +3,9 @@
 preface's remark that the minimum may be negative.
 
 The cost (6.1) with R_k, alpha_k, S_k of (6.14)-(6.16) is built from its defining sums
-(:func:`oracles.definitions.matrix_forgetting`, exact: every J_k afresh, Pi_i = R_i R_i^+ with the
+(:func:`oracles.numerics.definitions.matrix_forgetting`, exact: every J_k afresh, Pi_i = R_i R_i^+ with the
 rank decided exactly, theta_i its own earlier minimisers); the recursion (6.17)-(6.20) is
-:func:`oracles.recursions.theorem7_step`.  Strategies (:func:`theorems.thesis.common.matrix6.thm7_cases`):
+:func:`oracles.numerics.recursions.theorem7_step`.  Strategies (:func:`theorems.thesis.common.matrix_forgetting.thm7_cases`):
 rational nonsingular B_k of every kind (scalar lambda^{-1/2} I with lambda near 0 and 1, scaled
 rational orthogonal, signed scaled permutations, triangular and general with condition numbers to
 about 1e6), Q_k positive definite (identity and spread), P_0 with spectra over six decades, and a
@@ -22,8 +22,8 @@ import flint
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.matrix6 import H_THM7, cost61, eye, few, fro2, is_pd, thm7_cases, thm7_minima, thm7_run
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.common.matrix_forgetting import H_THM7, cost61, eye, few, fro2, is_pd, thm7_cases, thm7_minima, thm7_run
 
 SEC = {"chapter": 6, "section": "6.4", "label": "Theorem 7"}
 CASES = thm7_cases()
@@ -200,7 +200,7 @@ def _Mk(inputs: Mapping[str, Any], A_prev: Any, k: int) -> Any:
 
 
 def _pinv(R: flint.fmpq_mat) -> flint.fmpq_mat:
-    from theorems.thesis.common.matrix6 import EX
+    from theorems.thesis.common.matrix_forgetting import EX
 
     return EX.pinv(R)[0]
 
@@ -424,7 +424,7 @@ def check_codomain(ctx: Any) -> Any:
     -----
     Forgetting (B_k^{-T} A_{k-1} B_k^{-1} < A_{k-1}) makes R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1} decrease; on the CRF instance R_1 = -11/16 and min J_1 = -2/231 (ordinary, noise-free data); on the example's data min J_8 = -37.4. The preface concedes negative minima (ch6.thm7.negative-minimum); the declared codomain is what fails.
     """
-    from theorems.thesis.common.checks import given
+    from theorems.engine.sources import given
 
     yield given(
         ctx, R_CODOMAIN, example_inputs(9), what="section 6.6's data (seed 0), k = 0..8, the B_k of its RLS-VDF run"

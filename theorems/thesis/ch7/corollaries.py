@@ -20,8 +20,8 @@ from oracles.excitation import sequences as XS
 from oracles.excitation.findings import is_bip_prefix
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import lam_min
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.excitation import (
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
     GENERATED_QUICK,
@@ -480,7 +480,7 @@ def _uniform_cases(draw: Any) -> dict[str, Any]:
     S = [[list(r) for r in M] for M in case["S"]]
     Sm = as_mats({"S": S})
     n = Sm[0].nrows()
-    from theorems.thesis.common.excitation import _det_lower
+    from theorems.thesis.ch7._excitation import _det_lower
 
     lows = [_det_lower(window(Sm, m * L, m * L + L - 1)) for m in range(len(S) // L)]
     lo = min(lows)

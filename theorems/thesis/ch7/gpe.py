@@ -24,8 +24,8 @@ from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz
 from theorems.maths.spectra import is_psd, lam_max, lam_min
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.excitation import (
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_PSD,
     SEQ_REACH,

@@ -20,9 +20,9 @@ from hypothesis import strategies as st
 from oracles.excitation.findings import is_bip_prefix
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import lam_min
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.checks import Fuzzed, Given, Proved, rel
-from theorems.thesis.common.excitation import (
+from theorems.engine.symbolic import Statement
+from theorems.engine.sources import Fuzzed, Given, Proved, rel
+from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
     H_BIP,

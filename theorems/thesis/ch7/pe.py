@@ -21,8 +21,8 @@ from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.maths.limits import prove_limit
 from theorems.maths.spectra import lam_max, lam_min
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.excitation import (
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
     H_PE,

@@ -22,13 +22,13 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles import recursions as RR
-from oracles.backends import ExactBackend
+from oracles.numerics import recursions as RR
+from oracles.numerics.backends import ExactBackend
 from oracles.excitation import findings as XF
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import lam_max, lam_min
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.excitation import (
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
     H_PSD,
@@ -382,7 +382,7 @@ def check_proposition4(ctx: Any) -> Any:
 
     Checks
     ------
-    The fixed sequence X in N^2 (theorems.thesis.common.excitation.x_stages; P_0 = I; X is PE with N = 1, alpha = 1): at its j-th
+    The fixed sequence X in N^2 (theorems.thesis.ch7._excitation.x_stages; P_0 = I; X is PE with N = 1, alpha = 1): at its j-th
     stage a single step from theta~_{2j-1} = e_2 multiplies the error norm by about 4^j / 2 (exactly 2.1 x 10^6 at
     j = 11).  For any C the relation finds a stage whose growth exceeds C, so no delta(eps) serves every k_0; the
     witness is C = 10^6 (replay it with any C).  For n = 1 the growth is P_k / P_k0 <= 1 and the proposition holds

@@ -23,9 +23,9 @@ from hypothesis import strategies as st
 from oracles.excitation import linalg as XL
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import is_psd
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.checks import Fuzzed, Proved, rel
-from theorems.thesis.common.excitation import (
+from theorems.engine.symbolic import Statement
+from theorems.engine.sources import Fuzzed, Proved, rel
+from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
     H_PSD,

@@ -23,8 +23,8 @@ from oracles.excitation import linalg as XL
 from oracles.excitation.kernel import _bip, bip_windows
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import is_psd, lam_max, lam_min
-from theorems.thesis.common.checks import Fuzzed
-from theorems.thesis.common.excitation import (
+from theorems.engine.sources import Fuzzed
+from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
     GENERATED_QUICK,

@@ -21,8 +21,8 @@ from hypothesis import strategies as st
 from oracles.excitation import constructions as XC
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import is_psd, lam_min
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.excitation import (
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
     GENERATED_MORE,

@@ -8,5 +8,5 @@ Definition 13, Propositions 8-10, (8.9)-(8.11)), :mod:`.lemmas` (``ch8.lemmas``:
 :mod:`.ex2`, :mod:`.ex3`, :mod:`.ex4` (``ch8.ex2``..``ch8.ex4``: Examples 2-4, section 8.6).
 
 Shared computations (error maps, partitions, periodic data, strategies) are in
-:mod:`theorems.thesis.common.sgd`; the printed recursions in :mod:`oracles.recursions`
+:mod:`theorems.thesis.ch8._sgd`; the printed recursions in :mod:`oracles.numerics.recursions`
 (``ls_window``, ``gradient_step``, ``error_map``)."""

@@ -23,8 +23,8 @@ from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.maths.limits import prove_limit
 from theorems.maths.spectra import is_psd, qmat
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given, reduction
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given, reduction
 from theorems.thesis.common.problems import guarded
 
 SEC = {"chapter": 8, "section": "8.2.5", "label": "Example 1"}

@@ -22,9 +22,9 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import is_psd, qmat
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given, prove_and_fuzz
+from theorems.engine.symbolic import Statement
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given, prove_and_fuzz
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 2"}
 TRUST = "exact rational arithmetic (spectra from the exact characteristic polynomial)"

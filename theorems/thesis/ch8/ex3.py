@@ -20,8 +20,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 3"}
 kk = sp.Symbol("k", positive=True, integer=True)

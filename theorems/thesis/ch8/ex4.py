@@ -26,8 +26,8 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.maths.spectra import qmat
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.problems import Outside, guarded, rmax
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 4"}

@@ -28,8 +28,8 @@ from theorems.engine.fuzz import fuzz
 from theorems.maths.limits import prove_limit
 from theorems.maths.sequences import rational_orthogonal
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, reduction
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, reduction
 from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.3"}

@@ -3,8 +3,8 @@ assumptions A1-A4 and the gradient iteration (8.5)-(8.6).
 
 Every relation here is decided in exact rational arithmetic: minimiser sets are affine sets
 ``{x : A x = -b}`` computed by exact row reduction, costs by the definition oracle
-(:func:`oracles.definitions.sgd_costs`, independent of the recursions) and the step (8.5) by
-:func:`oracles.recursions.gradient_step`.
+(:func:`oracles.numerics.definitions.sgd_costs`, independent of the recursions) and the step (8.5) by
+:func:`oracles.numerics.recursions.gradient_step`.
 """
 
 from __future__ import annotations
@@ -16,13 +16,13 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles import definitions as D
+from oracles.numerics import definitions as D
 from oracles import exact_strategies as S
-from oracles import recursions as R
+from oracles.numerics import recursions as R
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import is_psd, qmat, qvec
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.problems import Outside, guarded
 
 EX = G.EXACT
@@ -214,7 +214,7 @@ def check_lyapunov_difference(ctx: Any) -> Any:
 
     Checks
     ------
-    Fuzzed singular A_k in N^n (n = 2, 3; rational eigenvectors, eigenvalues up to 4), x* and mu_k > 0 (1e-3 to 10): theta* = x* + t v with v in N(A_k) is a fixed point of (8.3) distinct from x* (the step computed by oracles.recursions.gradient_step), so (8.4) vanishes whatever V_k.
+    Fuzzed singular A_k in N^n (n = 2, 3; rational eigenvectors, eigenvalues up to 4), x* and mu_k > 0 (1e-3 to 10): theta* = x* + t v with v in N(A_k) is a fixed point of (8.3) distinct from x* (the step computed by oracles.numerics.recursions.gradient_step), so (8.4) vanishes whatever V_k.
 
     Trust
     -----
@@ -536,7 +536,7 @@ def check_equilibrium(ctx: Any) -> Any:
 
     Checks
     ------
-    Fuzzed quadratic costs with the common minimiser x* (rank-deficient A_k, any mu_k >= 0 from 1e-3 to 1e3, beyond (8.12) too): (8.5) by oracles.recursions.gradient_step from x_0 = x* stays at x*.
+    Fuzzed quadratic costs with the common minimiser x* (rank-deficient A_k, any mu_k >= 0 from 1e-3 to 1e3, beyond (8.12) too): (8.5) by oracles.numerics.recursions.gradient_step from x_0 = x* stays at x*.
 
     Trust
     -----

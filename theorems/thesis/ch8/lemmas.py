@@ -20,11 +20,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.backends import UndecidableError
+from oracles.numerics.backends import UndecidableError
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import is_psd, qmat
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
 
 SEC = {"chapter": 8, "section": "8.4"}

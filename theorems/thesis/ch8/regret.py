@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import is_psd, qmat, qvec
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.problems import guarded
 
 

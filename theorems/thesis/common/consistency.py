@@ -21,7 +21,7 @@ import flint
 import numpy as np
 
 from theorems.maths.covariance import Moments, propagate
-from theorems.maths.stochastic import Interval, bonferroni, mean_interval, montecarlo_evidence, wilson
+from theorems.engine.stochastic import Interval, bonferroni, mean_interval, montecarlo_evidence, wilson
 from theorems.thesis.common.problems import Problem, eye, outer, vrf_step
 
 __all__ = ["error_moments", "mc_errors", "tail_evidence", "float_problem"]

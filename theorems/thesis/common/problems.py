@@ -19,8 +19,8 @@ from typing import Any
 
 import flint
 
-from oracles import recursions as R
-from oracles.backends import ExactBackend
+from oracles.numerics import recursions as R
+from oracles.numerics.backends import ExactBackend
 from theorems.engine.claims import Measure
 from theorems.maths.spectra import is_psd, qmat, qvec, sqnorm
 
@@ -148,7 +148,7 @@ def problem(
     N = int(Fraction(inputs["N"])) if "N" in inputs else None
     alpha = fq(inputs["alpha"]) if "alpha" in inputs else None
     if persistent:
-        from theorems.thesis.common.hypotheses24 import pe_lower_bound_cached
+        from theorems.thesis.common.rls_hypotheses import pe_lower_bound_cached
 
         if alpha is None or N is None or alpha <= 0:
             raise Outside("(4.16) persistent: alpha > 0")
@@ -171,22 +171,22 @@ def guarded(fn: Callable[..., Measure]) -> Callable[..., Measure]:
     return wrap
 
 
-# ---- the printed recursions, in exact rationals (written once in oracles.recursions) -------------
+# ---- the printed recursions, in exact rationals (written once in oracles.numerics.recursions) -------------
 EXACT = ExactBackend()
 
 
 def rls_step(P: flint.fmpq_mat, phi: flint.fmpq_mat) -> flint.fmpq_mat:
-    """(2.15)/(2.18) with ``I_p``: :func:`oracles.recursions.rls_covariance` in exact rationals."""
+    """(2.15)/(2.18) with ``I_p``: :func:`oracles.numerics.recursions.rls_covariance` in exact rationals."""
     return R.rls_covariance(EXACT, P, phi)
 
 
 def crf_step(theta: Any, P: Any, phi: Any, y: Any, lam: flint.fmpq) -> tuple[Any, Any]:
-    """Proposition 1 (4.2)-(4.3) as printed: :func:`oracles.recursions.crf_proposition1`, exactly."""
+    """Proposition 1 (4.2)-(4.3) as printed: :func:`oracles.numerics.recursions.crf_proposition1`, exactly."""
     return R.crf_proposition1(EXACT, theta, P, phi, y, lam=EXACT.num(lam))
 
 
 def vrf_step(theta: Any, P: Any, phi: Any, y: Any, beta: flint.fmpq) -> tuple[Any, Any]:
-    """Theorem 3 (4.11)-(4.13) as printed: :func:`oracles.recursions.vrf_theorem3`, exactly."""
+    """Theorem 3 (4.11)-(4.13) as printed: :func:`oracles.numerics.recursions.vrf_theorem3`, exactly."""
     return R.vrf_theorem3(EXACT, theta, P, phi, y, beta=EXACT.num(beta))
 
 
@@ -416,7 +416,7 @@ _SCALED: dict[tuple[Any, int], Any] = {}
 
 
 class FuzzedScaled:
-    """:class:`~theorems.thesis.common.checks.Fuzzed` over a strategy the budget chooses: ``factory(budget)``
+    """:class:`~theorems.engine.sources.Fuzzed` over a strategy the budget chooses: ``factory(budget)``
     returns the strategy (sizes through ``budget.scaled``; see :func:`scaled_problems`).  Options and ``role``
     as for ``Fuzzed``."""
 
@@ -428,7 +428,7 @@ class FuzzedScaled:
         return (self.relation,)
 
     def evidence(self, ctx: Any) -> Any:
-        from theorems.thesis.common.checks import Fuzzed
+        from theorems.engine.sources import Fuzzed
 
         key = (self.factory, int(ctx.budget.tier))
         if key not in _SCALED:

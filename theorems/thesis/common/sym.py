@@ -16,7 +16,7 @@ import flint
 import sympy as sp
 
 from theorems.engine.evidence import Evidence
-from theorems.thesis.common.checks import reduction
+from theorems.engine.sources import reduction
 
 __all__ = ["sympy_zero", "quad_real_line", "gauss_tail"]
 

@@ -15,9 +15,9 @@ import flint
 from hypothesis import strategies as st
 
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.thesis.common.checks import Fuzzed
+from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.costs import fro2
-from theorems.thesis.common.hypotheses24 import P0_PD, P_EQUALS_N
+from theorems.thesis.common.rls_hypotheses import P0_PD, P_EQUALS_N
 from theorems.thesis.common.problems import (
     Q,
     eye,

@@ -24,10 +24,10 @@ from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat
-from theorems.thesis.common.checks import Fuzzed, Given, reduction
+from theorems.engine.sources import Fuzzed, Given, reduction
 from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors, tail_evidence
 from theorems.thesis.common.gaussian import lemma4_evidence
-from theorems.thesis.common.hypotheses24 import NOISE_V, P0_PD, THEOREM1, noise_variances, on
+from theorems.thesis.common.rls_hypotheses import NOISE_V, P0_PD, THEOREM1, noise_variances, on
 from theorems.thesis.common.problems import (
     FuzzedScaled,
     Q,

@@ -12,9 +12,9 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import claim
 from theorems.engine.evidence import Evidence
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import ALPHA_BAR, MRLS_H, MRLS_V, beta, declared, delta, gamma, mrls_params
-from theorems.thesis.common.checks import Proved, prove_and_fuzz, rel
+from theorems.engine.symbolic import Statement
+from theorems.thesis.ch3._bounded import ALPHA_BAR, MRLS_H, MRLS_V, beta, declared, delta, gamma, mrls_params
+from theorems.engine.sources import Proved, prove_and_fuzz, rel
 
 SEC = {"chapter": 3, "section": "3.6", "label": "Section 3.6 (approximation of RLS by MRLS)"}
 FINITE = Statement(

@@ -1,5 +1,5 @@
 """Section 3.6: (3.38)-(3.39) against (3.3)-(3.4) on the examples' data, measured by simulation
-(readings as in :mod:`theorems.thesis.common.examples3`).
+(readings as in :mod:`theorems.thesis.common.reconvergence`).
 """
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ from __future__ import annotations
 from typing import Any
 
 from theorems.engine.claims import claim
-from theorems.thesis.common import behaviour as bh
-from theorems.thesis.common.examples3 import (
+from theorems.engine import simulation as bh
+from theorems.thesis.common.reconvergence import (
     RHO,
     SEEDS_TEXT,
     ScenarioRuns,

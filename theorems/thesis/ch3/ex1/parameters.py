@@ -9,9 +9,9 @@ from typing import Any
 import sympy as sp
 
 from theorems.engine.claims import claim
-from theorems.thesis.common.bounded import SIGMA_0, SIGMA_A, value
-from theorems.thesis.common.checks import Given, printed_relation
-from theorems.thesis.common.examples3 import (
+from theorems.thesis.ch3._bounded import SIGMA_0, SIGMA_A, value
+from theorems.engine.sources import Given, printed_relation
+from theorems.thesis.common.reconvergence import (
     P0_VALUE,
     R_FIRST_M,
     SETS,

@@ -1,5 +1,5 @@
 """Example 1 (section 3.8): the behaviours it describes, measured by simulation (the readings of
-the vague words, the variants and the uses are those of :mod:`theorems.thesis.common.examples3`).
+the vague words, the variants and the uses are those of :mod:`theorems.thesis.common.reconvergence`).
 """
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ from __future__ import annotations
 from typing import Any
 
 from theorems.engine.claims import claim
-from theorems.thesis.common import behaviour as bh
-from theorems.thesis.common.examples3 import (
+from theorems.engine import simulation as bh
+from theorems.thesis.common.reconvergence import (
     RHO,
     SEEDS_TEXT,
     ScenarioRuns,
@@ -59,7 +59,7 @@ def check_sim_similarity_3_45(ctx: Any) -> Any:
 
     Checks
     ------
-    Simulation over seeds (theorems.thesis.common.behaviour).
+    Simulation over seeds (theorems.engine.simulation).
 
     Trust
     -----

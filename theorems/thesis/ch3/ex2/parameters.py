@@ -7,8 +7,8 @@ from __future__ import annotations
 from typing import Any
 
 from theorems.engine.claims import claim
-from theorems.thesis.common.checks import Given
-from theorems.thesis.common.examples3 import (
+from theorems.engine.sources import Given
+from theorems.thesis.common.reconvergence import (
     P0_VALUE,
     R_FIRST_E,
     SETS,

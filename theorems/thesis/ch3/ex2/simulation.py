@@ -1,5 +1,5 @@
 """Example 2 (section 3.9, sudden change of parameters): the behaviours it describes, measured by
-simulation (readings, variants and uses as in :mod:`theorems.thesis.common.examples3`).
+simulation (readings, variants and uses as in :mod:`theorems.thesis.common.reconvergence`).
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 
 from theorems.engine.claims import claim
-from theorems.thesis.common import behaviour as bh
-from theorems.thesis.common.examples3 import (
+from theorems.engine import simulation as bh
+from theorems.thesis.common.reconvergence import (
     CRIT,
     CRITERIA,
     CRITERIA_TEXT,
@@ -210,7 +210,7 @@ def check_sim_reconvergence_20000(ctx: Any):
     ------
     One deterministic simulation; the steps to reconverge under each criterion of the family, their distance to the
     band of one significant digit.  In the deep budget, the float64 step counts at thresholds 1-10 % are cross-checked
-    against the same runs in mpmath at 30 digits (:func:`theorems.thesis.common.behaviour.cross_check_steps`).
+    against the same runs in mpmath at 30 digits (:func:`theorems.engine.simulation.cross_check_steps`).
 
     Trust
     -----

@@ -9,8 +9,8 @@ from typing import Any
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import check_given
-from theorems.thesis.common.checks import Given
-from theorems.thesis.common.examples3 import (
+from theorems.engine.sources import Given
+from theorems.thesis.common.reconvergence import (
     P0_VALUE,
     R_FIRST_E,
     R_FIRST_M,

@@ -1,5 +1,5 @@
 """Example 3 (section 3.10, loss of persistency with sensor noise): the behaviours it describes,
-measured by simulation (readings, variants and uses as in :mod:`theorems.thesis.common.examples3`).
+measured by simulation (readings, variants and uses as in :mod:`theorems.thesis.common.reconvergence`).
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 
 from theorems.engine.claims import claim
-from theorems.thesis.common import behaviour as bh
-from theorems.thesis.common.examples3 import (
+from theorems.engine import simulation as bh
+from theorems.thesis.common.reconvergence import (
     CRIT,
     LAMBDA,
     SEEDS_TEXT,
@@ -205,7 +205,7 @@ def check_sim_mrls_holds_estimates_long_at_sigma0(ctx: Any):
 
 
 # declared before the other Example 3 claims so that its long run is made first and the
-# scenario-horizon claims use its prefix (theorems.thesis.common.behaviour caches runs and serves prefixes)
+# scenario-horizon claims use its prefix (theorems.engine.simulation caches runs and serves prefixes)
 RLS_COV = bh.seed_relation(
     "rls-covariance-diverges",
     f"example3: RLS lambda_max(P_j) exceeds lambda_max(P_0) = 100 for some j {LOSS}, within the horizon",

@@ -15,11 +15,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.recursions import gain_term, mrls_covariance
+from oracles.numerics.recursions import gain_term, mrls_covariance
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import (
+from theorems.engine.symbolic import Statement
+from theorems.thesis.ch3._bounded import (
     MRLS_HA,
     SIGMA_0,
     SIGMA_A,
@@ -36,11 +36,11 @@ from theorems.thesis.common.bounded import (
     value,
     within,
 )
-from theorems.thesis.common.bounded import alpha as A_
-from theorems.thesis.common.bounded import beta as B_
-from theorems.thesis.common.bounded import delta as D_
-from theorems.thesis.common.bounded import gamma as G_
-from theorems.thesis.common.checks import prove_and_fuzz
+from theorems.thesis.ch3._bounded import alpha as A_
+from theorems.thesis.ch3._bounded import beta as B_
+from theorems.thesis.ch3._bounded import delta as D_
+from theorems.thesis.ch3._bounded import gamma as G_
+from theorems.engine.sources import prove_and_fuzz
 
 THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
 NAMES = ("gamma", "beta", "delta", "alpha")

@@ -12,8 +12,8 @@ from typing import Any
 import sympy as sp
 
 from theorems.engine.claims import claim
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.bounded import (
+from theorems.engine.symbolic import Statement
+from theorems.thesis.ch3._bounded import (
     ALPHA_BAR,
     MRLS_H,
     MRLS_HA,
@@ -30,7 +30,7 @@ from theorems.thesis.common.bounded import (
     mrls_params,
     mu,
 )
-from theorems.thesis.common.checks import Proved, chain, rel
+from theorems.engine.sources import Proved, chain, rel
 
 THM = {"chapter": 3, "section": "3.5", "label": "Theorem 3.1 (MRLS)"}
 #: the hypotheses of Theorem 3.1 (MRLS) before alpha is chosen (beta, delta > 0, gamma in [1, 3/2), (3.12)), and

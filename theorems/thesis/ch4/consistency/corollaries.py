@@ -26,10 +26,10 @@ from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.evidence import Evidence
 from theorems.maths.limits import exact_value, rational_limit, to_fmpq
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.checks import Fuzzed, Given, instance, prove_and_fuzz, reduction, rel
+from theorems.engine.symbolic import Statement
+from theorems.engine.sources import Fuzzed, Given, instance, prove_and_fuzz, reduction, rel
 from theorems.thesis.common.consistency import float_problem, mc_errors, tail_evidence
-from theorems.thesis.common.hypotheses24 import NOISE_V, NOISE_V_PD, WINDOW_DEF3, noise_variances, on
+from theorems.thesis.common.rls_hypotheses import NOISE_V, NOISE_V_PD, WINDOW_DEF3, noise_variances, on
 from theorems.thesis.common.problems import Q, fq, given_data, guarded, problem, q_l, q_u, rho_seq, s_l, s_u, xi
 
 SEC = {"chapter": 4, "section": "4.6"}

@@ -23,10 +23,10 @@ from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat, qvec
-from theorems.maths.stochastic import bonferroni, mean_interval, montecarlo_evidence
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.engine.stochastic import bonferroni, mean_interval, montecarlo_evidence
+from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors
-from theorems.thesis.common.hypotheses24 import THEOREM4, THEOREM6, noise_variances, on
+from theorems.thesis.common.rls_hypotheses import THEOREM4, THEOREM6, noise_variances, on
 from theorems.thesis.common.problems import (
     FuzzedScaled,
     M_sum,
@@ -57,7 +57,7 @@ def _fro2(A: flint.fmpq_mat) -> flint.fmpq:
 
 
 def _with_v_beta(base: Any) -> Any:
-    """Add a noise variance V (:func:`~theorems.thesis.common.hypotheses24.noise_variances`: positive definite over
+    """Add a noise variance V (:func:`~theorems.thesis.common.rls_hypotheses.noise_variances`: positive definite over
     twelve decades, tiny and huge multiples of I, singular but nonzero for p = 2) and an upper bound beta of the
     window sums (4.17) (the float estimate or 3 times it; checked exactly)."""
 
@@ -725,7 +725,7 @@ def _vanishing_limit(ctx: Any) -> Any:
     """The bound of the members tends to 0: sympy, quick-checked on instances (a proof of a reduction)."""
     from theorems.engine.evidence import Evidence
     from theorems.engine.fuzz import fuzz
-    from theorems.thesis.common.checks import reduction
+    from theorems.engine.sources import reduction
 
     yield fuzz(ctx, R_LIM6, LIM6_IN, statement=R_LIM6.name, examples=6)
     lim = sp.limit(EXPR6.subs({a6: sp.Symbol("a", nonnegative=True)}), x6, sp.oo)

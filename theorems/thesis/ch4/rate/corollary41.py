@@ -21,9 +21,9 @@ from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.limits import limit_relation
 from theorems.maths.rates import fit_geometric, fit_power, rate_evidence
-from theorems.maths.symbolic import Statement
-from theorems.thesis.common.checks import Fuzzed, prove_and_fuzz, reduction, rel
-from theorems.thesis.common.hypotheses24 import BETA_GE_1, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3, on
+from theorems.engine.symbolic import Statement
+from theorems.engine.sources import Fuzzed, prove_and_fuzz, reduction, rel
+from theorems.thesis.common.rls_hypotheses import BETA_GE_1, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3, on
 from theorems.thesis.common.problems import (
     FuzzedScaled,
     Q,

@@ -20,8 +20,8 @@ from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd
-from theorems.thesis.common.checks import instance
-from theorems.thesis.common.hypotheses24 import PERSISTENT_DEF3, UPPER_BOUND, WINDOW_DEF3
+from theorems.engine.sources import instance
+from theorems.thesis.common.rls_hypotheses import PERSISTENT_DEF3, UPPER_BOUND, WINDOW_DEF3
 from theorems.thesis.common.problems import (
     PERSISTENT_KINDS,
     FuzzedScaled,
@@ -242,7 +242,7 @@ def check_lemma2(ctx: Any) -> Any:
     -----
     l_{xi(k,N)-1} counts xi(k, N) windows; k + 1 terms hold floor((k+1)/(N+1)) full windows, so the lower bound could use floor((k+1)/(N+1)) windows; the printed count is valid and tight at k = xi (N + 1).
     """
-    from theorems.thesis.common.checks import given
+    from theorems.engine.sources import given
 
     for r in R_L2_ALT:
         yield instance(given(ctx, r, ALT_GIVEN, what="phi cycling e_1, e_2, N = 1, alpha = beta = 1, a_i = 1"))

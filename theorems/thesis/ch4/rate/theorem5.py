@@ -15,8 +15,8 @@ import flint
 
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.maths.spectra import lam_max, lam_min
-from theorems.thesis.common.checks import Fuzzed, Given
-from theorems.thesis.common.hypotheses24 import PERSISTENT_DEF3, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3
+from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.common.rls_hypotheses import PERSISTENT_DEF3, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3
 from theorems.thesis.common.problems import (
     FuzzedScaled,
     M_sum,

@@ -3,7 +3,7 @@ parameter sets of Figure 6.1, against the displays and the hypotheses of the res
 
 (6.33) is compared coefficient by coefficient, at the precision printed, with the zero-order-hold
 discretisation of the mass-spring-damper (Arb matrix exponential,
-:func:`theorems.thesis.common.msd.zoh`); the inputs are evaluated with Arb (``sin`` of exact
+:func:`theorems.thesis.ch6._msd.zoh`); the inputs are evaluated with Arb (``sin`` of exact
 rationals); the parameters are decided exactly.
 """
 
@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
-from theorems.thesis.common.checks import Fuzzed, Given, printed_relation
-from theorems.thesis.common.msd import zoh
+from theorems.engine.sources import Fuzzed, Given, printed_relation
+from theorems.thesis.ch6._msd import zoh
 from theorems.thesis.common.sym import sympy_zero
 
 SEC = {"chapter": 6, "section": "6.6"}

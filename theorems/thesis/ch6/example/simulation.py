@@ -2,7 +2,7 @@
 
 The runs are those of the scenario ``sec6.6`` (:mod:`estimators.scenarios`: (6.33)-(6.35), sensor noise
 sigma = 0.025, theta_0 = 0, P_0 = I, tau = 10, eps = 0.1 -- the thesis gives neither of the last four),
-made, shared and decided over seeds by :mod:`theorems.thesis.common.behaviour` (8 seeds quick, 32
+made, shared and decided over seeds by :mod:`theorems.engine.simulation` (8 seeds quick, 32
 standard, 64 deep; the input is deterministic, so the seeds are noise realisations).  The readings:
 
 * **reconverges more quickly** -- fewer steps to reconverge after the change under the scenarios'
@@ -30,8 +30,8 @@ from typing import Any
 import numpy as np
 
 from theorems.engine.claims import claim
-from theorems.thesis.common import behaviour as bh
-from theorems.thesis.common.examples3 import (
+from theorems.engine import simulation as bh
+from theorems.thesis.common.reconvergence import (
     CRIT,
     SEEDS_TEXT,
     ScenarioRuns,

@@ -17,12 +17,12 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles import definitions as D
+from oracles.numerics import definitions as D
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.maths.spectra import is_psd, qmat
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.problems import guarded
 
 SEC14 = {"chapter": 8, "section": "8.4", "label": "Definition 14"}
@@ -209,7 +209,7 @@ R_D15C = Relation(
     "(8.13) is an A4 quadratic: A_k = sum phi^T W phi in N^n \\ {0}, b_k in R(A_k); rank-deficient A_k: J_k constant "
     "along x* + N(A_k) (infinitely many global minimizers)",
     _d15c,
-    trust="exact rational arithmetic (definition oracle oracles.definitions.sgd_costs and oracles.recursions.ls_window)",
+    trust="exact rational arithmetic (definition oracle oracles.numerics.definitions.sgd_costs and oracles.numerics.recursions.ls_window)",
 )
 
 
@@ -235,7 +235,7 @@ def check_definition15_corrected(ctx: Any) -> Any:
 
     Checks
     ------
-    Fuzzed least-squares data (n <= 3, p <= 2, windows up to 3, weights from xi I to 1000 xi, rank-deficient regressors): the Hessian by oracles.recursions.ls_window equals the definition oracle's, it is in N^n \\ {0}, b_k is in its range, and along a null direction the cost is constant, exactly.
+    Fuzzed least-squares data (n <= 3, p <= 2, windows up to 3, weights from xi I to 1000 xi, rank-deficient regressors): the Hessian by oracles.numerics.recursions.ls_window equals the definition oracle's, it is in N^n \\ {0}, b_k is in its range, and along a null direction the cost is constant, exactly.
 
     Trust
     -----

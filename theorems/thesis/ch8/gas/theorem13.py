@@ -5,7 +5,7 @@ GAS is decided in its finite forms: on periodic data exactly or in Arb (Lyapunov
 error map is nonexpansive; attractivity: the product of the error maps over one period has norm
 below 1, equivalently spectral radius below 1 since every factor is a symmetric contraction with
 spectrum in [0, 1]), and on long non-periodic horizons through the trajectory of (8.5) itself
-(:func:`oracles.recursions.gradient_step`) against the bound of Propositions 8 and 10,
+(:func:`oracles.numerics.recursions.gradient_step`) against the bound of Propositions 8 and 10,
 ``||x_{end of U_j} - x*|| <= prod_{i <= j} q_i ||x_0 - x*||``.
 """
 
@@ -23,8 +23,8 @@ from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given, chain, prove_and_fuzz
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given, chain, prove_and_fuzz
 from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
 
 SEC = {"chapter": 8, "section": "8.4", "label": "Theorem 13"}
@@ -113,7 +113,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
 
 R_TRAJ = Relation(
     "theorem13-trajectory",
-    "along (8.5) (oracles.recursions.gradient_step): ||x_{k+1} - x*|| <= ||x_k - x*|| and, at the end of each block "
+    "along (8.5) (oracles.numerics.recursions.gradient_step): ||x_{k+1} - x*|| <= ||x_k - x*|| and, at the end of each block "
     "U_j, ||x - x*|| <= (prod_{i <= j} q_i) ||x_0 - x*|| with q_i < 1 (the finite form of the proof)",
     _traj,
     trust=TRUST,

@@ -12,7 +12,7 @@ bound ``1 >= prod_{k >= K} (1 - a_k) >= 1 - sum_{k >= K} a_k``.
 The GAS statements are decided as for Theorem 13 (:mod:`.theorem13`): the periodic product of
 the error maps ``I - mu_k A_k`` with ``mu_k = c_k / lambda_max(A_k)`` (Arb: ``lambda_max`` of a
 window sum is irrational in general), and long non-periodic trajectories of (8.5) on (8.13)
-computed by :func:`oracles.recursions.ls_window` and :func:`oracles.recursions.gradient_step`.
+computed by :func:`oracles.numerics.recursions.ls_window` and :func:`oracles.numerics.recursions.gradient_step`.
 """
 
 from __future__ import annotations
@@ -24,14 +24,14 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles import definitions as D
+from oracles.numerics import definitions as D
 from oracles import exact_strategies as S
-from oracles import recursions as R
+from oracles.numerics import recursions as R
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.maths.spectra import is_psd, qvec
-from theorems.thesis.common import sgd as G
-from theorems.thesis.common.checks import Fuzzed, Given
+from theorems.thesis.ch8 import _sgd as G
+from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.problems import Outside, guarded, rmin
 
 SEC = {"chapter": 8, "section": "8.5", "label": "Theorem 14"}
@@ -109,7 +109,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
 
 R_TRAJ = Relation(
     "theorem14-trajectory",
-    "along (8.5) on (8.13) (oracles.recursions.ls_window, gradient_step): ||x_{k+1} - x*|| <= ||x_k - x*|| and, at "
+    "along (8.5) on (8.13) (oracles.numerics.recursions.ls_window, gradient_step): ||x_{k+1} - x*|| <= ||x_k - x*|| and, at "
     "the end of each block U_j, ||x - x*|| <= (prod_{i <= j} q_i) ||x_0 - x*||",
     _traj,
     trust=TRUST,
@@ -298,7 +298,7 @@ R_QUAD = Relation(
     "(8.13) with y = phi x*: J_k(x) = 1/2 x~^T A_k x~, x~ = x* - x, A_k = sum_{i=0}^{l_k} phi_{k-i}^T W_{k,i} phi_{k-i} "
     "in N^n \\ {0}, so (8.14) is (8.12) for A_k",
     _quad,
-    trust="exact rational arithmetic (definition oracle oracles.definitions.sgd_costs, oracles.recursions.ls_window)",
+    trust="exact rational arithmetic (definition oracle oracles.numerics.definitions.sgd_costs, oracles.numerics.recursions.ls_window)",
 )
 
 
@@ -322,7 +322,7 @@ def check_t14_quadratic(ctx: Any) -> Any:
 
     Checks
     ------
-    Fuzzed (8.13) data as for the corrected theorem, a step k <= 7 and a point x: the definition oracle's J_k(x) equals 1/2 x~^T A_k x~ with A_k by oracles.recursions.ls_window, which is in N^n \\ {0}, exactly.
+    Fuzzed (8.13) data as for the corrected theorem, a step k <= 7 and a point x: the definition oracle's J_k(x) equals 1/2 x~^T A_k x~ with A_k by oracles.numerics.recursions.ls_window, which is in N^n \\ {0}, exactly.
 
     Trust
     -----

@@ -1,0 +1,170 @@
+"""``ltf report --html DIR [REPORT.json ...]``: the reviewer's site, built from ltf verify reports.
+
+With report files (``ltf verify --format json``), the first is the primary report (its evidence is
+shown) and every report adds its verdicts to each claim's table of runs (e.g. quick, standard and
+deep runs side by side).  Without one, ``ltf verify`` runs first (``--budget``, ``--chapter``,
+``--claim``, ``--seed``, ``--witness-dir``, ``--jobs`` as for ``ltf verify``) and its report is the
+site's.
+
+The thesis text is found as the other commands find it (``../shared`` or ``$LTF_SHARED``; ``--thesis``
+overrides).  ``--figures`` also draws the reproducible figures into the site (``ltf reproduce``;
+about a minute here); without it the figures page says how to draw each one.
+
+Exit codes: 0 written; 2 bad usage, a bad report file, or a folder that is not a site (one line each).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_arguments", "main", "figure_entries"]
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "reports", nargs="*", metavar="REPORT.json", help="ltf verify --format json reports (first: primary)"
+    )
+    p.add_argument("--html", metavar="DIR", required=True, help="the folder to write the site into")
+    p.add_argument("--thesis", metavar="FILE", help="the thesis text (default: ../shared/thesis/... or $LTF_SHARED)")
+    p.add_argument("--figures", action="store_true", help="draw the reproducible figures into the site")
+    p.add_argument("--no-witnesses", action="store_true", help="do not copy the witness files into the site")
+    g = p.add_argument_group("without a report: run ltf verify first")
+    g.add_argument("--budget", choices=("quick", "standard", "deep"), default="standard")
+    g.add_argument("--chapter", type=int, help="only chapter N (and the claims it uses)")
+    g.add_argument("--claim", action="append", metavar="ID", help="only this claim (repeatable; with what it uses)")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--witness-dir", metavar="DIR", default="witnesses", help="where refutation witnesses go")
+    g.add_argument(
+        "--jobs", type=int, default=os.cpu_count() or 1, metavar="N", help="worker processes (as ltf verify)"
+    )
+
+
+def figure_entries(
+    registry: Any,
+    *,
+    draw_into: Path | None = None,
+    seed: int = 0,
+    horizon: int | None = None,
+    only: Iterable[str] | None = None,
+) -> list[Any]:
+    """The figures page's entries from :data:`theorems.app.figures.FIGURES`: captions, scenarios,
+    derived variants and the claims measured on each (found from the code); ``draw_into`` draws the
+    available ones there (``only`` those named; ``horizon``: shorter runs than the scenarios', said
+    under each image)."""
+    from theorems.app.figures import FIGURES, claims_on
+    from theorems.app.site import FigureEntry
+
+    out = []
+    for fig in FIGURES.values():
+        scenarios = []
+        for name in fig.scenarios:
+            drawn = fig.configurations(name)
+            scenarios.append((name, tuple(fig.scenarios[name]), tuple((k, why) for k, why in drawn if why)))
+        image, note = None, ""
+        if draw_into is not None and fig.available and (only is None or fig.name in set(only)):
+            path = draw_into / f"figure-{fig.name}.png"
+            print(f"ltf report: drawing {fig.title} ...", file=sys.stderr)
+            try:
+                image = str(fig.build(path, seed=seed, horizon=horizon))
+                span = "the scenario's full horizon" if horizon is None else f"horizon shortened to {horizon} samples"
+                note = f"ltf reproduce {fig.name} --seed {seed}: {span}"
+            except Exception as exc:  # a figure that cannot be drawn here is said so on the page, not fatal
+                note = f"could not be drawn: {type(exc).__name__}: {exc}"
+        out.append(
+            FigureEntry(
+                fig.name,
+                fig.title,
+                fig.anchor,
+                fig.chapter,
+                fig.section,
+                " ".join(fig.caption.split()),
+                fig.pending,
+                tuple(scenarios),
+                tuple(claims_on(fig, registry)),
+                image,
+                note,
+            )
+        )
+    return out
+
+
+def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
+    from theorems.engine.claims import load_all
+    from theorems.engine.report import to_json
+    from theorems.engine.run import run_claims
+    from theorems.app.site import ReportError
+
+    reg = load_all()
+    try:
+        claims = reg.select(chapter=args.chapter, ids=args.claim)
+    except KeyError as exc:
+        raise ReportError(f"--claim: {exc.args[0]}") from None
+    if not claims:
+        raise ReportError(f"--chapter {args.chapter}: no claims")
+    requested = {c.id for c in reg.select(chapter=args.chapter, ids=args.claim, closure=False)}
+    print(f"ltf report: running ltf verify on {len(claims)} claims at the {args.budget} budget ...", file=sys.stderr)
+    if args.jobs < 1:
+        raise ReportError(f"--jobs: expected a positive number of worker processes, found {args.jobs}")
+    rep = run_claims(
+        claims,
+        budget=args.budget,
+        seed=args.seed,
+        witness_dir=args.witness_dir,
+        requested=requested,
+        jobs=args.jobs,
+    )
+    return to_json(rep)
+
+
+def main(args: argparse.Namespace) -> int:
+    from theorems.engine.claims import load_all
+    from theorems.app.site import ReportError, SiteError, ThesisText, build_site, load_report, thesis_path
+    from theorems.app.site.build import check_target
+
+    try:
+        check_target(Path(args.html))
+        if args.reports:
+            reports = [load_report(p) for p in args.reports]
+            names = [Path(p).name for p in args.reports]
+        else:
+            reports = [_run_verify(args)]
+            names = [
+                f"ltf verify --budget {args.budget}"
+                + (f" --chapter {args.chapter}" if args.chapter else "")
+                + "".join(f" --claim {i}" for i in args.claim or ())
+            ]
+        tpath = Path(args.thesis) if args.thesis else thesis_path()
+        thesis, note = None, ""
+        try:
+            thesis = ThesisText.from_file(tpath)
+        except (OSError, ValueError) as exc:
+            if args.thesis:
+                raise ReportError(f"--thesis {tpath}: {getattr(exc, 'strerror', None) or exc}") from None
+            note = f"The thesis text was not found at {tpath} (set LTF_SHARED or --thesis): no passage is shown."
+            print(f"ltf report: {note}", file=sys.stderr)
+        with tempfile.TemporaryDirectory(prefix="ltf-figures-") as tmp:
+            entries = figure_entries(load_all(), draw_into=Path(tmp) if args.figures else None)
+            res = build_site(
+                reports,
+                args.html,
+                names=names,
+                thesis=thesis,
+                thesis_note=note,
+                figures=entries,
+                copy_witnesses=not args.no_witnesses,
+            )
+    except (ReportError, SiteError) as exc:
+        print(f"ltf report: error: {exc}", file=sys.stderr)
+        return 2
+    graphs = ", ".join(f"chapter {ch}: {n} nodes, {e} edges" for ch, (n, e) in res.graphs.items())
+    print(
+        f"ltf report: {res.claims} claim pages ({res.located} with their thesis passage), {res.pages} pages in all, "
+        f"{res.witnesses} witness files copied; graphs: {graphs} -> {res.path / 'index.html'}"
+    )
+    return 0
