@@ -18,6 +18,7 @@ from estimators import run
 from estimators.scenarios import scenario
 from estimators.systems import ReconvergenceCriterion
 from theorems.engine import BUDGETS, Context, run_registry
+from theorems.engine.sources import Computed
 from theorems.engine.claims import Registry, claim
 from theorems.engine.witness import replay
 from theorems.engine import simulation as bh
@@ -127,7 +128,12 @@ FAST = bh.seed_relation(
 def _registry(within: int, horizon: int = 2000) -> Registry:
     reg = Registry()
 
-    @claim(
+    def check(ctx):
+        """RLS on Example 2, seed 0."""
+        inputs = {"seeds": [0], "horizon": horizon, "threshold": Fraction(1, 20), "hold": 10, "within": within}
+        yield bh.evidence(ctx, FAST, inputs)
+
+    claim(
         "ch3.test.rls-within",
         chapter=3,
         section="3.9",
@@ -136,11 +142,9 @@ def _registry(within: int, horizon: int = 2000) -> Registry:
         form="behaviour",
         statement=f"RLS converges within {within} steps",
         relations=(FAST.relation,),
+        checks=[Computed(check)],
         registry=reg,
     )
-    def check(ctx):
-        inputs = {"seeds": [0], "horizon": horizon, "threshold": Fraction(1, 20), "hold": 10, "within": within}
-        yield bh.evidence(ctx, FAST, inputs)
 
     return reg
 

@@ -50,7 +50,7 @@ def test_examples_refer_to_their_theorems_and_runs_from_a_chosen_p0_are_variants
 
 def test_the_printed_reconvergence_is_decided_over_every_criterion():
     from theorems.engine.budget import BUDGETS, Context
-    from theorems.thesis.ch3.ex2.simulation import BAND, BAND_5
+    from theorems.thesis.ch3.ex2 import BAND, BAND_5
     from theorems.thesis.common.reconvergence import CRITERIA, ex2_inputs
 
     ctx = Context(BUDGETS["quick"], seed=0, claim_id="ch3.ex2.sim.reconvergence-20000")

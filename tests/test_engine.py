@@ -33,19 +33,24 @@ def toy_registry() -> Registry:
     reg = Registry()
 
     def decl(cid, stmt_, kind="lemma", uses=(), rels=None):
-        return claim(
-            cid,
-            chapter=0,
-            section="0.1",
-            label="Toy",
-            equations=("(0.1)",),
-            kind=kind,
-            form="inequality",
-            statement=stmt_.text if stmt_ else "nothing",
-            uses=uses,
-            relations=checks.statement_relations(stmt_) if stmt_ else (),
-            registry=reg,
-        )
+        def declare_with(check):  # a toy claim whose evidence a function computes
+            claim(
+                cid,
+                chapter=0,
+                section="0.1",
+                label="Toy",
+                equations=("(0.1)",),
+                kind=kind,
+                form="inequality",
+                statement=stmt_.text if stmt_ else "nothing",
+                uses=uses,
+                relations=checks.statement_relations(stmt_) if stmt_ else (),
+                checks=[checks.Computed(check)],
+                registry=reg,
+            )
+            return check
+
+        return declare_with
 
     @decl("ch0.toy.false", FALSE)
     def _false(ctx):
@@ -301,7 +306,7 @@ def _rules_registry() -> Registry:
 
     anywhere = st.fixed_dictionaries({"x": S.interval(0, 4)})
 
-    @claim(
+    claim(
         "ch0.rules.hyp",
         kind="lemma",
         form="inequality",
@@ -310,10 +315,8 @@ def _rules_registry() -> Registry:
         checks=[Fuzzed(R_SQ, anywhere)],
         **common,
     )
-    def _hyp(ctx):
-        """Rules."""
 
-    @claim(
+    claim(
         "ch0.rules.nohyp",
         kind="lemma",
         form="inequality",
@@ -321,15 +324,13 @@ def _rules_registry() -> Registry:
         checks=[Fuzzed(R_SQ, anywhere)],
         **common,
     )
-    def _nohyp(ctx):
-        """Rules."""
 
     def shape(b, inputs):
         return Measure(margin=b.num(int(inputs["n"]) - 1), test="==0")
 
     R_SHAPE = Relation("conformable", "cols = rows", shape)
 
-    @claim(
+    claim(
         "ch0.rules.formula",
         kind="definition",
         form="well-formed",
@@ -337,10 +338,8 @@ def _rules_registry() -> Registry:
         checks=[Fuzzed(R_SHAPE, st.fixed_dictionaries({"n": st.integers(1, 3)}))],
         **common,
     )
-    def _formula(ctx):
-        """Rules."""
 
-    @claim(
+    claim(
         "ch0.rules.rests",
         kind="theorem",
         form="inequality",
@@ -349,8 +348,6 @@ def _rules_registry() -> Registry:
         checks=[Fuzzed(R_SQ, st.fixed_dictionaries({"x": S.interval(1, 4)}))],
         **common,
     )
-    def _rests(ctx):
-        """Rules."""
 
     def one_minus_x(b, inputs):  # the justification "x^2 <= x" of a true display x^2 >= 0
         v = b.num(inputs["x"])
@@ -364,7 +361,7 @@ def _rules_registry() -> Registry:
 
     R_D = Relation("display", "x^2 >= 0", square_nonneg)
 
-    @claim(
+    claim(
         "ch0.rules.unjustified",
         kind="proof step",
         form="inequality",
@@ -372,22 +369,22 @@ def _rules_registry() -> Registry:
         checks=[Fuzzed(R_D, anywhere), Fuzzed(R_J, anywhere, role="justification")],
         **common,
     )
-    def _unjustified(ctx):
-        """Rules."""
 
-    @claim(
+    def _capped(ctx):
+        """x = 2, decided."""
+        yield checks.given(ctx, R_SQ, {"x": 2}, what="x = 2", statement=R_SQ.name)
+
+    claim(
         "ch0.rules.capped",
         kind="theorem",
         form="inequality",
         statement="uses a supported step",
         uses=("ch0.rules.hyp",),
+        checks=[checks.Computed(_capped)],
         **common,
     )
-    def _capped(ctx):
-        """Rules."""
-        yield checks.given(ctx, R_SQ, {"x": 2}, what="x = 2", statement=R_SQ.name)
 
-    @claim(
+    claim(
         "ch0.rules.variant",
         kind="example",
         form="inequality",
@@ -396,8 +393,6 @@ def _rules_registry() -> Registry:
         checks=[Fuzzed(R_SQ, anywhere)],
         **common,
     )
-    def _variant(ctx):
-        """Rules."""
 
     return reg
 

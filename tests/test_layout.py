@@ -19,37 +19,42 @@ from pathlib import Path
 
 import pytest
 
-from theorems.engine import TEMPLATE_SECTIONS, Registry, claim_modules, load_all
+from theorems.engine import TEMPLATE_SECTIONS, Registry, claim_modules, load_all, module_of
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("estimators", "oracles", "theorems")
 REG = load_all()
 
 
-def test_every_claim_is_declared_where_its_id_says():
+def test_every_claim_is_declared_in_the_module_its_id_names():
+    """The id names its file: the longest prefix of its segments that is a module (``module_of``),
+    and the id is a literal of that file (grep finds it; no id is computed)."""
+    mods = [m.removeprefix("theorems.thesis.") for m in claim_modules()]
     wrong = []
     for c in REG:
-        chapter, topic = c.id.split(".")[:2]
         path = c.origin.rsplit(":", 1)[0]
-        if not (
-            path == f"theorems/thesis/{chapter}/{topic}.py" or path.startswith(f"theorems/thesis/{chapter}/{topic}/")
-        ):
-            wrong.append(f"{c.id} declared at {c.origin}")
-    assert not wrong
+        declared = path.removeprefix("theorems/thesis/").removesuffix(".py").removesuffix("/__init__").replace("/", ".")
+        if module_of(c.id, mods) != declared:
+            wrong.append(f"{c.id} declared at {c.origin}, its id names {module_of(c.id, mods)}")
+        elif f'"{c.id}"' not in (ROOT / path).read_text():
+            wrong.append(f"{c.id}: not a literal of {path} (a computed id)")
+    assert not wrong, "\n".join(wrong)
 
 
-def test_every_check_docstring_follows_the_template():
+def test_every_claim_documentation_is_generated_from_its_fields():
+    """Statement, Checks and Trust come from the record and its sources; a person adds the title and
+    notes -- never a hand-written copy of what the sources say."""
     bad = []
     for c in REG:
-        heads = re.findall(r"^(\w[\w ]*)\n-{3,}$", c.doc, flags=re.M)
-        if not c.doc or c.doc.startswith(tuple(TEMPLATE_SECTIONS)):
-            bad.append(f"{c.id}: no summary line")
-            continue
-        missing = [s for s in ("Statement", "Checks", "Trust") if s not in heads]
-        unknown = [h for h in heads if h not in TEMPLATE_SECTIONS]
-        order = [h for h in heads if h in TEMPLATE_SECTIONS]
-        if missing or unknown or order != sorted(order, key=TEMPLATE_SECTIONS.index) or len(set(heads)) != len(heads):
-            bad.append(f"{c.id} ({c.origin}): sections {heads}, missing {missing}, unknown {unknown}")
+        heads = dict(re.findall(r"^(\w[\w ]*)\n-{3,}\n(.*?)(?=^\w[\w ]*\n-{3,}\n|\Z)", c.doc, flags=re.M | re.S))
+        missing = [s for s in ("Statement", "Checks", "Trust") if not heads.get(s, "").strip()]
+        undescribed = [type(s).__name__ for s in c.sources if not hasattr(s, "describe")]
+        if missing or undescribed or not c.title or not c.sources:
+            bad.append(f"{c.id} ({c.origin}): missing {missing}, sources without describe() {undescribed}, title {c.title!r}")
+        if c.statement not in heads.get("Statement", ""):
+            bad.append(f"{c.id}: the Statement section is not the printed statement")
+        if list(heads) != [h for h in TEMPLATE_SECTIONS if h in heads]:
+            bad.append(f"{c.id}: sections {list(heads)} out of order")
     assert not bad, "\n".join(bad)
 
 
@@ -159,20 +164,27 @@ def test_the_readme_example_is_the_one_way_and_runs(monkeypatch):
     readme = (ROOT / "README.md").read_text()
     section = readme.split("### Adding claims", 1)[1].split("\n## ", 1)[0]
     code = section.split("```python\n", 1)[1].split("```", 1)[0]
-    assert "@claim(" in code
+    assert "claim(" in code and "@claim" not in code
     reg = Registry()
     monkeypatch.setattr(claims_module, "REGISTRY", reg)  # declare into a registry of the test's own
     exec(compile(code, "README.md", "exec"), {})  # our own README, not user input
     assert len(reg) == 1
     (c,) = list(reg)
-    assert c.id.startswith("ch7.") and c.relations and c.doc
+    assert c.id.startswith("ch7.") and c.relations and c.title and "Checks" in c.doc
     from theorems.engine import run_registry
 
     rep = run_registry(reg, budget="quick", witness_dir=None)
     assert rep.results[0].verdict not in ("error", "unchecked"), rep.results[0].errors
 
 
-@pytest.mark.parametrize("helper", ["declare", "statement_claim", "_declare", "_params_claim"])
-def test_no_second_way_to_declare_a_claim_remains(helper):
-    hits = [p for p in (ROOT / "theorems").rglob("*.py") if re.search(rf"\bdef {helper}\(", p.read_text())]
+@pytest.mark.parametrize(
+    "pattern",
+    [r"^\s*@claim\(", r"\)\(check\w*\)", r"\bcheck\w*\.__name__ = ", r"\bdef (declare|statement_claim|_declare|_params_claim)\("],
+)
+def test_no_second_way_to_declare_a_claim_remains(pattern):
+    """One way to declare: a ``claim(...)`` record or a ``table(...)`` row -- no decorator, no loop
+    that renames a function."""
+    hits = [
+        f"{p.relative_to(ROOT)}" for p in (ROOT / "theorems" / "thesis").rglob("*.py") if re.search(pattern, p.read_text(), flags=re.M)
+    ]
     assert not hits

@@ -17,7 +17,6 @@ rigorously), :mod:`~theorems.engine.fuzz` (searching for refutations),
 from theorems.engine.budget import BUDGETS, Budget, Context, Tier
 from theorems.engine.claims import (
     REGISTRY,
-    TEMPLATE,
     TEMPLATE_SECTIONS,
     Claim,
     ClaimError,
@@ -27,6 +26,8 @@ from theorems.engine.claims import (
     Registry,
     Relation,
     claim,
+    module_of,
+    table,
     claim_modules,
     load_all,
     relation,
@@ -36,6 +37,8 @@ from theorems.engine.run import ClaimResult, Report, run_claims, run_registry
 
 __all__ = [
     "claim",
+    "table",
+    "module_of",
     "relation",
     "Measure",
     "Relation",
@@ -47,7 +50,6 @@ __all__ = [
     "REGISTRY",
     "load_all",
     "claim_modules",
-    "TEMPLATE",
     "TEMPLATE_SECTIONS",
     "Evidence",
     "Witness",

@@ -7,26 +7,37 @@ engine (:mod:`theorems.engine.run`), never the claim, turns evidence into a verd
 
 Declaring a claim
 -----------------
-There is one way: the decorator :func:`claim` on the check function, in the module
-``theorems/thesis/ch<N>/<topic>.py`` (or the package ``ch<N>/<topic>/``) of the claim's id
-``ch<N>.<topic>.<name>``.  Its docstring follows :data:`TEMPLATE`; ``checks=`` lists the
-declarative evidence sources (numbers decided as given, relations fuzzed, statements proved and
-quick-checked -- see :mod:`theorems.engine.sources`), and the body yields any further
-evidence.  The engine runs the sources in order, then the body::
+A claim is a record.  There is one way to declare it: a call of :func:`claim` at the top level of
+the module named by its id (see :func:`module_of`), or a row of a :func:`table` where claims
+differ only in parameters, an equation number or a threshold.  ``checks=`` lists the evidence
+sources (numbers decided as given, relations fuzzed, statements proved and quick-checked, seeded
+simulations, and :class:`~theorems.engine.sources.Computed` for a check written as a function --
+see :mod:`theorems.engine.sources`); the engine runs them in order::
 
     from theorems.engine import claim
-    from theorems.engine.sources import Fuzzed, Given, Proved
+    from theorems.engine.sources import Proved
 
-    @claim(
-        "ch3.mrls.sigma-bounds",                      # stable id: ch<chapter>.<topic>.<name>
-        chapter=3, section="3.5", label="Theorem 3.1 (MRLS)", equations=("(3.14)", "(3.15)"),
-        kind="theorem", form="inequality",
+    claim(
+        "ch3.mrls.proof.sigma-chain", chapter=3, section="3.5", label="Theorem 3.1 (MRLS)",
+        equations=("(3.15)",), kind="proof step", form="inequality",
         statement="0 < sigma(alpha) < (1 - alpha) sigma(0) < sigma(0)  (3.15)",
-        uses=("ch3.mrls.proof.3-20", ...),            # ids of the claims it rests on
-        checks=[Proved(STMT, strategy)],              # evidence sources (their relations are registered)
+        uses=("ch3.mrls.proof.sqrt-chain",), checks=[Proved(STMT, strategy)],
+        title="(3.15) from (3.33)-(3.35)",
+        notes="What only a person can say: a typo, a reading, why a finding matters.",
     )
-    def check_sigma_bounds(ctx):
-        '''<one docstring layout, see TEMPLATE below>'''
+
+Nothing about a claim is written twice: its documentation (:attr:`Claim.doc`, ``ltf show``, the
+site, ``docs/``) is generated from these fields and from what each evidence source says it
+computes and trusts (``describe()``); a person writes only ``title`` and ``notes``.
+
+Where a claim is declared
+-------------------------
+The id is ``ch<N>.<topic>.<name>``; the module that declares it is the longest prefix of the id's
+segments (the whole id included) that names a module of :mod:`theorems.thesis` (:func:`module_of`),
+as Python resolves a dotted name: ``ch4.vrf.thm3`` in ``ch4/vrf.py``; ``ch4.rate.thm5.proof.chain``
+in ``ch4/rate/thm5.py``; ``ch4.rate.cor41`` in the package module ``ch4/rate/__init__.py`` (there
+is no module ``cor41``).  Segments with a ``-`` never name a module.
+Modules whose name starts with ``_`` are chapter-only helpers and declare nothing.
 
 Fields (all in the JSON report, see the README section "Verifying the thesis: ltf verify"):
 
@@ -47,7 +58,9 @@ Fields (all in the JSON report, see the README section "Verifying the thesis: lt
                  witness file names; ``ltf replay`` recomputes a witness through them only.  Those of
                  the ``checks=`` sources are registered with them.
 ``origin``       where the claim is declared: the file (relative to the repository root) and the line
-                 of its decorator, as ``path:line`` (``ltf show``, ``ltf list --format json``).
+                 of its :func:`claim` call or :func:`table` row, as ``path:line``.
+``title``        one line in words: what the claim is (the summary of its generated documentation).
+``notes``        free text for what only a person can say (typos, readings, why a finding matters).
 
 Relations
 ---------
@@ -66,11 +79,10 @@ then resolves ``uses``/``corrects`` in the registry (a claim module never import
 side effects).  Tests and tools may build their own :class:`Registry` and pass ``registry=`` to
 :func:`claim`.
 
-Docstring template of a check function (PEPit's layout, made explicit)
-----------------------------------------------------------------------
-See :data:`TEMPLATE`.  Sections: Statement (as printed, equation numbers), Reading (only if
-the print is ambiguous), Checks (what is computed, by which method), Trust (what the verdict
-rests on), Notes (typos, findings).
+Generated documentation
+-----------------------
+:attr:`Claim.doc` renders :data:`TEMPLATE_SECTIONS` from the fields: Statement (as printed),
+Reading, Checks and Trust (from the evidence sources' ``describe()``), Notes.
 """
 
 from __future__ import annotations
@@ -79,6 +91,7 @@ import importlib
 import inspect
 import pkgutil
 import re
+import sys
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -87,7 +100,6 @@ from typing import Any, Literal, Protocol, runtime_checkable
 __all__ = [
     "KINDS",
     "FORMS",
-    "TEMPLATE",
     "TEMPLATE_SECTIONS",
     "Ref",
     "Claim",
@@ -102,6 +114,8 @@ __all__ = [
     "hypothesis_holds",
     "guarded_relation",
     "claim",
+    "table",
+    "module_of",
     "origin_path",
     "relation",
     "load_all",
@@ -123,30 +137,7 @@ FORMS = (
     "statement",
 )
 
-TEMPLATE = """One-line summary naming the thesis result and equation numbers.
-
-Statement
----------
-The statement as printed, with its equation numbers.
-
-Reading
--------
-How an ambiguous print is read (omit when unambiguous).
-
-Checks
-------
-What is computed and by which method (symbolic, decision, certified, exact, fuzz, simulation).
-
-Trust
------
-What the verdict rests on (sympy, z3 nlsat, Arb balls, exact rationals, hypothesis, float64).
-
-Notes
------
-Typos and findings.
-"""
-
-#: the sections of :data:`TEMPLATE`, in their order (Statement, Checks and Trust are required)
+#: the sections of a claim's generated documentation (:attr:`Claim.doc`), in their order
 TEMPLATE_SECTIONS = ("Statement", "Reading", "Checks", "Trust", "Notes")
 
 _ID = re.compile(r"^ch\d+(\.[a-z0-9][a-z0-9-]*)+$")
@@ -283,9 +274,6 @@ def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
     return replace(rel, fn=fn)
 
 
-CheckFn = Callable[[Any], Iterable[Any] | None]
-
-
 @runtime_checkable
 class EvidenceSource(Protocol):
     """A declarative evidence source of ``claim(checks=...)``: the relations it decides (registered
@@ -310,21 +298,20 @@ def origin_path(path: str | Path) -> str:
 
 @dataclass(frozen=True)
 class Claim:
-    """One claim of the thesis: its declaration and the function that checks it."""
+    """One claim of the thesis: a record of where it is printed, what it states and how it is checked."""
 
     id: str
     ref: Ref
     kind: str
     form: str
     statement: str
-    check: CheckFn
     uses: tuple[str, ...] = ()
     corrects: str | None = None
     reading: str = ""
     relations: Mapping[str, Relation] = field(default_factory=dict)
-    #: ``path:line`` of the declaring decorator, the path relative to the repository root
+    #: ``path:line`` of the declaring call, the path relative to the repository root
     origin: str = ""
-    #: the declarative evidence sources, run by :meth:`evidence` before the body
+    #: the evidence sources, run in order by :meth:`evidence`
     sources: tuple[Any, ...] = ()
     #: the hypotheses every witness of the claim must satisfy (enforced on its relations)
     hypotheses: tuple[Hypothesis, ...] = ()
@@ -334,18 +321,43 @@ class Claim:
     #: results the claim refers to without resting on them (an example's numbers checked against a
     #: theorem's hypotheses refer to the theorem; they do not use its conclusion)
     about: tuple[str, ...] = ()
+    #: one line in words: what the claim is
+    title: str = ""
+    #: what only a person can say (typos, readings, why a finding matters)
+    notes: str = ""
+
+    def checks(self) -> list[tuple[str, str]]:
+        """``(what is computed, what it trusts)`` for each evidence source, from its ``describe()``."""
+        out = []
+        for src in self.sources:
+            describe = getattr(src, "describe", None)
+            out.append(describe() if describe else (type(src).__name__, ""))
+        return out
 
     @property
     def doc(self) -> str:
-        return inspect.cleandoc(self.check.__doc__ or "")
+        """The claim's documentation, generated from its fields (:data:`TEMPLATE_SECTIONS`)."""
+        eqs = " ".join(self.ref.equations)
+        head = self.title or f"{self.ref.label} {eqs}".strip()
+        parts = [head, ""]
+
+        def section(name: str, body: str) -> None:
+            if body.strip():
+                parts.extend([name, "-" * len(name), body.strip(), ""])
+
+        section("Statement", self.statement)
+        section("Reading", self.reading)
+        checks = self.checks()
+        section("Checks", "\n".join(f"* {what}" for what, _ in checks))
+        trusts = list(dict.fromkeys(t for _, t in checks if t))
+        section("Trust", "\n".join(f"* {t}" for t in trusts))
+        section("Notes", self.notes)
+        return "\n".join(parts).rstrip() + "\n"
 
     def evidence(self, ctx: Any) -> Iterator[Any]:
-        """Run the check: every source of ``checks=`` in order, then the body's own evidence."""
+        """Run the check: every evidence source in order."""
         for src in self.sources:
             yield from src.evidence(ctx)
-        out = self.check(ctx)
-        if out is not None:
-            yield from out
 
     def declaration(self) -> dict[str, Any]:
         return {
@@ -362,6 +374,9 @@ class Claim:
             "variant": self.variant,
             "about": list(self.about),
             "origin": self.origin,
+            "title": self.title,
+            "notes": self.notes,
+            "checks": [{"computes": what, "trusts": trust} for what, trust in self.checks()],
         }
 
 
@@ -453,9 +468,12 @@ def claim(
     hypotheses: Iterable[Hypothesis] = (),
     variant: str = "",
     about: Iterable[str] = (),
+    title: str = "",
+    notes: str = "",
     registry: Registry | None = None,
-) -> Callable[[CheckFn], CheckFn]:
-    """Declare a claim on its check function and register it (see the module docstring).
+    _depth: int = 1,
+) -> Claim:
+    """Declare a claim: build its record and register it (see the module docstring).
 
     Parameters
     ----------
@@ -466,9 +484,10 @@ def claim(
     kind, form, statement, reading, uses, corrects
         See the module docstring.
     relations : iterable of Relation
-        Relations the body decides (those of ``checks`` are added).
+        Relations a :class:`~theorems.engine.sources.Computed` check decides (those of the other
+        sources are added).
     checks : iterable of EvidenceSource
-        Declarative evidence, run in order before the body.
+        The evidence, run in order.
     hypotheses : iterable of Hypothesis
         Every hypothesis of the claim, of the result it belongs to and of the definitions it
         invokes, as predicates on its relations' inputs: a case outside them is discarded by the
@@ -477,8 +496,15 @@ def claim(
         Non-empty for a labelled variant (what it changes with respect to the thesis).
     about : iterable of str
         Ids the claim refers to without resting on them (not rolled up).
+    title, notes : str
+        What a person adds: a one-line title, and free notes.
     registry : Registry, optional
         Where to register (default :data:`REGISTRY`).
+
+    Returns
+    -------
+    Claim
+        The registered record.
 
     Raises
     ------
@@ -513,33 +539,59 @@ def claim(
         if unknown:
             raise ClaimError(f"claim {id}: hypothesis {h.name!r} names unknown relations {unknown}")
     rels = {name: guarded_relation(r, hyps) for name, r in rels.items()}
-    reg = REGISTRY if registry is None else registry
+    frame = sys._getframe(_depth)
+    where = f"{origin_path(frame.f_code.co_filename)}:{frame.f_lineno}"
+    c = Claim(
+        id=id,
+        ref=Ref(int(chapter), str(section), label, tuple(equations)),
+        kind=kind,
+        form=form,
+        statement=" ".join(statement.split()),
+        uses=tuple(uses),
+        corrects=corrects,
+        reading=" ".join(reading.split()),
+        relations=rels,
+        origin=where,
+        sources=sources,
+        hypotheses=hyps,
+        variant=" ".join(variant.split()),
+        about=tuple(about),
+        title=" ".join(title.split()),
+        notes=inspect.cleandoc(notes),
+    )
+    return (REGISTRY if registry is None else registry).add(c)
 
-    def wrap(fn: CheckFn) -> CheckFn:
-        path = inspect.getsourcefile(fn) or fn.__code__.co_filename
-        where = f"{origin_path(path)}:{fn.__code__.co_firstlineno}"
-        reg.add(
-            Claim(
-                id=id,
-                ref=Ref(int(chapter), str(section), label, tuple(equations)),
-                kind=kind,
-                form=form,
-                statement=" ".join(statement.split()),
-                check=fn,
-                uses=tuple(uses),
-                corrects=corrects,
-                reading=" ".join(reading.split()),
-                relations=rels,
-                origin=where,
-                sources=sources,
-                hypotheses=hyps,
-                variant=" ".join(variant.split()),
-                about=tuple(about),
-            )
-        )
-        return fn
 
-    return wrap
+def table(columns: Iterable[str], rows: Iterable[Iterable[Any]], **common: Any) -> list[Claim]:
+    """Declare claims that differ only in some fields: one :func:`claim` per row.
+
+    ``columns`` names the fields a row gives (the first is ``id``, a literal in the row); ``common``
+    holds the fields every row shares.  A row's field overrides a common one.
+
+    >>> table(("id", "equations", "statement"), [("ch3.ex1.a", ("(3.45)",), "...")], chapter=3, ...)  # doctest: +SKIP
+    """
+    cols = tuple(columns)
+    if not cols or cols[0] != "id":
+        raise ClaimError("table: the first column is the id")
+    out = []
+    for row in rows:
+        values = tuple(row)
+        if len(values) != len(cols):
+            raise ClaimError(f"table row {values[:1]}: {len(values)} fields for the {len(cols)} columns {cols}")
+        out.append(claim(**{**common, **dict(zip(cols, values, strict=True))}, _depth=2))
+    return out
+
+
+def module_of(claim_id: str, modules: Iterable[str]) -> str | None:
+    """The module that declares ``claim_id``: the longest prefix of its segments (the whole id
+    included) that is one of ``modules`` (dotted names relative to :mod:`theorems.thesis`), or ``None``."""
+    known = set(modules)
+    segs = claim_id.split(".")
+    for i in range(len(segs), 0, -1):
+        name = ".".join(segs[:i])
+        if name in known:
+            return name
+    return None
 
 
 _LOADED = False

@@ -435,6 +435,45 @@ def seed_relation(
     return SeedRelation(name, text, scenario, tuple(keys), per_seed, test, max_seeds)
 
 
+# ---- the evidence source ---------------------------------------------------------------------
+@dataclass(frozen=True)
+class ScenarioRuns:
+    """Evidence source: behaviour relations measured on simulated runs of a scenario.
+
+    ``runs`` are ``(seed relation, inputs(ctx))`` pairs.  ``printed = (scenario, keys, refer)``: the
+    claim is about the thesis's printed configuration; configurations that break their theorem's
+    hypotheses give ``inapplicable`` evidence and the relations are then not evaluated.  ``note(ctx,
+    scenario, horizon)`` adds details to each evidence (a criterion, a shortened horizon).
+    """
+
+    runs: Sequence[tuple[SeedRelation, Any]]
+    printed: tuple[str, Sequence[str], Sequence[str]] | None = None
+    note: Callable[[Any, str, int], Mapping[str, Any]] | None = None
+
+    @property
+    def relations(self) -> tuple[Relation, ...]:
+        return tuple(sr.relation for sr, _ in self.runs)
+
+    def describe(self) -> tuple[str, str]:
+        texts = "; ".join(sr.text for sr, _ in self.runs)
+        what = f"{texts}: measured on seeded simulations"
+        if self.printed is not None:
+            what += f" of the printed configuration of {self.printed[0]!r}, once its hypotheses hold"
+        trusts = "; ".join(dict.fromkeys(sr.relation.trust for sr, _ in self.runs))
+        return what, trusts
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        if self.printed is not None:
+            evs = list(printed_configuration(ctx, self.printed[0], self.printed[1], refer=self.printed[2]))
+            if evs:
+                yield from evs
+                return
+        for sr, make_inputs in self.runs:
+            inputs = make_inputs(ctx)
+            details = self.note(ctx, sr.scenario, int(inputs["horizon"])) if self.note else None
+            yield evidence(ctx, sr, inputs, details=details)
+
+
 # ---- evidence -------------------------------------------------------------------------------
 def _trusts(sr: SeedRelation, seeds: tuple[int, ...], horizon: int, conf: Any) -> tuple[str, ...]:
     out = [

@@ -1,15 +1,20 @@
-"""Check helpers that claim modules compose: evidence sources, prove-and-quick-check, given and
-printed numbers.
+"""The evidence sources of a claim (the ``checks=`` of :func:`theorems.engine.claim`) and the helpers
+they compose: prove-and-quick-check, given and printed numbers, chains.
 
 Every helper returns or yields :class:`~theorems.engine.evidence.Evidence`; none decides a verdict.
+Every source registers its relations with the claim and says what it computes and trusts
+(``describe()``), from which the claim's documentation is generated.
 
-Evidence sources (the ``checks=`` of :func:`theorems.engine.claim`; each registers its relations):
+Evidence sources:
 
 * :class:`Given` -- a relation decided on given numbers (certified / exact; ``instance=True``: one
   instance of a universal claim, which supports it and never certifies it);
 * :class:`Fuzzed` -- a relation searched for a refutation over a hypothesis strategy;
 * :class:`Proved` -- a :class:`~theorems.engine.symbolic.Statement` quick-checked by fuzzing and
-  proved (sympy for an identity, z3 otherwise).
+  proved (sympy for an identity, z3 otherwise);
+* :class:`Computed` -- a check written as a function of the context (its docstring says what it
+  computes);
+* :class:`~theorems.engine.simulation.ScenarioRuns` -- behaviours measured on seeded simulations.
 
 Helpers:
 
@@ -43,6 +48,7 @@ __all__ = [
     "Given",
     "Fuzzed",
     "Proved",
+    "Computed",
     "instance",
     "reduction",
     "prove_and_fuzz",
@@ -288,16 +294,37 @@ class Given:
     def relations(self) -> tuple[Relation, ...]:
         return (self.relation,)
 
+    def describe(self) -> tuple[str, str]:
+        on = f" ({self.what})" if self.what else ""
+        kind = "one instance of the universal claim" if self.instance else "the claim's own numbers"
+        return (f"{self.relation.text}: decided on given numbers{on}, {kind}", self.relation.trust)
+
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         ev = given(ctx, self.relation, self.inputs, what=self.what)
         ev = instance(ev) if self.instance else ev
         yield replace(ev, role=self.role) if self.role != ev.role else ev
 
 
+_STRATEGIES: dict[tuple[int, int], Any] = {}
+
+
+def strategy_for(strategy: Any, ctx: Any) -> Any:
+    """``strategy`` itself, or the strategy ``strategy(ctx)`` builds for the budget's tier (built once)."""
+    if not callable(strategy):
+        return strategy
+    key = (id(strategy), int(ctx.budget.tier))
+    if key not in _STRATEGIES:
+        _STRATEGIES[key] = (strategy, strategy(ctx))  # the factory is kept alive, so its id stays its own
+    return _STRATEGIES[key][1]
+
+
 @dataclass(frozen=True)
 class Fuzzed:
     """Search ``relation`` for a refutation over ``strategy`` (:func:`theorems.engine.fuzz.fuzz`).
 
+    ``strategy`` is a hypothesis strategy, or a function of the context that returns one (sizes and
+    horizons that follow the budget: ``lambda ctx: cases(length=(1, ctx.budget.scaled(10, 60, 120)))``,
+    built once per budget tier); ``note`` states the regime it reaches.
     ``examples`` (an int, or a function of the context) overrides the budget's case count;
     ``role="justification"`` marks a relation that decides the argument given for the display rather
     than the display (its failure makes a true display ``unjustified``); the other options are those
@@ -320,12 +347,17 @@ class Fuzzed:
     def relations(self) -> tuple[Relation, ...]:
         return (self.relation,)
 
+    def describe(self) -> tuple[str, str]:
+        role = " (the argument given for it)" if self.role == "justification" else ""
+        return (f"{self.relation.text}{role}: searched for a counterexample over generated cases",
+                f"hypothesis cases (seeded, steered to small slack); {self.relation.trust}")
+
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         opts = dict(self.options)
         if callable(opts.get("examples")):
             opts["examples"] = opts["examples"](ctx)
         opts.setdefault("shrink_steps", ctx.budget.shrink_steps)
-        ev = fuzz(ctx, self.relation, self.strategy, statement=self.relation.name, **opts)
+        ev = fuzz(ctx, self.relation, strategy_for(self.strategy, ctx), statement=self.relation.name, **opts)
         yield replace(ev, role=self.role) if self.role != ev.role else ev
 
 
@@ -344,8 +376,35 @@ class Proved:
     def relations(self) -> tuple[Relation, ...]:
         return (self.statement.relation(),)
 
+    def describe(self) -> tuple[str, str]:
+        how = "proved (sympy for an identity, z3 otherwise) and quick-checked" if self.prove else "quick-checked"
+        return (f"{self.statement.text}: {how} over generated cases",
+                ("sympy or z3 (QF_NRA); " if self.prove else "") + "hypothesis cases decided with Arb balls")
+
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         yield from prove_and_fuzz(ctx, self.statement, self.strategy, prove=self.prove, try_exact=self.try_exact)
+
+
+@dataclass(frozen=True)
+class Computed:
+    """A check written as a function ``fn(ctx)`` that yields evidence (a trajectory run exactly, a
+    symbolic limit, a construction); its docstring says what it computes and ``trust`` what that
+    rests on.  ``relations`` are those its witnesses name."""
+
+    fn: Callable[[Any], Iterable[Evidence] | None]
+    trust: str = ""
+    relations: tuple[Relation, ...] = ()
+
+    def describe(self) -> tuple[str, str]:
+        import inspect
+
+        doc = inspect.cleandoc(self.fn.__doc__ or "").split("\n\n", 1)[0]
+        return (" ".join(doc.split()) or self.fn.__name__, self.trust)
+
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+        out = self.fn(ctx)
+        if out is not None:
+            yield from out
 
 
 def _each_given(items: Iterable[tuple[Any, ...]], *, instance: bool = True) -> list[Given]:

@@ -19,10 +19,10 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import exact_value
 from theorems.maths.spectra import qvec
-from theorems.engine.sources import Fuzzed, Given, reduction
 from theorems.thesis.common.problems import Q, guarded, outer, problem, problems, quad, stationarity
 
 SEC = {"chapter": 2, "section": "2.2.2"}
@@ -94,12 +94,8 @@ R222C = Relation(
 )
 
 
-@claim(
-    "ch2.bayes.2-22",
-    **SEC,
-    label="(2.22)",
-    equations=("(2.20)", "(2.21)", "(2.22)"),
-    kind="proof step",
+claim(
+    "ch2.bayes.2-22", **SEC, label="(2.22)", equations=("(2.20)", "(2.21)", "(2.22)"), kind="proof step",
     form="identity",
     statement="We assume that theta has the prior density N(theta_0, P_0^{-1}) ... Thus the a posteriori distribution "
     "is f(theta | y_0..y_k) = (1/N'(y_0..y_k)) exp(-1/2 sum_{i=0}^k ||y_i - phi_i theta||^2 - 1/2 (theta - "
@@ -116,55 +112,20 @@ R222C = Relation(
         ),
         Fuzzed(R222, DATA),
     ],
+    title="The posterior (2.22) under the prior as printed.",
+    notes="""The theta-dependence of log prior + log likelihood against the exponent of (2.22), exactly, at two fuzzed points.
+
+    With covariance P_0^{-1} the prior's exponent is -1/2 (theta - theta_0)^T P_0 (theta - theta_0); (2.22) has P_0^{-1}, which needs the prior N(theta_0, P_0).  The two agree only when P_0 = P_0^{-1}, i.e. P_0 = I.""",
 )
-def check_2_22(ctx: Any) -> Any:
-    """The posterior (2.22) under the prior as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The theta-dependence of log prior + log likelihood against the exponent of (2.22), exactly, at two fuzzed points.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    With covariance P_0^{-1} the prior's exponent is -1/2 (theta - theta_0)^T P_0 (theta - theta_0); (2.22) has P_0^{-1}, which needs the prior N(theta_0, P_0).  The two agree only when P_0 = P_0^{-1}, i.e. P_0 = I.
-    """
 
 
-@claim(
-    "ch2.bayes.2-22.corrected",
-    **SEC,
-    label="(2.22)",
-    equations=("(2.20)", "(2.21)", "(2.22)"),
-    kind="proof step",
+claim(
+    "ch2.bayes.2-22.corrected", **SEC, label="(2.22)", equations=("(2.20)", "(2.21)", "(2.22)"), kind="proof step",
     form="identity",
     statement="Corrected: with the prior N(theta_0, P_0) (mean theta_0, covariance P_0), the posterior is (2.22).",
-    corrects="ch2.bayes.2-22",
-    uses=("ch2.bayes.2-20", "ch2.bayes.2-21"),
-    checks=[Fuzzed(R222C, DATA)],
+    corrects="ch2.bayes.2-22", uses=("ch2.bayes.2-20", "ch2.bayes.2-21"), checks=[Fuzzed(R222C, DATA)],
+    title="(2.22) with the prior covariance P_0.",
 )
-def check_2_22_corrected(ctx: Any) -> Any:
-    """(2.22) with the prior covariance P_0.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _map(printed_prior: bool):
@@ -205,12 +166,8 @@ R_MAPC = Relation(
 )
 
 
-@claim(
-    "ch2.bayes.map",
-    **SEC,
-    label="section 2.2.2",
-    equations=("(2.11)", "(2.12)", "(2.22)"),
-    kind="remark",
+claim(
+    "ch2.bayes.map", **SEC, label="section 2.2.2", equations=("(2.11)", "(2.12)", "(2.22)"), kind="remark",
     form="identity",
     statement="The RLS cost function with the regularisation (2.12) can be interpreted as a Bayesian maximum a priori "
     "(MAP) estimate [with the prior N(theta_0, P_0^{-1}) and nu_k ~ N(0, 1)]: to maximise the posterior, the argument "
@@ -225,55 +182,22 @@ R_MAPC = Relation(
         ),
         Fuzzed(R_MAP, DATA_MAP),
     ],
-)
-def check_map(ctx: Any) -> Any:
-    """The MAP reading of (2.11)-(2.12) under the model of section 2.2.2.
+    title="The MAP reading of (2.11)-(2.12) under the model of section 2.2.2.",
+    notes="""As printed (prior covariance P_0^{-1}).
 
-    Statement
-    ---------
-    As printed (prior covariance P_0^{-1}).
-
-    Checks
-    ------
     The maximiser of log prior + log likelihood (its normal equations), tested for stationarity of (2.11)-(2.12) as printed; exact.
 
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    The MAP under N(theta_0, P_0^{-1}) is (P_0 + sum phi^T phi)^{-1}(P_0 theta_0 + sum phi^T y), the minimiser of (2.11) with regularisation weight P_0 instead of P_0^{-1}.
-    """
-
-
-@claim(
-    "ch2.bayes.map.corrected",
-    **SEC,
-    label="section 2.2.2",
-    equations=("(2.11)", "(2.12)", "(2.22)"),
-    kind="remark",
-    form="identity",
-    statement="Corrected: with the prior N(theta_0, P_0), the MAP estimate is the minimiser (2.13) of (2.11)-(2.12).",
-    corrects="ch2.bayes.map",
-    uses=("ch2.bayes.2-22.corrected", "ch2.rls.normal-equations"),
-    checks=[Fuzzed(R_MAPC, DATA_MAP)],
+    The MAP under N(theta_0, P_0^{-1}) is (P_0 + sum phi^T phi)^{-1}(P_0 theta_0 + sum phi^T y), the minimiser of (2.11) with regularisation weight P_0 instead of P_0^{-1}.""",
 )
-def check_map_corrected(ctx: Any) -> Any:
-    """The MAP reading with the prior covariance P_0.
 
-    Statement
-    ---------
-    As stated.
 
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
+claim(
+    "ch2.bayes.map.corrected", **SEC, label="section 2.2.2", equations=("(2.11)", "(2.12)", "(2.22)"),
+    kind="remark", form="identity",
+    statement="Corrected: with the prior N(theta_0, P_0), the MAP estimate is the minimiser (2.13) of (2.11)-(2.12).",
+    corrects="ch2.bayes.map", uses=("ch2.bayes.2-22.corrected", "ch2.rls.normal-equations"),
+    checks=[Fuzzed(R_MAPC, DATA_MAP)], title="The MAP reading with the prior covariance P_0.",
+)
 
 
 # ---- (2.20) and (2.21): scalar symbolic checks ----------------------------------------------------------------------
@@ -341,32 +265,8 @@ B_IN = st.fixed_dictionaries(
 )
 
 
-@claim(
-    "ch2.bayes.2-20",
-    **SEC,
-    label="(2.20)",
-    equations=("(2.20)",),
-    kind="proof step",
-    form="identity",
-    statement="From Bayes theorem and the law of total probability, f_{theta|y_0..y_k} = f_{y|theta} f_theta / "
-    "integral f_{y|theta} f_theta dtheta (2.20).",
-    relations=[R220],
-)
 def check_2_20(ctx: Any) -> Any:
-    """(2.20): Bayes' theorem for densities.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The scalar Gaussian case: sympy computes the evidence integral and shows the ratio is the conjugate posterior density (symbolic in theta, y, phi, theta_0, s), quick-checked on rational instances.
-
-    Trust
-    -----
-    sympy integrate/simplify
-    """
+    """The scalar Gaussian case: sympy computes the evidence integral and shows the ratio is the conjugate posterior density (symbolic in theta, y, phi, theta_0, s), quick-checked on rational instances."""
     import time
 
     from theorems.engine.evidence import Evidence
@@ -384,6 +284,15 @@ def check_2_20(ctx: Any) -> Any:
         elapsed=time.perf_counter() - t0,
     )
     yield reduction(ev, "the scalar Gaussian case of Bayes' theorem")
+
+
+claim(
+    "ch2.bayes.2-20", **SEC, label="(2.20)", equations=("(2.20)",), kind="proof step", form="identity",
+    statement="From Bayes theorem and the law of total probability, f_{theta|y_0..y_k} = f_{y|theta} f_theta / "
+    "integral f_{y|theta} f_theta dtheta (2.20).",
+    relations=[R220], checks=[Computed(check_2_20, trust="sympy integrate/simplify")],
+    title="(2.20): Bayes' theorem for densities.",
+)
 
 
 Z = sp.integrate(sp.exp(-((y - ph * th) ** 2) / 2), (y, -sp.oo, sp.oo))
@@ -404,33 +313,8 @@ R221 = Relation(
 )
 
 
-@claim(
-    "ch2.bayes.2-21",
-    **SEC,
-    label="(2.21)",
-    equations=("(2.9)", "(2.21)"),
-    kind="proof step",
-    form="identity",
-    statement="Since y_k - phi_k theta = nu_k ~ N(0, 1), f_{y_k|theta}(y_k, theta) = (1/N) exp(-1/2 ||y_k - phi_k "
-    "theta||^2) (2.21), where N is a normalisation factor.",
-    reading="For p >= 2, nu_k ~ N(0, I_p); N is (2 pi)^(p/2), independent of theta.",
-    relations=[R221],
-)
 def check_2_21(ctx: Any) -> Any:
-    """(2.21): the Gaussian likelihood and its theta-free normaliser.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy: the integral of the exponential over y is sqrt(2 pi) whatever phi theta is; quick-checked on rational instances.
-
-    Trust
-    -----
-    sympy integrate
-    """
+    """sympy: the integral of the exponential over y is sqrt(2 pi) whatever phi theta is; quick-checked on rational instances."""
     yield fuzz(
         ctx,
         R221,
@@ -450,3 +334,13 @@ def check_2_21(ctx: Any) -> Any:
         statement=R221.name,
     )
     yield reduction(ev, "one output; p outputs factor into p such integrals, N = (2 pi)^(p/2)")
+
+
+claim(
+    "ch2.bayes.2-21", **SEC, label="(2.21)", equations=("(2.9)", "(2.21)"), kind="proof step", form="identity",
+    statement="Since y_k - phi_k theta = nu_k ~ N(0, 1), f_{y_k|theta}(y_k, theta) = (1/N) exp(-1/2 ||y_k - phi_k "
+    "theta||^2) (2.21), where N is a normalisation factor.",
+    reading="For p >= 2, nu_k ~ N(0, I_p); N is (2 pi)^(p/2), independent of theta.", relations=[R221],
+    checks=[Computed(check_2_21, trust="sympy integrate")],
+    title="(2.21): the Gaussian likelihood and its theta-free normaliser.",
+)

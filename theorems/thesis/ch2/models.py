@@ -14,8 +14,8 @@ import flint
 from hypothesis import strategies as st
 
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.maths.spectra import qmat, qvec
 from theorems.engine.sources import Fuzzed, Given
+from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.costs import fro2
 from theorems.thesis.common.problems import (
     eye,
@@ -103,11 +103,8 @@ VEC_UNPRINTED = (
 )
 
 
-@claim(
-    "ch2.models.mimo-regressor",
-    **MIMO_SEC,
-    kind="remark",
-    form="identity",
+claim(
+    "ch2.models.mimo-regressor", **MIMO_SEC, kind="remark", form="identity",
     statement="For the MIMO case, a similar regression form can be computed by the use of the identity "
     "Ax = (I_n kron x^T) vec(A).",
     reading="A is p x q (p outputs), x in R^q; I_n is the identity of the size of A x (n = p, the only size for "
@@ -116,37 +113,19 @@ VEC_UNPRINTED = (
         Given(R_MIMO, {"A": [[1, 2], [3, 4]], "x": [1, 0]}, "A = [[1, 2], [3, 4]], x = [1, 0]"),
         Fuzzed(R_MIMO, _mimo_inputs()),
     ],
-)
-def check_mimo_regressor(ctx: Any) -> Any:
-    """The Kronecker identity behind the MIMO linear regressor form.
+    title="The Kronecker identity behind the MIMO linear regressor form.",
+    notes="""As printed (section 2.1.2).
 
-    Statement
-    ---------
-    As printed (section 2.1.2).
-
-    Reading
-    -------
     vec stacking the rows of A (the thesis does not define vec; see the claim's reading).
 
-    Checks
-    ------
     Both sides exactly on fuzzed A (1..3 x 1..3) and x, and on A = [[1, 2], [3, 4]], x = e_1.
 
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    With the column-stacking vec the identity is A x = (x^T kron I_p) vec(A) (ch2.models.mimo-regressor.column-vec, a labelled variant, fails; ch2.models.mimo-regressor.corrected).
-    """
+    With the column-stacking vec the identity is A x = (x^T kron I_p) vec(A) (ch2.models.mimo-regressor.column-vec, a labelled variant, fails; ch2.models.mimo-regressor.corrected).""",
+)
 
 
-@claim(
-    "ch2.models.mimo-regressor.column-vec",
-    **MIMO_SEC,
-    kind="remark",
-    form="identity",
+claim(
+    "ch2.models.mimo-regressor.column-vec", **MIMO_SEC, kind="remark", form="identity",
     statement="Variant: Ax = (I_n kron x^T) vec(A) with vec stacking the columns of A (the vec of [70]).",
     reading="As ch2.models.mimo-regressor, with the column-stacking vec, which the thesis does not print.",
     variant="vec read as stacking the columns of A (the vec of [70]); the thesis does not define vec",
@@ -155,45 +134,16 @@ def check_mimo_regressor(ctx: Any) -> Any:
         Given(R_MIMO_COL, {"A": [[1, 2], [3, 4]], "x": [1, 0]}, "A = [[1, 2], [3, 4]], x = [1, 0]", instance=False),
         Fuzzed(R_MIMO_COL, _mimo_inputs()),
     ],
+    title="The Kronecker identity with the column-stacking vec (a variant).",
+    notes="""The printed identity with vec stacking columns.
+
+    Both sides exactly on A = [[1, 2], [3, 4]], x = e_1 (the witness: [1 2] for [1 3]) and on fuzzed A, x.""",
 )
-def check_mimo_regressor_column_vec(ctx: Any) -> Any:
-    """The Kronecker identity with the column-stacking vec (a variant).
-
-    Statement
-    ---------
-    The printed identity with vec stacking columns.
-
-    Checks
-    ------
-    Both sides exactly on A = [[1, 2], [3, 4]], x = e_1 (the witness: [1 2] for [1 3]) and on fuzzed A, x.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
-@claim(
-    "ch2.models.mimo-regressor.corrected",
-    **MIMO_SEC,
-    kind="remark",
-    form="identity",
+claim(
+    "ch2.models.mimo-regressor.corrected", **MIMO_SEC, kind="remark", form="identity",
     statement="With vec stacking columns: A x = (x^T kron I_p) vec(A) = (I_p kron x^T) vec(A^T).",
-    corrects="ch2.models.mimo-regressor.column-vec",
-    checks=[Fuzzed(R_MIMO_C, _mimo_inputs())],
+    corrects="ch2.models.mimo-regressor.column-vec", checks=[Fuzzed(R_MIMO_C, _mimo_inputs())],
+    title="The identity with the Kronecker order that the column-stacking vec needs.",
 )
-def check_mimo_regressor_corrected(ctx: Any) -> Any:
-    """The identity with the Kronecker order that the column-stacking vec needs.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """

@@ -10,12 +10,12 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import claim
+from theorems.engine.sources import Proved, rel
 from theorems.engine.symbolic import Statement
 from theorems.thesis.ch3._bounded import F, R, alpha, declared, lam, sigma, x, y
 from theorems.thesis.ch3._bounded import beta as B_
 from theorems.thesis.ch3._bounded import delta as D_
 from theorems.thesis.ch3._bounded import gamma as G_
-from theorems.engine.sources import Proved, rel
 
 SEC = {"chapter": 3, "section": "3.7", "label": "Section 3.7 (coefficient selection for MRLS)"}
 gam = 1 / lam  # step i)
@@ -81,42 +81,21 @@ def cases_340(draw: Any, lam_lo: Fraction = Fraction(1, 4), lam_hi: Fraction = F
     return {"lam": la, "x": xv, "y": yv, "alpha": a}
 
 
-@claim(
-    "ch3.coef.step-ii",
-    **SEC,
-    equations=("(3.40)", "(3.41)", "(3.42)"),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch3.coef.step-ii", **SEC, equations=("(3.40)", "(3.41)", "(3.42)"), kind="remark", form="inequality",
     statement="ii) Choose alpha in (0, 1) such that x/y < (gamma - 1)/(gamma - alpha - 1) (3.40).",
     reading="The step's purpose is coefficients (3.41)-(3.42) with delta > 0 and beta > 0, as Theorem 3.1 (MRLS) "
     "requires: checked, (3.40) is sufficient for both. (That (3.40) is also necessary is not printed; it is not: "
     "every alpha >= gamma - 1 gives beta > 0 while failing (3.40) -- see ch3.coef.alpha-near-one.)",
-    hypotheses=list(declared(H)),
-    checks=[Proved(STEP_II_SUFF, cases_340()), Proved(STEP_II_DELTA, cases_340())],
-)
-def check_step_ii(ctx: Any) -> Any:
-    """Step ii) gives positive beta and delta.
+    hypotheses=list(declared(H)), checks=[Proved(STEP_II_SUFF, cases_340()), Proved(STEP_II_DELTA, cases_340())],
+    title="Step ii) gives positive beta and delta.",
+    notes="""z3 and fuzz (inside (3.40): alpha < gamma - 1, x/y up to its bound, lambda from 1/4 to 1).
 
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    z3 and fuzz (inside (3.40): alpha < gamma - 1, x/y up to its bound, lambda from 1/4 to 1).
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
-    (or exact rationals where stated).
-
-    Notes
-    -----
     An earlier version read the step as "(3.40) is necessary and sufficient for beta > 0" and refuted the necessity.
     The text prints no necessity, so that reading was ours (rule 5); what the step does exclude -- every
     alpha >= gamma - 1 = 1/lambda - 1, in particular the alpha ~ 1 that step vi) recommends and that all three
-    examples use -- is the finding ch3.coef.alpha-near-one.
-    """
+    examples use -- is the finding ch3.coef.alpha-near-one.""",
+)
 
 
 H_NEAR1 = (
@@ -152,45 +131,25 @@ def near_one(draw: Any) -> dict[str, Fraction]:
     return {"lam": la, "x": yv * (1 + draw(S.positive(-4, 4))), "y": yv, "alpha": a}
 
 
-@claim(
-    "ch3.coef.alpha-near-one",
-    **SEC,
-    equations=("(3.13)", "(3.40)"),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch3.coef.alpha-near-one", **SEC, equations=("(3.13)", "(3.40)"), kind="remark", form="inequality",
     statement="vi) ... To obtain an estimator that mimics RLS but has bounded covariance, choose eps_k = lambda and "
     "eta_k = 1. If beta is small then alpha_bar ~ 1. In this case, let alpha ~ 1 to most effectively approximate RLS.",
     reading="The advice is given within the procedure, whose step ii) requires (3.40): 'let alpha ~ 1' presupposes that "
     "an alpha ~ 1 passes (3.40). Read for every band around 1 of half-width at most 1/2 (alpha >= 1/2) and every "
     "forgetting factor lambda in [2/3, 1] (gamma = 1/lambda within the range [1, 3/2] of Theorem 3.1 (MRLS)); the "
     "examples' lambda = 0.999 with alpha = 0.99998, 0.999998, 0.991 are instances.",
-    about=("ch3.coef.step-ii",),
-    hypotheses=list(declared(H_NEAR1)),
+    about=("ch3.coef.step-ii",), hypotheses=list(declared(H_NEAR1)),
     checks=[Proved(NEAR1, near_one()), Proved(NEAR1_NEVER, near_one())],
-)
-def check_alpha_near_one(ctx: Any) -> Any:
-    """Step vi)'s advice alpha ~ 1 against step ii)'s (3.40).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Search for an alpha ~ 1 that passes (3.40) (fuzz, z3 model of the negation) and a z3 proof that none does:
+    title="Step vi)'s advice alpha ~ 1 against step ii)'s (3.40).",
+    notes="""Search for an alpha ~ 1 that passes (3.40) (fuzz, z3 model of the negation) and a z3 proof that none does:
     (3.40) with x > y > 0 forces gamma - alpha - 1 > 0, i.e. alpha < 1/lambda - 1 <= 1/2.
 
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities); hypothesis cases decided with Arb balls.
-
-    Notes
-    -----
     The procedure contradicts itself: for every forgetting factor of Theorem 3.1 (MRLS)'s range, step ii) admits
     only alpha < 1/lambda - 1 (1.001e-3 at lambda = 0.999), while step vi) recommends alpha ~ 1 and the examples use
     alpha = 0.99998, 0.999998, 0.991.  What step ii) is meant to secure, beta > 0, holds for every
-    alpha > (gamma - 1)(x - y)/x (ch3.coef.alpha-near-one.corrected).
-    """
+    alpha > (gamma - 1)(x - y)/x (ch3.coef.alpha-near-one.corrected).""",
+)
 
 
 STEP_II_C = Statement(
@@ -209,34 +168,15 @@ NEAR1_OK = Statement(
 )
 
 
-@claim(
-    "ch3.coef.alpha-near-one.corrected",
-    **SEC,
-    equations=("(3.40)", "(3.42)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch3.coef.alpha-near-one.corrected", **SEC, equations=("(3.40)", "(3.42)"), kind="remark", form="identity",
     statement="Corrected: step ii) as 'choose alpha in (0, 1) with alpha x > (gamma - 1)(x - y)' (equivalently beta > 0 "
     "in (3.42); (3.40) is this condition only when alpha < gamma - 1): it admits the alpha ~ 1 of step vi).",
-    corrects="ch3.coef.alpha-near-one",
-    hypotheses=list(declared(H)),
+    corrects="ch3.coef.alpha-near-one", hypotheses=list(declared(H)),
     checks=[Proved(STEP_II_C, cases()), Proved(NEAR1_OK, near_one())],
+    title="The sign of beta in (3.42), and alpha ~ 1 admitted.",
+    notes="sympy identity (x^2 - y^2 > 0 and x y > 0 under the hypotheses), z3 for alpha ~ 1, fuzz.",
 )
-def check_alpha_near_one_corrected(ctx: Any) -> Any:
-    """The sign of beta in (3.42), and alpha ~ 1 admitted.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    sympy identity (x^2 - y^2 > 0 and x y > 0 under the hypotheses), z3 for alpha ~ 1, fuzz.
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
-    (or exact rationals where stated).
-    """
 
 
 STEP_III = [
@@ -245,32 +185,13 @@ STEP_III = [
 ]
 
 
-@claim(
-    "ch3.coef.step-iii",
-    **SEC,
-    equations=("(3.14)", "(3.41)", "(3.42)"),
-    kind="remark",
-    form="equality",
+claim(
+    "ch3.coef.step-iii", **SEC, equations=("(3.14)", "(3.41)", "(3.42)"), kind="remark", form="equality",
     statement="iii) Compute delta (3.41) and beta (3.42); v) ... the coefficients yield an MRLS filter with sigma(0) = x and sigma(alpha) = y.",
-    hypotheses=list(declared(H_BD)),
-    checks=[Proved(s, cases(), try_exact=True) for s in STEP_III],
+    hypotheses=list(declared(H_BD)), checks=[Proved(s, cases(), try_exact=True) for s in STEP_III],
+    title="(3.41)-(3.42) solve sigma(0) = x, sigma(alpha) = y.",
+    notes="z3 (equalities with the root as a variable); fuzz decided in exact rationals (the radicands are perfect squares).",
 )
-def check_step_iii(ctx: Any) -> Any:
-    """(3.41)-(3.42) solve sigma(0) = x, sigma(alpha) = y.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    z3 (equalities with the root as a variable); fuzz decided in exact rationals (the radicands are perfect squares).
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
-    (or exact rationals where stated).
-    """
 
 
 H_STEP_V = (
@@ -288,42 +209,18 @@ STEP_V = Statement(
 )
 
 
-@claim(
-    "ch3.coef.step-v",
-    **SEC,
-    equations=("(3.12)", "(3.13)"),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch3.coef.step-v", **SEC, equations=("(3.12)", "(3.13)"), kind="remark", form="inequality",
     statement="v) If alpha < alpha_bar, then the coefficients gamma, alpha, delta, beta yield an MRLS filter with sigma(0) = x and "
     "sigma(alpha) = y, where sigma(alpha) is defined by (3.14).",
     reading="'yield an MRLS filter' = satisfy the hypotheses of Theorem 3.1 (MRLS), which also require gamma in [1, 3/2) and "
     "(3.12); lambda, x > y > 0 as the procedure takes them (lambda a forgetting factor, in (0, 1]) and alpha chosen by "
     "step ii), i.e. satisfying (3.40).",
-    uses=("ch3.coef.step-iii",),
-    hypotheses=list(declared(H_STEP_V)),
-    checks=[Proved(STEP_V, cases_340(lam_lo=Fraction(1, 4)))],
+    uses=("ch3.coef.step-iii",), hypotheses=list(declared(H_STEP_V)),
+    checks=[Proved(STEP_V, cases_340(lam_lo=Fraction(1, 4)))], title="Step v) against the theorem's hypotheses.",
+    notes="""alpha < alpha_bar does not imply (3.12): lambda <= 2/3 gives gamma >= 3/2, and (3.12) can fail with alpha_bar still above alpha.
+    The witness satisfies step ii)'s (3.40) as well (an earlier witness had lambda = 1, where no alpha passes (3.40)).""",
 )
-def check_step_v(ctx: Any) -> Any:
-    """Step v) against the theorem's hypotheses.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Search (hypothesis, z3 models).
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
-    (or exact rationals where stated).
-
-    Notes
-    -----
-    alpha < alpha_bar does not imply (3.12): lambda <= 2/3 gives gamma >= 3/2, and (3.12) can fail with alpha_bar still above alpha.
-    The witness satisfies step ii)'s (3.40) as well (an earlier witness had lambda = 1, where no alpha passes (3.40)).
-    """
 
 
 STEP_V_C = [
@@ -343,34 +240,14 @@ STEP_V_C = [
 ]
 
 
-@claim(
-    "ch3.coef.step-v.corrected",
-    **SEC,
-    equations=("(3.12)", "(3.13)", "(3.14)"),
-    kind="remark",
-    form="equality",
+claim(
+    "ch3.coef.step-v.corrected", **SEC, equations=("(3.12)", "(3.13)", "(3.14)"), kind="remark", form="equality",
     statement="Corrected: if lambda > 2/3, (3.12) holds and alpha < alpha_bar, the coefficients satisfy the hypotheses of Theorem 3.1 "
     "(MRLS) and sigma(0) = x, sigma(alpha) = y.",
-    corrects="ch3.coef.step-v",
-    hypotheses=list(declared(H_BD)),
+    corrects="ch3.coef.step-v", hypotheses=list(declared(H_BD)),
     checks=[Proved(s, cases(lam_lo=Fraction(2, 3)), try_exact=True) for s in STEP_V_C],
+    title="Step v) with the missing checks.",
 )
-def check_step_v_corrected(ctx: Any) -> Any:
-    """Step v) with the missing checks.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    z3 and exact fuzz.
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
-    (or exact rationals where stated).
-    """
 
 
 NOT_ALWAYS = Statement(
@@ -382,12 +259,8 @@ NOT_ALWAYS = Statement(
 )
 
 
-@claim(
-    "ch3.coef.not-always-successful",
-    **SEC,
-    equations=("(3.40)",),
-    kind="remark",
-    form="existence",
+claim(
+    "ch3.coef.not-always-successful", **SEC, equations=("(3.40)",), kind="remark", form="existence",
     statement="The procedure is easy to apply but is not guaranteed to be successful in every case.",
     reading="An instance where no alpha in (0, 1) passes step ii): lambda = 1 (any x > y > 0).",
     hypotheses=list(declared(NOT_ALWAYS.hypotheses)),
@@ -399,20 +272,5 @@ NOT_ALWAYS = Statement(
             ),
         )
     ],
+    title="The text's own caveat, by an instance.",
 )
-def check_not_always_successful(ctx: Any) -> Any:
-    """The text's own caveat, by an instance.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    z3 over all alpha, fuzz.
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls
-    (or exact rationals where stated).
-    """

@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
 from theorems.engine.symbolic import Statement
 from theorems.thesis.ch3._bounded import (
     EFRA_H,
@@ -46,7 +47,6 @@ from theorems.thesis.ch3._bounded import (
     value,
     within,
 )
-from theorems.engine.sources import Proved, prove_and_fuzz, rel
 
 THM = {"chapter": 3, "section": "3.4", "label": "Theorem 3.1 (EFRA)"}
 TRUST_M = "Arb balls from exact inputs; eigenvalues by rigorous enclosure (acb_mat.eig)"
@@ -70,35 +70,8 @@ R_WF = Relation(
 )
 
 
-@claim(
-    "ch3.efra.update-well-formed",
-    **THM,
-    equations=("(3.10)",),
-    kind="definition",
-    form="well-formed",
-    statement="P_{k+1} = (1 + gamma) P_k - alpha/(1 + phi(k) P_k phi(k)^T) P_k phi(k) phi(k)^T P_k + beta I - delta P_k^2 "
-    "(3.10), with phi(k) in R^{1 x n}.",
-    relations=(R_WF,),
-)
 def check_update_well_formed(ctx: Any):
-    """(3.10) as printed is a well-formed n x n matrix expression.
-
-    Statement
-    ---------
-    (3.10) with phi(k) in R^{1 x n}.
-
-    Checks
-    ------
-    The shapes of the product P_k phi(k) phi(k)^T P_k, for every n searched.
-
-    Trust
-    -----
-    Integer arithmetic on the shapes.
-
-    Notes
-    -----
-    P_k (n x n) times phi(k) (1 x n) is defined only for n = 1.  The intended term is P_k phi(k)^T phi(k) P_k.
-    """
+    """The shapes of the product P_k phi(k) phi(k)^T P_k, for every n searched."""
     yield fuzz(
         ctx,
         R_WF,
@@ -106,6 +79,18 @@ def check_update_well_formed(ctx: Any):
         statement="conformable",
         try_exact=True,
     )
+
+
+claim(
+    "ch3.efra.update-well-formed", **THM, equations=("(3.10)",), kind="definition", form="well-formed",
+    statement="P_{k+1} = (1 + gamma) P_k - alpha/(1 + phi(k) P_k phi(k)^T) P_k phi(k) phi(k)^T P_k + beta I - delta P_k^2 "
+    "(3.10), with phi(k) in R^{1 x n}.",
+    relations=(R_WF,), checks=[Computed(check_update_well_formed, trust="Integer arithmetic on the shapes.")],
+    title="(3.10) as printed is a well-formed n x n matrix expression.",
+    notes="""(3.10) with phi(k) in R^{1 x n}.
+
+    P_k (n x n) times phi(k) (1 x n) is defined only for n = 1.  The intended term is P_k phi(k)^T phi(k) P_k.""",
+)
 
 
 def efra_P(b: Any, Pm: Any, ph: Any, env: dict[str, Any], scalar: bool) -> Any:
@@ -287,76 +272,38 @@ def _core_strategy():
     return st.tuples(efra_params(), S.unit(closed=True)).map(lambda t: {**t[0], "t": t[1]})
 
 
-@claim(
-    "ch3.efra.bounds-i",
-    **THM,
-    equations=("(3.5)", "(3.6)", "(3.7)", "(3.8)", "(3.10)"),
-    kind="theorem",
-    form="inequality",
-    statement=I_STATEMENT,
-    reading="(3.10) as printed typechecks only for n = 1 (ch3.efra.update-well-formed): there it is checked; for n >= 2 "
-    "the statement rests on the ill-formed formula, and its meaningful reading is ch3.efra.bounds-i.corrected.",
-    uses=("ch3.efra.update-well-formed",),
-    hypotheses=[*EFRA_HYPS, p0_band("i"), n_is_1("i")],
-    relations=(R_I,),
-)
 def check_bounds_i(ctx: Any):
-    """EFRA (i) with (3.10) as printed, where it typechecks (n = 1).
-
-    Statement
-    ---------
-    sigma I <= P_k <= nu I for all k.
-
-    Checks
-    ------
-    Fuzz of the printed recursion with n = 1 (where phi P phi^T phi P = phi^2 P^2 and the printed term is defined),
+    """Fuzz of the printed recursion with n = 1 (where phi P phi^T phi P = phi^2 P^2 and the printed term is defined),
     parameters at the edges of (3.5), P_0 at both ends of (3.8), regressors zero, tiny or huge, horizons up to 6 / 60 /
     120 steps.
-
-    Trust
-    -----
-    Arb balls and eigenvalue enclosures.
-
-    Notes
-    -----
-    For n >= 2 the printed (3.10) does not typecheck, so the claim is ill-formed (rests on
-    ch3.efra.update-well-formed).  An earlier version refuted it under the scalar reading phi(k) phi(k)^T =
-    ||phi(k)||^2; that reading is now the labelled variant ch3.efra.bounds-scalar-reading.
     """
     yield fuzz(
         ctx, R_I, efra_run(max_n=1, max_K=_horizon(ctx)), statement="i", max_prec=2048, note="n = 1; reach: " + REACH
     )
 
 
-@claim(
-    "ch3.efra.bounds-i.corrected",
-    **THM,
-    equations=("(3.5)", "(3.6)", "(3.7)", "(3.8)", "(3.10)"),
-    kind="theorem",
-    form="inequality",
-    statement="Corrected: (i) with (3.10) read as P_{k+1} = (1 + gamma) P_k - alpha/(1 + phi P_k phi^T) P_k phi^T phi P_k + beta I - delta P_k^2.",
-    corrects="ch3.efra.bounds-i",
-    hypotheses=[*EFRA_HYPS, p0_band("i-corrected")],
-    relations=(R_I_C, NU_GE.relation(), MONO.relation()),
+claim(
+    "ch3.efra.bounds-i", **THM, equations=("(3.5)", "(3.6)", "(3.7)", "(3.8)", "(3.10)"), kind="theorem",
+    form="inequality", statement=I_STATEMENT,
+    reading="(3.10) as printed typechecks only for n = 1 (ch3.efra.update-well-formed): there it is checked; for n >= 2 "
+    "the statement rests on the ill-formed formula, and its meaningful reading is ch3.efra.bounds-i.corrected.",
+    uses=("ch3.efra.update-well-formed",), hypotheses=[*EFRA_HYPS, p0_band("i"), n_is_1("i")], relations=(R_I,),
+    checks=[Computed(check_bounds_i, trust="Arb balls and eigenvalue enclosures.")],
+    title="EFRA (i) with (3.10) as printed, where it typechecks (n = 1).",
+    notes="""sigma I <= P_k <= nu I for all k.
+
+    For n >= 2 the printed (3.10) does not typecheck, so the claim is ill-formed (rests on
+    ch3.efra.update-well-formed).  An earlier version refuted it under the scalar reading phi(k) phi(k)^T =
+    ||phi(k)||^2; that reading is now the labelled variant ch3.efra.bounds-scalar-reading.""",
 )
+
+
 def check_bounds_i_corrected(ctx: Any):
-    """EFRA (i) with the well-formed update.
-
-    Statement
-    ---------
-    sigma I <= P_k <= nu I for all k, (3.10) with P phi^T phi P.
-
-    Checks
-    ------
-    Fuzz of the recursion (reach: parameters at the edges of (3.5), P_0 anywhere in [sigma, nu] with eigenvalues at both
+    """Fuzz of the recursion (reach: parameters at the edges of (3.5), P_0 anywhere in [sigma, nu] with eigenvalues at both
     ends, n = 1..4, regressors zero, sparse, tiny, huge or along one eigendirection of P_0, horizons up to 6 / 60 / 120
     steps); z3 proofs of the scalar cores: (3.5) gives (1 - alpha) nu >= sigma (lower bound: the concave map
     (1 + gamma - alpha) p + beta - delta p^2 has its minimum on [sigma, nu] at an end) and gamma^2 + 4 beta delta < 1
     (upper bound: (1 + gamma) p + beta - delta p^2 increases up to nu).
-
-    Trust
-    -----
-    Arb balls; z3 nlsat for the scalar cores (lemmas: they do not make the matrix claim proved).
     """
     yield fuzz(
         ctx, R_I_C, efra_run(max_K=_horizon(ctx)), statement="i-corrected", max_prec=2048, note="reach: " + REACH
@@ -365,43 +312,20 @@ def check_bounds_i_corrected(ctx: Any):
     yield from prove_and_fuzz(ctx, MONO, efra_params(), lemma=True)
 
 
-@claim(
-    "ch3.efra.bounds-scalar-reading",
-    **THM,
-    equations=("(3.8)", "(3.10)"),
-    kind="theorem",
+claim(
+    "ch3.efra.bounds-i.corrected", **THM, equations=("(3.5)", "(3.6)", "(3.7)", "(3.8)", "(3.10)"), kind="theorem",
     form="inequality",
-    statement="(i) sigma I <= P_k <= nu I for all k, with (3.10) evaluated under the scalar reading "
-    "phi(k) phi(k)^T = ||phi(k)||^2 (the term alpha ||phi(k)||^2 P_k^2 / (1 + phi(k) P_k phi(k)^T)).",
-    reading="Not the thesis: the only way to give the printed symbols a value for n >= 2, but a reading the author "
-    "cannot have meant (the update would ignore the direction of the regressor; Goodwin's EFRA has P phi^T phi P).",
-    variant="(3.10) read as ||phi(k)||^2 P_k^2 (a reading the author cannot have meant; the printed formula is "
-    "ill-formed, ch3.efra.update-well-formed)",
-    about=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
-    hypotheses=[*EFRA_HYPS, p0_band("i-scalar-reading")],
-    relations=(R_I_SCALAR,),
+    statement="Corrected: (i) with (3.10) read as P_{k+1} = (1 + gamma) P_k - alpha/(1 + phi P_k phi^T) P_k phi^T phi P_k + beta I - delta P_k^2.",
+    corrects="ch3.efra.bounds-i", hypotheses=[*EFRA_HYPS, p0_band("i-corrected")],
+    relations=(R_I_C, NU_GE.relation(), MONO.relation()),
+    checks=[Computed(check_bounds_i_corrected, trust="Arb balls; z3 nlsat for the scalar cores (lemmas: they do not make the matrix claim proved).")],
+    title="EFRA (i) with the well-formed update.",
+    notes="sigma I <= P_k <= nu I for all k, (3.10) with P phi^T phi P.",
 )
+
+
 def check_bounds_scalar_reading(ctx: Any):
-    """What the scalar reading of (3.10) does to the bounds (i): a labelled variant.
-
-    Statement
-    ---------
-    (i) under the scalar reading of (3.10).
-
-    Checks
-    ------
-    Fuzz of the scalar-reading recursion, n = 2..4, with the strategies of the corrected claim.
-
-    Trust
-    -----
-    Arb balls and eigenvalue enclosures.
-
-    Notes
-    -----
-    With P_0 = diag(sigma, nu) and phi along the sigma direction, the nu direction loses alpha ||phi||^2 nu^2 /
-    (1 + sigma ||phi||^2), about alpha nu^2 / sigma: P_1 leaves the band (and can lose definiteness).  An implementer
-    who reads the print this way loses the theorem's bounds; the failure is never a finding about the thesis.
-    """
+    """Fuzz of the scalar-reading recursion, n = 2..4, with the strategies of the corrected claim."""
     yield fuzz(
         ctx,
         R_I_SCALAR,
@@ -412,72 +336,64 @@ def check_bounds_scalar_reading(ctx: Any):
     )
 
 
-@claim(
-    "ch3.efra.bounds-ii",
-    **THM,
-    equations=("(3.10)",),
-    kind="theorem",
-    form="inequality",
-    statement="ii) For all k >= 0, beta I + gamma P_k - delta P_k^2 >= 0.",
-    reading="(3.10) as printed, checked where it typechecks (n = 1); for n >= 2 it rests on the ill-formed (3.10) "
-    "(ch3.efra.update-well-formed), corrected in ch3.efra.bounds-ii.corrected.",
-    uses=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
-    hypotheses=[*EFRA_HYPS, p0_band("ii"), n_is_1("ii")],
-    relations=(R_II,),
+claim(
+    "ch3.efra.bounds-scalar-reading", **THM, equations=("(3.8)", "(3.10)"), kind="theorem", form="inequality",
+    statement="(i) sigma I <= P_k <= nu I for all k, with (3.10) evaluated under the scalar reading "
+    "phi(k) phi(k)^T = ||phi(k)||^2 (the term alpha ||phi(k)||^2 P_k^2 / (1 + phi(k) P_k phi(k)^T)).",
+    reading="Not the thesis: the only way to give the printed symbols a value for n >= 2, but a reading the author "
+    "cannot have meant (the update would ignore the direction of the regressor; Goodwin's EFRA has P phi^T phi P).",
+    variant="(3.10) read as ||phi(k)||^2 P_k^2 (a reading the author cannot have meant; the printed formula is "
+    "ill-formed, ch3.efra.update-well-formed)",
+    about=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
+    hypotheses=[*EFRA_HYPS, p0_band("i-scalar-reading")], relations=(R_I_SCALAR,),
+    checks=[Computed(check_bounds_scalar_reading, trust="Arb balls and eigenvalue enclosures.")],
+    title="What the scalar reading of (3.10) does to the bounds (i): a labelled variant.",
+    notes="""(i) under the scalar reading of (3.10).
+
+    With P_0 = diag(sigma, nu) and phi along the sigma direction, the nu direction loses alpha ||phi||^2 nu^2 /
+    (1 + sigma ||phi||^2), about alpha nu^2 / sigma: P_1 leaves the band (and can lose definiteness).  An implementer
+    who reads the print this way loses the theorem's bounds; the failure is never a finding about the thesis.""",
 )
+
+
 def check_bounds_ii(ctx: Any):
-    """EFRA (ii) with (3.10) as printed, where it typechecks (n = 1).
-
-    Statement
-    ---------
-    beta I + gamma P_k - delta P_k^2 >= 0 for all k.
-
-    Checks
-    ------
-    Fuzz of the printed recursion, n = 1, horizons up to 6 / 60 / 120 steps.
-
-    Trust
-    -----
-    Arb balls and eigenvalue enclosures.
-    """
+    """Fuzz of the printed recursion, n = 1, horizons up to 6 / 60 / 120 steps."""
     yield fuzz(
         ctx, R_II, efra_run(max_n=1, max_K=_horizon(ctx)), statement="ii", max_prec=2048, note="n = 1; reach: " + REACH
     )
 
 
-@claim(
-    "ch3.efra.bounds-ii.corrected",
-    **THM,
-    equations=("(3.10)",),
-    kind="theorem",
-    form="inequality",
-    statement="Corrected: (ii) with (3.10) read with P phi^T phi P.",
-    corrects="ch3.efra.bounds-ii",
-    uses=("ch3.efra.bounds-i.corrected",),
-    hypotheses=[*EFRA_HYPS, p0_band("ii-corrected")],
-    relations=(R_II_C, II_CORE.relation()),
+claim(
+    "ch3.efra.bounds-ii", **THM, equations=("(3.10)",), kind="theorem", form="inequality",
+    statement="ii) For all k >= 0, beta I + gamma P_k - delta P_k^2 >= 0.",
+    reading="(3.10) as printed, checked where it typechecks (n = 1); for n >= 2 it rests on the ill-formed (3.10) "
+    "(ch3.efra.update-well-formed), corrected in ch3.efra.bounds-ii.corrected.",
+    uses=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"), hypotheses=[*EFRA_HYPS, p0_band("ii"), n_is_1("ii")],
+    relations=(R_II,), checks=[Computed(check_bounds_ii, trust="Arb balls and eigenvalue enclosures.")],
+    title="EFRA (ii) with (3.10) as printed, where it typechecks (n = 1).",
+    notes="beta I + gamma P_k - delta P_k^2 >= 0 for all k.",
 )
+
+
 def check_bounds_ii_corrected(ctx: Any):
-    """EFRA (ii) with the well-formed update.
-
-    Statement
-    ---------
-    beta I + gamma P_k - delta P_k^2 >= 0.
-
-    Checks
-    ------
-    Fuzz (the reach of ch3.efra.bounds-i.corrected); z3 proof of the scalar core: sigma <= p <= nu gives
+    """Fuzz (the reach of ch3.efra.bounds-i.corrected); z3 proof of the scalar core: sigma <= p <= nu gives
     beta + gamma p - delta p^2 >= 0.
-
-    Trust
-    -----
-    Arb balls; z3 nlsat (lemma).
     """
     yield fuzz(
         ctx, R_II_C, efra_run(max_K=_horizon(ctx)), statement="ii-corrected", max_prec=2048, note="reach: " + REACH
     )
     strat = _core_strategy().map(lambda d: {**{k: d[k] for k in NAMES}, "p": _between(d)})
     yield from prove_and_fuzz(ctx, II_CORE, strat, lemma=True)
+
+
+claim(
+    "ch3.efra.bounds-ii.corrected", **THM, equations=("(3.10)",), kind="theorem", form="inequality",
+    statement="Corrected: (ii) with (3.10) read with P phi^T phi P.", corrects="ch3.efra.bounds-ii",
+    uses=("ch3.efra.bounds-i.corrected",), hypotheses=[*EFRA_HYPS, p0_band("ii-corrected")],
+    relations=(R_II_C, II_CORE.relation()),
+    checks=[Computed(check_bounds_ii_corrected, trust="Arb balls; z3 nlsat (lemma).")],
+    title="EFRA (ii) with the well-formed update.", notes="beta I + gamma P_k - delta P_k^2 >= 0.",
+)
 
 
 def _between(d: dict[str, Fraction]) -> Fraction:
@@ -554,35 +470,9 @@ FACTOR = Statement(
 RATE = Statement("iii-rate", "r = 1 - delta (sigma - p_-) < 1", EFRA_V, EFRA_H, rel(r_, "<", 1))
 
 
-@claim(
-    "ch3.efra.bounds-iii",
-    **THM,
-    equations=("(3.7)", "(3.10)"),
-    kind="theorem",
-    form="limit",
-    statement="iii) If there exists k_0 >= 0 such that, for all k >= k_0, phi(k) = 0, then lim_{k -> oo} P_k = nu I.",
-    reading="(3.10) as printed, checked where it typechecks (n = 1), in finite form: the limit is nu I only if every "
-    "eigenvalue of P_{k_0} exceeds the negative fixed point p_- of p -> (1 + gamma) p + beta - delta p^2 (lemma "
-    "iii-escape). For n >= 2 it rests on the ill-formed (3.10) (ch3.efra.update-well-formed).",
-    uses=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
-    hypotheses=[*EFRA_HYPS, p0_band("iii"), n_is_1("iii")],
-    relations=(R_III, ESCAPE.relation()),
-)
 def check_bounds_iii(ctx: Any):
-    """EFRA (iii) with (3.10) as printed (n = 1), in a finite form.
-
-    Statement
-    ---------
-    phi(k) = 0 for k >= k_0 implies P_k -> nu I.
-
-    Checks
-    ------
-    Fuzz of the printed recursion (n = 1) up to k_0 <= 6 / 60 / 120; z3 proof of the escape lemma (an eigenvalue at or
+    """Fuzz of the printed recursion (n = 1) up to k_0 <= 6 / 60 / 120; z3 proof of the escape lemma (an eigenvalue at or
     below p_- never rises again, so the limit cannot be nu > 0).
-
-    Trust
-    -----
-    Arb balls; z3 nlsat (lemma).
     """
     yield fuzz(
         ctx,
@@ -596,41 +486,41 @@ def check_bounds_iii(ctx: Any):
     yield from prove_and_fuzz(ctx, ESCAPE, strat, lemma=True)
 
 
-@claim(
-    "ch3.efra.bounds-iii.corrected",
-    **THM,
-    equations=("(3.7)", "(3.10)"),
-    kind="theorem",
-    form="limit",
-    statement="Corrected: (iii) with (3.10) read with P phi^T phi P; finite form: for k >= k_0, "
-    "max_i |nu - lambda_i(P_k)| <= r^(k - k_0) max_i |nu - lambda_i(P_k0)| with r = 1 - delta (sigma - p_-) < 1.",
-    corrects="ch3.efra.bounds-iii",
-    uses=("ch3.efra.bounds-i.corrected",),
-    hypotheses=list(EFRA_HYPS),
-    relations=(CONTRACT.relation(), FACTOR.relation(), RATE.relation()),
+claim(
+    "ch3.efra.bounds-iii", **THM, equations=("(3.7)", "(3.10)"), kind="theorem", form="limit",
+    statement="iii) If there exists k_0 >= 0 such that, for all k >= k_0, phi(k) = 0, then lim_{k -> oo} P_k = nu I.",
+    reading="(3.10) as printed, checked where it typechecks (n = 1), in finite form: the limit is nu I only if every "
+    "eigenvalue of P_{k_0} exceeds the negative fixed point p_- of p -> (1 + gamma) p + beta - delta p^2 (lemma "
+    "iii-escape). For n >= 2 it rests on the ill-formed (3.10) (ch3.efra.update-well-formed).",
+    uses=("ch3.efra.bounds-i", "ch3.efra.update-well-formed"),
+    hypotheses=[*EFRA_HYPS, p0_band("iii"), n_is_1("iii")], relations=(R_III, ESCAPE.relation()),
+    checks=[Computed(check_bounds_iii, trust="Arb balls; z3 nlsat (lemma).")],
+    title="EFRA (iii) with (3.10) as printed (n = 1), in a finite form.",
+    notes="phi(k) = 0 for k >= k_0 implies P_k -> nu I.",
 )
+
+
 def check_bounds_iii_corrected(ctx: Any):
-    """EFRA (iii) with the well-formed update: geometric convergence to nu I.
-
-    Statement
-    ---------
-    With phi(k) = 0 the eigenvalues of P_k follow u(p) = (1 + gamma) p + beta - delta p^2 (P_{k+1} is a polynomial in
-    P_k); on [sigma, nu], 0 <= nu - u(p) <= r (nu - p), r < 1, so P_k -> nu I geometrically.
-
-    Checks
-    ------
-    z3 proofs of the contraction and of r < 1, each fuzzed (parameters at the edges of (3.5), p at both ends of
+    """z3 proofs of the contraction and of r < 1, each fuzzed (parameters at the edges of (3.5), p at both ends of
     [sigma, nu]).
-
-    Trust
-    -----
-    z3 nlsat; the spectral mapping for a polynomial of a symmetric matrix; (i) (corrected) for P_{k_0} in the band:
-    the claim rests on ch3.efra.bounds-i.corrected, which is supported, so it is at most supported.
     """
     strat = _core_strategy().map(lambda d: {**{k: d[k] for k in NAMES}, "p": _between(d)})
     yield from prove_and_fuzz(ctx, CONTRACT, strat)
     yield from prove_and_fuzz(ctx, FACTOR, strat)
     yield from prove_and_fuzz(ctx, RATE, efra_params())
+
+
+claim(
+    "ch3.efra.bounds-iii.corrected", **THM, equations=("(3.7)", "(3.10)"), kind="theorem", form="limit",
+    statement="Corrected: (iii) with (3.10) read with P phi^T phi P; finite form: for k >= k_0, "
+    "max_i |nu - lambda_i(P_k)| <= r^(k - k_0) max_i |nu - lambda_i(P_k0)| with r = 1 - delta (sigma - p_-) < 1.",
+    corrects="ch3.efra.bounds-iii", uses=("ch3.efra.bounds-i.corrected",), hypotheses=list(EFRA_HYPS),
+    relations=(CONTRACT.relation(), FACTOR.relation(), RATE.relation()),
+    checks=[Computed(check_bounds_iii_corrected, trust="z3 nlsat; the spectral mapping for a polynomial of a symmetric matrix; (i) (corrected) for P_{k_0} in the band: the claim rests on ch3.efra.bounds-i.corrected, which is supported, so it is at most supported.")],
+    title="EFRA (iii) with the well-formed update: geometric convergence to nu I.",
+    notes="""With phi(k) = 0 the eigenvalues of P_k follow u(p) = (1 + gamma) p + beta - delta p^2 (P_{k+1} is a polynomial in
+    P_k); on [sigma, nu], 0 <= nu - u(p) <= r (nu - p), r < 1, so P_k -> nu I geometrically.""",
+)
 
 
 # ---- RLS is not a special or limiting case ---------------------------------------------------------
@@ -682,78 +572,25 @@ def _co_strategy():
     )
 
 
-@claim(
-    "ch3.efra.rls-coincidence",
-    **THM,
-    equations=("(3.3)", "(3.4)", "(3.9)", "(3.10)"),
-    kind="remark",
+claim(
+    "ch3.efra.rls-coincidence", **THM, equations=("(3.3)", "(3.4)", "(3.9)", "(3.10)"), kind="remark",
     form="identity",
     statement="Comparing (3.9), (3.10) with (3.3), (3.4), these coincide in the case where beta = delta = 0 and "
     "1/lambda = 1 + gamma = alpha.",
     reading="n = p = 1 (a coincidence for all n includes n = 1, where (3.10) typechecks); lambda in (0, 1] and P > 0 "
     "as Theorem 3.1 (RLS) requires.",
-    hypotheses=list(declared(H_CO)),
-    checks=[Proved(s, _co_strategy()) for s in COINC],
+    hypotheses=list(declared(H_CO)), checks=[Proved(s, _co_strategy()) for s in COINC],
+    title="When (3.9)-(3.10) coincide with (3.3)-(3.4).",
+    notes="With alpha = 1/lambda the gains are P phi/(lambda(1 + phi^2 P)) and P phi/(lambda + phi^2 P): equal only at lambda = 1.  The updates coincide exactly when alpha = lambda = 1, gamma = beta = delta = 0.",
 )
-def check_rls_coincidence(ctx: Any) -> Any:
-    """When (3.9)-(3.10) coincide with (3.3)-(3.4).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy and fuzz, scalar case.
-
-    Trust
-    -----
-    z3 QF_NRA / sympy per statement; hypothesis cases decided with Arb balls (eigenvalue enclosures).
-
-    Notes
-    -----
-    With alpha = 1/lambda the gains are P phi/(lambda(1 + phi^2 P)) and P phi/(lambda + phi^2 P): equal only at lambda = 1.  The updates coincide exactly when alpha = lambda = 1, gamma = beta = delta = 0.
-    """
 
 
 SOLVE_VARS = sp.symbols("a g be d L", real=True)
 
 
-@claim(
-    "ch3.efra.rls-coincidence.corrected",
-    **THM,
-    equations=("(3.3)", "(3.4)", "(3.9)", "(3.10)"),
-    kind="remark",
-    form="identity",
-    statement="Corrected: (3.9)-(3.10) coincide with (3.3)-(3.4) for all P > 0 and phi if and only if alpha = 1, lambda = 1, "
-    "gamma = 0 and beta = delta = 0.",
-    corrects="ch3.efra.rls-coincidence",
-    hypotheses=list(declared(H_CO)),
-    relations=(
-        Statement(
-            "coincide-at-1",
-            "(3.10) = (3.4) at alpha = lambda = 1, gamma = beta = delta = 0",
-            V_CO,
-            H_CO,
-            rel(_efra_scalar(1, 0, 0, 0)[1], "=", _rls_scalar(1)[1]),
-        ).relation(),
-    ),
-)
 def check_coincidence_corrected(ctx: Any):
-    """The parameters at which EFRA's update equals RLS's, solved symbolically.
-
-    Statement
-    ---------
-    Coincidence for all P, phi iff alpha = lambda = 1, gamma = beta = delta = 0.
-
-    Checks
-    ------
-    sympy: the numerators of the differences of gains and of covariance updates, as polynomials in P and phi, have
+    """sympy: the numerators of the differences of gains and of covariance updates, as polynomials in P and phi, have
     coefficients whose common zeros with lambda > 0 are exactly that point; plus the identity at that point, fuzzed.
-
-    Trust
-    -----
-    sympy polynomial coefficients and solve.
     """
     import time
 
@@ -789,6 +626,27 @@ def check_coincidence_corrected(ctx: Any):
     )
 
 
+claim(
+    "ch3.efra.rls-coincidence.corrected", **THM, equations=("(3.3)", "(3.4)", "(3.9)", "(3.10)"), kind="remark",
+    form="identity",
+    statement="Corrected: (3.9)-(3.10) coincide with (3.3)-(3.4) for all P > 0 and phi if and only if alpha = 1, lambda = 1, "
+    "gamma = 0 and beta = delta = 0.",
+    corrects="ch3.efra.rls-coincidence", hypotheses=list(declared(H_CO)),
+    relations=(
+        Statement(
+            "coincide-at-1",
+            "(3.10) = (3.4) at alpha = lambda = 1, gamma = beta = delta = 0",
+            V_CO,
+            H_CO,
+            rel(_efra_scalar(1, 0, 0, 0)[1], "=", _rls_scalar(1)[1]),
+        ).relation(),
+    ),
+    checks=[Computed(check_coincidence_corrected, trust="sympy polynomial coefficients and solve.")],
+    title="The parameters at which EFRA's update equals RLS's, solved symbolically.",
+    notes="Coincidence for all P, phi iff alpha = lambda = 1, gamma = beta = delta = 0.",
+)
+
+
 CLOSURE_H = (
     ("0 <= alpha", alpha >= 0),
     ("alpha <= 1", alpha <= 1),
@@ -807,12 +665,8 @@ NOT_RLS = Statement(
 )
 
 
-@claim(
-    "ch3.efra.no-rls-limit",
-    **THM,
-    equations=("(3.5)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch3.efra.no-rls-limit", **THM, equations=("(3.5)",), kind="remark", form="statement",
     statement="Therefore, there is no choice of parameters alpha, gamma, beta, and delta for which RLS is a special or limiting "
     "case of EFRA (EFRA does not match the RLS update anywhere in the closure of the feasible set of its parameters).",
     reading="The printed argument needs only that a coincidence forces 1/lambda = 1 + gamma = alpha (true: the only "
@@ -833,28 +687,15 @@ NOT_RLS = Statement(
             ),
         )
     ],
-)
-def check_no_rls_limit(ctx: Any) -> Any:
-    """RLS is not in the closure of EFRA's parameter set.
+    title="RLS is not in the closure of EFRA's parameter set.",
+    notes="""As printed (section 3.1 and after (3.10)).
 
-    Statement
-    ---------
-    As printed (section 3.1 and after (3.10)).
-
-    Checks
-    ------
     z3: the only coinciding point alpha = 1, gamma = beta = delta = 0 (ch3.efra.rls-coincidence.corrected) violates the closure of (3.5) ((1 - 0)^2 > 0).
 
-    Trust
-    -----
-    z3 QF_NRA / sympy per statement; hypothesis cases decided with Arb balls (eigenvalue enclosures).
-
-    Notes
-    -----
     The claim rests on the corrected coincidence (which point coincides), not on the printed sufficiency "these
     coincide in the case ..." (refuted in ch3.efra.rls-coincidence): the argument uses only the necessary condition
-    alpha = 1 + gamma, which holds at the one coinciding point.
-    """
+    alpha = 1 + gamma, which holds at the one coinciding point.""",
+)
 
 
 GC = Statement(
@@ -870,31 +711,13 @@ GC = Statement(
 )
 
 
-@claim(
-    "ch3.efra.gamma-contradiction",
-    **THM,
-    equations=("(3.9)", "(3.10)"),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch3.efra.gamma-contradiction", **THM, equations=("(3.9)", "(3.10)"), kind="proof step", form="inequality",
     statement="Since 0 < alpha < 1, it follows that -1 < gamma < 0, which contradicts the assumption that 0 < gamma < alpha.",
     hypotheses=list(declared(GC.hypotheses)),
     checks=[Proved(GC, S.interval(0, 1).map(lambda a_: {"alpha": a_, "gamma": a_ - 1}), try_exact=True)],
+    title="-1 < gamma < 0 from alpha = 1 + gamma.",
 )
-def check_gamma_contradiction(ctx: Any) -> Any:
-    """-1 < gamma < 0 from alpha = 1 + gamma.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    z3 and fuzz.
-
-    Trust
-    -----
-    z3 QF_NRA / sympy per statement; hypothesis cases decided with Arb balls (eigenvalue enclosures).
-    """
 
 
 # ---- example (3.11) ------------------------------------------------------------------------------
@@ -937,11 +760,8 @@ E311 = [
 ]
 
 
-@claim(
-    "ch3.efra.example-3-11",
-    **THM,
-    equations=("(3.5)", "(3.6)", "(3.7)", "(3.11)"),
-    kind="example",
+claim(
+    "ch3.efra.example-3-11", **THM, equations=("(3.5)", "(3.6)", "(3.7)", "(3.11)"), kind="example",
     form="inequality",
     statement="Let alpha = 1/2 and gamma = 1/4. From (3.5), beta delta < 0.046875. Furthermore, (3.6) and (3.7) imply (3.11). "
     "Thus, for all beta > 0 and delta < 0.046875/beta, nu/sigma > 3; for each alpha and gamma the ratio nu/sigma cannot be "
@@ -956,19 +776,6 @@ E311 = [
         )
         for s in E311
     ],
+    title="The example (3.11) of the EFRA ratio nu/sigma.",
+    notes="z3 for the inequalities, sympy for (3.11), fuzz near beta delta = 0.046875.",
 )
-def check_example_3_11(ctx: Any) -> Any:
-    """The example (3.11) of the EFRA ratio nu/sigma.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    z3 for the inequalities, sympy for (3.11), fuzz near beta delta = 0.046875.
-
-    Trust
-    -----
-    z3 QF_NRA / sympy per statement; hypothesis cases decided with Arb balls (eigenvalue enclosures).
-    """

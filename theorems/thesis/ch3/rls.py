@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import check_given, fuzz
+from theorems.engine.sources import Computed
 from theorems.thesis.ch3._bounded import declared, lam, lam_min, mat, pd_hypothesis
 
 REF = {"chapter": 3, "section": "3.3", "label": "Theorem 3.1 (RLS)"}
@@ -69,36 +70,10 @@ def rls_case(draw: Any, max_K: int = 4) -> dict[str, Any]:
     }
 
 
-@claim(
-    "ch3.rls.minimiser",
-    **REF,
-    equations=("(3.1)", "(3.2)", "(3.3)", "(3.4)"),
-    kind="theorem",
-    form="identity",
-    statement="For all k >= 1 let phi(k) in R^{p x n}, y(k) in R^p, theta_0 in R^n, P_0 positive definite, lambda in (0, 1], and "
-    "theta_k = argmin J_k (3.1)-(3.2). Then, for all k >= 1, theta_k is given by (3.3), (3.4).",
-    hypotheses=[
-        *declared((("lambda > 0", lam > 0), ("lambda <= 1", lam <= 1))),
-        pd_hypothesis("P_0 positive definite", "P0"),
-    ],
-    relations=(R_MIN,),
-)
 def check_minimiser(ctx: Any):
-    """Theorem 3.1 (RLS): the recursion equals the minimiser of (3.1).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Fuzz with every case decided in exact rationals: (3.3)-(3.4) from theta_0, P_0 against the normal equations of
+    """Fuzz with every case decided in exact rationals: (3.3)-(3.4) from theta_0, P_0 against the normal equations of
     (3.1) at each k up to 6 (quick), 50 (standard), 100 (deep) steps, n <= 3, p <= 2, lambda from 1/100 to 1
     (rank-deficient, repeated and zero regressors).
-
-    Trust
-    -----
-    Exact rational arithmetic (flint fmpq); N cases: supported, not proved.
     """
     yield fuzz(
         ctx,
@@ -109,6 +84,20 @@ def check_minimiser(ctx: Any):
         examples=ctx.budget.scaled(25, 200, 2000),
         note="reach: horizons up to 6 / 50 / 100 steps, n <= 3, p <= 2, lambda 1/100..1, rank-deficient and zero regressors",
     )
+
+
+claim(
+    "ch3.rls.minimiser", **REF, equations=("(3.1)", "(3.2)", "(3.3)", "(3.4)"), kind="theorem", form="identity",
+    statement="For all k >= 1 let phi(k) in R^{p x n}, y(k) in R^p, theta_0 in R^n, P_0 positive definite, lambda in (0, 1], and "
+    "theta_k = argmin J_k (3.1)-(3.2). Then, for all k >= 1, theta_k is given by (3.3), (3.4).",
+    hypotheses=[
+        *declared((("lambda > 0", lam > 0), ("lambda <= 1", lam <= 1))),
+        pd_hypothesis("P_0 positive definite", "P0"),
+    ],
+    relations=(R_MIN,),
+    checks=[Computed(check_minimiser, trust="Exact rational arithmetic (flint fmpq); N cases: supported, not proved.")],
+    title="Theorem 3.1 (RLS): the recursion equals the minimiser of (3.1).",
+)
 
 
 def _monotone(b: Any, inp: Any) -> Measure:
@@ -138,41 +127,10 @@ def _monotone(b: Any, inp: Any) -> Measure:
 R_MONO = Relation("nonincreasing", "P_k <= P_{k-1} (3.4)", _monotone, trust="Arb balls, eigenvalue enclosures")
 
 
-@claim(
-    "ch3.rls.covariance-monotone",
-    **REF,
-    equations=("(3.4)",),
-    kind="remark",
-    form="inequality",
-    statement="In the case where lambda = 1, the sequence of covariance matrices is nonincreasing; in the case where lambda < 1, "
-    "it is not necessarily nonincreasing.",
-    hypotheses=[
-        Hypothesis(
-            "lambda = 1 (the nonincreasing case)",
-            "lambda = 1",
-            lambda b, inp: Fraction(inp["lam"]) == 1,
-            ("nonincreasing",),
-        ),
-        pd_hypothesis("P_{k-1} positive definite", "P0", relations=("nonincreasing",)),
-    ],
-    relations=(R_MONO,),
-)
 def check_monotone(ctx: Any):
-    """The remark after Theorem 3.1 (RLS) on the monotonicity of P_k.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    lambda = 1: fuzz of P_{k-1} - P_k >= 0, decided in exact rationals (principal minors: rank-deficient regressors
+    """lambda = 1: fuzz of P_{k-1} - P_k >= 0, decided in exact rationals (principal minors: rank-deficient regressors
     give exact zero eigenvalues that a ball cannot decide), n <= 3, p <= 2.  lambda < 1: the instance phi = 0, lambda = 1/2, where P_1 = 2 P_0 (exact)
     is decided as a failure of monotonicity, which is what "not necessarily nonincreasing" asserts (negated relation).
-
-    Trust
-    -----
-    Exact rational arithmetic (flint fmpq): N fuzzed cases and one exact instance; supported, not proved.
     """
     strat = st.tuples(st.integers(1, 3), st.integers(1, 2)).flatmap(
         lambda t: st.fixed_dictionaries(
@@ -200,3 +158,22 @@ def check_monotone(ctx: Any):
         what="lambda = 1/2, phi = 0",
         statement="increase-possible",
     )
+
+
+claim(
+    "ch3.rls.covariance-monotone", **REF, equations=("(3.4)",), kind="remark", form="inequality",
+    statement="In the case where lambda = 1, the sequence of covariance matrices is nonincreasing; in the case where lambda < 1, "
+    "it is not necessarily nonincreasing.",
+    hypotheses=[
+        Hypothesis(
+            "lambda = 1 (the nonincreasing case)",
+            "lambda = 1",
+            lambda b, inp: Fraction(inp["lam"]) == 1,
+            ("nonincreasing",),
+        ),
+        pd_hypothesis("P_{k-1} positive definite", "P0", relations=("nonincreasing",)),
+    ],
+    relations=(R_MONO,),
+    checks=[Computed(check_monotone, trust="Exact rational arithmetic (flint fmpq): N fuzzed cases and one exact instance; supported, not proved.")],
+    title="The remark after Theorem 3.1 (RLS) on the monotonicity of P_k.",
+)

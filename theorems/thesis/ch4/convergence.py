@@ -21,13 +21,11 @@ from oracles import exact_strategies as S
 from oracles.shared import THESIS, shared_path
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.evidence import Evidence
+from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import lam_max, lam_min
-from theorems.engine.sources import Fuzzed, Given, reduction
-from theorems.thesis.common.rls_hypotheses import SQUARE_REGRESSOR, THEOREM4, on
 from theorems.thesis.common.problems import (
     SHORT,
-    FuzzedScaled,
     M_sum,
     Q,
     eye,
@@ -44,6 +42,7 @@ from theorems.thesis.common.problems import (
     worst,
     xi,
 )
+from theorems.thesis.common.rls_hypotheses import SQUARE_REGRESSOR, THEOREM4, on
 
 SEC = {"chapter": 4, "section": "4.5.1"}
 #: Theorem 4's data: persistent (Definition 3, N >= 1 up to the longest window the horizon allows), beta_k >= 1 of
@@ -77,64 +76,24 @@ R_SHAPE = Relation(
 )
 
 
-@claim(
-    "ch4.convergence.regressor-shape",
-    **SEC,
-    label="Definition 3, Theorem 4",
-    equations=("(4.16)",),
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch4.convergence.regressor-shape", **SEC, label="Definition 3, Theorem 4", equations=("(4.16)",),
+    kind="definition", form="well-formed",
     statement="The sequence (phi_k) in R^{n x m} is persistent if (phi_k^T phi_k) is persistent [Definition 3]; "
     "Theorem 4: let (phi_k) in R^{n x m} be persistent, theta in R^n, y_k = phi_k theta.",
     checks=[Fuzzed(R_SHAPE, st.fixed_dictionaries({"n": st.integers(1, 4), "m": st.integers(1, 4)}))],
+    title="The regressor's size in Definition 3 and Theorem 4.",
+    notes="phi_k theta and phi_k^T phi_k in N^n need n columns: R^{n x m} works only for m = n (square regressors, p = n outputs).  Section 4.3 has phi_k in R^{p x n}, which is what is meant.",
 )
-def check_regressor_shape(ctx: Any) -> Any:
-    """The regressor's size in Definition 3 and Theorem 4.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The sizes the products need.
-
-    Trust
-    -----
-    matrix sizes (integers)
-
-    Notes
-    -----
-    phi_k theta and phi_k^T phi_k in N^n need n columns: R^{n x m} works only for m = n (square regressors, p = n outputs).  Section 4.3 has phi_k in R^{p x n}, which is what is meant.
-    """
 
 
-@claim(
-    "ch4.convergence.regressor-shape.corrected",
-    **SEC,
-    label="Definition 3, Theorem 4",
-    equations=("(4.16)",),
-    kind="definition",
-    form="well-formed",
-    statement="Corrected: (phi_k) in R^{p x n} (as in section 4.3).",
+claim(
+    "ch4.convergence.regressor-shape.corrected", **SEC, label="Definition 3, Theorem 4", equations=("(4.16)",),
+    kind="definition", form="well-formed", statement="Corrected: (phi_k) in R^{p x n} (as in section 4.3).",
     corrects="ch4.convergence.regressor-shape",
     checks=[Fuzzed(R_SHAPE, st.integers(1, 4).map(lambda n: {"n": n, "m": n}))],
+    title="With p x n regressors the products are defined.",
 )
-def check_regressor_shape_corrected(ctx: Any) -> Any:
-    """With p x n regressors the products are defined.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Sizes.
-
-    Trust
-    -----
-    matrix sizes (integers)
-    """
 
 
 # ---- Theorem 4: finite-k form ---------------------------------------------------------------------------------------
@@ -188,14 +147,14 @@ def _limit_evidence(ctx: Any) -> Any:
     )
 
 
-@claim(
-    "ch4.convergence.thm4",
-    **SEC,
-    label="Theorem 4",
-    equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
-    kind="theorem",
-    form="limit",
-    statement=THM4_STATEMENT,
+def check_thm4(ctx: Any) -> Any:
+    """(a) the finite-k bound on fuzzed persistent square regressors (p = n = 1, 2; persistency decided exactly), beta_k >= 1 of every kind; (b) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep)."""
+    yield from _limit_evidence(ctx)
+
+
+claim(
+    "ch4.convergence.thm4", **SEC, label="Theorem 4", equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
+    kind="theorem", form="limit", statement=THM4_STATEMENT,
     reading="As printed, (phi_k) in R^{n x m} with y_k = phi_k theta, theta in R^n, typechecks only for m = n "
     "(ch4.convergence.regressor-shape): the theorem rests on that formula, and its own evidence is on square "
     "regressors (p = n), where the print is defined.  Decided in the finite-k form the corrected proof establishes, "
@@ -205,39 +164,23 @@ def _limit_evidence(ctx: Any) -> Any:
         "ch4.convergence.thm4.proof.error-recursion",
         "ch4.convergence.thm4.proof.chain",
     ),
-    relations=[R_T4_LIM],
-    hypotheses=on([*THEOREM4, SQUARE_REGRESSOR], R_T4),
-    checks=[FuzzedScaled(R_T4, PE_SQUARE, note=REACH.replace("rank-one regressors (p < n)", "square regressors"))],
+    relations=[R_T4_LIM], hypotheses=on([*THEOREM4, SQUARE_REGRESSOR], R_T4),
+    checks=[Fuzzed(R_T4, PE_SQUARE, note=REACH.replace("rank-one regressors (p < n)", "square regressors")), Computed(check_thm4, trust="hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit")],
+    title="Theorem 4 as printed: VRF converges under persistency for every beta_k >= 1.",
+    notes="""As printed, (phi_k) in R^{n x m}.
+
+    Headline ill-formed: it rests on ch4.convergence.regressor-shape.  The hypothesis 'let a > 1' is never used (ch4.convergence.thm4.hypothesis-a).""",
 )
-def check_thm4(ctx: Any) -> Any:
-    """Theorem 4 as printed: VRF converges under persistency for every beta_k >= 1.
 
-    Statement
-    ---------
-    As printed, (phi_k) in R^{n x m}.
 
-    Checks
-    ------
-    (a) the finite-k bound on fuzzed persistent square regressors (p = n = 1, 2; persistency decided exactly), beta_k >= 1 of every kind; (b) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep).
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
-
-    Notes
-    -----
-    Headline ill-formed: it rests on ch4.convergence.regressor-shape.  The hypothesis 'let a > 1' is never used (ch4.convergence.thm4.hypothesis-a).
-    """
+def check_thm4_corrected(ctx: Any) -> Any:
+    """(a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products."""
     yield from _limit_evidence(ctx)
 
 
-@claim(
-    "ch4.convergence.thm4.corrected",
-    **SEC,
-    label="Theorem 4",
-    equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
-    kind="theorem",
-    form="limit",
+claim(
+    "ch4.convergence.thm4.corrected", **SEC, label="Theorem 4", equations=("(4.11)", "(4.12)", "(4.13)", "(4.16)"),
+    kind="theorem", form="limit",
     statement="Corrected: Theorem 4 with (phi_k) in R^{p x n} (as in section 4.3): persistent, y_k = phi_k theta, "
     "beta_k >= 1, theta_0 in R^n, P_0 in P^n, theta_{k+1} by (4.11)-(4.13). Then lim theta_k = theta.",
     reading="Decided in the finite-k form the corrected proof establishes, with the exact limit of its bound.",
@@ -247,30 +190,13 @@ def check_thm4(ctx: Any) -> Any:
         "ch4.convergence.thm4.proof.error-recursion",
         "ch4.convergence.thm4.proof.chain",
     ),
-    relations=[R_T4_LIM],
-    hypotheses=on(THEOREM4, R_T4),
+    relations=[R_T4_LIM], hypotheses=on(THEOREM4, R_T4),
     checks=[
         Given(R_T4, given_data(K_GIVEN, "crf"), f"phi cycling [1 0], [0 1], [1 1], beta_k = 2, {K_GIVEN} steps"),
         Given(R_T4, given_data(K_GIVEN, "harmonic"), f"same data, beta_k = 1 + 1/(k+1), {K_GIVEN} steps"),
-        FuzzedScaled(R_T4, PE, note=REACH),
-    ],
+        Fuzzed(R_T4, PE, note=REACH), Computed(check_thm4_corrected, trust="hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit")],
+    title="Theorem 4 with p x n regressors: VRF converges under persistency for every beta_k >= 1.",
 )
-def check_thm4_corrected(ctx: Any) -> Any:
-    """Theorem 4 with p x n regressors: VRF converges under persistency for every beta_k >= 1.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    (a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
-    """
-    yield from _limit_evidence(ctx)
 
 
 # ---- the proof: error recursion -------------------------------------------------------------------------------------
@@ -310,34 +236,15 @@ R_ER = [
 ]
 
 
-@claim(
-    "ch4.convergence.thm4.proof.error-recursion",
-    **SEC,
-    label="Theorem 4 (proof)",
-    equations=("(4.11)", "(4.14)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch4.convergence.thm4.proof.error-recursion", **SEC, label="Theorem 4 (proof)", equations=("(4.11)", "(4.14)"),
+    kind="proof step", form="identity",
     statement="Using (4.11) and (4.14), theta~_{k+1} = (I_n - P_{k+1} phi_k^T phi_k) theta~_k = (1/beta_k) P_{k+1} "
     "P_k^{-1} theta~_k, thus theta~_k = (1/rho_{k-1}) P_k P_0^{-1} theta~_0.",
-    uses=("ch4.vrf.lemma1",),
-    hypotheses=THEOREM4,
-    checks=[FuzzedScaled(r, ANY) for r in R_ER],
+    uses=("ch4.vrf.lemma1",), hypotheses=THEOREM4, checks=[Fuzzed(r, ANY) for r in R_ER],
+    title="The error recursion of VRF.",
+    notes="Each display exactly, on Theorem 4's data (persistent, beta_k >= 1 of every kind), horizons up to 7/50/80 steps.",
 )
-def check_thm4_proof_error_recursion(ctx: Any) -> Any:
-    """The error recursion of VRF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Each display exactly, on Theorem 4's data (persistent, beta_k >= 1 of every kind), horizons up to 7/50/80 steps.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- the proof: the limsup chain, termwise ----------------------------------------------------------------------------
@@ -441,13 +348,20 @@ z_ = sp.Symbol("z", positive=True)
 EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
 
 
-@claim(
-    "ch4.convergence.thm4.proof.chain",
-    **SEC,
-    label="Theorem 4 (proof)",
-    equations=("(4.15)", "(4.16)"),
-    kind="proof step",
-    form="inequality",
+def check_thm4_proof_chain(ctx: Any) -> Any:
+    """Statement: every member of the chain is bounded by C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, fuzzed on Theorem 4's data, and that bound tends to 0 (sympy), so each limsup is 0.  Justification: each link termwise on fuzzed persistent data (beta_k >= 1 of every kind, horizons up to 10/20/40 steps), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); two given witnesses.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors, beta_k from exactly 1 to 1000."""
+    yield reduction(
+        prove_limit("thm4-bound-limit", R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0"),
+        "the members' bound and the final '= 0' (xi -> oo)",
+    )
+    from theorems.engine.fuzz import fuzz
+
+    yield fuzz(ctx, R_T4_LIM, LIM_IN, statement="thm4-bound-limit", examples=4)
+
+
+claim(
+    "ch4.convergence.thm4.proof.chain", **SEC, label="Theorem 4 (proof)", equations=("(4.15)", "(4.16)"),
+    kind="proof step", form="inequality",
     statement="From (4.15): limsup ||theta~_k||^2 <= limsup lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta_0||^2 "
     "<= limsup ||P_0^{-1} theta_0||^2 / lambda_max^2(P_0^{-1} + sum_{i=0}^{k-1} rho_i phi_i^T phi_i) <= limsup "
     "||P_0^{-1} theta_0||^2 / [lambda_max(P_0^{-1}) + xi(k, N+1) alpha]^2 = 0.",
@@ -455,11 +369,10 @@ EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
     "three are at most C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, the last is c / (a + alpha xi(k, N+1))^2, "
     "both -> 0), so every link holds as printed: 0 <= 0 <= 0 <= 0 = 0.  The justification the proof gives is the termwise inequality behind each link (k >= 1), decided separately "
     "(role justification).",
-    uses=("ch4.convergence.thm4.proof.error-recursion", "ch4.vrf.lemma1"),
-    relations=[R_T4_LIM],
+    uses=("ch4.convergence.thm4.proof.error-recursion", "ch4.vrf.lemma1"), relations=[R_T4_LIM],
     hypotheses=on(THEOREM4, *(R_CH[k] for k in ("vanish", "link1", "link2", "link3", "link3-xi(k,N)"))),
-    checks=[
-        FuzzedScaled(R_CH["vanish"], PE_T, note=REACH),
+    checks=[*[
+        Fuzzed(R_CH["vanish"], PE_T, note=REACH),
         Given(
             R_CH["link1"],
             {**given_data(6, "rls"), "theta0": [0, 0], "theta": [1, -1]},
@@ -475,72 +388,27 @@ EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
             role="justification",
         ),
         *[
-            FuzzedScaled(R_CH[k], PE_T_SHORT, role="justification")
+            Fuzzed(R_CH[k], PE_T_SHORT, role="justification")
             for k in ("link1", "link2", "link3", "link3-xi(k,N)")
         ],
-    ],
+    ], Computed(check_thm4_proof_chain, trust="hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit")],
+    title="The limsup chain of the proof of Theorem 4.",
+    notes="""The limsups as printed (statement); the termwise inequalities they are derived from (justification).
+
+    Unjustified, not refuted: the limsups all vanish, but link 1 has theta_0 where the recursion gives theta~_0 = theta_0 - theta (termwise it fails, e.g., for theta_0 = 0, where its right side is 0), and link 2 has the direction wrong: lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(P_0^{-1} + M_{k-1}) >= 1/lambda_max^2(...); it must be lambda_min.  Link 3 holds termwise, with xi(k, N+1) and also with the larger xi(k, N).""",
 )
-def check_thm4_proof_chain(ctx: Any) -> Any:
-    """The limsup chain of the proof of Theorem 4.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The limsups as printed (statement); the termwise inequalities they are derived from (justification).
-
-    Checks
-    ------
-    Statement: every member of the chain is bounded by C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, fuzzed on Theorem 4's data, and that bound tends to 0 (sympy), so each limsup is 0.  Justification: each link termwise on fuzzed persistent data (beta_k >= 1 of every kind, horizons up to 10/20/40 steps), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); two given witnesses.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors, beta_k from exactly 1 to 1000.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial); sympy limit
-
-    Notes
-    -----
-    Unjustified, not refuted: the limsups all vanish, but link 1 has theta_0 where the recursion gives theta~_0 = theta_0 - theta (termwise it fails, e.g., for theta_0 = 0, where its right side is 0), and link 2 has the direction wrong: lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(P_0^{-1} + M_{k-1}) >= 1/lambda_max^2(...); it must be lambda_min.  Link 3 holds termwise, with xi(k, N+1) and also with the larger xi(k, N).
-    """
-    yield reduction(
-        prove_limit("thm4-bound-limit", R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0"),
-        "the members' bound and the final '= 0' (xi -> oo)",
-    )
-    from theorems.engine.fuzz import fuzz
-
-    yield fuzz(ctx, R_T4_LIM, LIM_IN, statement="thm4-bound-limit", examples=4)
 
 
-@claim(
-    "ch4.convergence.thm4.proof.chain.corrected",
-    **SEC,
-    label="Theorem 4 (proof)",
-    equations=("(4.15)", "(4.16)"),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch4.convergence.thm4.proof.chain.corrected", **SEC, label="Theorem 4 (proof)", equations=("(4.15)", "(4.16)"),
+    kind="proof step", form="inequality",
     statement="Corrected: ||theta~_k||^2 <= lambda_max(P_k^2)/rho_{k-1}^2 ||P_0^{-1} theta~_0||^2 = ||P_0^{-1} "
     "theta~_0||^2 / lambda_min^2(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta~_0||^2 / "
     "[lambda_min(P_0^{-1}) + xi(k, N) alpha]^2 -> 0.",
-    corrects="ch4.convergence.thm4.proof.chain",
-    hypotheses=THEOREM4,
-    checks=[FuzzedScaled(R_CH[k], PE_T) for k in ("c1", "c2", "c3")],
+    corrects="ch4.convergence.thm4.proof.chain", hypotheses=THEOREM4,
+    checks=[Fuzzed(R_CH[k], PE_T) for k in ("c1", "c2", "c3")],
+    title="The chain with theta~_0 and lambda_min.",
 )
-def check_thm4_proof_chain_corrected(ctx: Any) -> Any:
-    """The chain with theta~_0 and lambda_min.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Each link, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-    """
 
 
 # ---- the hypothesis a > 1 ------------------------------------------------------------------------------------------------
@@ -559,35 +427,8 @@ def thesis_text() -> tuple[str, str]:
     return raw.decode("utf-8"), hashlib.sha256(raw).hexdigest()[:16]
 
 
-@claim(
-    "ch4.convergence.thm4.hypothesis-a",
-    **SEC,
-    label="Theorem 4",
-    kind="remark",
-    form="statement",
-    statement="Theorem 4's hypothesis 'let a > 1' is never used: a occurs in no other formula of the theorem or of "
-    "its proof.",
-    about=("ch4.convergence.thm4",),
-)
 def check_thm4_hypothesis_a(ctx: Any) -> Any:
-    """The stray hypothesis of Theorem 4.
-
-    Statement
-    ---------
-    Our finding, stated as a claim about the printed text.
-
-    Checks
-    ------
-    Scan the formulas of Theorem 4 and its proof in the thesis text for the symbol a; the finite-k form of the conclusion (ch4.convergence.thm4) involves no a.
-
-    Trust
-    -----
-    the thesis text file
-
-    Notes
-    -----
-    Probably a remnant of an earlier version (a weight a^k?).  Harmless: the conclusion holds without it.
-    """
+    """Scan the formulas of Theorem 4 and its proof in the thesis text for the symbol a; the finite-k form of the conclusion (ch4.convergence.thm4) involves no a."""
     try:
         text, sha = thesis_text()
     except FileNotFoundError as exc:  # nothing to scan: the claim stays unchecked, saying why
@@ -617,3 +458,15 @@ def check_thm4_hypothesis_a(ctx: Any) -> Any:
         statement="a-occurs-once",
         details={"formulas": len(spans), "occurrences": [h.strip()[:80] for h in hits]},
     )
+
+
+claim(
+    "ch4.convergence.thm4.hypothesis-a", **SEC, label="Theorem 4", kind="remark", form="statement",
+    statement="Theorem 4's hypothesis 'let a > 1' is never used: a occurs in no other formula of the theorem or of "
+    "its proof.",
+    about=("ch4.convergence.thm4",), checks=[Computed(check_thm4_hypothesis_a, trust="the thesis text file")],
+    title="The stray hypothesis of Theorem 4.",
+    notes="""Our finding, stated as a claim about the printed text.
+
+    Probably a remnant of an earlier version (a weight a^k?).  Harmless: the conclusion holds without it.""",
+)

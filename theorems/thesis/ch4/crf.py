@@ -16,10 +16,9 @@ from typing import Any
 import flint
 
 from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.sources import Computed, Fuzzed
 from theorems.maths.spectra import qvec
-from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.costs import J41, LAM, residual_sq
-from theorems.thesis.common.rls_hypotheses import LAMBDA, P0_PD
 from theorems.thesis.common.problems import (
     Q,
     crf_step,
@@ -30,6 +29,7 @@ from theorems.thesis.common.problems import (
     quad,
     stationarity,
 )
+from theorems.thesis.common.rls_hypotheses import LAMBDA, P0_PD
 
 SEC3 = {"chapter": 4, "section": "4.3"}
 
@@ -94,69 +94,30 @@ R_P1K = Relation(
 )
 
 
-@claim(
-    "ch4.crf.prop1",
-    **SEC3,
-    label="Proposition 1",
-    equations=("(4.1)", "(4.2)", "(4.3)"),
-    kind="proposition",
+claim(
+    "ch4.crf.prop1", **SEC3, label="Proposition 1", equations=("(4.1)", "(4.2)", "(4.3)"), kind="proposition",
     form="identity",
     statement="For all k >= 0, define J_k by (4.1), J_k(theta) = sum_{i=0}^k lambda^{k-i} ||e_k||^2 + lambda^{k+1} "
     "(theta - theta_0)^T P_0^{-1} (theta - theta_0) with e_k = y_k - phi_k theta. Then its minimiser theta_{k+1} is "
     "given by theta_{k+1} = theta_k + P_{k+1} phi_k^T (y_k - phi_k theta_k) (4.2), P_{k+1} = P_k/lambda - P_k "
     "phi_k^T (lambda I_p + phi_k P_k phi_k^T)^{-1} phi_k P_k / lambda (4.3).",
-    hypotheses=[P0_PD, LAMBDA],
-    checks=[Fuzzed(R_P1, CRF_DATA)],
-)
-def check_prop1(ctx: Any) -> Any:
-    """Proposition 1: CRF minimises (4.1).
+    hypotheses=[P0_PD, LAMBDA], checks=[Fuzzed(R_P1, CRF_DATA)], title="Proposition 1: CRF minimises (4.1).",
+    notes="""As printed: the summand is ||e_k||^2 although the sum runs over i.
 
-    Statement
-    ---------
-    As printed: the summand is ||e_k||^2 although the sum runs over i.
-
-    Checks
-    ------
     Stationarity of (4.1) as printed at the theta_{k+1} of (4.2)-(4.3), exactly, for every k of fuzzed data.
 
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    As printed, the sum is (sum_i lambda^{k-i}) ||y_k - phi_k theta||^2: only the last measurement enters the cost, which (4.2)-(4.3) do not minimise.  The summand must be ||e_i||^2.
-    """
+    As printed, the sum is (sum_i lambda^{k-i}) ||y_k - phi_k theta||^2: only the last measurement enters the cost, which (4.2)-(4.3) do not minimise.  The summand must be ||e_i||^2.""",
+)
 
 
-@claim(
-    "ch4.crf.prop1.corrected",
-    **SEC3,
-    label="Proposition 1",
-    equations=("(4.1)", "(4.2)", "(4.3)"),
-    kind="proposition",
-    form="identity",
+claim(
+    "ch4.crf.prop1.corrected", **SEC3, label="Proposition 1", equations=("(4.1)", "(4.2)", "(4.3)"),
+    kind="proposition", form="identity",
     statement="Corrected: with J_k(theta) = sum_{i=0}^k lambda^{k-i} ||y_i - phi_i theta||^2 + lambda^{k+1} (theta - "
     "theta_0)^T P_0^{-1} (theta - theta_0), the minimiser theta_{k+1} is given by (4.2)-(4.3).",
-    corrects="ch4.crf.prop1",
-    hypotheses=[P0_PD, LAMBDA],
-    checks=[Fuzzed(R_P1C, CRF_DATA)],
+    corrects="ch4.crf.prop1", hypotheses=[P0_PD, LAMBDA], checks=[Fuzzed(R_P1C, CRF_DATA)],
+    title="Proposition 1 with e_i.", notes="Exact, fuzzed (lambda = 1 and tiny included).",
 )
-def check_prop1_corrected(ctx: Any) -> Any:
-    """Proposition 1 with e_i.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed (lambda = 1 and tiny included).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _reindex(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -188,42 +149,24 @@ R_RE = Relation(
 )
 
 
-@claim(
-    "ch4.crf.cost-weight",
-    **SEC3,
-    label="(4.1)",
-    equations=("(3.1)", "(4.1)"),
-    kind="remark",
-    form="identity",
-    statement="(4.1) is the cost function for CRF: its regularisation weight lambda^{k+1} (where (3.1) has lambda^k) "
-    "is the index shift of (3.1) to data numbered from 0 (theta_{k+1} minimises J_k over y_0..y_k), and is the "
-    "weight for which (4.2)-(4.3) started at P_0 give the minimiser.",
-    reading="The summand read as ||e_i||^2 (see ch4.crf.prop1).",
-    uses=("ch4.crf.prop1.corrected",),
-    relations=[R_P1K],
-    hypotheses=[P0_PD, LAMBDA],
-    checks=[Fuzzed(R_RE, CRF_DATA), Fuzzed(R_P1C, CRF_DATA)],
-)
 def check_cost_weight(ctx: Any) -> Any:
-    """(4.1)'s lambda^{k+1} against (3.1)'s lambda^k.
-
-    Statement
-    ---------
-    As stated (our finding, examined as a claim).
-
-    Checks
-    ------
-    (a) (4.1) at k equals (3.1) at k + 1 with the data re-indexed, exactly; (b) with lambda^{k+1}, (4.2)-(4.3) minimise it; (c) one exact instance where the weight lambda^k would not be minimised by (4.2)-(4.3).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    lambda^{k+1} is right: (3.1) has k data i = 1..k and weight lambda^k; (4.1) has k + 1 data i = 0..k, so the same cost carries lambda^{k+1}.  With lambda^k, (4.2)-(4.3) would have to start from lambda P_0.
-    """
+    """(a) (4.1) at k equals (3.1) at k + 1 with the data re-indexed, exactly; (b) with lambda^{k+1}, (4.2)-(4.3) minimise it; (c) one exact instance where the weight lambda^k would not be minimised by (4.2)-(4.3)."""
     from theorems.engine.sources import given, instance
 
     inst = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "lam": Fraction(1, 2)}
     yield instance(given(ctx, R_P1K, inst, what="lambda = 1/2, one datum phi_0 = y_0 = 1, P_0 = 1, theta_0 = 0"))
+
+
+claim(
+    "ch4.crf.cost-weight", **SEC3, label="(4.1)", equations=("(3.1)", "(4.1)"), kind="remark", form="identity",
+    statement="(4.1) is the cost function for CRF: its regularisation weight lambda^{k+1} (where (3.1) has lambda^k) "
+    "is the index shift of (3.1) to data numbered from 0 (theta_{k+1} minimises J_k over y_0..y_k), and is the "
+    "weight for which (4.2)-(4.3) started at P_0 give the minimiser.",
+    reading="The summand read as ||e_i||^2 (see ch4.crf.prop1).", uses=("ch4.crf.prop1.corrected",),
+    relations=[R_P1K], hypotheses=[P0_PD, LAMBDA],
+    checks=[Fuzzed(R_RE, CRF_DATA), Fuzzed(R_P1C, CRF_DATA), Computed(check_cost_weight, trust="hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)")],
+    title="(4.1)'s lambda^{k+1} against (3.1)'s lambda^k.",
+    notes="""As stated (our finding, examined as a claim).
+
+    lambda^{k+1} is right: (3.1) has k data i = 1..k and weight lambda^k; (4.1) has k + 1 data i = 0..k, so the same cost carries lambda^{k+1}.  With lambda^k, (4.2)-(4.3) would have to start from lambda P_0.""",
+)

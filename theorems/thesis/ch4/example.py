@@ -20,7 +20,7 @@ import flint
 import numpy as np
 
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.engine.sources import Given, given, printed_relation
+from theorems.engine.sources import Computed, Given, given, printed_relation
 
 SEC = {"chapter": 4, "section": "4.7"}
 
@@ -87,75 +87,31 @@ MODEL_READING = (
 )
 
 
-@claim(
-    "ch4.example.model-4-27",
-    **SEC,
-    label="(4.27)",
-    equations=("(4.27)",),
-    kind="example",
-    form="number",
-    statement=MODEL_STATEMENT,
-    reading=MODEL_READING,
-    checks=[*Given.each(_rels(True), instance=False)],
-)
-def check_model_4_27(ctx: Any) -> Any:
-    """(4.27) as the ZOH discretisation of the mass-spring-damper.
+claim(
+    "ch4.example.model-4-27", **SEC, label="(4.27)", equations=("(4.27)",), kind="example", form="number",
+    statement=MODEL_STATEMENT, reading=MODEL_READING, checks=[*Given.each(_rels(True), instance=False)],
+    title="(4.27) as the ZOH discretisation of the mass-spring-damper.",
+    notes="""ZOH at T = 1 s, input per unit mass (the thesis does not name the input; see the claim's reading).
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    ZOH at T = 1 s, input per unit mass (the thesis does not name the input; see the claim's reading).
-
-    Checks
-    ------
     ZOH by the Arb matrix exponential (certified), each of the 8 coefficients within half a unit of its last printed digit.
 
-    Trust
-    -----
-    Arb balls (matrix exponential)
-
-    Notes
-    -----
-    The denominators do not depend on the input's scaling; the numerators are those of 1/(s^2 + (b/m) s + k/m).  With the force as input they are 5 times smaller (the variant ch4.example.model-4-27.force-input).
-    """
+    The denominators do not depend on the input's scaling; the numerators are those of 1/(s^2 + (b/m) s + k/m).  With the force as input they are 5 times smaller (the variant ch4.example.model-4-27.force-input).""",
+)
 
 
-@claim(
-    "ch4.example.model-4-27.force-input",
-    **SEC,
-    label="(4.27)",
-    equations=("(4.27)",),
-    kind="example",
+claim(
+    "ch4.example.model-4-27.force-input", **SEC, label="(4.27)", equations=("(4.27)",), kind="example",
     form="number",
     statement="Variant: (4.27) is the ZOH discretisation (T = 1 s) of m x'' + b x' + k x = u with u the force on the "
     "mass (m = 5, k = 1, b = 1, then k = 10, b = 0.01).",
     reading="As ch4.example.model-4-27 with the input read as the force, which the thesis does not say.",
     variant="the input u of the mass-spring-damper read as the force (the thesis does not name the input)",
-    about=("ch4.example.model-4-27",),
-    checks=[*Given.each(_rels(False), instance=False)],
+    about=("ch4.example.model-4-27",), checks=[*Given.each(_rels(False), instance=False)],
+    title="(4.27) against the ZOH with the force as input (a variant).",
+    notes="""The 8 coefficients at the printed precision, Arb.
+
+    The numerators are m = 5 times those printed (b0 of G_1: 0.0921 against 0.4606).""",
 )
-def check_model_4_27_force_input(ctx: Any) -> Any:
-    """(4.27) against the ZOH with the force as input (a variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The 8 coefficients at the printed precision, Arb.
-
-    Trust
-    -----
-    Arb balls (matrix exponential)
-
-    Notes
-    -----
-    The numerators are m = 5 times those printed (b0 of G_1: 0.0921 against 0.4606).
-    """
 
 
 SEEDS_DEEP = 1000  # the seeds of the deep budget (60 quick, 300 standard)
@@ -442,73 +398,27 @@ NOISY_CHOICES = (
 )
 
 
-@claim(
-    "ch4.example.vrf-4-28",
-    **SEC,
-    label="section 4.7 (Figure 4.1)",
-    equations=("(4.27)", "(4.28)"),
-    kind="example",
-    form="behaviour",
-    statement=VRF428 + "modified parameters in about 10 samples, illustrating Theorem 4.",
-    reading=FAMILY_READING + ", with 'about 10' at the precision printed, 5..15 samples; theta_0 = 0, P_0 = I (not "
-    "printed).",
-    about=("ch4.convergence.thm4",),
-    relations=[FR["vrf-428"].relation],
-)
 def check_vrf_4_28(ctx: Any) -> Any:
-    """Section 4.7, noise free: VRF reconverges in about 10 samples.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Over a family of reconvergence criteria (the thesis states none); see the claim's reading.
-
-    Checks
-    ------
-    Scenario sec4.7 over seeded inputs u_k ~ N(0, 1), 60/300/1000 seeds; per reading (threshold 1-20 %, hold 1-10) the fraction of seeds that converge before k = 100 and reconverge in 5..15 samples, Wilson 95%; the evidence lists every reading's count.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-
-    Notes
-    -----
-    Under the scenarios' 5 %/10 criterion the median reconvergence is 16 samples and the statement fails (the labelled variant ch4.example.vrf-4-28.criterion-5pc); under 10 % and 20 % thresholds the median is 13-14 and most seeds reconverge within 15.
-    """
+    """Scenario sec4.7 over seeded inputs u_k ~ N(0, 1), 60/300/1000 seeds; per reading (threshold 1-20 %, hold 1-10) the fraction of seeds that converge before k = 100 and reconverge in 5..15 samples, Wilson 95%; the evidence lists every reading's count."""
     yield from _family(FR["vrf-428"], "VRF (4.28): converges, then reconverges in about 10 samples", BANDS_10)(ctx)
 
 
-@claim(
-    "ch4.example.vrf-4-28.criterion-5pc",
-    **SEC,
-    label="section 4.7 (Figure 4.1)",
-    equations=("(4.27)", "(4.28)"),
-    kind="example",
-    form="behaviour",
-    statement="Variant: " + VRF428 + "modified parameters in 5..15 samples, under the criterion 5 % held 10 samples.",
-    reading=TOL + "; the statement describes one run (Figure 4.1, not in the text), read as a typical seeded run.",
-    variant=VARIANT,
-    about=("ch4.example.vrf-4-28",),
-    relations=[SR["vrf-428-conv"].relation, SR["vrf-428-reconv"].relation],
+claim(
+    "ch4.example.vrf-4-28", **SEC, label="section 4.7 (Figure 4.1)", equations=("(4.27)", "(4.28)"), kind="example",
+    form="behaviour", statement=VRF428 + "modified parameters in about 10 samples, illustrating Theorem 4.",
+    reading=FAMILY_READING + ", with 'about 10' at the precision printed, 5..15 samples; theta_0 = 0, P_0 = I (not "
+    "printed).",
+    about=("ch4.convergence.thm4",), relations=[FR["vrf-428"].relation],
+    checks=[Computed(check_vrf_4_28, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noise free: VRF reconverges in about 10 samples.",
+    notes="""Over a family of reconvergence criteria (the thesis states none); see the claim's reading.
+
+    Under the scenarios' 5 %/10 criterion the median reconvergence is 16 samples and the statement fails (the labelled variant ch4.example.vrf-4-28.criterion-5pc); under 10 % and 20 % thresholds the median is 13-14 and most seeds reconverge within 15.""",
 )
+
+
 def check_vrf_4_28_criterion_5pc(ctx: Any) -> Any:
-    """Section 4.7, noise free, under the scenarios' criterion (a variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Scenario sec4.7 over seeded inputs u_k ~ N(0, 1); fraction of seeds meeting each part, Wilson 95%; the distribution of (re)convergence steps is reported.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-    """
+    """Scenario sec4.7 over seeded inputs u_k ~ N(0, 1); fraction of seeds meeting each part, Wilson 95%; the distribution of (re)convergence steps is reported."""
     yield from (
         _chain_checks(
             _behaviour(SR["vrf-428-conv"], "VRF (4.28) converges to the initial parameters", 0, criterion=DEFAULT),
@@ -522,105 +432,59 @@ def check_vrf_4_28_criterion_5pc(ctx: Any) -> Any:
     )(ctx)
 
 
-@claim(
-    "ch4.example.crf-noise-free",
-    **SEC,
-    label="section 4.7 (Figure 4.1)",
-    equations=("(4.2)", "(4.3)", "(4.27)"),
-    kind="example",
-    form="behaviour",
+claim(
+    "ch4.example.vrf-4-28.criterion-5pc", **SEC, label="section 4.7 (Figure 4.1)", equations=("(4.27)", "(4.28)"),
+    kind="example", form="behaviour",
+    statement="Variant: " + VRF428 + "modified parameters in 5..15 samples, under the criterion 5 % held 10 samples.",
+    reading=TOL + "; the statement describes one run (Figure 4.1, not in the text), read as a typical seeded run.",
+    variant=VARIANT, about=("ch4.example.vrf-4-28",),
+    relations=[SR["vrf-428-conv"].relation, SR["vrf-428-reconv"].relation],
+    checks=[Computed(check_vrf_4_28_criterion_5pc, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noise free, under the scenarios' criterion (a variant).",
+)
+
+
+def check_crf_noise_free(ctx: Any) -> Any:
+    """As for VRF: per reading of the family, the fraction of seeds that converge before k = 100 and have not reconverged at k = 200."""
+    yield from _family(FR["crf"], "CRF converges, and has not reconverged at 200 samples", [(0, 0)])(ctx)
+
+
+claim(
+    "ch4.example.crf-noise-free", **SEC, label="section 4.7 (Figure 4.1)", equations=("(4.2)", "(4.3)", "(4.27)"),
+    kind="example", form="behaviour",
     statement="In contrast, while CRF (lambda = 0.99) converges to the initial parameters, reconvergence to the "
     "modified parameters is still not achieved at 200 samples.",
     reading=FAMILY_READING + "; 'not achieved at 200 samples': no reconvergence by the criterion before the end of "
     "the 200 samples and the relative error at k = 200 above the threshold.",
     relations=[FR["crf"].relation],
+    checks=[Computed(check_crf_noise_free, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noise free: CRF.",
 )
-def check_crf_noise_free(ctx: Any) -> Any:
-    """Section 4.7, noise free: CRF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    As for VRF: per reading of the family, the fraction of seeds that converge before k = 100 and have not reconverged at k = 200.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-    """
-    yield from _family(FR["crf"], "CRF converges, and has not reconverged at 200 samples", [(0, 0)])(ctx)
 
 
-@claim(
-    "ch4.example.vrf-4-29",
-    **SEC,
-    label="section 4.7 (Figure 4.2)",
-    equations=("(4.27)", "(4.29)"),
-    kind="example",
-    form="behaviour",
-    statement=VRF429,
+def check_vrf_4_29(ctx: Any) -> Any:
+    """As above, scenario sec4.7-noisy."""
+    yield from _family(FR["vrf-429"], "VRF (4.29): converges, then reconverges in roughly 30 samples", BANDS_30)(ctx)
+
+
+claim(
+    "ch4.example.vrf-4-29", **SEC, label="section 4.7 (Figure 4.2)", equations=("(4.27)", "(4.29)"), kind="example",
+    form="behaviour", statement=VRF429,
     reading=FAMILY_READING
     + ", with 'roughly 30' at the precision printed, 25..35 samples, or within a third, 20..40; "
     + NOISY_CHOICES
     + ".",
     relations=[FR["vrf-429"].relation],
+    checks=[Computed(check_vrf_4_29, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noisy: VRF (4.29).",
+    notes="""Over a family of reconvergence criteria and two readings of 'roughly 30'; see the claim's reading.
+
+    Under the scenarios' 5 %/10 criterion VRF converges before k = 100 in a third of the seeds and reconverges in a median of about 55 samples (the labelled variant ch4.example.vrf-4-29.criterion-5pc fails); the reconvergence time is spread (quartiles 21-30 at 20 %), so no reading with the band 25..35 holds, while with 20..40 and a 20 % threshold most seeds do.""",
 )
-def check_vrf_4_29(ctx: Any) -> Any:
-    """Section 4.7, noisy: VRF (4.29).
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Over a family of reconvergence criteria and two readings of 'roughly 30'; see the claim's reading.
-
-    Checks
-    ------
-    As above, scenario sec4.7-noisy.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-
-    Notes
-    -----
-    Under the scenarios' 5 %/10 criterion VRF converges before k = 100 in a third of the seeds and reconverges in a median of about 55 samples (the labelled variant ch4.example.vrf-4-29.criterion-5pc fails); the reconvergence time is spread (quartiles 21-30 at 20 %), so no reading with the band 25..35 holds, while with 20..40 and a 20 % threshold most seeds do.
-    """
-    yield from _family(FR["vrf-429"], "VRF (4.29): converges, then reconverges in roughly 30 samples", BANDS_30)(ctx)
 
 
-@claim(
-    "ch4.example.vrf-4-29.criterion-5pc",
-    **SEC,
-    label="section 4.7 (Figure 4.2)",
-    equations=("(4.27)", "(4.29)"),
-    kind="example",
-    form="behaviour",
-    statement="Variant: " + VRF429[:-1] + " (25..35 samples), under the criterion 5 % held 10 samples.",
-    reading=TOL + "; " + NOISY_CHOICES + ".",
-    variant=VARIANT,
-    about=("ch4.example.vrf-4-29",),
-    relations=[SR["vrf-429-conv"].relation, SR["vrf-429-reconv"].relation],
-)
 def check_vrf_4_29_criterion_5pc(ctx: Any) -> Any:
-    """Section 4.7, noisy, under the scenarios' criterion (a variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Scenario sec4.7-noisy; fraction of seeds meeting each part, Wilson 95%.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-    """
+    """Scenario sec4.7-noisy; fraction of seeds meeting each part, Wilson 95%."""
     yield from (
         _chain_checks(
             _behaviour(SR["vrf-429-conv"], "VRF (4.29) converges to the initial parameters", 0, criterion=DEFAULT),
@@ -634,74 +498,54 @@ def check_vrf_4_29_criterion_5pc(ctx: Any) -> Any:
     )(ctx)
 
 
-@claim(
-    "ch4.example.crf-noisy",
-    **SEC,
-    label="section 4.7 (Figure 4.2)",
-    equations=("(4.2)", "(4.3)", "(4.27)"),
-    kind="example",
-    form="behaviour",
-    statement=CRF_NOISY,
-    reading=FAMILY_READING + "; as for the noise-free CRF claim, scenario sec4.7-noisy; " + NOISY_CHOICES + ".",
-    relations=[FR["crf-noisy"].relation],
+claim(
+    "ch4.example.vrf-4-29.criterion-5pc", **SEC, label="section 4.7 (Figure 4.2)", equations=("(4.27)", "(4.29)"),
+    kind="example", form="behaviour",
+    statement="Variant: " + VRF429[:-1] + " (25..35 samples), under the criterion 5 % held 10 samples.",
+    reading=TOL + "; " + NOISY_CHOICES + ".", variant=VARIANT, about=("ch4.example.vrf-4-29",),
+    relations=[SR["vrf-429-conv"].relation, SR["vrf-429-reconv"].relation],
+    checks=[Computed(check_vrf_4_29_criterion_5pc, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noisy, under the scenarios' criterion (a variant).",
 )
+
+
 def check_crf_noisy(ctx: Any) -> Any:
-    """Section 4.7, noisy: CRF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    As above: per reading of the family, the fraction of seeds that converge before k = 100 and have not reconverged at k = 200.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-
-    Notes
-    -----
-    Under the scenarios' 5 %/10 criterion CRF converges before k = 100 in only a quarter of the seeds (the labelled variant ch4.example.crf-noisy.criterion-5pc fails); with a 10 % threshold it converges in about 90 %.
-    """
+    """As above: per reading of the family, the fraction of seeds that converge before k = 100 and have not reconverged at k = 200."""
     yield from _family(FR["crf-noisy"], "CRF (noisy) converges, and has not reconverged at 200 samples", [(0, 0)])(ctx)
 
 
-@claim(
-    "ch4.example.crf-noisy.criterion-5pc",
-    **SEC,
-    label="section 4.7 (Figure 4.2)",
-    equations=("(4.2)", "(4.3)", "(4.27)"),
-    kind="example",
-    form="behaviour",
-    statement="Variant: " + CRF_NOISY[:-1] + ", under the criterion 5 % held 10 samples.",
-    reading="'Not achieved at 200 samples': no reconvergence by the criterion before the end of the 200 samples and the "
-    "relative error at k = 200 above the threshold; " + NOISY_CHOICES + ".",
-    variant=VARIANT.split(", 'about")[0],
-    about=("ch4.example.crf-noisy",),
-    relations=[SR["crf-noisy-conv"].relation, SR["crf-noisy-not"].relation],
+claim(
+    "ch4.example.crf-noisy", **SEC, label="section 4.7 (Figure 4.2)", equations=("(4.2)", "(4.3)", "(4.27)"),
+    kind="example", form="behaviour", statement=CRF_NOISY,
+    reading=FAMILY_READING + "; as for the noise-free CRF claim, scenario sec4.7-noisy; " + NOISY_CHOICES + ".",
+    relations=[FR["crf-noisy"].relation],
+    checks=[Computed(check_crf_noisy, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noisy: CRF.",
+    notes="Under the scenarios' 5 %/10 criterion CRF converges before k = 100 in only a quarter of the seeds (the labelled variant ch4.example.crf-noisy.criterion-5pc fails); with a 10 % threshold it converges in about 90 %.",
 )
+
+
 def check_crf_noisy_criterion_5pc(ctx: Any) -> Any:
-    """Section 4.7, noisy, CRF under the scenarios' criterion (a variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Scenario sec4.7-noisy; fraction of seeds meeting each part, Wilson 95%.
-
-    Trust
-    -----
-    float64 simulation; Wilson interval
-    """
+    """Scenario sec4.7-noisy; fraction of seeds meeting each part, Wilson 95%."""
     yield from (
         _chain_checks(
             _behaviour(SR["crf-noisy-conv"], "CRF converges to the initial parameters (noisy)", 0, criterion=DEFAULT),
             _behaviour(SR["crf-noisy-not"], "CRF has not reconverged at 200 samples (noisy)", None, criterion=DEFAULT),
         )
     )(ctx)
+
+
+claim(
+    "ch4.example.crf-noisy.criterion-5pc", **SEC, label="section 4.7 (Figure 4.2)",
+    equations=("(4.2)", "(4.3)", "(4.27)"), kind="example", form="behaviour",
+    statement="Variant: " + CRF_NOISY[:-1] + ", under the criterion 5 % held 10 samples.",
+    reading="'Not achieved at 200 samples': no reconvergence by the criterion before the end of the 200 samples and the "
+    "relative error at k = 200 above the threshold; " + NOISY_CHOICES + ".",
+    variant=VARIANT.split(", 'about")[0], about=("ch4.example.crf-noisy",),
+    relations=[SR["crf-noisy-conv"].relation, SR["crf-noisy-not"].relation],
+    checks=[Computed(check_crf_noisy_criterion_5pc, trust="float64 simulation; Wilson interval")],
+    title="Section 4.7, noisy, CRF under the scenarios' criterion (a variant).",
+)
 
 
 _ = given

@@ -20,14 +20,14 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, reduction
+from theorems.engine.stochastic import bonferroni, wilson, z_value
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import is_psd, lam, lam_max, lam_min, qmat
-from theorems.engine.stochastic import bonferroni, wilson, z_value
-from theorems.engine.sources import Fuzzed, reduction
 from theorems.thesis.common.gaussian import MC_CONF, R_L4L, R_L4M, R_L4S, fl_matrix, lemma4_evidence, psd_matrices
-from theorems.thesis.common.rls_hypotheses import on
 from theorems.thesis.common.problems import eye, fl, guarded, rmax, rmin, worst
+from theorems.thesis.common.rls_hypotheses import on
 
 SEC = {"chapter": 4, "section": "4.8"}
 
@@ -158,66 +158,38 @@ def _l3_inputs(samples: int) -> Any:
     return build()
 
 
-@claim(
-    "ch4.lemmas.lemma3",
-    **SEC,
-    label="Lemma 3",
-    kind="lemma",
-    form="statement",
-    statement="Let A in R^{n x n} and b in R^n. Let X ~ N(mu, P) and define Y = AX + b. Then Y ~ N(A mu + b, A P A^T).",
-    relations=[R_L3],
-    hypotheses=[H_P_COV],
-)
 def check_lemma3(ctx: Any) -> Any:
-    """Lemma 3: affine images of Gaussian vectors.
-
-    Statement
-    ---------
-    As printed (A may be singular, P semidefinite: degenerate Gaussians).
-
-    Checks
-    ------
-    Seeded Monte Carlo on fuzzed (A, b, mu, P): mean, variance and one-sigma coverage along test directions, each compared with the claimed Gaussian at family-wise 99.9% confidence; a failure would be a replayable float witness (seed and sample size in the inputs).
-
-    Trust
-    -----
-    float64 Monte Carlo with stated confidence
-    """
+    """Seeded Monte Carlo on fuzzed (A, b, mu, P): mean, variance and one-sigma coverage along test directions, each compared with the claimed Gaussian at family-wise 99.9% confidence; a failure would be a replayable float witness (seed and sample size in the inputs)."""
     B = ctx.budget.scaled(4000, 20000, 100000)
     yield fuzz(ctx, R_L3, _l3_inputs(B), statement=R_L3.name, examples=ctx.budget.scaled(8, 40, 200))
 
 
-@claim(
-    "ch4.lemmas.lemma4",
-    **SEC,
-    label="Lemma 4",
-    equations=("(4.21)",),
-    kind="lemma",
-    form="statement",
+claim(
+    "ch4.lemmas.lemma3", **SEC, label="Lemma 3", kind="lemma", form="statement",
+    statement="Let A in R^{n x n} and b in R^n. Let X ~ N(mu, P) and define Y = AX + b. Then Y ~ N(A mu + b, A P A^T).",
+    relations=[R_L3], hypotheses=[H_P_COV],
+    checks=[Computed(check_lemma3, trust="float64 Monte Carlo with stated confidence")],
+    title="Lemma 3: affine images of Gaussian vectors.",
+    notes="As printed (A may be singular, P semidefinite: degenerate Gaussians).",
+)
+
+
+def check_lemma4(ctx: Any) -> Any:
+    """n = 1: the exact tail erfc against Chebyshev, with Arb; n = 2..4: sampled probabilities against both bounds (Wilson, 99.9%); sympy: erf(eps/sqrt(2s)) -> 1 as s -> 0+."""
+    yield from lemma4_evidence(ctx)
+
+
+claim(
+    "ch4.lemmas.lemma4", **SEC, label="Lemma 4", equations=("(4.21)",), kind="lemma", form="statement",
     statement="Let (Omega, Sigma, P) be a probability space, theta in R^n, and (X_k) a sequence of random variables "
     "with X_k ~ N(theta, Sigma_k). Then (X_k) is a consistent estimator for theta iff lim Sigma_k = 0.",
     reading="Decided through the two finite forms that give the equivalence: P(||X - theta|| >= eps) <= "
     "tr(Sigma)/eps^2 (so Sigma_k -> 0 implies consistency), and P(||X - theta|| < eps) <= erf(eps / sqrt(2 "
     "lambda_max(Sigma))), which stays below erf(eps/sqrt(2c)) < 1 along a subsequence with lambda_max >= c > 0.",
-    relations=[R_L4S, R_L4M, R_L4L],
-    hypotheses=[*on([H_EPS], R_L4S, R_L4M, R_L4L), *on([H_SIGMA], R_L4S, R_L4M)],
+    relations=[R_L4S, R_L4M, R_L4L], hypotheses=[*on([H_EPS], R_L4S, R_L4M, R_L4L), *on([H_SIGMA], R_L4S, R_L4M)],
+    checks=[Computed(check_lemma4, trust="Arb erf/erfc; float64 Monte Carlo with stated confidence; sympy limit")],
+    title="Lemma 4: Gaussian estimators are consistent iff their covariance vanishes.",
 )
-def check_lemma4(ctx: Any) -> Any:
-    """Lemma 4: Gaussian estimators are consistent iff their covariance vanishes.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    n = 1: the exact tail erfc against Chebyshev, with Arb; n = 2..4: sampled probabilities against both bounds (Wilson, 99.9%); sympy: erf(eps/sqrt(2s)) -> 1 as s -> 0+.
-
-    Trust
-    -----
-    Arb erf/erfc; float64 Monte Carlo with stated confidence; sympy limit
-    """
-    yield from lemma4_evidence(ctx)
 
 
 # ---- Lemma 5 -------------------------------------------------------------------------------------------------------
@@ -263,34 +235,16 @@ R_L5 = Relation(
 )
 
 
-@claim(
-    "ch4.lemmas.lemma5",
-    **SEC,
-    label="Lemma 5",
-    kind="lemma",
-    form="inequality",
+claim(
+    "ch4.lemmas.lemma5", **SEC, label="Lemma 5", kind="lemma", form="inequality",
     statement="Let (A_k), (B_k) in N^n. Then limsup lambda_max(A_k + B_k) <= limsup lambda_max(A_k) + limsup "
     "lambda_max(B_k) and liminf lambda_min(A_k + B_k) >= liminf lambda_min(A_k) + liminf lambda_min(B_k).",
     reading="Decided exactly on periodic sequences (limsup and liminf are the max and min over one period) and "
     "termwise (Weyl's inequalities, from which the lemma follows by sub-/superadditivity of limsup/liminf).",
-    hypotheses=[H_L5],
-    checks=[Fuzzed(R_L5, _l5_inputs())],
+    hypotheses=[H_L5], checks=[Fuzzed(R_L5, _l5_inputs())],
+    title="Lemma 5: limsup/liminf of extreme eigenvalues of sums.",
+    notes="Periodic sequences with spread and singular matrices; Arb eigenvalues of exact matrices.",
 )
-def check_lemma5(ctx: Any) -> Any:
-    """Lemma 5: limsup/liminf of extreme eigenvalues of sums.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Periodic sequences with spread and singular matrices; Arb eigenvalues of exact matrices.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-    """
 
 
 # ---- Lemma 6 -------------------------------------------------------------------------------------------------------
@@ -369,72 +323,39 @@ def _l6_check(corrected: bool):
     return check
 
 
-@claim(
-    "ch4.lemmas.lemma6",
-    **SEC,
-    label="Lemma 6",
-    equations=("(4.30)",),
-    kind="lemma",
-    form="inequality",
-    statement="Let A in N^n and B in P^n. Then, for all i = 1, ..., n, lambda_min(A)/lambda_i(B)^2 <= "
-    "lambda_i(B^{-1} A B^{-1}) <= lambda_max(A)/lambda_i(B)^2 (4.30).",
-    reading="lambda_i is the i-th largest eigenvalue (section 4.2).",
-    relations=[L6[("lower", False)], L6[("upper", False)]],
-    hypotheses=[H_A_N, H_B_P, H_INDEX],
-)
 def check_lemma6(ctx: Any) -> Any:
-    """Lemma 6 (4.30): eigenvalues of B^{-1} A B^{-1}, index by index.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Each side for i = 1, i = n, the middle index (n odd) and any i, on A semidefinite (singular included) and B with eigenvalues over six decades; Arb eigenvalues from exact characteristic polynomials.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-
-    Notes
-    -----
-    The eigenvalues of B^{-2} are 1/lambda_{n+1-i}(B)^2 in decreasing order: dividing by lambda_i(B)^2 pairs the i-th largest eigenvalue of B^{-1} A B^{-1} with the i-th largest of B instead of the i-th smallest.  The upper bound fails at i = 1 and the lower at i = n whenever B is not a multiple of I; the middle index of an odd n, where n + 1 - i = i, is the only one where the printed form holds in general.
-    """
+    """Each side for i = 1, i = n, the middle index (n odd) and any i, on A semidefinite (singular included) and B with eigenvalues over six decades; Arb eigenvalues from exact characteristic polynomials."""
     yield from (_l6_check(False))(ctx)
 
 
-@claim(
-    "ch4.lemmas.lemma6.corrected",
-    **SEC,
-    label="Lemma 6",
-    equations=("(4.30)",),
-    kind="lemma",
-    form="inequality",
+claim(
+    "ch4.lemmas.lemma6", **SEC, label="Lemma 6", equations=("(4.30)",), kind="lemma", form="inequality",
+    statement="Let A in N^n and B in P^n. Then, for all i = 1, ..., n, lambda_min(A)/lambda_i(B)^2 <= "
+    "lambda_i(B^{-1} A B^{-1}) <= lambda_max(A)/lambda_i(B)^2 (4.30).",
+    reading="lambda_i is the i-th largest eigenvalue (section 4.2).",
+    relations=[L6[("lower", False)], L6[("upper", False)]], hypotheses=[H_A_N, H_B_P, H_INDEX],
+    checks=[Computed(check_lemma6, trust="hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)")],
+    title="Lemma 6 (4.30): eigenvalues of B^{-1} A B^{-1}, index by index.",
+    notes="The eigenvalues of B^{-2} are 1/lambda_{n+1-i}(B)^2 in decreasing order: dividing by lambda_i(B)^2 pairs the i-th largest eigenvalue of B^{-1} A B^{-1} with the i-th largest of B instead of the i-th smallest.  The upper bound fails at i = 1 and the lower at i = n whenever B is not a multiple of I; the middle index of an odd n, where n + 1 - i = i, is the only one where the printed form holds in general.",
+)
+
+
+def check_lemma6_corrected(ctx: Any) -> Any:
+    """As for the printed form."""
+    yield from (_l6_check(True))(ctx)
+
+
+claim(
+    "ch4.lemmas.lemma6.corrected", **SEC, label="Lemma 6", equations=("(4.30)",), kind="lemma", form="inequality",
     statement="Corrected: lambda_min(A)/lambda_{n+1-i}(B)^2 <= lambda_i(B^{-1} A B^{-1}) <= lambda_max(A)/"
     "lambda_{n+1-i}(B)^2 for i = 1..n (from lambda_min(A) B^{-2} <= B^{-1} A B^{-1} <= lambda_max(A) B^{-2} and "
     "Weyl's monotonicity); in particular lambda_max(B^{-1} A B^{-1}) <= lambda_max(A)/lambda_min(B)^2 and "
     "lambda_min(B^{-1} A B^{-1}) >= lambda_min(A)/lambda_max(B)^2.",
-    corrects="ch4.lemmas.lemma6",
-    relations=[L6[("lower", True)], L6[("upper", True)]],
+    corrects="ch4.lemmas.lemma6", relations=[L6[("lower", True)], L6[("upper", True)]],
     hypotheses=[H_A_N, H_B_P, H_INDEX],
+    checks=[Computed(check_lemma6_corrected, trust="hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)")],
+    title="(4.30) with the reversed index of B.",
 )
-def check_lemma6_corrected(ctx: Any) -> Any:
-    """(4.30) with the reversed index of B.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for the printed form.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-    """
-    yield from (_l6_check(True))(ctx)
 
 
 @guarded
@@ -517,34 +438,16 @@ R_L6B = Relation(
 )
 
 
-@claim(
-    "ch4.lemmas.lemma6-bounds",
-    **SEC,
-    label="Lemma 6",
-    equations=("(4.31)", "(4.32)", "(4.33)"),
-    kind="lemma",
+claim(
+    "ch4.lemmas.lemma6-bounds", **SEC, label="Lemma 6", equations=("(4.31)", "(4.32)", "(4.33)"), kind="lemma",
     form="inequality",
     statement="Now assume that A in P^n. Then there exist 0 < b_1 <= b_2 and 0 < a_1 <= a_2 such that (4.31) "
     "a_1 I <= A <= a_2 I and (4.32) b_1 I <= B <= b_2 I; for all such numbers, (4.33) (a_1/b_2^2) I <= B^{-1} A "
     "B^{-1} <= (a_2/b_1^2) I.",
-    hypotheses=[H_A_P, H_B_P],
-    checks=[Fuzzed(R_L6B, _l6b_inputs())],
+    hypotheses=[H_A_P, H_B_P], checks=[Fuzzed(R_L6B, _l6b_inputs())],
+    title="(4.31)-(4.33): scalar bounds of B^{-1} A B^{-1} in the Loewner order.",
+    notes="Exact Loewner order of (4.31), (4.32) (the hypotheses, on rational bounds drawn up to the extreme eigenvalues) and (4.33).",
 )
-def check_lemma6_bounds(ctx: Any) -> Any:
-    """(4.31)-(4.33): scalar bounds of B^{-1} A B^{-1} in the Loewner order.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact Loewner order of (4.31), (4.32) (the hypotheses, on rational bounds drawn up to the extreme eigenvalues) and (4.33).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- Lemma 7 -------------------------------------------------------------------------------------------------------
@@ -601,34 +504,8 @@ L7_IN = st.fixed_dictionaries(
 )
 
 
-@claim(
-    "ch4.lemmas.lemma7",
-    **SEC,
-    label="Lemma 7",
-    equations=("(4.34)",),
-    kind="lemma",
-    form="limit",
-    statement="Let a in [0, oo), (b_k), (c_k) in [0, oo), and assume lim b_k = oo. Then, for all p >= 0, "
-    "liminf c_k/(a + b_k)^p = liminf c_k/b_k^p (4.34).",
-    relations=[R_L7C],
-    hypotheses=[H_L7_AP, *on([H_L7_SEQ], R_L7)],
-    checks=[Fuzzed(R_L7, L7_IN, examples=lambda ctx: ctx.budget.scaled(10, 40, 200))],
-)
 def check_lemma7(ctx: Any) -> Any:
-    """Lemma 7 (4.34).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    (a) sympy: (b/(a+b))^p -> 1, the factor relating the two sides; (b) exact liminfs on a family with oscillating c_k (two phases), polynomial growth, a = 0 and p = 0 included.
-
-    Trust
-    -----
-    sympy exact limits
-    """
+    """(a) sympy: (b/(a+b))^p -> 1, the factor relating the two sides; (b) exact liminfs on a family with oscillating c_k (two phases), polynomial growth, a = 0 and p = 0 included."""
     yield fuzz(
         ctx,
         R_L7C,
@@ -642,3 +519,13 @@ def check_lemma7(ctx: Any) -> Any:
         ),
         "the factor relating the two sides of (4.34)",
     )
+
+
+claim(
+    "ch4.lemmas.lemma7", **SEC, label="Lemma 7", equations=("(4.34)",), kind="lemma", form="limit",
+    statement="Let a in [0, oo), (b_k), (c_k) in [0, oo), and assume lim b_k = oo. Then, for all p >= 0, "
+    "liminf c_k/(a + b_k)^p = liminf c_k/b_k^p (4.34).",
+    relations=[R_L7C], hypotheses=[H_L7_AP, *on([H_L7_SEQ], R_L7)],
+    checks=[Fuzzed(R_L7, L7_IN, examples=lambda ctx: ctx.budget.scaled(10, 40, 200)), Computed(check_lemma7, trust="sympy exact limits")],
+    title="Lemma 7 (4.34).",
+)

@@ -15,10 +15,9 @@ from typing import Any
 import flint
 
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.maths.spectra import qvec
 from theorems.engine.sources import Fuzzed
+from theorems.maths.spectra import qvec
 from theorems.thesis.common.costs import J41, LAM, residual_sq
-from theorems.thesis.common.rls_hypotheses import LAMBDA, P0_PD, THEOREM3
 from theorems.thesis.common.problems import (
     Q,
     crf_step,
@@ -34,6 +33,7 @@ from theorems.thesis.common.problems import (
     stationarity,
     vrf_step,
 )
+from theorems.thesis.common.rls_hypotheses import LAMBDA, P0_PD, THEOREM3
 
 SEC4 = {"chapter": 4, "section": "4.4"}
 
@@ -117,67 +117,26 @@ R_QFC = Relation(
 )
 
 
-@claim(
-    "ch4.vrf.quadratic-form",
-    **SEC4,
-    label="(4.6)-(4.9)",
-    equations=("(4.4)", "(4.5)", "(4.6)", "(4.7)", "(4.8)", "(4.9)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch4.vrf.quadratic-form", **SEC4, label="(4.6)-(4.9)",
+    equations=("(4.4)", "(4.5)", "(4.6)", "(4.7)", "(4.8)", "(4.9)"), kind="proof step", form="identity",
     statement="Note that (4.5), J_k(theta) = sum_{i=0}^k (rho_i/rho_k) ||e_k||^2 + (1/rho_k)(theta - theta_0)^T "
     "P_0^{-1} (theta - theta_0), can be written as J_k(theta) = theta^T A_k theta - 2 b_k^T theta + c_k (4.6), with "
     "A_k, b_k, c_k given by (4.7)-(4.9).",
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(R_QF, VRF_TH)],
+    hypotheses=THEOREM3, checks=[Fuzzed(R_QF, VRF_TH)], title="(4.5) as the quadratic form (4.6)-(4.9).",
+    notes="""Both sides at fuzzed theta, exactly, for every k; beta_k > 0 of every kind (below 1 included).
+
+    (4.7)-(4.9) sum phi_i, y_i over i, which is (4.5) with ||e_i||^2: the printed summand ||e_k||^2 is the same index typo as in (4.1).""",
 )
-def check_quadratic_form(ctx: Any) -> Any:
-    """(4.5) as the quadratic form (4.6)-(4.9).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Both sides at fuzzed theta, exactly, for every k; beta_k > 0 of every kind (below 1 included).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    (4.7)-(4.9) sum phi_i, y_i over i, which is (4.5) with ||e_i||^2: the printed summand ||e_k||^2 is the same index typo as in (4.1).
-    """
 
 
-@claim(
-    "ch4.vrf.quadratic-form.corrected",
-    **SEC4,
-    label="(4.6)-(4.9)",
-    equations=("(4.4)", "(4.5)", "(4.6)", "(4.7)", "(4.8)", "(4.9)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch4.vrf.quadratic-form.corrected", **SEC4, label="(4.6)-(4.9)",
+    equations=("(4.4)", "(4.5)", "(4.6)", "(4.7)", "(4.8)", "(4.9)"), kind="proof step", form="identity",
     statement="Corrected: (4.5) with ||y_i - phi_i theta||^2 in the sum equals (4.6) with (4.7)-(4.9).",
-    corrects="ch4.vrf.quadratic-form",
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(R_QFC, VRF_TH)],
+    corrects="ch4.vrf.quadratic-form", hypotheses=THEOREM3, checks=[Fuzzed(R_QFC, VRF_TH)],
+    title="(4.5) with e_i is (4.6)-(4.9).",
 )
-def check_quadratic_form_corrected(ctx: Any) -> Any:
-    """(4.5) with e_i is (4.6)-(4.9).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- Lemma 1 --------------------------------------------------------------------------------------------------------
@@ -244,65 +203,29 @@ R_L1 = {
 }
 
 
-@claim(
-    "ch4.vrf.lemma1",
-    **SEC4,
-    label="Lemma 1",
-    equations=("(4.4)", "(4.10)", "(4.14)", "(4.15)"),
-    kind="lemma",
+claim(
+    "ch4.vrf.lemma1", **SEC4, label="Lemma 1", equations=("(4.4)", "(4.10)", "(4.14)", "(4.15)"), kind="lemma",
     form="identity",
     statement="Let P_0 in P^n, beta_k > 0, rho_k by (4.4), P_k by (4.10). Then for all k >= 0, P_{k+1}^{-1} = "
     "(1/beta_k) P_k^{-1} + phi_k^T phi_k (4.14) = (1/rho_k)(P_0^{-1} + sum_{i=0}^k rho_i phi_i^T phi_i) (4.15).",
-    uses=("ch4.vrf.lemma1.proof",),
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(R_L1["4.14"], VRF_DATA), Fuzzed(R_L1["4.15"], VRF_DATA)],
+    uses=("ch4.vrf.lemma1.proof",), hypotheses=THEOREM3,
+    checks=[Fuzzed(R_L1["4.14"], VRF_DATA), Fuzzed(R_L1["4.15"], VRF_DATA)], title="Lemma 1.",
+    notes="Both equalities exactly, beta_k > 0 of every kind.",
 )
-def check_lemma1(ctx: Any) -> Any:
-    """Lemma 1.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Both equalities exactly, beta_k > 0 of every kind.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
-@claim(
-    "ch4.vrf.lemma1.proof",
-    **SEC4,
-    label="Lemma 1 (proof)",
-    equations=("(4.7)", "(4.10)", "(4.14)", "(4.15)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch4.vrf.lemma1.proof", **SEC4, label="Lemma 1 (proof)", equations=("(4.7)", "(4.10)", "(4.14)", "(4.15)"),
+    kind="proof step", form="identity",
     statement="It follows from (4.7) that A_k = (1/beta_k) A_{k-1} + phi_k^T phi_k, which, using (4.10), implies "
     "(4.14). (4.14) implies P_1^{-1} = (1/rho_0)(P_0^{-1} + rho_0 phi_0^T phi_0). Induction: P_{k+1}^{-1} = "
     "(1/beta_k) P_k^{-1} + phi_k^T phi_k = (1/rho_k)(P_0^{-1} + sum_{i=0}^{k-1} rho_i phi_i^T phi_i) + (rho_k/rho_k) "
     "phi_k^T phi_k = (1/rho_k)(P_0^{-1} + sum_{i=0}^k rho_i phi_i^T phi_i).",
     hypotheses=THEOREM3,
     checks=[Fuzzed(R_L1[p], VRF_DATA) for p in ("A-recursion", "base", "induction.link1", "induction.link2")],
+    title="The displays of the proof of Lemma 1.",
+    notes="Each display exactly, the induction with (4.15) at k - 1 taken from (4.7).",
 )
-def check_lemma1_proof(ctx: Any) -> Any:
-    """The displays of the proof of Lemma 1.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Each display exactly, the induction with (4.15) at k - 1 taken from (4.7).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- Theorem 3 -------------------------------------------------------------------------------------------------------
@@ -334,48 +257,23 @@ R_T3C = Relation(
 )
 
 
-@claim(
-    "ch4.vrf.thm3",
-    **SEC4,
-    label="Theorem 3",
-    equations=("(4.5)", "(4.11)", "(4.12)", "(4.13)"),
-    kind="theorem",
+claim(
+    "ch4.vrf.thm3", **SEC4, label="Theorem 3", equations=("(4.5)", "(4.11)", "(4.12)", "(4.13)"), kind="theorem",
     form="identity",
     statement="Let theta_0 in R^n, P_0 in P^n, phi_k in R^{p x n}, y_k in R^p, beta_k in (0, oo). Then the minimiser "
     "theta_{k+1} of (4.5) is given by theta_{k+1} = theta_k + P_{k+1} phi_k^T (y_k - phi_k theta_k) (4.11), "
     "P_{k+1} = L_k - L_k phi_k^T (I_p + phi_k L_k phi_k^T)^{-1} phi_k L_k (4.12), L_k = beta_k P_k (4.13).",
     uses=("ch4.vrf.quadratic-form", "ch4.vrf.lemma1", "ch4.vrf.thm3.proof.4-12", "ch4.vrf.thm3.proof.4-11"),
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(R_T3, VRF_DATA)],
+    hypotheses=THEOREM3, checks=[Fuzzed(R_T3, VRF_DATA)], title="Theorem 3: VRF minimises (4.5).",
+    notes="""Stationarity of (4.5) as printed at theta_{k+1} of (4.11)-(4.13), exactly, for every k; beta_k > 0 of every kind, below 1 included.
+
+    The summand ||e_k||^2 of (4.5) makes the printed cost depend on the last measurement only (as in (4.1)); with ||e_i||^2 the theorem holds (ch4.vrf.thm3.corrected).""",
 )
-def check_thm3(ctx: Any) -> Any:
-    """Theorem 3: VRF minimises (4.5).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Stationarity of (4.5) as printed at theta_{k+1} of (4.11)-(4.13), exactly, for every k; beta_k > 0 of every kind, below 1 included.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    The summand ||e_k||^2 of (4.5) makes the printed cost depend on the last measurement only (as in (4.1)); with ||e_i||^2 the theorem holds (ch4.vrf.thm3.corrected).
-    """
 
 
-@claim(
-    "ch4.vrf.thm3.corrected",
-    **SEC4,
-    label="Theorem 3",
-    equations=("(4.5)", "(4.11)", "(4.12)", "(4.13)"),
-    kind="theorem",
-    form="identity",
+claim(
+    "ch4.vrf.thm3.corrected", **SEC4, label="Theorem 3", equations=("(4.5)", "(4.11)", "(4.12)", "(4.13)"),
+    kind="theorem", form="identity",
     statement="Corrected: with (4.5) summing ||y_i - phi_i theta||^2, its minimiser theta_{k+1} is given by "
     "(4.11)-(4.13).",
     corrects="ch4.vrf.thm3",
@@ -385,24 +283,8 @@ def check_thm3(ctx: Any) -> Any:
         "ch4.vrf.thm3.proof.4-12",
         "ch4.vrf.thm3.proof.4-11",
     ),
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(R_T3C, VRF_DATA)],
+    hypotheses=THEOREM3, checks=[Fuzzed(R_T3C, VRF_DATA)], title="Theorem 3 with e_i.",
 )
-def check_thm3_corrected(ctx: Any) -> Any:
-    """Theorem 3 with e_i.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 @guarded
@@ -426,34 +308,14 @@ R_412 = Relation(
 )
 
 
-@claim(
-    "ch4.vrf.thm3.proof.4-12",
-    **SEC4,
-    label="Theorem 3 (proof)",
-    equations=("(4.12)", "(4.13)", "(4.14)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch4.vrf.thm3.proof.4-12", **SEC4, label="Theorem 3 (proof)", equations=("(4.12)", "(4.13)", "(4.14)"),
+    kind="proof step", form="identity",
     statement="It follows from (4.13), (4.14), and the matrix inversion lemma that P_{k+1} = ((1/beta_k) P_k^{-1} + "
     "phi_k^T phi_k)^{-1} = L_k - L_k phi_k^T (I_p + phi_k L_k phi_k^T)^{-1} phi_k L_k.",
-    uses=("ch4.vrf.lemma1",),
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(R_412, VRF_DATA)],
+    uses=("ch4.vrf.lemma1",), hypotheses=THEOREM3, checks=[Fuzzed(R_412, VRF_DATA)],
+    title="The covariance update (4.12).",
 )
-def check_thm3_proof_4_12(ctx: Any) -> Any:
-    """The covariance update (4.12).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _proof411(link: int):
@@ -508,37 +370,17 @@ R_411 = [
 ]
 
 
-@claim(
-    "ch4.vrf.thm3.proof.4-11",
-    **SEC4,
-    label="Theorem 3 (proof)",
-    equations=("(4.8)", "(4.10)", "(4.11)", "(4.14)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch4.vrf.thm3.proof.4-11", **SEC4, label="Theorem 3 (proof)", equations=("(4.8)", "(4.10)", "(4.11)", "(4.14)"),
+    kind="proof step", form="identity",
     statement="(4.8), (4.10), and (4.14) imply theta_{k+1} = P_{k+1}(sum_{i=0}^k (rho_i/rho_k) phi_i^T y_i + "
     "(1/rho_k) P_0^{-1} theta_0) = P_{k+1}(phi_k^T y_k + (rho_{k-1}/rho_k)[...]) = P_{k+1}(phi_k^T phi_k + "
     "(1/beta_k) P_k^{-1}) theta_k + P_{k+1} phi_k^T (y_k - phi_k theta_k) = theta_k + P_{k+1} phi_k^T (y_k - phi_k "
     "theta_k).",
     reading="theta_k is the minimiser of J_{k-1} (theta_0 at k = 0), theta_{k+1} = A_k^{-1} b_k.",
-    uses=("ch4.vrf.lemma1", "ch4.vrf.quadratic-form.corrected"),
-    hypotheses=THEOREM3,
-    checks=[Fuzzed(r, VRF_DATA) for r in R_411],
+    uses=("ch4.vrf.lemma1", "ch4.vrf.quadratic-form.corrected"), hypotheses=THEOREM3,
+    checks=[Fuzzed(r, VRF_DATA) for r in R_411], title="The chain proving (4.11), link by link.",
 )
-def check_thm3_proof_4_11(ctx: Any) -> Any:
-    """The chain proving (4.11), link by link.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- beta_k = 1/lambda: Theorem 3 includes Proposition 1 ----------------------------------------------------------
@@ -570,34 +412,16 @@ R_SP = Relation(
 )
 
 
-@claim(
-    "ch4.vrf.specialisation",
-    **SEC4,
-    label="Theorem 3 (remark)",
-    equations=("(4.1)", "(4.2)", "(4.3)", "(4.5)", "(4.11)", "(4.12)", "(4.13)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch4.vrf.specialisation", **SEC4, label="Theorem 3 (remark)",
+    equations=("(4.1)", "(4.2)", "(4.3)", "(4.5)", "(4.11)", "(4.12)", "(4.13)"), kind="remark", form="identity",
     statement="For all k >= 0, let beta_k = 1/lambda. Then (4.5) specializes to (4.1), and (4.11)-(4.13) specialize "
     "to (4.3) and (4.2). Theorem 3 thus includes Proposition 1 as a special case.",
-    about=("ch4.vrf.thm3", "ch4.crf.prop1"),
-    hypotheses=[P0_PD, LAMBDA],
+    about=("ch4.vrf.thm3", "ch4.crf.prop1"), hypotheses=[P0_PD, LAMBDA],
     checks=[Fuzzed(R_SP, problems(n=(1, 3), p=(1, 2), length=(1, 6), theta=True, extra={"lam": LAM}))],
+    title="VRF with beta_k = 1/lambda is CRF.",
+    notes="The costs (printed and read with e_i) and the recursions, exactly.",
 )
-def check_specialisation(ctx: Any) -> Any:
-    """VRF with beta_k = 1/lambda is CRF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The costs (printed and read with e_i) and the recursions, exactly.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 _ = (eye, _lam_in)

@@ -24,8 +24,8 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.spectra import qmat, qvec
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.sym import gauss_tail, quad_real_line, sympy_zero
 
 SEC = {"chapter": 5, "section": "5.1"}
@@ -98,18 +98,12 @@ R_51 = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-1",
-    chapter=5,
-    section="5 (introduction)",
-    label="(5.1)",
-    equations=("(5.1)",),
-    kind="definition",
+claim(
+    "ch5.map.5-1", chapter=5, section="5 (introduction)", label="(5.1)", equations=("(5.1)",), kind="definition",
     form="inequality",
     statement="... the introduction of the error-actuated formula beta_k = 1 + eta ||y_k - phi_k theta||^alpha (5.1).",
     reading="theta is the current estimate theta_k (as in (4.28)); the residual y_k - phi_k theta_k is a vector of R^p.",
-    about=("ch4.vrf.thm3",),
-    hypotheses=(h_51,),
+    about=("ch4.vrf.thm3",), hypotheses=(h_51,),
     checks=[
         Fuzzed(
             R_51,
@@ -122,22 +116,9 @@ R_51 = Relation(
             ),
         )
     ],
+    title="(5.1), the error-actuated forgetting rate, is a rate VRF admits.",
+    notes="beta_k - 1 >= 0 in Arb on fuzzed residuals (zero included), eta >= 0, alpha > 0.",
 )
-def check_5_1(ctx: Any) -> Any:
-    """(5.1), the error-actuated forgetting rate, is a rate VRF admits.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    beta_k - 1 >= 0 in Arb on fuzzed residuals (zero included), eta >= 0, alpha > 0.
-
-    Trust
-    -----
-    hypothesis cases decided with Arb balls
-    """
 
 
 # ---- (5.2): the model, one per step k --------------------------------------------------------------------------
@@ -160,13 +141,8 @@ R_52 = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-2",
-    **SEC,
-    label="(5.2)",
-    equations=("(5.2)", "(5.8)"),
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch5.map.5-2", **SEC, label="(5.2)", equations=("(5.2)", "(5.8)"), kind="definition", form="well-formed",
     statement="Consider the measurement model y_k = phi_k theta + nu_k, k >= 0 (5.2), where (nu_k) is zero-mean standard "
     "Gaussian white noise. ... Note that we are allowing the variance of nu_j to depend on the total number of "
     "measurements, k.",
@@ -176,26 +152,11 @@ R_52 = Relation(
     checks=[
         Fuzzed(R_52, st.fixed_dictionaries({"s2": VAR, "mean": REAL}), examples=lambda c: c.budget.scaled(4, 20, 100))
     ],
+    title="(5.2): the measurement model, one Gaussian model per step k.",
+    notes="""The likelihood of each model normalises (certified quadrature, fuzzed variance and mean).
+
+    A single noise sequence cannot have a variance that depends on a later index k: the derivation is the MAP of a different model at each k, as the text acknowledges.""",
 )
-def check_5_2(ctx: Any) -> Any:
-    """(5.2): the measurement model, one Gaussian model per step k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The likelihood of each model normalises (certified quadrature, fuzzed variance and mean).
-
-    Trust
-    -----
-    Arb certified quadrature (acb.integral) with a rigorous Gaussian tail bound
-
-    Notes
-    -----
-    A single noise sequence cannot have a variance that depends on a later index k: the derivation is the MAP of a different model at each k, as the text acknowledges.
-    """
 
 
 # ---- (5.3): the normaliser of the Gaussian prior ------------------------------------------------------------------
@@ -221,13 +182,8 @@ R_53 = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-3",
-    **SEC,
-    label="(5.3)",
-    equations=("(5.3)", "(5.18)"),
-    kind="proof step",
-    form="existence",
+claim(
+    "ch5.map.5-3", **SEC, label="(5.3)", equations=("(5.3)", "(5.18)"), kind="proof step", form="existence",
     statement="We assume that theta has an a priori distribution given by f(theta) = N exp(-S(theta)), where S grows "
     "quickly enough ... so that 1/N = int exp(-S(theta)) dtheta < oo (5.3).",
     reading="Checked for the S the section sets in (5.18), n = 1 (a positive-definite quadratic: a Gaussian integral).",
@@ -239,22 +195,9 @@ R_53 = Relation(
             examples=lambda c: c.budget.scaled(8, 40, 200),
         )
     ],
+    title="(5.3) for the Gaussian prior of (5.18): the normaliser is finite.",
+    notes="Certified quadrature against the closed form sqrt(pi sigma^2 P_0), n = 1.",
 )
-def check_5_3(ctx: Any) -> Any:
-    """(5.3) for the Gaussian prior of (5.18): the normaliser is finite.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Certified quadrature against the closed form sqrt(pi sigma^2 P_0), n = 1.
-
-    Trust
-    -----
-    Arb certified quadrature (acb.integral) with a rigorous Gaussian tail bound
-    """
 
 
 # ---- (5.4)-(5.5): Bayes' theorem, scalar Gaussian case -----------------------------------------------------------
@@ -288,13 +231,8 @@ R_BAYES = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-4-5-5",
-    **SEC,
-    label="(5.4)-(5.5)",
-    equations=("(5.4)", "(5.5)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-4-5-5", **SEC, label="(5.4)-(5.5)", equations=("(5.4)", "(5.5)"), kind="proof step", form="identity",
     statement="From Bayes theorem, f_{theta|y_0..y_k} = f_{y|theta} f / f_{y_0..y_k} (5.4) = f_{y|theta} f / int "
     "f_{y|theta}(y; theta) f(theta) dtheta (5.5); D_k = int f_{y|theta} f dtheta is well-defined for all k.",
     reading="Checked on the scalar Gaussian case (one datum, Gaussian prior and noise), against the conjugate posterior.",
@@ -305,22 +243,9 @@ R_BAYES = Relation(
             examples=lambda c: c.budget.scaled(6, 40, 200),
         )
     ],
+    title="(5.4)-(5.5): Bayes' theorem, with the evidence D_k by quadrature.",
+    notes="The ratio (5.5) with D_k by certified quadrature against the closed-form conjugate posterior at fuzzed theta.",
 )
-def check_5_4_5_5(ctx: Any) -> Any:
-    """(5.4)-(5.5): Bayes' theorem, with the evidence D_k by quadrature.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The ratio (5.5) with D_k by certified quadrature against the closed-form conjugate posterior at fuzzed theta.
-
-    Trust
-    -----
-    Arb certified quadrature (acb.integral) with a rigorous Gaussian tail bound
-    """
 
 
 # ---- (5.6)-(5.8): deltas and the noise density -------------------------------------------------------------------
@@ -381,33 +306,8 @@ R_58 = Relation("5.8", "int M exp(-nu^2/(2 s2)) dnu = 1 with M = (2 pi s2)^{-1/2
 FEW_SYM = {"examples": lambda c: c.budget.scaled(3, 12, 60)}
 
 
-@claim(
-    "ch5.map.5-6",
-    **SEC,
-    label="(5.6)",
-    equations=("(5.6)",),
-    kind="proof step",
-    form="identity",
-    statement="Since y_j = phi_j theta + nu_j, f_{y|theta, nu}(y, nu, theta) = prod_{j=0}^k delta(y_j - phi_j theta - "
-    "nu_j) (5.6).",
-    reading="Given theta and nu, y is deterministic: the density paired with a test function g gives g(phi theta + nu).",
-    checks=[Fuzzed(R_56, st.fixed_dictionaries({"a": REAL, "nu": REAL}), **FEW_SYM)],
-)
 def check_5_6(ctx: Any) -> Any:
-    """(5.6): the conditional density of y given theta and nu is a product of deltas.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy: int delta(y - a - nu) g(y) dy = g(a + nu) for a Gaussian test function g, symbolic a = phi theta, nu (one output; the product over j factors).
-
-    Trust
-    -----
-    sympy integrate with DiracDelta
-    """
+    """sympy: int delta(y - a - nu) g(y) dy = g(a + nu) for a Gaussian test function g, symbolic a = phi theta, nu (one output; the product over j factors)."""
     got = _sym("delta-y")
     yield sympy_zero(
         R_56.name,
@@ -417,32 +317,18 @@ def check_5_6(ctx: Any) -> Any:
     )
 
 
-@claim(
-    "ch5.map.5-7",
-    **SEC,
-    label="(5.7)",
-    equations=("(5.7)",),
-    kind="proof step",
-    form="identity",
-    statement="Since the nu_j are independent, the law of total probability implies that f_{y|theta}(y; theta) = int "
-    "... int dnu_0 ... dnu_k prod_{j=0}^k delta(y_j - phi_j theta - nu_j) f_{nu_j}(nu_j) (5.7).",
-    checks=[Fuzzed(R_57, st.fixed_dictionaries({"a": REAL, "y": REAL, "s2": VAR}), **FEW_SYM)],
+claim(
+    "ch5.map.5-6", **SEC, label="(5.6)", equations=("(5.6)",), kind="proof step", form="identity",
+    statement="Since y_j = phi_j theta + nu_j, f_{y|theta, nu}(y, nu, theta) = prod_{j=0}^k delta(y_j - phi_j theta - "
+    "nu_j) (5.6).",
+    reading="Given theta and nu, y is deterministic: the density paired with a test function g gives g(phi theta + nu).",
+    checks=[Fuzzed(R_56, st.fixed_dictionaries({"a": REAL, "nu": REAL}), **FEW_SYM), Computed(check_5_6, trust="sympy integrate with DiracDelta")],
+    title="(5.6): the conditional density of y given theta and nu is a product of deltas.",
 )
+
+
 def check_5_7(ctx: Any) -> Any:
-    """(5.7): marginalising the noise.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy: int delta(y - a - nu) f_nu(nu) dnu = f_nu(y - a) for a Gaussian noise density, symbolic a, y, s2: the density of y given theta (one factor).
-
-    Trust
-    -----
-    sympy integrate with DiracDelta
-    """
+    """sympy: int delta(y - a - nu) f_nu(nu) dnu = f_nu(y - a) for a Gaussian noise density, symbolic a, y, s2: the density of y given theta (one factor)."""
     got = _sym("delta-nu")
     yield sympy_zero(
         R_57.name,
@@ -452,40 +338,34 @@ def check_5_7(ctx: Any) -> Any:
     )
 
 
-@claim(
-    "ch5.map.5-8",
-    **SEC,
-    label="(5.8)",
-    equations=("(5.8)",),
-    kind="proof step",
-    form="identity",
-    statement="= prod_{j=0}^k int dnu_j delta(y_j - phi_j theta - nu_j) M_j exp[-||nu_j||^2 / (2 sigma_{k,j}^2)] (5.8).",
-    reading="M_j is the normaliser of the Gaussian density of nu_j ~ N(0, sigma_{k,j}^2 I_p): M_j = (2 pi "
-    "sigma_{k,j}^2)^{-p/2}.",
-    hypotheses=(h_var,),
-    checks=[Fuzzed(R_58, st.fixed_dictionaries({"s2": VAR}), **FEW_SYM)],
+claim(
+    "ch5.map.5-7", **SEC, label="(5.7)", equations=("(5.7)",), kind="proof step", form="identity",
+    statement="Since the nu_j are independent, the law of total probability implies that f_{y|theta}(y; theta) = int "
+    "... int dnu_0 ... dnu_k prod_{j=0}^k delta(y_j - phi_j theta - nu_j) f_{nu_j}(nu_j) (5.7).",
+    checks=[Fuzzed(R_57, st.fixed_dictionaries({"a": REAL, "y": REAL, "s2": VAR}), **FEW_SYM), Computed(check_5_7, trust="sympy integrate with DiracDelta")],
+    title="(5.7): marginalising the noise.",
 )
+
+
 def check_5_8(ctx: Any) -> Any:
-    """(5.8): the Gaussian noise density with its normaliser M_j.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy: int exp(-nu^2/(2 s2)) dnu = sqrt(2 pi s2), so M_j = (2 pi s2)^{-1/2} makes a density (p = 1).
-
-    Trust
-    -----
-    sympy integrate
-    """
+    """sympy: int exp(-nu^2/(2 s2)) dnu = sqrt(2 pi s2), so M_j = (2 pi s2)^{-1/2} makes a density (p = 1)."""
     yield sympy_zero(
         R_58.name,
         "int M exp(-nu^2/(2 s2)) dnu = 1 with M = (2 pi s2)^{-1/2}",
         _sym("normaliser") / sp.sqrt(2 * sp.pi * s2) - 1,
         special_case="p = 1 (the isotropic p-dimensional density is a product)",
     )
+
+
+claim(
+    "ch5.map.5-8", **SEC, label="(5.8)", equations=("(5.8)",), kind="proof step", form="identity",
+    statement="= prod_{j=0}^k int dnu_j delta(y_j - phi_j theta - nu_j) M_j exp[-||nu_j||^2 / (2 sigma_{k,j}^2)] (5.8).",
+    reading="M_j is the normaliser of the Gaussian density of nu_j ~ N(0, sigma_{k,j}^2 I_p): M_j = (2 pi "
+    "sigma_{k,j}^2)^{-p/2}.",
+    hypotheses=(h_var,),
+    checks=[Fuzzed(R_58, st.fixed_dictionaries({"s2": VAR}), **FEW_SYM), Computed(check_5_8, trust="sympy integrate")],
+    title="(5.8): the Gaussian noise density with its normaliser M_j.",
+)
 
 
 # ---- (5.9): the Fourier representation of delta ------------------------------------------------------------------
@@ -532,13 +412,8 @@ R_59C = Relation(
 S_IN = st.fixed_dictionaries({"s": VAR})
 
 
-@claim(
-    "ch5.map.5-9",
-    **SEC,
-    label="(5.9)",
-    equations=("(5.9)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-9", **SEC, label="(5.9)", equations=("(5.9)",), kind="proof step", form="identity",
     statement="From the Fourier transform relation delta(x) = int dz e^{i z^T x} (5.9), which is understood in the "
     "distributional sense of Schwartz ...",
     reading="As distributions: for every test function g, int dz int dx e^{i z^T x} g(x) = g(0); checked with Gaussian g.",
@@ -547,55 +422,15 @@ S_IN = st.fixed_dictionaries({"s": VAR})
         Given(R_59, {"s": 1}, "n = 1, g(x) = exp(-x^2/2)"),
         Fuzzed(R_59, S_IN, examples=lambda c: c.budget.scaled(4, 20, 100)),
     ],
+    title="(5.9): the Fourier representation of the delta distribution, as printed.",
+    notes="""The pairing with g(x) = exp(-x^2/2): sympy gives int dz int dx e^{izx} g(x) = 2 pi; Arb's certified quadrature (outer integral) on the given and fuzzed widths.
+
+    int dz e^{i z^T x} = (2 pi)^n delta(x): the factor (2 pi)^{-n} is missing (ch5.map.5-9.corrected). It reappears as a constant in (5.10)-(5.15), where the constants are not tracked.""",
 )
-def check_5_9(ctx: Any) -> Any:
-    """(5.9): the Fourier representation of the delta distribution, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The pairing with g(x) = exp(-x^2/2): sympy gives int dz int dx e^{izx} g(x) = 2 pi; Arb's certified quadrature (outer integral) on the given and fuzzed widths.
-
-    Trust
-    -----
-    Arb certified quadrature; sympy closed form of the inner integral
-
-    Notes
-    -----
-    int dz e^{i z^T x} = (2 pi)^n delta(x): the factor (2 pi)^{-n} is missing (ch5.map.5-9.corrected). It reappears as a constant in (5.10)-(5.15), where the constants are not tracked.
-    """
 
 
-@claim(
-    "ch5.map.5-9.corrected",
-    **SEC,
-    label="(5.9)",
-    equations=("(5.9)",),
-    kind="proof step",
-    form="identity",
-    statement="Corrected: delta(x) = (2 pi)^{-n} int dz e^{i z^T x} (distributionally).",
-    corrects="ch5.map.5-9",
-    hypotheses=(h_s,),
-    checks=[Fuzzed(R_59C, S_IN, examples=lambda c: c.budget.scaled(4, 20, 100))],
-)
 def check_5_9_corrected(ctx: Any) -> Any:
-    """(5.9) with (2 pi)^{-n}.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Pairings with Gaussian test functions of fuzzed widths, certified quadrature (consistent with 1); sympy for symbolic width (a reduction).
-
-    Trust
-    -----
-    Arb certified quadrature; sympy
-    """
+    """Pairings with Gaussian test functions of fuzzed widths, certified quadrature (consistent with 1); sympy for symbolic width (a reduction)."""
     sw = sp.Symbol("s", positive=True)
     val = sp.integrate(sp.sqrt(2 * sp.pi * sw) * sp.exp(-sw * z**2 / 2), (z, -sp.oo, sp.oo))
     yield sympy_zero(
@@ -604,6 +439,15 @@ def check_5_9_corrected(ctx: Any) -> Any:
         val / (2 * sp.pi) - 1,
         special_case="n = 1, Gaussian test functions",
     )
+
+
+claim(
+    "ch5.map.5-9.corrected", **SEC, label="(5.9)", equations=("(5.9)",), kind="proof step", form="identity",
+    statement="Corrected: delta(x) = (2 pi)^{-n} int dz e^{i z^T x} (distributionally).", corrects="ch5.map.5-9",
+    hypotheses=(h_s,),
+    checks=[Fuzzed(R_59C, S_IN, examples=lambda c: c.budget.scaled(4, 20, 100)), Computed(check_5_9_corrected, trust="Arb certified quadrature; sympy")],
+    title="(5.9) with (2 pi)^{-n}.",
+)
 
 
 # ---- (5.10)-(5.12) --------------------------------------------------------------------------------------------------
@@ -638,43 +482,22 @@ R_510 = Relation(
 X_IN = st.fixed_dictionaries({"s2": VAR, "x": REAL})
 
 
-@claim(
-    "ch5.map.5-10",
-    **SEC,
-    label="(5.10)",
-    equations=("(5.9)", "(5.10)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-10", **SEC, label="(5.10)", equations=("(5.9)", "(5.10)"), kind="proof step", form="identity",
     statement="we have f_{y|theta}(y; theta) = prod_{j=0}^k M_j int dnu_j int dz_j e^{i z_j^T (y_j - phi_j theta - nu_j)} "
     "exp[-||nu_j||^2 / (2 sigma_{k,j}^2)] (5.10).",
     reading="As an equality of functions of y and theta, the double integral evaluated as an iterated integral with z "
     "outside (its value also in the distributional reading of (5.9)).",
-    uses=("ch5.map.5-9",),
-    hypotheses=(h_var,),
+    uses=("ch5.map.5-9",), hypotheses=(h_var,),
     checks=[
         Given(R_510, {"s2": 1, "x": 0}, "p = 1, sigma^2 = 1, y = phi theta"),
         Fuzzed(R_510, X_IN, examples=lambda c: c.budget.scaled(4, 20, 100)),
     ],
+    title="(5.10): (5.8) with (5.9) substituted.",
+    notes="""The right side by certified quadrature (outer z) against f_{y|theta}, p = 1.
+
+    The right side is (2 pi)^p f_{y|theta} for each factor: (5.9)'s missing (2 pi)^{-p}.""",
 )
-def check_5_10(ctx: Any) -> Any:
-    """(5.10): (5.8) with (5.9) substituted.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The right side by certified quadrature (outer z) against f_{y|theta}, p = 1.
-
-    Trust
-    -----
-    Arb certified quadrature; sympy closed form of the inner integral
-
-    Notes
-    -----
-    The right side is (2 pi)^p f_{y|theta} for each factor: (5.9)'s missing (2 pi)^{-p}.
-    """
 
 
 def _rel_511(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -693,35 +516,8 @@ R_511 = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-11",
-    **SEC,
-    label="(5.11)",
-    equations=("(5.10)", "(5.11)"),
-    kind="proof step",
-    form="identity",
-    statement="= prod_{j=0}^k int M_j int dnu_j dz_j exp[i z_j^T (y_j - phi_j theta - nu_j) - ||nu_j||^2 / (2 "
-    "sigma_{k,j}^2)] (5.11).",
-    reading="The step from (5.10) to (5.11): the two exponentials merged into one (the equality with f_{y|theta} is "
-    "(5.10)'s).",
-    hypotheses=(h_var,),
-    checks=[Fuzzed(R_511, st.fixed_dictionaries({"z": REAL, "w": REAL, "nu": REAL, "s2": VAR}), **FEW_SYM)],
-)
 def check_5_11(ctx: Any) -> Any:
-    """(5.11): the integrand of (5.10) rewritten.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy: e^{i z (y - phi theta - nu)} exp(-nu^2/(2 s2)) = exp[i z (y - phi theta - nu) - nu^2/(2 s2)] identically.
-
-    Trust
-    -----
-    sympy simplify
-    """
+    """sympy: e^{i z (y - phi theta - nu)} exp(-nu^2/(2 s2)) = exp[i z (y - phi theta - nu) - nu^2/(2 s2)] identically."""
     w = sp.Symbol("w", real=True)
     yield sympy_zero(
         R_511.name,
@@ -729,6 +525,18 @@ def check_5_11(ctx: Any) -> Any:
         sp.exp(sp.I * z * (w - nu)) * sp.exp(-(nu**2) / (2 * s2)) - sp.exp(sp.I * z * (w - nu) - nu**2 / (2 * s2)),
         simplifier=lambda e: sp.simplify(sp.powsimp(e)),
     )
+
+
+claim(
+    "ch5.map.5-11", **SEC, label="(5.11)", equations=("(5.10)", "(5.11)"), kind="proof step", form="identity",
+    statement="= prod_{j=0}^k int M_j int dnu_j dz_j exp[i z_j^T (y_j - phi_j theta - nu_j) - ||nu_j||^2 / (2 "
+    "sigma_{k,j}^2)] (5.11).",
+    reading="The step from (5.10) to (5.11): the two exponentials merged into one (the equality with f_{y|theta} is "
+    "(5.10)'s).",
+    hypotheses=(h_var,),
+    checks=[Fuzzed(R_511, st.fixed_dictionaries({"z": REAL, "w": REAL, "nu": REAL, "s2": VAR}), **FEW_SYM), Computed(check_5_11, trust="sympy simplify")],
+    title="(5.11): the integrand of (5.10) rewritten.",
+)
 
 
 def _rel_fubini(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -780,13 +588,8 @@ R_512 = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-12",
-    **SEC,
-    label="(5.12)",
-    equations=("(5.11)", "(5.12)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-12", **SEC, label="(5.12)", equations=("(5.11)", "(5.12)"), kind="proof step", form="identity",
     statement="Each integrand I_j(z_j, nu_j) = exp[i z_j^T (y_j - phi_j theta - nu_j) - ||nu_j||^2 / (2 sigma_{k,j}^2)] "
     "is continuous as a function of z_j or nu_j alone, and hence we may permute the order of integration, which yields "
     "f_{y|theta} = prod_{j=0}^k M_j int dz_j e^{i z_j^T (y_j - phi_j theta)} int dnu_j exp[-i z_j^T nu_j - ||nu_j||^2 / "
@@ -798,26 +601,11 @@ R_512 = Relation(
         Fuzzed(R_512, X_IN, examples=lambda c: c.budget.scaled(4, 20, 100)),
         Given(R_FUBINI, {"c": 1}, "f(u, v) = (u - v)/(u + v)^3 on [1, oo)^2", role="justification"),
     ],
+    title="(5.12): the order of integration swapped.",
+    notes="""The display: the value of (5.12) by certified quadrature equals (5.11)'s in the distributional reading. The argument: a counterexample to 'continuous in each variable alone, hence the order may be permuted' (sympy, exact).
+
+    Continuity in each variable does not permit swapping (the iterated integrals of (u - v)/(u + v)^3 on [1, oo)^2 are 1/2 and -1/2); Fubini needs absolute integrability, which fails here: |I_j| = exp(-nu^2/(2 sigma^2)) integrates to sqrt(2 pi sigma^2) for every z, so int dz int dnu |I_j| is infinite. The swap holds in the distributional sense (tempered distributions), not by the argument given.""",
 )
-def check_5_12(ctx: Any) -> Any:
-    """(5.12): the order of integration swapped.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The display: the value of (5.12) by certified quadrature equals (5.11)'s in the distributional reading. The argument: a counterexample to 'continuous in each variable alone, hence the order may be permuted' (sympy, exact).
-
-    Trust
-    -----
-    Arb certified quadrature; sympy exact integrals
-
-    Notes
-    -----
-    Continuity in each variable does not permit swapping (the iterated integrals of (u - v)/(u + v)^3 on [1, oo)^2 are 1/2 and -1/2); Fubini needs absolute integrability, which fails here: |I_j| = exp(-nu^2/(2 sigma^2)) integrates to sqrt(2 pi sigma^2) for every z, so int dz int dnu |I_j| is infinite. The swap holds in the distributional sense (tempered distributions), not by the argument given.
-    """
 
 
 # ---- (5.13): the Gaussian integral ---------------------------------------------------------------------------------
@@ -853,69 +641,23 @@ R_513C = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-13",
-    **SEC,
-    label="(5.13)",
-    equations=("(5.13)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-13", **SEC, label="(5.13)", equations=("(5.13)",), kind="proof step", form="identity",
     statement="Using the formula int e^{b^T x - (1/2) x^T A x} dx = pi^{n/2} / sqrt(det A) e^{(1/2) b^T A^{-1} b} (5.13).",
     hypotheses=(h_a,),
     checks=[
         Given(R_513, {"A": 1, "b": 0}, "n = 1, A = 1, b = 0"),
         Fuzzed(R_513, A_IN, examples=lambda c: c.budget.scaled(6, 40, 200)),
     ],
+    title="(5.13), the Gaussian integral, as printed.",
+    notes="""Certified quadrature (n = 1) against the printed closed form, given and fuzzed A, b.
+
+    The constant is (2 pi)^{n/2}, not pi^{n/2} (at A = 1, b = 0 the integral is sqrt(2 pi) = 2.5066, the formula gives sqrt(pi) = 1.7725). The derivation only needs the dependence on b, so nothing downstream rests on the constant.""",
 )
-def check_5_13(ctx: Any) -> Any:
-    """(5.13), the Gaussian integral, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Certified quadrature (n = 1) against the printed closed form, given and fuzzed A, b.
-
-    Trust
-    -----
-    Arb certified quadrature (acb.integral) with a rigorous Gaussian tail bound
-
-    Notes
-    -----
-    The constant is (2 pi)^{n/2}, not pi^{n/2} (at A = 1, b = 0 the integral is sqrt(2 pi) = 2.5066, the formula gives sqrt(pi) = 1.7725). The derivation only needs the dependence on b, so nothing downstream rests on the constant.
-    """
 
 
-@claim(
-    "ch5.map.5-13.corrected",
-    **SEC,
-    label="(5.13)",
-    equations=("(5.13)",),
-    kind="proof step",
-    form="identity",
-    statement="Corrected: int e^{b^T x - (1/2) x^T A x} dx = (2 pi)^{n/2} / sqrt(det A) e^{(1/2) b^T A^{-1} b} for A "
-    "positive definite, and (by analytic continuation in b) for complex b, as the text uses it with b = -i z_j.",
-    corrects="ch5.map.5-13",
-    hypotheses=(h_a,),
-    checks=[Fuzzed(R_513C, A_IN, examples=lambda c: c.budget.scaled(6, 40, 200))],
-)
 def check_5_13_corrected(ctx: Any) -> Any:
-    """(5.13) with (2 pi)^{n/2}.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Certified quadrature n = 1 (consistent with the formula); sympy for symbolic A > 0 and real b (a reduction), and for complex b = -i z (the use in (5.14)); at the standard budget and above a 2-D certified quadrature (nested acb.integral) at one positive-definite A.
-
-    Trust
-    -----
-    Arb certified quadrature; sympy
-    """
+    """Certified quadrature n = 1 (consistent with the formula); sympy for symbolic A > 0 and real b (a reduction), and for complex b = -i z (the use in (5.14)); at the standard budget and above a 2-D certified quadrature (nested acb.integral) at one positive-definite A."""
     g = _sym("gauss")
     yield sympy_zero(
         R_513C.name,
@@ -932,6 +674,16 @@ def check_5_13_corrected(ctx: Any) -> Any:
     )
     if ctx.budget.scaled(0, 1, 1):
         yield _two_d(ctx)
+
+
+claim(
+    "ch5.map.5-13.corrected", **SEC, label="(5.13)", equations=("(5.13)",), kind="proof step", form="identity",
+    statement="Corrected: int e^{b^T x - (1/2) x^T A x} dx = (2 pi)^{n/2} / sqrt(det A) e^{(1/2) b^T A^{-1} b} for A "
+    "positive definite, and (by analytic continuation in b) for complex b, as the text uses it with b = -i z_j.",
+    corrects="ch5.map.5-13", hypotheses=(h_a,),
+    checks=[Fuzzed(R_513C, A_IN, examples=lambda c: c.budget.scaled(6, 40, 200)), Computed(check_5_13_corrected, trust="Arb certified quadrature; sympy")],
+    title="(5.13) with (2 pi)^{n/2}.",
+)
 
 
 def _two_d(ctx: Any) -> Any:
@@ -998,44 +750,27 @@ R_514 = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-14",
-    **SEC,
-    label="(5.14)",
-    equations=("(5.13)", "(5.14)"),
-    kind="proof step",
-    form="identity",
-    statement="The second integral with respect to nu_j is found to be C_j e^{-(1/2) sigma_{k,j}^2 ||z_j||^2}, where C_j "
-    "is a normalization factor. Thus f_{y|theta} = prod_{j=0}^k C'_j int dz_j e^{i z_j^T (y_j - phi_j theta) - (1/2) "
-    "sigma_{k,j}^2 ||z_j||^2} (5.14).",
-    reading="C'_j are constants (not depending on y, theta); with (5.9) corrected C'_j = M_j C_j / (2 pi)^p.",
-    uses=("ch5.map.5-13.corrected",),
-    hypotheses=(h_var,),
-    checks=[
-        Fuzzed(R_514, st.fixed_dictionaries({"s2": VAR, "z": REAL}), examples=lambda c: c.budget.scaled(6, 40, 200))
-    ],
-)
 def check_5_14(ctx: Any) -> Any:
-    """(5.14): the noise integral in closed form.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Certified quadrature of the complex nu-integral at fuzzed z, sigma^2; sympy for symbolic z, s2 (a reduction).
-
-    Trust
-    -----
-    Arb certified quadrature; sympy
-    """
+    """Certified quadrature of the complex nu-integral at fuzzed z, sigma^2; sympy for symbolic z, s2 (a reduction)."""
     yield sympy_zero(
         R_514.name,
         "int exp(-i z nu - nu^2/(2 s2)) dnu - sqrt(2 pi s2) exp(-s2 z^2/2)",
         _sym("nu-integral") - sp.sqrt(2 * sp.pi * s2) * sp.exp(-s2 * z**2 / 2),
         special_case="p = 1",
     )
+
+
+claim(
+    "ch5.map.5-14", **SEC, label="(5.14)", equations=("(5.13)", "(5.14)"), kind="proof step", form="identity",
+    statement="The second integral with respect to nu_j is found to be C_j e^{-(1/2) sigma_{k,j}^2 ||z_j||^2}, where C_j "
+    "is a normalization factor. Thus f_{y|theta} = prod_{j=0}^k C'_j int dz_j e^{i z_j^T (y_j - phi_j theta) - (1/2) "
+    "sigma_{k,j}^2 ||z_j||^2} (5.14).",
+    reading="C'_j are constants (not depending on y, theta); with (5.9) corrected C'_j = M_j C_j / (2 pi)^p.",
+    uses=("ch5.map.5-13.corrected",), hypotheses=(h_var,),
+    checks=[
+        Fuzzed(R_514, st.fixed_dictionaries({"s2": VAR, "z": REAL}), examples=lambda c: c.budget.scaled(6, 40, 200)), Computed(check_5_14, trust="Arb certified quadrature; sympy")],
+    title="(5.14): the noise integral in closed form.",
+)
 
 
 def _rel_515(which: str):
@@ -1078,77 +813,40 @@ R_515C = Relation(
 X515 = st.fixed_dictionaries({"s2": VAR, "x": st.one_of(interval(-4, 4), st.just(Fraction(1)))})
 
 
-@claim(
-    "ch5.map.5-15",
-    **SEC,
-    label="(5.15)",
-    equations=("(5.15)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-15", **SEC, label="(5.15)", equations=("(5.15)",), kind="proof step", form="identity",
     statement="= prod_{j=0}^k C'_j e^{-(1/2) sigma_{k,j}^2 ||y_j - phi_j theta||^2} = K_k e^{-(1/2) sum_{j=0}^k "
     "sigma_{k,j}^{-2} ||y_j - phi_j theta||^2} (5.15), where C'_j and K_k are constants.",
-    reading="Each equality as functions of y_j - phi_j theta, the constants free.",
-    hypotheses=(h_var, h_x),
+    reading="Each equality as functions of y_j - phi_j theta, the constants free.", hypotheses=(h_var, h_x),
     checks=[
         Given(R_515, {"s2": 2, "x": 1}, "p = 1, sigma^2 = 2, x = y - phi theta = 1"),
         Fuzzed(R_515, X515, examples=lambda c: c.budget.scaled(4, 20, 100)),
     ],
+    title="(5.15): the z-integral in closed form, as printed.",
+    notes="""The first equality: the z-integral by certified quadrature divided by e^{-(1/2) sigma^2 x^2} at x = 0 and at x; a constant C'_j needs the two ratios equal.
+
+    int dz e^{i z x - sigma^2 z^2/2} = sqrt(2 pi / sigma^2) e^{-x^2/(2 sigma^2)}: the middle expression has sigma^2 where sigma^{-2} belongs (so it also disagrees with the right side); the right side K_k e^{-(1/2) sum sigma^{-2} ||.||^2} is correct (ch5.map.5-15.corrected).""",
 )
-def check_5_15(ctx: Any) -> Any:
-    """(5.15): the z-integral in closed form, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The first equality: the z-integral by certified quadrature divided by e^{-(1/2) sigma^2 x^2} at x = 0 and at x; a constant C'_j needs the two ratios equal.
-
-    Trust
-    -----
-    Arb certified quadrature (acb.integral) with a rigorous Gaussian tail bound
-
-    Notes
-    -----
-    int dz e^{i z x - sigma^2 z^2/2} = sqrt(2 pi / sigma^2) e^{-x^2/(2 sigma^2)}: the middle expression has sigma^2 where sigma^{-2} belongs (so it also disagrees with the right side); the right side K_k e^{-(1/2) sum sigma^{-2} ||.||^2} is correct (ch5.map.5-15.corrected).
-    """
 
 
-@claim(
-    "ch5.map.5-15.corrected",
-    **SEC,
-    label="(5.15)",
-    equations=("(5.15)",),
-    kind="proof step",
-    form="identity",
-    statement="Corrected: prod C'_j int dz_j e^{i z_j^T x_j - (1/2) sigma_{k,j}^2 ||z_j||^2} = prod C''_j "
-    "e^{-(1/2) sigma_{k,j}^{-2} ||x_j||^2} = K_k e^{-(1/2) sum_j sigma_{k,j}^{-2} ||y_j - phi_j theta||^2}.",
-    corrects="ch5.map.5-15",
-    hypotheses=(h_var, h_x),
-    checks=[Fuzzed(R_515C, X515, examples=lambda c: c.budget.scaled(4, 20, 100))],
-)
 def check_5_15_corrected(ctx: Any) -> Any:
-    """(5.15) with sigma^{-2} in the middle.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Certified quadrature (ratios consistent); sympy for symbolic x, s2 (a reduction).
-
-    Trust
-    -----
-    Arb certified quadrature; sympy
-    """
+    """Certified quadrature (ratios consistent); sympy for symbolic x, s2 (a reduction)."""
     yield sympy_zero(
         R_515C.name,
         "int dz e^{i z x - s2 z^2/2} - sqrt(2 pi/s2) e^{-x^2/(2 s2)}",
         _sym("z-integral") - sp.sqrt(2 * sp.pi / s2) * sp.exp(-(x**2) / (2 * s2)),
         special_case="p = 1",
     )
+
+
+claim(
+    "ch5.map.5-15.corrected", **SEC, label="(5.15)", equations=("(5.15)",), kind="proof step", form="identity",
+    statement="Corrected: prod C'_j int dz_j e^{i z_j^T x_j - (1/2) sigma_{k,j}^2 ||z_j||^2} = prod C''_j "
+    "e^{-(1/2) sigma_{k,j}^{-2} ||x_j||^2} = K_k e^{-(1/2) sum_j sigma_{k,j}^{-2} ||y_j - phi_j theta||^2}.",
+    corrects="ch5.map.5-15", hypotheses=(h_var, h_x),
+    checks=[Fuzzed(R_515C, X515, examples=lambda c: c.budget.scaled(4, 20, 100)), Computed(check_5_15_corrected, trust="Arb certified quadrature; sympy")],
+    title="(5.15) with sigma^{-2} in the middle.",
+)
 
 
 # ---- (5.16)-(5.18): the posterior and the MAP cost, exactly -----------------------------------------------------
@@ -1258,71 +956,29 @@ G516 = {"phis": [[[1]]], "ys": [0], "s2": [1], "P0": [[1]], "theta0": [0], "w": 
 G517 = {**G516, "ys": [1]}
 
 
-@claim(
-    "ch5.map.5-16",
-    **SEC,
-    label="(5.16)",
-    equations=("(5.3)", "(5.4)", "(5.15)", "(5.16)"),
-    kind="proof step",
+claim(
+    "ch5.map.5-16", **SEC, label="(5.16)", equations=("(5.3)", "(5.4)", "(5.15)", "(5.16)"), kind="proof step",
     form="identity",
     statement="and therefore the posterior distribution is given by f_{theta|y_0..y_k}(y; theta) = K'_k e^{-(1/2) "
     "sum_{j=0}^k sigma_{k,j}^{-2} ||y_j - phi_j theta||^2 - (1/2) S(theta)} / D_k(y_0, ..., y_k) (5.16).",
     reading="The prior is f(theta) = N e^{-S(theta)} (5.3); S a positive-definite quadratic (the one (5.18) sets).",
-    uses=("ch5.map.5-4-5-5", "ch5.map.5-15.corrected"),
-    hypotheses=(h_map,),
+    uses=("ch5.map.5-4-5-5", "ch5.map.5-15.corrected"), hypotheses=(h_map,),
     checks=[
         Given(R_516, G516, "n = 1, one datum phi = 1, y = 0, sigma^2 = 1, S(theta) = theta^2; theta = 1 against 0"),
         Fuzzed(R_516, MAP),
     ],
+    title="(5.16), the posterior, as printed.",
+    notes="""Differences of the log posterior at two points (the constants cancel), exactly.
+
+    With f(theta) = N e^{-S} the posterior exponent has -S(theta), not -(1/2) S(theta) (ch5.map.5-16.corrected); (5.18) then uses a prior whose exponent is -(1/2) S (a Gaussian N(theta_0, sigma_{k,0}^2 P_0)), i.e. the printed (5.16) matches (5.18) but not (5.3).""",
 )
-def check_5_16(ctx: Any) -> Any:
-    """(5.16), the posterior, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Differences of the log posterior at two points (the constants cancel), exactly.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    With f(theta) = N e^{-S} the posterior exponent has -S(theta), not -(1/2) S(theta) (ch5.map.5-16.corrected); (5.18) then uses a prior whose exponent is -(1/2) S (a Gaussian N(theta_0, sigma_{k,0}^2 P_0)), i.e. the printed (5.16) matches (5.18) but not (5.3).
-    """
 
 
-@claim(
-    "ch5.map.5-16.corrected",
-    **SEC,
-    label="(5.16)",
-    equations=("(5.16)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-16.corrected", **SEC, label="(5.16)", equations=("(5.16)",), kind="proof step", form="identity",
     statement="Corrected: the posterior exponent is -(1/2) sum_j sigma_{k,j}^{-2} ||y_j - phi_j theta||^2 - S(theta).",
-    corrects="ch5.map.5-16",
-    hypotheses=(h_map,),
-    checks=[Fuzzed(R_516C, MAP)],
+    corrects="ch5.map.5-16", hypotheses=(h_map,), checks=[Fuzzed(R_516C, MAP)], title="(5.16) with -S(theta).",
 )
-def check_5_16_corrected(ctx: Any) -> Any:
-    """(5.16) with -S(theta).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 def _rel_517(kind: str):
@@ -1372,73 +1028,31 @@ R_517C = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-17",
-    **SEC,
-    label="(5.17)",
-    equations=("(5.16)", "(5.17)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-17", **SEC, label="(5.17)", equations=("(5.16)", "(5.17)"), kind="proof step", form="identity",
     statement="and hence the maximum a priori estimate for theta is given by argmax_theta f_{theta|y_0..y_k} = argmin_theta "
     "sum_{j=0}^k sigma_{k,j}^{-2} ||y_j - phi_j theta||^2 + (1/2) S(theta) (5.17).",
-    reading="'a priori' is a typo for a posteriori; S the quadratic of (5.18).",
-    uses=("ch5.map.5-16",),
+    reading="'a priori' is a typo for a posteriori; S the quadratic of (5.18).", uses=("ch5.map.5-16",),
     hypotheses=(h_map,),
     checks=[
         Given(R_517, G517, "n = 1, one datum phi = 1, y = 1, sigma^2 = 1, S = theta^2"),
         Fuzzed(R_517, MAP),
         Fuzzed(R_517P, MAP),
     ],
+    title="(5.17), the MAP estimate, as printed.",
+    notes="""The minimiser of (5.17) (normal equations, exactly) against the argmax of the posterior with prior N e^{-S}, and against the argmax of (5.16) as printed.
+
+    Neither holds: the posterior (prior N e^{-S}) is maximised by argmin (1/2) sum + S (= argmin sum + 2S), (5.16) as printed by argmin sum + S; (5.17) weights S by 1/2 relative to the sum. They agree only when the data fit the prior's mode.""",
 )
-def check_5_17(ctx: Any) -> Any:
-    """(5.17), the MAP estimate, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The minimiser of (5.17) (normal equations, exactly) against the argmax of the posterior with prior N e^{-S}, and against the argmax of (5.16) as printed.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    Neither holds: the posterior (prior N e^{-S}) is maximised by argmin (1/2) sum + S (= argmin sum + 2S), (5.16) as printed by argmin sum + S; (5.17) weights S by 1/2 relative to the sum. They agree only when the data fit the prior's mode.
-    """
 
 
-@claim(
-    "ch5.map.5-17.corrected",
-    **SEC,
-    label="(5.17)",
-    equations=("(5.17)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-17.corrected", **SEC, label="(5.17)", equations=("(5.17)",), kind="proof step", form="identity",
     statement="Corrected: the maximum a posteriori estimate is argmin_theta (1/2) sum_j sigma_{k,j}^{-2} ||y_j - phi_j "
     "theta||^2 + S(theta).",
-    corrects="ch5.map.5-17",
-    hypotheses=(h_map,),
-    checks=[Fuzzed(R_517C, MAP)],
+    corrects="ch5.map.5-17", hypotheses=(h_map,), checks=[Fuzzed(R_517C, MAP)],
+    title="(5.17) with the posterior's own weights.",
 )
-def check_5_17_corrected(ctx: Any) -> Any:
-    """(5.17) with the posterior's own weights.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 def _rel_518(corrected: bool):
@@ -1472,69 +1086,29 @@ R_518C = Relation(
 )
 
 
-@claim(
-    "ch5.map.5-18",
-    **SEC,
-    label="(5.18)",
-    equations=("(5.17)", "(5.18)"),
-    kind="proof step",
-    form="identity",
+def check_5_18(ctx: Any) -> Any:
+    """The minimiser of (5.18) against that of (5.17) with the same S, exactly."""
+    yield from ()
+
+
+claim(
+    "ch5.map.5-18", **SEC, label="(5.18)", equations=("(5.17)", "(5.18)"), kind="proof step", form="identity",
     statement="Setting S(theta) to be the slightly modified Gaussian prior (1/sigma_{k,0}^2)(theta - theta_0)^T P_0^{-1} "
     "(theta - theta_0), we recover the familiar problem of minimizing the least squares cost J_k(theta) = (1/2) "
     "sum_{j=0}^k sigma_{k,j}^{-2} ||y_j - phi_j theta||^2 + (1/(2 sigma_{k,0}^2)) (theta - theta_0)^T P_0^{-1} (theta - "
     "theta_0) (5.18).",
-    reading="'Recover': (5.18) has the minimiser of (5.17) with this S.",
-    uses=("ch5.map.5-17",),
+    reading="'Recover': (5.18) has the minimiser of (5.17) with this S.", uses=("ch5.map.5-17",),
     hypotheses=(h_map,),
-    checks=[Given(R_518, G517, "n = 1, one datum phi = 1, y = 1, sigma^2 = 1, S = theta^2"), Fuzzed(R_518, MAP)],
+    checks=[Given(R_518, G517, "n = 1, one datum phi = 1, y = 1, sigma^2 = 1, S = theta^2"), Fuzzed(R_518, MAP), Computed(check_5_18, trust="exact rational arithmetic")],
+    title="(5.18), the MAP cost, as printed.",
+    notes="(5.18) is (1/2)(sum + S), whose minimiser is that of sum + S, not of (5.17)'s sum + S/2. It is the MAP cost for the Gaussian prior N(theta_0, sigma_{k,0}^2 P_0), whose log density is -S/2 (ch5.map.5-18.corrected): the section's prior convention changes between (5.3), (5.16) and (5.18).",
 )
-def check_5_18(ctx: Any) -> Any:
-    """(5.18), the MAP cost, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The minimiser of (5.18) against that of (5.17) with the same S, exactly.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    (5.18) is (1/2)(sum + S), whose minimiser is that of sum + S, not of (5.17)'s sum + S/2. It is the MAP cost for the Gaussian prior N(theta_0, sigma_{k,0}^2 P_0), whose log density is -S/2 (ch5.map.5-18.corrected): the section's prior convention changes between (5.3), (5.16) and (5.18).
-    """
-    yield from ()
 
 
-@claim(
-    "ch5.map.5-18.corrected",
-    **SEC,
-    label="(5.18)",
-    equations=("(5.18)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.map.5-18.corrected", **SEC, label="(5.18)", equations=("(5.18)",), kind="proof step", form="identity",
     statement="Corrected: (5.18) is minimised by the MAP estimate for the Gaussian prior N(theta_0, sigma_{k,0}^2 P_0) "
     "(log density -S/2 with the S above) and the likelihood (5.15).",
-    corrects="ch5.map.5-18",
-    hypotheses=(h_map,),
-    checks=[Fuzzed(R_518C, MAP)],
+    corrects="ch5.map.5-18", hypotheses=(h_map,), checks=[Fuzzed(R_518C, MAP)],
+    title="(5.18) as the MAP cost of a Gaussian prior.",
 )
-def check_5_18_corrected(ctx: Any) -> Any:
-    """(5.18) as the MAP cost of a Gaussian prior.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """

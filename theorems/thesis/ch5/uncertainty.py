@@ -19,10 +19,10 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Computed, Fuzzed, Given, Proved, rel
+from theorems.engine.symbolic import Statement
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.spectra import qmat, qvec
-from theorems.engine.symbolic import Statement
-from theorems.engine.sources import Fuzzed, Given, Proved, rel
 from theorems.thesis.common.costs import residual_sq
 from theorems.thesis.common.problems import Q, fq, guarded, problem, problems, quad, rho_seq, stationarity, vrf_step
 
@@ -88,75 +88,35 @@ R_519C = Relation(
 WIT = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "betas": [2], "N": 0, "alpha": 1}
 
 
-@claim(
-    "ch5.uncertainty.5-19",
-    **SEC,
-    label="(5.19)",
-    equations=("(5.18)", "(5.19)", "(4.5)", "(4.11)", "(4.12)", "(4.13)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.uncertainty.5-19", **SEC, label="(5.19)",
+    equations=("(5.18)", "(5.19)", "(4.5)", "(4.11)", "(4.12)", "(4.13)"), kind="proof step", form="identity",
     statement="By reference to the VRF cost, we infer that sigma_{k,j} = sqrt(rho_k / rho_i) = sqrt(beta_k ... "
     "beta_{i+1}) (5.19).",
     reading="i is j (the subscript of the left side); 'the VRF cost' is (4.5) with ||e_i||^2, whose minimiser is VRF's "
     "theta_{k+1} (Theorem 3); (5.18) with these sigma_{k,j} (the prior's sigma_{k,0} included) should have that "
     "minimiser.",
-    about=("ch4.vrf.thm3.corrected",),
-    hypotheses=(h_beta, h_p0),
+    about=("ch4.vrf.thm3.corrected",), hypotheses=(h_beta, h_p0),
     checks=[
         Given(R_519, WIT, "n = p = 1, P_0 = 1, theta_0 = 0, phi_0 = y_0 = 1, beta_0 = 2"),
         Fuzzed(R_519, DATA, shrink_steps=10),
     ],
+    title="(5.19): the artificial uncertainty that makes (5.18) the VRF cost.",
+    notes="""Stationarity of (5.18) with (5.19) at the VRF iterate (4.11)-(4.13), exactly, every k.
+
+    With sigma_{k,0}^2 = rho_k / rho_0 the prior weight of (5.18) is rho_0 / rho_k = beta_0 / rho_k, while (4.5) has 1/rho_k: the minimisers differ unless beta_0 = 1 (at k = 0, beta_0 = 2: 1/2 against VRF's 2/3). The prior's variance must be rho_k / rho_{-1} = rho_k (ch5.uncertainty.5-19.corrected); for the measurements (5.19) is right.""",
 )
-def check_5_19(ctx: Any) -> Any:
-    """(5.19): the artificial uncertainty that makes (5.18) the VRF cost.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Stationarity of (5.18) with (5.19) at the VRF iterate (4.11)-(4.13), exactly, every k.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    With sigma_{k,0}^2 = rho_k / rho_0 the prior weight of (5.18) is rho_0 / rho_k = beta_0 / rho_k, while (4.5) has 1/rho_k: the minimisers differ unless beta_0 = 1 (at k = 0, beta_0 = 2: 1/2 against VRF's 2/3). The prior's variance must be rho_k / rho_{-1} = rho_k (ch5.uncertainty.5-19.corrected); for the measurements (5.19) is right.
-    """
 
 
-@claim(
-    "ch5.uncertainty.5-19.corrected",
-    **SEC,
-    label="(5.19)",
-    equations=("(5.18)", "(5.19)", "(4.5)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch5.uncertainty.5-19.corrected", **SEC, label="(5.19)", equations=("(5.18)", "(5.19)", "(4.5)"),
+    kind="proof step", form="identity",
     statement="Corrected: sigma_{k,j}^2 = rho_k / rho_j for the measurements and rho_k / rho_{-1} = rho_k for the prior "
     "make (5.18) one half of (4.5) (with ||e_i||^2), minimised by VRF's theta_{k+1}.",
-    corrects="ch5.uncertainty.5-19",
-    about=("ch4.vrf.thm3.corrected",),
-    hypotheses=(h_beta, h_p0),
-    checks=[Fuzzed(R_519C, DATA)],
+    corrects="ch5.uncertainty.5-19", about=("ch4.vrf.thm3.corrected",), hypotheses=(h_beta, h_p0),
+    checks=[Fuzzed(R_519C, DATA)], title="(5.19) with the prior's variance rho_k.",
+    notes="Stationarity at chapter 4's recursion, exactly, beta_k > 0 of every kind.",
 )
-def check_5_19_corrected(ctx: Any) -> Any:
-    """(5.19) with the prior's variance rho_k.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Stationarity at chapter 4's recursion, exactly, beta_k > 0 of every kind.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 @guarded
@@ -181,32 +141,13 @@ R_PROD = Relation(
 )
 
 
-@claim(
-    "ch5.uncertainty.5-19-product",
-    **SEC,
-    label="(5.19)",
-    equations=("(4.4)", "(5.19)"),
-    kind="proof step",
-    form="identity",
-    statement="sqrt(rho_k / rho_i) = sqrt(beta_k ... beta_{i+1}) (5.19, second equality).",
-    hypotheses=(h_beta, h_p0),
-    checks=[Fuzzed(R_PROD, DATA)],
+claim(
+    "ch5.uncertainty.5-19-product", **SEC, label="(5.19)", equations=("(4.4)", "(5.19)"), kind="proof step",
+    form="identity", statement="sqrt(rho_k / rho_i) = sqrt(beta_k ... beta_{i+1}) (5.19, second equality).",
+    hypotheses=(h_beta, h_p0), checks=[Fuzzed(R_PROD, DATA)],
+    title="(5.19), second equality: rho_k / rho_i is the product of the rates after i.",
+    notes="Exact, every 0 <= i <= k, beta_k of every kind.",
 )
-def check_5_19_product(ctx: Any) -> Any:
-    """(5.19), second equality: rho_k / rho_i is the product of the rates after i.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact, every 0 <= i <= k, beta_k of every kind.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- (5.20) ----------------------------------------------------------------------------------------------------
@@ -247,20 +188,15 @@ R_520 = Relation(
 )
 
 
-@claim(
-    "ch5.uncertainty.5-20",
-    **SEC,
-    label="(5.20)",
-    equations=("(5.19)", "(5.20)"),
-    kind="proof step",
+claim(
+    "ch5.uncertainty.5-20", **SEC, label="(5.20)", equations=("(5.19)", "(5.20)"), kind="proof step",
     form="identity",
     statement="That is, VRF treats the measurement y_j with noise nu_j as having the covariance Cov(y_j) = phi_j P_0 "
     "phi_j^T + beta_k ... beta_{i+1} (5.20) (approximately beta_k ... beta_{i+1}).",
     reading="i is j; the scalar is times I_p; theta has (5.18)'s Gaussian prior N(theta_0, sigma_{k,0}^2 P_0) and nu_j "
     "~ N(0, sigma_{k,j}^2 I_p), independent. The approximation 'approximately beta_k ... beta_{i+1}' states no size and is "
     "not checked.",
-    about=("ch4.lemmas.lemma3",),
-    hypotheses=(h_beta, h_p0),
+    about=("ch4.lemmas.lemma3",), hypotheses=(h_beta, h_p0),
     checks=[
         Given(
             R_520,
@@ -269,26 +205,11 @@ R_520 = Relation(
         ),
         Fuzzed(R_520, DATA, shrink_steps=10),
     ],
+    title="(5.20): the covariance VRF assigns to a measurement, as printed.",
+    notes="""The covariance of phi_j theta + nu_j under the section's model against (5.20), exactly, for every j <= k.
+
+    The prior covariance of (5.18) is sigma_{k,0}^2 P_0 = (rho_k / rho_0) P_0 (rho_k P_0 with the corrected (5.19)), so the first term is scaled; (5.20) holds only with an unscaled prior N(theta_0, P_0), i.e. when rho_k = rho_0.""",
 )
-def check_5_20(ctx: Any) -> Any:
-    """(5.20): the covariance VRF assigns to a measurement, as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The covariance of phi_j theta + nu_j under the section's model against (5.20), exactly, for every j <= k.
-
-    Trust
-    -----
-    exact rational arithmetic; Lemma 3 (covariance of an affine map of a Gaussian) and independence
-
-    Notes
-    -----
-    The prior covariance of (5.18) is sigma_{k,0}^2 P_0 = (rho_k / rho_0) P_0 (rho_k P_0 with the corrected (5.19)), so the first term is scaled; (5.20) holds only with an unscaled prior N(theta_0, P_0), i.e. when rho_k = rho_0.
-    """
 
 
 # ---- CRF: the table and the limit -------------------------------------------------------------------------------
@@ -330,34 +251,8 @@ def h_lam(b: Any, inputs: Mapping[str, Any]) -> bool:
 LAM_IN = st.fixed_dictionaries({"lam": st.one_of(interval(0, 1, hi_closed=True), st.just(Fraction(99, 100)))})
 
 
-@claim(
-    "ch5.uncertainty.crf-table",
-    **SEC,
-    label="(5.19), CRF",
-    equations=("(5.19)",),
-    kind="example",
-    form="identity",
-    statement="Setting beta_k = 1/lambda for all k to obtain CRF, we get sigma_{k,j} = 1/sqrt(lambda^{k-j}). Thus at step "
-    "k, CRF presumes the following level of uncertainty for the trailing measurements: k: 1, k-1: 1/sqrt(lambda), k-2: "
-    "1/lambda, k-3: 1/lambda^{3/2}, k-4: 1/lambda^2, k-5: 1/lambda^{5/2}.",
-    hypotheses=(h_lam,),
-    checks=[Fuzzed(R_TABLE, LAM_IN, examples=lambda c: c.budget.scaled(10, 40, 200))],
-)
 def check_crf_table(ctx: Any) -> Any:
-    """The CRF table of artificial uncertainties.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy: (1/lambda)^{m/2} = lambda^{-m/2} for symbolic lambda > 0 (a proof), and the six printed entries squared against sigma^2 exactly on fuzzed lambda.
-
-    Trust
-    -----
-    sympy; exact rationals
-    """
+    """sympy: (1/lambda)^{m/2} = lambda^{-m/2} for symbolic lambda > 0 (a proof), and the six printed entries squared against sigma^2 exactly on fuzzed lambda."""
     from theorems.thesis.common.sym import sympy_zero
 
     for mm, printed in TABLE.items():
@@ -367,6 +262,17 @@ def check_crf_table(ctx: Any) -> Any:
             sp.sqrt((1 / lam) ** mm) - printed,
             special_case=f"the entry k - {mm}",
         )
+
+
+claim(
+    "ch5.uncertainty.crf-table", **SEC, label="(5.19), CRF", equations=("(5.19)",), kind="example", form="identity",
+    statement="Setting beta_k = 1/lambda for all k to obtain CRF, we get sigma_{k,j} = 1/sqrt(lambda^{k-j}). Thus at step "
+    "k, CRF presumes the following level of uncertainty for the trailing measurements: k: 1, k-1: 1/sqrt(lambda), k-2: "
+    "1/lambda, k-3: 1/lambda^{3/2}, k-4: 1/lambda^2, k-5: 1/lambda^{5/2}.",
+    hypotheses=(h_lam,),
+    checks=[Fuzzed(R_TABLE, LAM_IN, examples=lambda c: c.budget.scaled(10, 40, 200)), Computed(check_crf_table, trust="sympy; exact rationals")],
+    title="The CRF table of artificial uncertainties.",
+)
 
 
 W_LIMIT = limit_relation(
@@ -383,13 +289,18 @@ def h_lam_open(b: Any, inputs: Mapping[str, Any]) -> bool:
     return 0 < Fraction(inputs["lam"]) < 1
 
 
-@claim(
-    "ch5.uncertainty.crf-limit",
-    **SEC,
-    label="(5.19), CRF",
-    equations=("(5.19)",),
-    kind="remark",
-    form="limit",
+def check_crf_limit(ctx: Any) -> Any:
+    """sympy limits on fuzzed rational lambda, j; and symbolically, lim lambda^{k-j} = 0 for 0 < lambda < 1 (lambda = 1/(1+t), t > 0)."""
+    t = sp.Symbol("t", positive=True)
+    k = sp.Symbol("k", positive=True)
+    j = sp.Symbol("j", nonnegative=True)
+    yield prove_limit(
+        W_LIMIT.name, W_LIMIT.text, (1 / (1 + t)) ** (k - j), k, sp.Integer(0), assumptions="lambda = 1/(1 + t), t > 0"
+    )
+
+
+claim(
+    "ch5.uncertainty.crf-limit", **SEC, label="(5.19), CRF", equations=("(5.19)",), kind="remark", form="limit",
     statement="Thus, CRF sees each fixed data point as having successively more uncertainty as the estimation process "
     "progresses. As k -> oo, the covariance associated with each fixed measurement will become infinite, and the weight "
     "of the measurement in the estimate will become negligible.",
@@ -400,30 +311,9 @@ def h_lam_open(b: Any, inputs: Mapping[str, Any]) -> bool:
             W_LIMIT,
             st.fixed_dictionaries({"lam": interval(0, 1), "j": st.integers(0, 5).map(Fraction)}),
             examples=lambda c: c.budget.scaled(6, 30, 100),
-        )
-    ],
+        ), Computed(check_crf_limit, trust="sympy limit")],
+    title="CRF: the artificial uncertainty of a fixed measurement grows without bound.",
 )
-def check_crf_limit(ctx: Any) -> Any:
-    """CRF: the artificial uncertainty of a fixed measurement grows without bound.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    sympy limits on fuzzed rational lambda, j; and symbolically, lim lambda^{k-j} = 0 for 0 < lambda < 1 (lambda = 1/(1+t), t > 0).
-
-    Trust
-    -----
-    sympy limit
-    """
-    t = sp.Symbol("t", positive=True)
-    k = sp.Symbol("k", positive=True)
-    j = sp.Symbol("j", nonnegative=True)
-    yield prove_limit(
-        W_LIMIT.name, W_LIMIT.text, (1 / (1 + t)) ** (k - j), k, sp.Integer(0), assumptions="lambda = 1/(1 + t), t > 0"
-    )
 
 
 # ---- the uncertainty of a fixed measurement is revised, non-decreasing under forgetting ----------------------------
@@ -437,14 +327,9 @@ S_MONO = Statement(
 )
 
 
-@claim(
-    "ch5.uncertainty.revised",
-    chapter=5,
-    section="5 (introduction)",
-    label="artificial uncertainty",
-    equations=("(5.19)",),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch5.uncertainty.revised", chapter=5, section="5 (introduction)", label="artificial uncertainty",
+    equations=("(5.19)",), kind="remark", form="inequality",
     statement="We will see that the inclusion of any forgetting whatsoever can be regarded as an artificial increase in "
     "the uncertainty associated with past measurements at the current step. Incredibly, this artificial uncertainty will "
     "actually change at each step, and thus the estimator will see a fixed data point as having variable, non-decreasing "
@@ -452,26 +337,11 @@ S_MONO = Statement(
     reading="'Forgetting' is beta_k >= 1 (chapter 4: the cumulative weight non-decreasing); sigma_{k,j}^2 = rho_k/rho_j "
     "(5.19), so sigma_{k+1,j}^2 = beta_{k+1} sigma_{k,j}^2.",
     checks=[Proved(S_MONO, st.fixed_dictionaries({"r": interval(0, 100), "b": interval(1, 10, lo_closed=True)}))],
+    title="The artificial uncertainty of a fixed measurement is non-decreasing in k under forgetting.",
+    notes="""z3 proof of b r >= r for b >= 1, r > 0, quick-checked by fuzzing.
+
+    With beta_k < 1 (allowed by Theorem 3) the uncertainty decreases; the statement needs forgetting.""",
 )
-def check_revised(ctx: Any) -> Any:
-    """The artificial uncertainty of a fixed measurement is non-decreasing in k under forgetting.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    z3 proof of b r >= r for b >= 1, r > 0, quick-checked by fuzzing.
-
-    Trust
-    -----
-    z3 (nonlinear real arithmetic); Arb on the fuzzed cases
-
-    Notes
-    -----
-    With beta_k < 1 (allowed by Theorem 3) the uncertainty decreases; the statement needs forgetting.
-    """
 
 
 def _rel_6_15_12(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -489,31 +359,14 @@ R_6_15 = Relation(
 )
 
 
-@claim(
-    "ch5.uncertainty.step-6",
-    **SEC,
-    label="artificial uncertainty",
-    equations=("(5.19)",),
-    kind="remark",
+claim(
+    "ch5.uncertainty.step-6", **SEC, label="artificial uncertainty", equations=("(5.19)",), kind="remark",
     form="existence",
     statement="Thus, the data taken at step 6 may be associated with more uncertainty at step 15 than it is at step 12.",
     checks=[Given(R_6_15, {"betas": [1] * 13 + [2, 1, 1]}, "beta_13 = 2, every other beta_k = 1", instance=False)],
+    title="The artificial uncertainty of step 6 at steps 12 and 15.",
+    notes="One instance, exactly: sigma_{15,6}^2 = 2 > sigma_{12,6}^2 = 1.",
 )
-def check_step_6(ctx: Any) -> Any:
-    """The artificial uncertainty of step 6 at steps 12 and 15.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    One instance, exactly: sigma_{15,6}^2 = 2 > sigma_{12,6}^2 = 1.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 _ = (qvec, m)

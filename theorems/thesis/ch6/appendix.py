@@ -17,12 +17,12 @@ from typing import Any
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles.numerics import recursions as RC
 from oracles.exact_strategies import interval
+from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import qmat, qvec
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.matrix_forgetting import EX, EXACT, fro2, is_pd, quad
 from theorems.thesis.common.sym import sympy_zero
 
@@ -64,34 +64,8 @@ R_MIL = Relation(
 )
 
 
-@claim(
-    "ch6.appendix.lemma8",
-    **SEC,
-    label="Lemma 8",
-    equations=("(6.38)",),
-    kind="lemma",
-    form="identity",
-    statement="(matrix inversion lemma) Let A in R^{n x n}, U in R^{n x p}, C in R^{p x p}, V in R^{p x n}, and assume "
-    "that A, C, and A + UCV are nonsingular. Then (A + UCV)^{-1} = A^{-1} - A^{-1} U (C^{-1} + V A^{-1} U)^{-1} V "
-    "A^{-1} (6.38).",
-    hypotheses=(h_mil,),
-    checks=[Fuzzed(R_MIL, _mil())],
-)
 def check_lemma8(ctx: Any) -> Any:
-    """Lemma 8, the matrix inversion lemma (6.38).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact fuzz (nonsymmetric A and C, n <= 4, p <= 3, tiny and huge entries); sympy for generic 2 x 2 A with p = 1 (a reduction).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat); sympy for the special case
-    """
+    """Exact fuzz (nonsymmetric A and C, n <= 4, p <= 3, tiny and huge entries); sympy for generic 2 x 2 A with p = 1 (a reduction)."""
     a, bb, c, d, u1, u2, cc, v1, v2 = sp.symbols("a b c d u1 u2 C v1 v2")
     A = sp.Matrix([[a, bb], [c, d]])
     U = sp.Matrix([[u1], [u2]])
@@ -105,6 +79,17 @@ def check_lemma8(ctx: Any) -> Any:
         special_case="n = 2, p = 1, generic entries",
         simplifier=lambda m: m.applyfunc(sp.cancel),
     )
+
+
+claim(
+    "ch6.appendix.lemma8", **SEC, label="Lemma 8", equations=("(6.38)",), kind="lemma", form="identity",
+    statement="(matrix inversion lemma) Let A in R^{n x n}, U in R^{n x p}, C in R^{p x p}, V in R^{p x n}, and assume "
+    "that A, C, and A + UCV are nonsingular. Then (A + UCV)^{-1} = A^{-1} - A^{-1} U (C^{-1} + V A^{-1} U)^{-1} V "
+    "A^{-1} (6.38).",
+    hypotheses=(h_mil,),
+    checks=[Fuzzed(R_MIL, _mil()), Computed(check_lemma8, trust="hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat); sympy for the special case")],
+    title="Lemma 8, the matrix inversion lemma (6.38).",
+)
 
 
 # ---- Lemma 9 ---------------------------------------------------------------------------------------------------------
@@ -167,36 +152,8 @@ R_L9V = Relation(
 )
 
 
-@claim(
-    "ch6.appendix.lemma9",
-    **SEC,
-    label="Lemma 9",
-    equations=("(6.39)", "(6.40)", "(6.41)"),
-    kind="lemma",
-    form="identity",
-    statement="Let A in R^{n x n} be positive definite, b in R^n, c in R, f(x) = x^T A x + 2 b^T x + c (6.39). Then the "
-    "unique minimizer of f is x_opt = -A^{-1} b (6.40), and the minimum value of f is f(x_opt) = c - b^T A^{-1} b "
-    "(6.41).",
-    reading="Positive definite includes symmetric (the sets P^n of section 4.2); ch6.appendix.lemma9.nonsymmetric drops "
-    "it (a labelled variant).",
-    hypotheses=(h_pd,),
-    checks=[Fuzzed(R_L9, _quad()), Fuzzed(R_L9V, _quad())],
-)
 def check_lemma9(ctx: Any) -> Any:
-    """Lemma 9, (6.39)-(6.41).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact fuzz (n <= 4, eigenvalues of A over 12 decades); sympy: the completed square for generic symmetric 2 x 2 A (a reduction).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat); sympy for the special case
-    """
+    """Exact fuzz (n <= 4, eigenvalues of A over 12 decades); sympy: the completed square for generic symmetric 2 x 2 A (a reduction)."""
     a, bb, d, b1, b2, c, x1, x2 = sp.symbols("a b d b1 b2 c x1 x2")
     A = sp.Matrix([[a, bb], [bb, d]])
     bv = sp.Matrix([b1, b2])
@@ -211,6 +168,20 @@ def check_lemma9(ctx: Any) -> Any:
         special_case="n = 2, generic symmetric A",
         simplifier=sp.cancel,
     )
+
+
+claim(
+    "ch6.appendix.lemma9", **SEC, label="Lemma 9", equations=("(6.39)", "(6.40)", "(6.41)"), kind="lemma",
+    form="identity",
+    statement="Let A in R^{n x n} be positive definite, b in R^n, c in R, f(x) = x^T A x + 2 b^T x + c (6.39). Then the "
+    "unique minimizer of f is x_opt = -A^{-1} b (6.40), and the minimum value of f is f(x_opt) = c - b^T A^{-1} b "
+    "(6.41).",
+    reading="Positive definite includes symmetric (the sets P^n of section 4.2); ch6.appendix.lemma9.nonsymmetric drops "
+    "it (a labelled variant).",
+    hypotheses=(h_pd,),
+    checks=[Fuzzed(R_L9, _quad()), Fuzzed(R_L9V, _quad()), Computed(check_lemma9, trust="hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat); sympy for the special case")],
+    title="Lemma 9, (6.39)-(6.41).",
+)
 
 
 @st.composite
@@ -232,12 +203,8 @@ def h_form_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return is_pd(qmat([[(A[i, j] + A[j, i]) / 2 for j in range(A.ncols())] for i in range(A.nrows())]))
 
 
-@claim(
-    "ch6.appendix.lemma9.nonsymmetric",
-    **SEC,
-    label="Lemma 9",
-    equations=("(6.39)", "(6.40)"),
-    kind="lemma",
+claim(
+    "ch6.appendix.lemma9.nonsymmetric", **SEC, label="Lemma 9", equations=("(6.39)", "(6.40)"), kind="lemma",
     form="identity",
     statement="Lemma 9 with 'A positive definite' read as x^T A x > 0 for x != 0, A not necessarily symmetric.",
     variant="A not symmetric (positive definite as a quadratic form only); the thesis's P^n are symmetric",
@@ -250,22 +217,9 @@ def h_form_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
             "A = I + e1 e2^T - e2 e1^T, b = e1, x = -e1",
         ),
     ],
+    title="Lemma 9 for a nonsymmetric A (a labelled variant).",
+    notes="Exact: f depends on A only through (A + A^T)/2, whose inverse gives the minimiser; -A^{-1} b does not.",
 )
-def check_lemma9_nonsymmetric(ctx: Any) -> Any:
-    """Lemma 9 for a nonsymmetric A (a labelled variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact: f depends on A only through (A + A^T)/2, whose inverse gives the minimiser; -A^{-1} b does not.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 _ = EXACT

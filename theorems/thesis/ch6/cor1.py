@@ -15,8 +15,8 @@ from typing import Any
 import flint
 
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
-from theorems.maths.spectra import qvec
 from theorems.engine.sources import Fuzzed, Given
+from theorems.maths.spectra import qvec
 from theorems.thesis.common.costs import LAM, residual_sq
 from theorems.thesis.common.problems import Q, crf_step, fq, guarded, outer, problem, problems, quad, stationarity
 
@@ -93,11 +93,8 @@ R_C1B = Relation(
 WITNESS = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "lam": Fraction(1, 2), "theta": [0]}
 
 
-@claim(
-    "ch6.cor1.theorem",
-    **SEC,
-    equations=("(6.10)", "(6.11)", "(6.12)", "(6.13)"),
-    kind="corollary",
+claim(
+    "ch6.cor1.theorem", **SEC, equations=("(6.10)", "(6.11)", "(6.12)", "(6.13)"), kind="corollary",
     form="identity",
     statement="Let lambda in (0, 1], theta_0 in R^n, P_0 positive definite, y_k in R^p, phi_k in R^{p x n}, and define "
     "J_k by Jbar_k(theta) = sum_{i=0}^k lambda^{k-i} (y_i - phi_i theta)^T (y_i - phi_i theta) + lambda^k (theta - "
@@ -110,56 +107,22 @@ WITNESS = {"P0": [[1]], "theta0": [0], "phis": [[[1]]], "ys": [[1]], "lam": Frac
         Fuzzed(R_C1, DATA, shrink_steps=3),
         Given(R_C1, WITNESS, "n = p = 1, P_0 = 1, theta_0 = 0, phi_0 = y_0 = 1, lambda = 1/2"),
     ],
+    title="Corollary 1 as printed.",
+    notes="""Stationarity of (6.10) at the recursion's theta_{k+1}, exactly, every k; and one given instance.
+
+    (6.13) gives P_{k+1}^{-1} = lambda^{k+1} P_0^{-1} + sum_i lambda^{k-i} phi_i^T phi_i, the Hessian of (4.1), whose regulariser is lambda^{k+1}; (6.10) prints lambda^k. For lambda < 1 the printed recursion does not minimise the printed cost: at k = 0 the minimiser of (6.10) is (P_0^{-1} + phi_0^T phi_0)^{-1}(P_0^{-1} theta_0 + phi_0^T y_0) (1/2 in the instance), (6.12)-(6.13) give 2/3. At lambda = 1 the two agree.""",
 )
-def check_theorem(ctx: Any) -> Any:
-    """Corollary 1 as printed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Stationarity of (6.10) at the recursion's theta_{k+1}, exactly, every k; and one given instance.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    (6.13) gives P_{k+1}^{-1} = lambda^{k+1} P_0^{-1} + sum_i lambda^{k-i} phi_i^T phi_i, the Hessian of (4.1), whose regulariser is lambda^{k+1}; (6.10) prints lambda^k. For lambda < 1 the printed recursion does not minimise the printed cost: at k = 0 the minimiser of (6.10) is (P_0^{-1} + phi_0^T phi_0)^{-1}(P_0^{-1} theta_0 + phi_0^T y_0) (1/2 in the instance), (6.12)-(6.13) give 2/3. At lambda = 1 the two agree.
-    """
 
 
-@claim(
-    "ch6.cor1.theorem.corrected",
-    **SEC,
-    equations=("(6.10)", "(6.12)", "(6.13)"),
-    kind="corollary",
+claim(
+    "ch6.cor1.theorem.corrected", **SEC, equations=("(6.10)", "(6.12)", "(6.13)"), kind="corollary",
     form="identity",
     statement="Corrected: with lambda^{k+1} on the regulariser of (6.10) (the cost (4.1) of Proposition 1), (6.12)-(6.13) "
     "from theta_0, P_0 give its minimiser; equivalently, (6.10) as printed is minimised by (6.12)-(6.13) started from "
     "lambda P_0.",
-    corrects="ch6.cor1.theorem",
-    hypotheses=H,
-    checks=[Fuzzed(R_C1A, DATA), Fuzzed(R_C1B, DATA)],
+    corrects="ch6.cor1.theorem", hypotheses=H, checks=[Fuzzed(R_C1A, DATA), Fuzzed(R_C1B, DATA)],
+    title="Corollary 1 with the regulariser of (4.1), or the recursion started from lambda P_0.",
 )
-def check_theorem_corrected(ctx: Any) -> Any:
-    """Corollary 1 with the regulariser of (4.1), or the recursion started from lambda P_0.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Both forms, exactly, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 @guarded
@@ -194,32 +157,13 @@ R_CVX = Relation(
 )
 
 
-@claim(
-    "ch6.cor1.convex",
-    **SEC,
-    equations=("(6.10)", "(6.11)"),
-    kind="corollary",
-    form="inequality",
+claim(
+    "ch6.cor1.convex", **SEC, equations=("(6.10)", "(6.11)"), kind="corollary", form="inequality",
     statement="Then, for all k >= 0, J_k is quadratic and strictly convex, and thus has a unique global minimizer, which "
     "is also the only local minimizer.",
-    hypotheses=H,
-    checks=[Fuzzed(R_CVX, DATA)],
+    hypotheses=H, checks=[Fuzzed(R_CVX, DATA)], title="Corollary 1: (6.10) is strictly convex.",
+    notes="Exact, fuzzed: every other point has a larger cost than the normal equations' solution.",
 )
-def check_convex(ctx: Any) -> Any:
-    """Corollary 1: (6.10) is strictly convex.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact, fuzzed: every other point has a larger cost than the normal equations' solution.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 @guarded
@@ -247,38 +191,19 @@ R_CR = Relation(
 )
 
 
-@claim(
-    "ch6.cor1.constant-r",
-    chapter=6,
-    section="6.4",
-    label="Corollary 1 (remark)",
-    equations=("(6.1)", "(6.9)", "(6.10)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch6.cor1.constant-r", chapter=6, section="6.4", label="Corollary 1 (remark)",
+    equations=("(6.1)", "(6.9)", "(6.10)"), kind="remark", form="identity",
     statement="In Corollary 1, the matrix inversion lemma was used to replace the n x n inverse with a p x p inverse. As "
     "can be seen in the proof of Corollary 1, this reduction in complexity was because R_k is equal to a constant, "
     "namely P_0^{-1}, for all k >= 0, and thus the term R_k - R_{k-1} vanishes.",
     reading="No proof of Corollary 1 is printed; read as: (6.10), scaled by lambda^{-k}, is the cost (6.1) with Q_i = "
     "lambda^{-i} I_p, R_k = P_0^{-1} and alpha_k = theta_0 (a positive scaling keeps the minimiser).",
-    hypotheses=H,
-    checks=[Fuzzed(R_CR, DATA)],
-)
-def check_constant_r(ctx: Any) -> Any:
-    """Section 6.4: (6.10) is (6.1) with the constant R_k = P_0^{-1}.
+    hypotheses=H, checks=[Fuzzed(R_CR, DATA)],
+    title="Section 6.4: (6.10) is (6.1) with the constant R_k = P_0^{-1}.",
+    notes="""As printed (the text refers to a proof it does not print).
 
-    Statement
-    ---------
-    As printed (the text refers to a proof it does not print).
-
-    Checks
-    ------
     The scaled cost equals (6.1) with those weights, exactly, at drawn theta, every k.
 
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    With these weights Proposition 3 gives P_1^{-1} = P_0^{-1} + phi_0^T phi_0, not lambda P_0^{-1} + phi_0^T phi_0 of (6.13): the remark holds, Corollary 1 as printed does not (ch6.cor1.theorem).
-    """
+    With these weights Proposition 3 gives P_1^{-1} = P_0^{-1} + phi_0^T phi_0, not lambda P_0^{-1} + phi_0^T phi_0 of (6.13): the remark holds, Corollary 1 as printed does not (ch6.cor1.theorem).""",
+)

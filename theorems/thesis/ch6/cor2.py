@@ -16,11 +16,11 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles.numerics import recursions as RC
 from oracles.exact_strategies import interval
+from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
-from theorems.maths.spectra import qmat, qvec
 from theorems.engine.sources import Fuzzed
+from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, thm7_cases, thm7_minima
 from theorems.thesis.common.problems import crf_step, problems
 
@@ -69,63 +69,26 @@ R_C2S = Relation(
 )
 
 
-@claim(
-    "ch6.cor2.theorem",
-    **SEC,
-    equations=("(6.19)", "(6.23)", "(6.24)"),
-    kind="corollary",
-    form="identity",
+claim(
+    "ch6.cor2.theorem", **SEC, equations=("(6.19)", "(6.23)", "(6.24)"), kind="corollary", form="identity",
     statement="Under the notation and assumptions of Theorem 7, let k >= 0 and assume that R_k is nonsingular. Then "
     "theta_{k+1} is given by P_{k+1} = L_k - L_k phi_k^T (Q_k^{-1} + phi_k L_k phi_k^T)^{-1} phi_k L_k (6.23), "
     "theta_{k+1} = theta_k + P_{k+1} phi_k^T Q_k (y_k - phi_k theta_k) (6.24), where L_k is defined by (6.19).",
-    uses=("ch6.thm7.theorem", "ch6.cor2.pi-identity"),
-    hypotheses=H_THM7,
-    checks=[Fuzzed(R_C2, CASES)],
+    uses=("ch6.thm7.theorem", "ch6.cor2.pi-identity"), hypotheses=H_THM7, checks=[Fuzzed(R_C2, CASES)],
+    title="Corollary 2: the update without the Pi_k term where R_k is nonsingular.",
+    notes="Every step with a nonsingular R_k (rank decided exactly) of the Theorem 7 strategies, exactly.",
 )
-def check_theorem(ctx: Any) -> Any:
-    """Corollary 2: the update without the Pi_k term where R_k is nonsingular.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Every step with a nonsingular R_k (rank decided exactly) of the Theorem 7 strategies, exactly.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
-@claim(
-    "ch6.cor2.at-singular-r",
-    **SEC,
-    equations=("(6.23)", "(6.24)"),
-    kind="corollary",
-    form="identity",
+claim(
+    "ch6.cor2.at-singular-r", **SEC, equations=("(6.23)", "(6.24)"), kind="corollary", form="identity",
     statement="Corollary 2's update (6.23)-(6.24) at a step whose R_k is singular.",
     variant="R_k singular: outside Corollary 2's hypothesis (it shows that the hypothesis, and Theorem 7's Pi_k term, "
     "are needed)",
-    hypotheses=H_THM7,
-    checks=[Fuzzed(R_C2S, thm7_cases(K=(2, 5)), shrink_steps=10)],
+    hypotheses=H_THM7, checks=[Fuzzed(R_C2S, thm7_cases(K=(2, 5)), shrink_steps=10)],
+    title="Corollary 2 applied where R_k is singular (a labelled variant).",
+    notes="The steps with an exactly singular R_k of the Theorem 7 strategies, exactly.",
 )
-def check_at_singular_r(ctx: Any) -> Any:
-    """Corollary 2 applied where R_k is singular (a labelled variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The steps with an exactly singular R_k of the Theorem 7 strategies, exactly.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _rel_pi(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -146,31 +109,12 @@ def _rel_pi(b: Any, inputs: Mapping[str, Any]) -> Measure:
 R_PI = Relation("Pi_k = I", "R_k nonsingular => Pi_k = R_k R_k^+ = I_n", _rel_pi, trust=EXACT)
 
 
-@claim(
-    "ch6.cor2.pi-identity",
-    **SEC,
-    equations=("(6.18)",),
-    kind="remark",
-    form="identity",
-    statement="If R_k is nonsingular, then Pi_k = I_n.",
-    hypotheses=H_THM7,
-    checks=[Fuzzed(R_PI, CASES)],
+claim(
+    "ch6.cor2.pi-identity", **SEC, equations=("(6.18)",), kind="remark", form="identity",
+    statement="If R_k is nonsingular, then Pi_k = I_n.", hypotheses=H_THM7, checks=[Fuzzed(R_PI, CASES)],
+    title="Pi_k = I_n for a nonsingular R_k.",
+    notes="R_k R_k^+ with the Moore-Penrose inverse of the backend, exactly.",
 )
-def check_pi_identity(ctx: Any) -> Any:
-    """Pi_k = I_n for a nonsingular R_k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    R_k R_k^+ with the Moore-Penrose inverse of the backend, exactly.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- B_k = lambda^{-1/2} I: RLS-CRF ------------------------------------------------------------------------------
@@ -209,31 +153,13 @@ CRF_DATA = problems(
 )
 
 
-@claim(
-    "ch6.cor2.crf",
-    **SEC,
-    equations=("(6.19)", "(6.23)", "(6.24)", "(4.2)", "(4.3)"),
-    kind="remark",
+claim(
+    "ch6.cor2.crf", **SEC, equations=("(6.19)", "(6.23)", "(6.24)", "(4.2)", "(4.3)"), kind="remark",
     form="identity",
     statement="Note that, in Corollary 2, B_k can be viewed as a matrix forgetting factor. To see this, let lambda in "
     "(0, 1] and let B_k = (1/sqrt(lambda)) I_n. Then (6.23)-(6.24) specialize to the traditional RLS equations with "
     "forgetting factor lambda (RLS-CRF).",
     reading="Q_k = I_p; lambda = 1/c^2 for rational c >= 1, so that B_k is rational and the check exact.",
-    hypotheses=(h_c,),
-    checks=[Fuzzed(R_CRF, CRF_DATA)],
+    hypotheses=(h_c,), checks=[Fuzzed(R_CRF, CRF_DATA)], title="Corollary 2 with B_k = lambda^{-1/2} I is CRF.",
+    notes="Both recursions from theta_0, P_0, exactly, lambda = 1/c^2 from 1 down to 1e-6.",
 )
-def check_crf(ctx: Any) -> Any:
-    """Corollary 2 with B_k = lambda^{-1/2} I is CRF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Both recursions from theta_0, P_0, exactly, lambda = 1/c^2 from 1 down to 1e-6.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """

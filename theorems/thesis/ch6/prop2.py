@@ -18,9 +18,20 @@ from hypothesis import strategies as st
 
 from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
-from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.engine.sources import Fuzzed, Given
-from theorems.thesis.common.matrix_forgetting import EX, H_PROP2, cost61, eye, few, fro2, is_pd, prop2_cases, prop2_parts, quad
+from theorems.maths.spectra import is_psd, qmat, qvec
+from theorems.thesis.common.matrix_forgetting import (
+    EX,
+    H_PROP2,
+    cost61,
+    eye,
+    few,
+    fro2,
+    is_pd,
+    prop2_cases,
+    prop2_parts,
+    quad,
+)
 
 SEC = {"chapter": 6, "section": "6.3"}
 PROP2 = "Proposition 2"
@@ -111,66 +122,32 @@ R_CVX = Relation(
 )
 
 
-@claim(
-    "ch6.prop2.quadratic-form",
-    **SEC,
-    label=PROP2,
-    equations=("(6.1)", "(6.2)", "(6.6)", "(6.7)", "(6.39)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch6.prop2.quadratic-form", **SEC, label=PROP2, equations=("(6.1)", "(6.2)", "(6.6)", "(6.7)", "(6.39)"),
+    kind="proof step", form="identity",
     statement="(Proposition 2 'is an immediate consequence of Lemma 9'): J_k of (6.1) is f(theta) = theta^T A_k theta "
     "+ 2 b_k^T theta + c_k (6.39) with A_k (6.2), b_k = -sum_i phi_i^T Q_i y_i - R_k alpha_k (6.6), c_k = sum_i "
     "y_i^T Q_i y_i + alpha_k^T R_k alpha_k (6.7).",
-    hypotheses=H_PROP2,
-    checks=[Fuzzed(R_QF, CASES)],
+    hypotheses=H_PROP2, checks=[Fuzzed(R_QF, CASES)],
+    title="(6.1) in the form (6.39) of Lemma 9, with (6.2), (6.6), (6.7).",
+    notes="""As stated (the step the text leaves implicit).
+
+    Both sides at a drawn theta and at alpha_k, exactly; R_k of every symmetric kind, Q_i PSD (singular and zero included), A_k positive definite.""",
 )
-def check_quadratic_form(ctx: Any) -> Any:
-    """(6.1) in the form (6.39) of Lemma 9, with (6.2), (6.6), (6.7).
-
-    Statement
-    ---------
-    As stated (the step the text leaves implicit).
-
-    Checks
-    ------
-    Both sides at a drawn theta and at alpha_k, exactly; R_k of every symmetric kind, Q_i PSD (singular and zero included), A_k positive definite.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
-@claim(
-    "ch6.prop2.theorem",
-    **SEC,
-    label=PROP2,
-    equations=("(6.1)", "(6.2)", "(6.3)", "(6.4)", "(6.5)", "(6.6)", "(6.7)"),
-    kind="proposition",
-    form="identity",
+claim(
+    "ch6.prop2.theorem", **SEC, label=PROP2,
+    equations=("(6.1)", "(6.2)", "(6.3)", "(6.4)", "(6.5)", "(6.6)", "(6.7)"), kind="proposition", form="identity",
     statement=STATEMENT + " Then, for all k >= 0, J_k is quadratic and strictly convex, and thus has a unique global "
     "minimizer, which is also the only local minimizer. theta_{k+1} = argmin J_k (6.3) = -A_k^{-1} b_k (6.4), and the "
     "minimum value of J_k is J_k(theta_{k+1}) = c_k - b_k^T A_k^{-1} b_k (6.5), with b_k (6.6) and c_k (6.7).",
     reading="'J_k: R^n -> [0, oo)' is checked separately (ch6.prop2.codomain): the conclusions do not depend on it.",
-    uses=("ch6.prop2.quadratic-form", "ch6.appendix.lemma9"),
-    hypotheses=H_PROP2,
+    uses=("ch6.prop2.quadratic-form", "ch6.appendix.lemma9"), hypotheses=H_PROP2,
     checks=[Fuzzed(R_CVX, CASES, examples=few), Fuzzed(R_MIN, CASES, examples=few), Fuzzed(R_VAL, CASES, examples=few)],
+    title="Proposition 2: the minimiser (6.4) and the minimum (6.5) of (6.1).",
+    notes="Strict convexity (J_k(theta) > J_k(theta_{k+1}) at drawn theta), stationarity of (6.1) evaluated as printed at -A_k^{-1} b_k, and (6.5), all exactly; R_k symmetric of every kind (indefinite and singular included) with A_k positive definite, Q_i PSD (singular, zero), p up to 2, up to 4 data.",
 )
-def check_theorem(ctx: Any) -> Any:
-    """Proposition 2: the minimiser (6.4) and the minimum (6.5) of (6.1).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Strict convexity (J_k(theta) > J_k(theta_{k+1}) at drawn theta), stationarity of (6.1) evaluated as printed at -A_k^{-1} b_k, and (6.5), all exactly; R_k symmetric of every kind (indefinite and singular included) with A_k positive definite, Q_i PSD (singular, zero), p up to 2, up to 4 data.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- the codomain [0, oo) and the remark on the sign of (6.5) ------------------------------------------------------
@@ -196,13 +173,8 @@ NEG_WITNESS = {  # n = p = 1: R_0 = -1, phi_0 = 2, Q_0 = 1, y_0 = 0, alpha_0 = 1
 }
 
 
-@claim(
-    "ch6.prop2.codomain",
-    **SEC,
-    label=PROP2,
-    equations=("(6.1)", "(6.5)"),
-    kind="proposition",
-    form="inequality",
+claim(
+    "ch6.prop2.codomain", **SEC, label=PROP2, equations=("(6.1)", "(6.5)"), kind="proposition", form="inequality",
     statement="Define J_k: R^n -> [0, oo) by (6.1) [with R_k symmetric and A_k positive definite].",
     reading="The declared codomain: J_k(theta) >= 0 for every theta, i.e. its minimum (6.5) is >= 0.",
     hypotheses=H_PROP2,
@@ -210,26 +182,11 @@ NEG_WITNESS = {  # n = p = 1: R_0 = -1, phi_0 = 2, Q_0 = 1, y_0 = 0, alpha_0 = 1
         Fuzzed(R_NONNEG, CASES, shrink_steps=5),
         Given(R_NONNEG, NEG_WITNESS, "n = p = 1, R_0 = -1, phi_0 = 2, Q_0 = 1, y_0 = 0, alpha_0 = 1"),
     ],
+    title="Proposition 2's J_k: R^n -> [0, oo) against its own hypotheses.",
+    notes="""The minimum (6.5), exactly, over the strategies of Proposition 2 (R_k only symmetric), and on one given instance.
+
+    With R_k only symmetric J_k can be negative (the note after Proposition 2 says so itself); the declared codomain holds when R_k is positive semidefinite.""",
 )
-def check_codomain(ctx: Any) -> Any:
-    """Proposition 2's J_k: R^n -> [0, oo) against its own hypotheses.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The minimum (6.5), exactly, over the strategies of Proposition 2 (R_k only symmetric), and on one given instance.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    With R_k only symmetric J_k can be negative (the note after Proposition 2 says so itself); the declared codomain holds when R_k is positive semidefinite.
-    """
 
 
 def _with_r(kind: str) -> Any:
@@ -294,97 +251,39 @@ R_PDC = Relation(
 FIT_WITNESS = {"phis": [[[1]]], "ys": [[1]], "Qs": [[[1]]], "R": [[1]], "alpha": [1], "theta": [0]}
 
 
-@claim(
-    "ch6.prop2.sign-psd",
-    **SEC,
-    label=PROP2 + " (note)",
-    equations=("(6.5)",),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch6.prop2.sign-psd", **SEC, label=PROP2 + " (note)", equations=("(6.5)",), kind="remark", form="inequality",
     statement="Note that in the case where R_k is positive semidefinite it follows that (6.5) is nonnegative.",
-    hypotheses=(*H_PROP2, h_r_psd),
-    checks=[Fuzzed(R_PSD, _with_r("psd"), examples=few)],
+    hypotheses=(*H_PROP2, h_r_psd), checks=[Fuzzed(R_PSD, _with_r("psd"), examples=few)],
+    title="The note after Proposition 2, positive semidefinite R_k.",
+    notes="(6.5) exactly, R_k PSD (definite, singular, zero), half the cases with data fitting alpha_k.",
 )
-def check_sign_psd(ctx: Any) -> Any:
-    """The note after Proposition 2, positive semidefinite R_k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    (6.5) exactly, R_k PSD (definite, singular, zero), half the cases with data fitting alpha_k.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
-@claim(
-    "ch6.prop2.sign-pd",
-    **SEC,
-    label=PROP2 + " (note)",
-    equations=("(6.5)",),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch6.prop2.sign-pd", **SEC, label=PROP2 + " (note)", equations=("(6.5)",), kind="remark", form="inequality",
     statement="Note that in the case where R_k is positive definite it follows that (6.5) is positive.",
     hypotheses=(*H_PROP2, h_r_pd),
     checks=[
         Fuzzed(R_PD, _with_r("pd"), shrink_steps=10),
         Given(R_PD, FIT_WITNESS, "n = p = 1, R_0 = 1, alpha_0 = 1, phi_0 = 1, y_0 = 1 (data fit alpha_0)"),
     ],
+    title="The note after Proposition 2, positive definite R_k.",
+    notes="""(6.5) exactly, R_k positive definite, half the cases with y_i = phi_i alpha_k; one given instance.
+
+    J_k(alpha_k) = sum_i (y_i - phi_i alpha_k)^T Q_i (y_i - phi_i alpha_k) vanishes when the data fit alpha_k, and then so does the minimum: (6.5) is nonnegative, not positive (ch6.prop2.sign-pd.corrected).""",
 )
-def check_sign_pd(ctx: Any) -> Any:
-    """The note after Proposition 2, positive definite R_k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    (6.5) exactly, R_k positive definite, half the cases with y_i = phi_i alpha_k; one given instance.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    J_k(alpha_k) = sum_i (y_i - phi_i alpha_k)^T Q_i (y_i - phi_i alpha_k) vanishes when the data fit alpha_k, and then so does the minimum: (6.5) is nonnegative, not positive (ch6.prop2.sign-pd.corrected).
-    """
 
 
-@claim(
-    "ch6.prop2.sign-pd.corrected",
-    **SEC,
-    label=PROP2 + " (note)",
-    equations=("(6.5)",),
-    kind="remark",
+claim(
+    "ch6.prop2.sign-pd.corrected", **SEC, label=PROP2 + " (note)", equations=("(6.5)",), kind="remark",
     form="inequality",
     statement="Corrected: if R_k is positive definite, (6.5) is positive unless Q_i (y_i - phi_i alpha_k) = 0 for every "
     "i, when it is 0.",
-    corrects="ch6.prop2.sign-pd",
-    hypotheses=(*H_PROP2, h_r_pd),
+    corrects="ch6.prop2.sign-pd", hypotheses=(*H_PROP2, h_r_pd),
     checks=[Fuzzed(R_PDC, _with_r("pd")), Given(R_PDC, FIT_WITNESS, "the instance refuting the printed note")],
+    title="The note with its exception.",
 )
-def check_sign_pd_corrected(ctx: Any) -> Any:
-    """The note with its exception.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, fuzzed as the printed note.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 def _rel_negative(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -400,32 +299,14 @@ R_NEG = Relation(
 )
 
 
-@claim(
-    "ch6.prop2.may-be-negative",
-    **SEC,
-    label=PROP2 + " (note)",
-    equations=("(6.5)",),
-    kind="remark",
-    form="existence",
-    statement="If however R_k is not positive semidefinite, (6.5) may be negative.",
+claim(
+    "ch6.prop2.may-be-negative", **SEC, label=PROP2 + " (note)", equations=("(6.5)",), kind="remark",
+    form="existence", statement="If however R_k is not positive semidefinite, (6.5) may be negative.",
     hypotheses=H_PROP2,
     checks=[Given(R_NEG, NEG_WITNESS, "n = p = 1, R_0 = -1, phi_0 = 2, Q_0 = 1, y_0 = 0, alpha_0 = 1", instance=False)],
+    title="The note after Proposition 2, indefinite R_k: an example with a negative minimum.",
+    notes="One instance, exactly: A_0 = 3, b_0 = 1, c_0 = -1, minimum -4/3.",
 )
-def check_may_be_negative(ctx: Any) -> Any:
-    """The note after Proposition 2, indefinite R_k: an example with a negative minimum.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    One instance, exactly: A_0 = 3, b_0 = 1, c_0 = -1, minimum -4/3.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 _ = eye

@@ -17,8 +17,8 @@ import flint
 
 from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.maths.spectra import qmat, qvec
 from theorems.engine.sources import Fuzzed
+from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.matrix_forgetting import EX, H_PROP3, few, fro2, prop3_cases
 
 SEC = {"chapter": 6, "section": "6.3", "label": "Proposition 3"}
@@ -72,36 +72,17 @@ R_P3 = Relation(
 )
 
 
-@claim(
-    "ch6.prop3.theorem",
-    **SEC,
-    equations=("(6.8)", "(6.9)"),
-    kind="proposition",
-    form="identity",
+claim(
+    "ch6.prop3.theorem", **SEC, equations=("(6.8)", "(6.9)"), kind="proposition", form="identity",
     statement="Under the notation and assumptions of Proposition 2, let theta_0 in R^n and define R_{-1} in R^{n x n} "
     "and alpha_{-1} in R^n such that R_{-1}(alpha_{-1} - theta_0) = 0. Then, for all k >= 0, A_k = A_{k-1} + phi_k^T Q_k "
     "phi_k + R_k - R_{k-1} (6.8), theta_{k+1} = theta_k + A_k^{-1} phi_k^T Q_k (y_k - phi_k theta_k) + A_k^{-1}[R_k(alpha_k "
     "- theta_k) - R_{k-1}(alpha_{k-1} - theta_k)] (6.9).",
     reading="A_{-1} = R_{-1} ((6.2) at k = -1, as the proof says); theta_k for k >= 1 is the minimiser (6.3) of J_{k-1}.",
-    uses=("ch6.prop2.theorem", "ch6.prop3.proof"),
-    hypotheses=H_PROP3,
-    checks=[Fuzzed(R_P3, CASES)],
+    uses=("ch6.prop2.theorem", "ch6.prop3.proof"), hypotheses=H_PROP3, checks=[Fuzzed(R_P3, CASES)],
+    title="Proposition 3: the recursion (6.8)-(6.9) for the minimisers of (6.1).",
+    notes="Exact, up to 4 steps: the minimisers from Proposition 2 against (6.8)-(6.9) (oracles.numerics.recursions.prop3_step); R_k singular and indefinite, R_{-1} singular with alpha_{-1} != theta_0.",
 )
-def check_theorem(ctx: Any) -> Any:
-    """Proposition 3: the recursion (6.8)-(6.9) for the minimisers of (6.1).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Exact, up to 4 steps: the minimisers from Proposition 2 against (6.8)-(6.9) (oracles.numerics.recursions.prop3_step); R_k singular and indefinite, R_{-1} singular with alpha_{-1} != theta_0.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _links(inputs: Mapping[str, Any]) -> dict[str, Any]:
@@ -211,33 +192,15 @@ R_PROOF = [
 CASES_LONG = prop3_cases(K=(2, 4))
 
 
-@claim(
-    "ch6.prop3.proof",
-    **SEC,
-    equations=("(6.2)", "(6.6)", "(6.8)", "(6.9)"),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch6.prop3.proof", **SEC, equations=("(6.2)", "(6.6)", "(6.8)", "(6.9)"), kind="proof step", form="identity",
     statement="Proof of Proposition 3: since A_{-1} = R_{-1}, the displays for k = 0 (A_0 and theta_1, with Lemma 9) "
     "and, for k >= 1, A_k = ... = A_{k-1} - R_{k-1} + phi_k^T Q_k phi_k + R_k, b_k = b_{k-1} - phi_k^T Q_k y_k + "
     "R_{k-1} alpha_{k-1} - R_k alpha_k, and the chain from theta_{k+1} = -A_k^{-1} b_k to (6.9).",
-    uses=("ch6.prop2.theorem", "ch6.appendix.lemma9"),
-    hypotheses=H_PROP3,
+    uses=("ch6.prop2.theorem", "ch6.appendix.lemma9"), hypotheses=H_PROP3,
     checks=[
         Fuzzed(r, CASES if r.name in ("proof.A_0", "proof.theta_1") else CASES_LONG, examples=few) for r in R_PROOF
     ],
+    title="Every display of the proof of Proposition 3, link by link.",
+    notes="Each link of each chain exactly (the residual of every link reported); the singular R_k and R_{-1} of the strategies.",
 )
-def check_proof(ctx: Any) -> Any:
-    """Every display of the proof of Proposition 3, link by link.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Each link of each chain exactly (the residual of every link reported); the singular R_k and R_{-1} of the strategies.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """

@@ -18,12 +18,12 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles.numerics import recursions as RC
 from oracles.exact_strategies import interval
+from oracles.numerics import recursions as RC
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Fuzzed, Given
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd, qmat, qvec
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, is_pd, thm7_cases, thm7_minima
 from theorems.thesis.common.problems import Q, guarded, problem, problems, rho_seq, stationarity, vrf_step
 
@@ -87,39 +87,19 @@ R_625 = Relation(
 )
 
 
-@claim(
-    "ch6.spec.vrf",
-    **SEC,
-    label="Variable-Rate Forgetting (VRF)",
-    equations=("(6.19)", "(6.25)", "(6.26)", "(6.27)"),
-    kind="example",
-    form="identity",
+claim(
+    "ch6.spec.vrf", **SEC, label="Variable-Rate Forgetting (VRF)",
+    equations=("(6.19)", "(6.25)", "(6.26)", "(6.27)"), kind="example", form="identity",
     statement="For all k >= 0, let beta_k in (0, oo), B_k = beta_k I_n, and Q_k = I_p. Then (6.19), (6.17), and (6.18) "
     "are given by L_k = beta_k P_k (6.25), P_{k+1} = L_k - L_k phi_k^T (I_p + phi_k L_k phi_k^T)^{-1} phi_k L_k "
     "(6.26), theta_{k+1} = theta_k + P_{k+1} phi_k^T (y_k - phi_k theta_k) (6.27).",
-    reading="P_k any positive-definite matrix (the covariance of Theorem 7).",
-    hypotheses=(h_beta, h_p),
+    reading="P_k any positive-definite matrix (the covariance of Theorem 7).", hypotheses=(h_beta, h_p),
     checks=[Fuzzed(R_625, VRF_P), Given(R_625, {"P0": [[1, 0], [0, 1]], "betas": [2]}, "P_k = I_2, beta_k = 2")],
+    title="Section 6.5, VRF: B_k = beta_k I_n and (6.25).",
+    notes="""(6.19) with B_k = beta_k I against (6.25), exactly.
+
+    (6.19) gives L_k = beta_k^2 P_k. With beta_k = 1/lambda the printed B_k = lambda^{-1} I is not the CRF factor lambda^{-1/2} I of the text after Corollary 2 (nor chapter 4's VRF = CRF at beta_k = 1/lambda); VDF and VRDF take square roots ((6.29), (6.31)). B_k = sqrt(beta_k) I gives (6.25) (ch6.spec.vrf.corrected).""",
 )
-def check_vrf(ctx: Any) -> Any:
-    """Section 6.5, VRF: B_k = beta_k I_n and (6.25).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    (6.19) with B_k = beta_k I against (6.25), exactly.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    (6.19) gives L_k = beta_k^2 P_k. With beta_k = 1/lambda the printed B_k = lambda^{-1} I is not the CRF factor lambda^{-1/2} I of the text after Corollary 2 (nor chapter 4's VRF = CRF at beta_k = 1/lambda); VDF and VRDF take square roots ((6.29), (6.31)). B_k = sqrt(beta_k) I gives (6.25) (ch6.spec.vrf.corrected).
-    """
 
 
 def _vrf_run(inputs: Mapping[str, Any], printed_625: bool) -> tuple[flint.fmpq, int]:
@@ -174,35 +154,15 @@ R_VRFC = Relation(
 )
 
 
-@claim(
-    "ch6.spec.vrf.corrected",
-    **SEC,
-    label="Variable-Rate Forgetting (VRF)",
-    equations=("(6.19)", "(6.25)", "(6.26)", "(6.27)"),
-    kind="example",
-    form="identity",
+claim(
+    "ch6.spec.vrf.corrected", **SEC, label="Variable-Rate Forgetting (VRF)",
+    equations=("(6.19)", "(6.25)", "(6.26)", "(6.27)"), kind="example", form="identity",
     statement="Corrected: with B_k = sqrt(beta_k) I_n and Q_k = I_p, (6.19), (6.17), (6.18) are given by (6.25)-(6.27) "
     "(wherever R_k is nonsingular, as Corollary 2 assumes).",
-    corrects="ch6.spec.vrf",
-    uses=("ch6.cor2.theorem",),
-    hypotheses=(h_beta, h_r_ns),
-    checks=[Fuzzed(R_VRFC, _vrf_data())],
+    corrects="ch6.spec.vrf", uses=("ch6.cor2.theorem",), hypotheses=(h_beta, h_r_ns),
+    checks=[Fuzzed(R_VRFC, _vrf_data())], title="VRF as matrix forgetting with B_k = sqrt(beta_k) I.",
+    notes="The minimisers of (6.1) built from the sums against (6.25)-(6.27), exactly; beta_k = c^2 with c rational from 1/10 to 100.",
 )
-def check_vrf_corrected(ctx: Any) -> Any:
-    """VRF as matrix forgetting with B_k = sqrt(beta_k) I.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The minimisers of (6.1) built from the sums against (6.25)-(6.27), exactly; beta_k = c^2 with c rational from 1/10 to 100.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _rel_vrf_ch4(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -230,33 +190,15 @@ R_VRF4 = Relation(
 )
 
 
-@claim(
-    "ch6.spec.vrf-is-ch4",
-    **SEC,
-    label="Variable-Rate Forgetting (VRF)",
-    equations=("(6.25)", "(6.26)", "(6.27)", "(4.11)", "(4.12)", "(4.13)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch6.spec.vrf-is-ch4", **SEC, label="Variable-Rate Forgetting (VRF)",
+    equations=("(6.25)", "(6.26)", "(6.27)", "(4.11)", "(4.12)", "(4.13)"), kind="remark", form="identity",
     statement="Equations (6.25)-(6.27) give RLS with variable-rate forgetting (RLS-VRF) [86].",
-    reading="[86] is the VRF of chapter 4 (Theorem 3, (4.11)-(4.13)).",
-    hypotheses=(h_beta,),
+    reading="[86] is the VRF of chapter 4 (Theorem 3, (4.11)-(4.13)).", hypotheses=(h_beta,),
     checks=[Fuzzed(R_VRF4, problems(n=(1, 3), p=(1, 2), length=(1, 6), betas="any", allow_below_one=True))],
+    title="(6.25)-(6.27) are chapter 4's VRF.",
+    notes="Both recursions exactly, beta_k > 0 of every kind (below 1 included).",
 )
-def check_vrf_is_ch4(ctx: Any) -> Any:
-    """(6.25)-(6.27) are chapter 4's VRF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Both recursions exactly, beta_k > 0 of every kind (below 1 included).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _rel_two_costs(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -309,43 +251,21 @@ R_TWO = Relation(
 )
 
 
-@claim(
-    "ch6.spec.two-costs",
-    chapter=6,
-    section="6.1",
-    label="Preface (VRF as matrix forgetting)",
-    equations=("(4.5)", "(6.1)", "(6.14)", "(6.15)", "(6.16)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch6.spec.two-costs", chapter=6, section="6.1", label="Preface (VRF as matrix forgetting)",
+    equations=("(4.5)", "(6.1)", "(6.14)", "(6.15)", "(6.16)"), kind="remark", form="identity",
     statement="One interesting implication of the specialization to VRF is the fact that the same iteration can arise as "
     "the minimizer to multiple, very different least-squares costs ... suppose we are using VRF, which we interpret to be "
     "the minimizer of the cost given in [20]. This will have a matrix interpretation in which the forgetting factor is "
     "given by beta_k I.",
     reading="[20] is chapter 4's (4.5) (with ||e_i||^2); the matrix interpretation uses B_k = sqrt(beta_k) I (see "
     "ch6.spec.vrf); R_k nonsingular at every step (Corollary 2).",
-    uses=("ch6.spec.vrf.corrected",),
-    hypotheses=(h_beta, h_r_ns),
-    checks=[Fuzzed(R_TWO, _vrf_data())],
+    uses=("ch6.spec.vrf.corrected",), hypotheses=(h_beta, h_r_ns), checks=[Fuzzed(R_TWO, _vrf_data())],
+    title="Section 6.1: the VRF iterate minimises both (4.5) and the matrix-forgetting cost (6.1).",
+    notes="""The VRF recursion against the minimiser of (6.1) built from the sums and the stationarity of (4.5), exactly; the difference of the two costs at two points is reported.
+
+    Both costs are quadratics with the same Hessian (P_{k+1}^{-1}) and the same minimiser, so they differ by a constant: (6.1) - (4.5) takes the same value at both points reported. They are written very differently (the forgetting moves into R_k), but as functions of theta they coincide up to an additive constant.""",
 )
-def check_two_costs(ctx: Any) -> Any:
-    """Section 6.1: the VRF iterate minimises both (4.5) and the matrix-forgetting cost (6.1).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The VRF recursion against the minimiser of (6.1) built from the sums and the stationarity of (4.5), exactly; the difference of the two costs at two points is reported.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    Both costs are quadratics with the same Hessian (P_{k+1}^{-1}) and the same minimiser, so they differ by a constant: (6.1) - (4.5) takes the same value at both points reported. They are written very differently (the forgetting moves into R_k), but as functions of theta they coincide up to an additive constant.
-    """
 
 
 # ---- VDF / VRDF: the rules given an eigenbasis --------------------------------------------------------------------
@@ -449,13 +369,9 @@ AMBIGUOUS = {
 AMB_TEXT = "P_k = I_2 (e.g. P_0 = I), phi_k = [1 0], eps = 1/2, lambda = 1/4; U1 = I, U2 = the rotation (3/5, 4/5)"
 
 
-@claim(
-    "ch6.spec.vdf-definition",
-    **SEC,
-    label="Variable-Direction Forgetting (VDF)",
-    equations=("(6.28)", "(6.29)", "(6.30)"),
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch6.spec.vdf-definition", **SEC, label="Variable-Direction Forgetting (VDF)",
+    equations=("(6.28)", "(6.29)", "(6.30)"), kind="definition", form="well-formed",
     statement="Compute the singular value decomposition P_k = U_k Sigma_k U_k^T, where U_k in R^{n x n} is orthonormal, "
     "and define psi_k = phi_k U_k (6.28). Next, let eps > 0 ... let lambda in (0, 1), and define Lambdabar_k(i, i) = "
     "sqrt(lambda) if ||psi_{k,i}|| > eps, 1 otherwise (6.29), where psi_{k,i} is the ith column of psi_k. Finally, "
@@ -464,26 +380,11 @@ AMB_TEXT = "P_k = I_2 (e.g. P_0 = I), phi_k = [1 0], eps = 1/2, lambda = 1/4; U1
     "Sigma_k U_k^T (for the symmetric positive-definite P_k the singular value decomposition is the eigendecomposition).",
     hypotheses=(h_u, h_eps),
     checks=[Given(R_BASIS, AMBIGUOUS, AMB_TEXT), Fuzzed(R_BASIS, rule_cases(), shrink_steps=10)],
+    title="(6.28)-(6.30): is B_k a function of P_k and phi_k?",
+    notes="""B_k from two orthonormal eigenbases of the same P_k, exactly (rational eigenbases, Pythagorean rotations inside a repeated eigenvalue).
+
+    At a repeated eigenvalue whose eigenspace holds directions on both sides of eps, the columns psi_{k,i} depend on the basis chosen inside the eigenspace, and so does B_k: at P_0 = c I (the usual start) any phi_0 with ||phi_0|| > eps and n > p gives different B_0. The thesis does not say which basis; a float implementation uses its eigensolver's. Where every eigenspace is excited as a whole or not at all, B_k is well defined (ch6.spec.vdf-definition.corrected); the reference computes it basis-free (oracles.numerics.reference.matrix).""",
 )
-def check_vdf_definition(ctx: Any) -> Any:
-    """(6.28)-(6.30): is B_k a function of P_k and phi_k?
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    B_k from two orthonormal eigenbases of the same P_k, exactly (rational eigenbases, Pythagorean rotations inside a repeated eigenvalue).
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    At a repeated eigenvalue whose eigenspace holds directions on both sides of eps, the columns psi_{k,i} depend on the basis chosen inside the eigenspace, and so does B_k: at P_0 = c I (the usual start) any phi_0 with ||phi_0|| > eps and n > p gives different B_0. The thesis does not say which basis; a float implementation uses its eigensolver's. Where every eigenspace is excited as a whole or not at all, B_k is well defined (ch6.spec.vdf-definition.corrected); the reference computes it basis-free (oracles.numerics.reference.matrix).
-    """
 
 
 def _uniform(inputs: Mapping[str, Any]) -> bool:
@@ -520,34 +421,16 @@ def _uniform_cases(draw: Any) -> dict[str, Any]:
     return d
 
 
-@claim(
-    "ch6.spec.vdf-definition.corrected",
-    **SEC,
-    label="Variable-Direction Forgetting (VDF)",
-    equations=("(6.28)", "(6.29)", "(6.30)"),
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch6.spec.vdf-definition.corrected", **SEC, label="Variable-Direction Forgetting (VDF)",
+    equations=("(6.28)", "(6.29)", "(6.30)"), kind="definition", form="well-formed",
     statement="Corrected: where every eigenspace of P_k is excited as a whole or not at all, (6.28)-(6.30) define one "
     "B_k = I + (lambda^{-1/2} - 1) sum of the excited eigenprojectors, whatever orthonormal U_k is used.",
-    corrects="ch6.spec.vdf-definition",
-    hypotheses=(h_u, h_eps, h_uniform),
+    corrects="ch6.spec.vdf-definition", hypotheses=(h_u, h_eps, h_uniform),
     checks=[Fuzzed(R_BASIS, _uniform_cases())],
+    title="(6.28)-(6.30) are basis-free where each eigenspace is uniformly excited.",
+    notes="Exact, two eigenbases related by a rotation inside the repeated eigenvalue, uniform excitation decided exactly from (phi U_c)^T (phi U_c) - eps^2 I.",
 )
-def check_vdf_definition_corrected(ctx: Any) -> Any:
-    """(6.28)-(6.30) are basis-free where each eigenspace is uniformly excited.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact, two eigenbases related by a rotation inside the repeated eigenvalue, uniform excitation decided exactly from (phi U_c)^T (phi U_c) - eps^2 I.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _rel_vdf_unity(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -580,37 +463,17 @@ R_UNITY = Relation(
 )
 
 
-@claim(
-    "ch6.spec.vdf-unity",
-    chapter=6,
-    section="6.1",
-    label="Preface (VDF)",
-    equations=("(6.29)", "(6.30)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch6.spec.vdf-unity", chapter=6, section="6.1", label="Preface (VDF)", equations=("(6.29)", "(6.30)"),
+    kind="remark", form="identity",
     statement="VDF stops this from happening by setting the forgetting factor to unity for all of the axes in which no "
     "new measurement information is available.",
     reading="The axes are the eigenvectors u_i of P_k (6.28); 'no new information' is ||phi_k u_i|| <= eps (6.29); the "
     "forgetting factor along u_i is the eigenvalue of B_k (with the U_k the rule is computed with).",
-    uses=("ch6.spec.vdf-definition.corrected",),
-    hypotheses=(h_u, h_eps),
-    checks=[Fuzzed(R_UNITY, rule_cases())],
+    uses=("ch6.spec.vdf-definition.corrected",), hypotheses=(h_u, h_eps), checks=[Fuzzed(R_UNITY, rule_cases())],
+    title="Section 6.1/6.5: VDF does not forget along unexcited eigen-axes.",
+    notes="B_k applied to each eigenvector, exactly.",
 )
-def check_vdf_unity(ctx: Any) -> Any:
-    """Section 6.1/6.5: VDF does not forget along unexcited eigen-axes.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    B_k applied to each eigenvector, exactly.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _rel_vrdf_index(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -630,13 +493,9 @@ R_VRDF_IDX = Relation(
 )
 
 
-@claim(
-    "ch6.spec.vrdf-definition",
-    **SEC,
-    label="Variable-Rate and -Direction Forgetting (VRDF)",
-    equations=("(6.31)", "(6.32)"),
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch6.spec.vrdf-definition", **SEC, label="Variable-Rate and -Direction Forgetting (VRDF)",
+    equations=("(6.31)", "(6.32)"), kind="definition", form="well-formed",
     statement="For all k >= 0 and i = 1, ..., p, let beta_{i,k} in (0, oo), define Dbar_k(i, i) = sqrt(beta_{i,k}) if "
     "||psi_{k,i}|| > eps, 1 otherwise (6.31), with U_k, psi_k, psi_{k,i} as in (6.28), and let B_k = U_k Dbar_k U_k^T "
     "(6.32).",
@@ -645,56 +504,22 @@ R_VRDF_IDX = Relation(
         Given(R_VRDF_IDX, {"n": 4, "p": 1}, "section 6.6's example: n = 4 parameters, p = 1 output"),
         Given(R_BASIS, AMBIGUOUS, AMB_TEXT + " (VRDF with beta = 4)"),
     ],
+    title="(6.31)-(6.32): the index range and the eigenbasis.",
+    notes="""The index range of (6.31) against the size of Dbar_k on the example's dimensions; B_k from two eigenbases as for VDF.
+
+    Dbar_k is n x n (B_k = U_k Dbar_k U_k^T) and psi_k = phi_k U_k has n columns, but (6.31) runs i over 1..p: for p < n (section 6.6: n = 4, p = 1) Dbar_k(i, i), i > p, is undefined; for p > n, psi_{k,i} does not exist. Read with i = 1..n (ch6.spec.vrdf-definition.corrected); and like VDF, B_k depends on U_k at a mixed repeated eigenvalue.""",
 )
-def check_vrdf_definition(ctx: Any) -> Any:
-    """(6.31)-(6.32): the index range and the eigenbasis.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The index range of (6.31) against the size of Dbar_k on the example's dimensions; B_k from two eigenbases as for VDF.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    Dbar_k is n x n (B_k = U_k Dbar_k U_k^T) and psi_k = phi_k U_k has n columns, but (6.31) runs i over 1..p: for p < n (section 6.6: n = 4, p = 1) Dbar_k(i, i), i > p, is undefined; for p > n, psi_{k,i} does not exist. Read with i = 1..n (ch6.spec.vrdf-definition.corrected); and like VDF, B_k depends on U_k at a mixed repeated eigenvalue.
-    """
 
 
-@claim(
-    "ch6.spec.vrdf-definition.corrected",
-    **SEC,
-    label="Variable-Rate and -Direction Forgetting (VRDF)",
-    equations=("(6.31)", "(6.32)"),
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch6.spec.vrdf-definition.corrected", **SEC, label="Variable-Rate and -Direction Forgetting (VRDF)",
+    equations=("(6.31)", "(6.32)"), kind="definition", form="well-formed",
     statement="Corrected: with i = 1, ..., n and one rate beta_k for every direction (as section 6.6 uses), (6.31)-(6.32) "
     "define one B_k wherever every eigenspace of P_k is excited as a whole or not at all.",
-    corrects="ch6.spec.vrdf-definition",
-    hypotheses=(h_u, h_eps, h_uniform),
-    checks=[Fuzzed(R_BASIS, _uniform_cases())],
+    corrects="ch6.spec.vrdf-definition", hypotheses=(h_u, h_eps, h_uniform),
+    checks=[Fuzzed(R_BASIS, _uniform_cases())], title="(6.31)-(6.32) with i = 1..n and one rate.",
+    notes="As for VDF (the factor sqrt(beta_k) = c).",
 )
-def check_vrdf_definition_corrected(ctx: Any) -> Any:
-    """(6.31)-(6.32) with i = 1..n and one rate.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for VDF (the factor sqrt(beta_k) = c).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 def _rel_combines(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -720,36 +545,17 @@ R_COMB = Relation(
 )
 
 
-@claim(
-    "ch6.spec.vrdf-combines",
-    **SEC,
-    label="Variable-Rate and -Direction Forgetting (VRDF)",
-    equations=("(6.29)", "(6.30)", "(6.31)", "(6.32)", "(6.25)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch6.spec.vrdf-combines", **SEC, label="Variable-Rate and -Direction Forgetting (VRDF)",
+    equations=("(6.29)", "(6.30)", "(6.31)", "(6.32)", "(6.25)"), kind="remark", form="identity",
     statement="Then, with B_k given by (6.32), equations (6.19), (6.23), (6.24) give variable-rate and -direction "
     "forgetting (RLS-VRDF), which combines RLS-VRF and RLS-VDF.",
     reading="'Combines': VRDF reduces to VDF for beta_k = 1/lambda and to VRF (B_k = sqrt(beta_k) I, the corrected "
     "(6.25)) when every direction is excited; one rate beta_k, i = 1..n.",
     uses=("ch6.spec.vrdf-definition.corrected", "ch6.spec.vdf-definition.corrected", "ch6.spec.vrf.corrected"),
-    hypotheses=(h_u, h_eps),
-    checks=[Fuzzed(R_COMB, rule_cases())],
+    hypotheses=(h_u, h_eps), checks=[Fuzzed(R_COMB, rule_cases())], title="VRDF combines VRF and VDF.",
+    notes="The forgetting matrices, exactly, for a given eigenbasis.",
 )
-def check_vrdf_combines(ctx: Any) -> Any:
-    """VRDF combines VRF and VDF.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The forgetting matrices, exactly, for a given eigenbasis.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 _ = (H_THM7, thm7_cases, guarded, is_psd, Q)

@@ -20,10 +20,20 @@ from typing import Any
 
 import flint
 
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, table
+from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.spectra import qmat, qvec
-from theorems.engine.sources import Fuzzed, Given
-from theorems.thesis.common.matrix_forgetting import H_THM7, cost61, eye, few, fro2, is_pd, thm7_cases, thm7_minima, thm7_run
+from theorems.thesis.common.matrix_forgetting import (
+    H_THM7,
+    cost61,
+    eye,
+    few,
+    fro2,
+    is_pd,
+    thm7_cases,
+    thm7_minima,
+    thm7_run,
+)
 
 SEC = {"chapter": 6, "section": "6.4", "label": "Theorem 7"}
 CASES = thm7_cases()
@@ -115,41 +125,19 @@ R_618 = Relation(
 )
 
 
-@claim(
-    "ch6.thm7.a-positive-definite",
-    **SEC,
-    equations=("(6.2)", "(6.14)"),
-    kind="theorem",
-    form="inequality",
-    statement=STATEMENT + " Then, for all k >= 0, A_k defined by (6.2) is positive definite.",
-    reading=READING,
-    uses=("ch6.thm7.proof.a-chain",),
-    hypotheses=H_THM7,
-    checks=[Fuzzed(R_APD, CASES)],
+claim(
+    "ch6.thm7.a-positive-definite", **SEC, equations=("(6.2)", "(6.14)"), kind="theorem", form="inequality",
+    statement=STATEMENT + " Then, for all k >= 0, A_k defined by (6.2) is positive definite.", reading=READING,
+    uses=("ch6.thm7.proof.a-chain",), hypotheses=H_THM7, checks=[Fuzzed(R_APD, CASES)],
+    title="Theorem 7: A_k is positive definite.",
+    notes="The smallest LDL^T pivot of A_k built from (6.2), (6.14), exactly, every k up to 5.",
 )
-def check_a_positive_definite(ctx: Any) -> Any:
-    """Theorem 7: A_k is positive definite.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The smallest LDL^T pivot of A_k built from (6.2), (6.14), exactly, every k up to 5.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
-@claim(
-    "ch6.thm7.theorem",
-    **SEC,
+claim(
+    "ch6.thm7.theorem", **SEC,
     equations=("(6.1)", "(6.3)", "(6.14)", "(6.15)", "(6.16)", "(6.17)", "(6.18)", "(6.19)", "(6.20)"),
-    kind="theorem",
-    form="identity",
+    kind="theorem", form="identity",
     statement=STATEMENT + " Furthermore, for all k >= 0, let y_k in R^p, define P_{k+1} = A_k^{-1}, and define "
     "theta_{k+1} by (6.3). Then, for all k >= 0, theta_{k+1} is given by P_{k+1} = L_k - L_k phi_k^T (Q_k^{-1} + phi_k "
     "L_k phi_k^T)^{-1} phi_k L_k (6.17), theta_{k+1} = theta_k + P_{k+1} phi_k^T Q_k (y_k - phi_k theta_k) + P_{k+1} "
@@ -164,24 +152,10 @@ def check_a_positive_definite(ctx: Any) -> Any:
         "ch6.thm7.proof.6-17",
         "ch6.thm7.proof.6-18",
     ),
-    hypotheses=H_THM7,
-    checks=[Fuzzed(R_617, CASES, examples=few), Fuzzed(R_618, CASES)],
+    hypotheses=H_THM7, checks=[Fuzzed(R_617, CASES, examples=few), Fuzzed(R_618, CASES)],
+    title="Theorem 7: matrix-forgetting RLS minimises (6.1) with (6.14)-(6.16).",
+    notes="P_{k+1} of (6.17) against A_k^{-1}, and theta_{k+1} of (6.18) against the minimiser of (6.1) built from the sums (6.14)-(6.16), exactly, for every k up to 5; a third of the cases have an exactly singular R_k (the Pi_k term nonzero), the others B_k of every kind.",
 )
-def check_theorem(ctx: Any) -> Any:
-    """Theorem 7: matrix-forgetting RLS minimises (6.1) with (6.14)-(6.16).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    P_{k+1} of (6.17) against A_k^{-1}, and theta_{k+1} of (6.18) against the minimiser of (6.1) built from the sums (6.14)-(6.16), exactly, for every k up to 5; a third of the cases have an exactly singular R_k (the Pi_k term nonzero), the others B_k of every kind.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """
 
 
 # ---- the proof ------------------------------------------------------------------------------------------------------
@@ -266,24 +240,29 @@ def _proof(which: str):
 
 PROOF = {
     "6.21": (
+        "ch6.thm7.proof.6-21",
         "R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1} (6.21), R_k of (6.14), R_{-1} = P_0^{-1}",
         ("(6.14)", "(6.21)"),
     ),
     "6.22": (
+        "ch6.thm7.proof.6-22",
         "alpha_k = R_k^+ R_{k-1} alpha_{k-1} + R_k^+ (B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1}) theta_k (6.22), alpha_k of (6.15)-(6.16)",
         ("(6.15)", "(6.16)", "(6.22)"),
     ),
     "a-chain": (
+        "ch6.thm7.proof.a-chain",
         "A_k = A_{k-1} + phi_k^T Q_k phi_k + R_k - R_{k-1} = A_{k-1} + phi_k^T Q_k phi_k + B_k^{-T} A_{k-1} B_k^{-1} - "
         "A_{k-1} = phi_k^T Q_k phi_k + B_k^{-T} A_{k-1} B_k^{-1}; B_k^{-T} A_{k-1} B_k^{-1} is positive definite",
         ("(6.8)", "(6.21)"),
     ),
     "6.17": (
+        "ch6.thm7.proof.6-17",
         "P_{k+1} = (B_k^{-T} A_{k-1} B_k^{-1} + phi_k^T Q_k phi_k)^{-1} = L_k - L_k phi_k^T (Q_k^{-1} + phi_k L_k "
         "phi_k^T)^{-1} phi_k L_k (Lemma 8 with A = B_k^{-T} A_{k-1} B_k^{-1}, U = phi_k^T, C = Q_k, V = phi_k)",
         ("(6.17)", "(6.19)", "(6.38)"),
     ),
     "6.18": (
+        "ch6.thm7.proof.6-18",
         "theta_{k+1} - theta_k - P_{k+1} phi_k^T Q_k (y_k - phi_k theta_k) = P_{k+1} R_k (alpha_k - theta_k) - P_{k+1} "
         "R_{k-1}(alpha_{k-1} - theta_k) = P_{k+1}[R_k(R_k^+ R_{k-1} alpha_{k-1} + R_k^+ [...] theta_k - theta_k) - "
         "R_{k-1}(alpha_{k-1} - theta_k)] = P_{k+1}[(Pi_k R_{k-1} alpha_{k-1} - R_{k-1} alpha_{k-1}) + Pi_k (...) theta_k - "
@@ -292,7 +271,7 @@ PROOF = {
         ("(6.18)", "(6.20)", "(6.21)", "(6.22)"),
     ),
 }
-R_PROOF = {k: Relation(f"proof.{k}", t, _proof(k), trust=EXACT) for k, (t, _) in PROOF.items()}
+R_PROOF = {k: Relation(f"proof.{k}", t, _proof(k), trust=EXACT) for k, (_, t, _) in PROOF.items()}
 USES = {
     "6.21": (),
     "6.22": (),
@@ -301,44 +280,18 @@ USES = {
     "6.18": ("ch6.prop3.theorem", "ch6.thm7.proof.6-21", "ch6.thm7.proof.6-22"),
 }
 
-
-def _proof_claim(key: str) -> None:
-    text, eqs = PROOF[key]
-    cid = "ch6.thm7.proof." + key.replace(".", "-")
-
-    def check(ctx: Any) -> Any:
-        """A display of the proof of Theorem 7, link by link.
-
-        Statement
-        ---------
-        As printed (the claim's statement quotes it).
-
-        Checks
-        ------
-        Each link exactly, every k up to 5, with R_k, alpha_k, theta_i, A_i from the sums (6.14)-(6.16); a third of the cases with an exactly singular R_k.
-
-        Trust
-        -----
-        hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-        """
-
-    check.__name__ = "check_proof_" + key.replace(".", "_").replace("-", "_")
-    claim(
-        cid,
-        **SEC,
-        equations=eqs,
-        kind="proof step",
-        form="identity",
-        statement="Proof of Theorem 7: " + text + ".",
-        reading=READING,
-        uses=USES[key],
-        hypotheses=H_THM7,
-        checks=[Fuzzed(R_PROOF[key], CASES, examples=few)],
-    )(check)
-
-
-for _key in PROOF:
-    _proof_claim(_key)
+# the displays of the proof of Theorem 7: claims that differ only in their link, one table
+table(
+    ("id", "equations", "statement", "uses", "checks"),
+    [
+        (cid, eqs, f"Proof of Theorem 7: {text}.", USES[k], [Fuzzed(R_PROOF[k], CASES, examples=few)])
+        for k, (cid, text, eqs) in PROOF.items()
+    ],
+    **SEC, kind="proof step", form="identity", reading=READING, hypotheses=H_THM7,
+    title="A display of the proof of Theorem 7, link by link.",
+    notes="Each link exactly, every k up to 5, with R_k, alpha_k, theta_i, A_i from the sums (6.14)-(6.16); a third "
+    "of the cases with an exactly singular R_k.",
+)
 
 
 # ---- the codomain of J_k and the negative minimum ---------------------------------------------------------------
@@ -394,41 +347,24 @@ CRF_QUARTER = {  # RLS-CRF (B_k = lambda^{-1/2} I, lambda = 1/4) on noise-free d
 CRF_NOTE = "RLS-CRF with lambda = 1/4 (B_k = 2), n = p = 1, P_0 = 1, theta_0 = 0, phi_0 = phi_1 = 1, y = phi theta with theta = 1"
 
 
-@claim(
-    "ch6.thm7.codomain",
-    **SEC,
-    equations=("(6.1)", "(6.5)", "(6.14)"),
-    kind="theorem",
-    form="inequality",
-    statement="... define J_k: R^n -> [0, oo) by (6.1) with R_k (6.14) and alpha_k (6.15).",
-    reading="The declared codomain: J_k(theta) >= 0 for all theta, i.e. every minimum (6.5) is >= 0.",
-    hypotheses=H_THM7,
-    checks=[Fuzzed(R_CODOMAIN, CASES, examples=few, shrink_steps=5), Given(R_CODOMAIN, CRF_QUARTER, CRF_NOTE)],
-)
 def check_codomain(ctx: Any) -> Any:
-    """Theorem 7's J_k: R^n -> [0, oo) on its own data, and on the data of section 6.6.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The minima (6.5) of the costs (6.1), (6.14)-(6.16), exactly: fuzzed, on RLS-CRF with noise-free data, and on the first 9 samples of section 6.6's example (scenario sec6.6, seed 0) with the B_k its RLS-VDF run used (exact binary values of the floats).
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    Forgetting (B_k^{-T} A_{k-1} B_k^{-1} < A_{k-1}) makes R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1} decrease; on the CRF instance R_1 = -11/16 and min J_1 = -2/231 (ordinary, noise-free data); on the example's data min J_8 = -37.4. The preface concedes negative minima (ch6.thm7.negative-minimum); the declared codomain is what fails.
-    """
+    """The minima (6.5) of the costs (6.1), (6.14)-(6.16), exactly: fuzzed, on RLS-CRF with noise-free data, and on the first 9 samples of section 6.6's example (scenario sec6.6, seed 0) with the B_k its RLS-VDF run used (exact binary values of the floats)."""
     from theorems.engine.sources import given
 
     yield given(
         ctx, R_CODOMAIN, example_inputs(9), what="section 6.6's data (seed 0), k = 0..8, the B_k of its RLS-VDF run"
     )
+
+
+claim(
+    "ch6.thm7.codomain", **SEC, equations=("(6.1)", "(6.5)", "(6.14)"), kind="theorem", form="inequality",
+    statement="... define J_k: R^n -> [0, oo) by (6.1) with R_k (6.14) and alpha_k (6.15).",
+    reading="The declared codomain: J_k(theta) >= 0 for all theta, i.e. every minimum (6.5) is >= 0.",
+    hypotheses=H_THM7,
+    checks=[Fuzzed(R_CODOMAIN, CASES, examples=few, shrink_steps=5), Given(R_CODOMAIN, CRF_QUARTER, CRF_NOTE), Computed(check_codomain, trust="exact rational arithmetic")],
+    title="Theorem 7's J_k: R^n -> [0, oo) on its own data, and on the data of section 6.6.",
+    notes="Forgetting (B_k^{-T} A_{k-1} B_k^{-1} < A_{k-1}) makes R_k = R_{k-1} + B_k^{-T} A_{k-1} B_k^{-1} - A_{k-1} decrease; on the CRF instance R_1 = -11/16 and min J_1 = -2/231 (ordinary, noise-free data); on the example's data min J_8 = -37.4. The preface concedes negative minima (ch6.thm7.negative-minimum); the declared codomain is what fails.",
+)
 
 
 def example_inputs(K: int) -> dict[str, Any]:
@@ -456,37 +392,18 @@ def example_inputs(K: int) -> dict[str, Any]:
     }
 
 
-@claim(
-    "ch6.thm7.negative-minimum",
-    chapter=6,
-    section="6.1",
-    label="Preface (Theorem 7)",
-    equations=("(6.1)", "(6.5)"),
-    kind="remark",
-    form="existence",
+claim(
+    "ch6.thm7.negative-minimum", chapter=6, section="6.1", label="Preface (Theorem 7)",
+    equations=("(6.1)", "(6.5)"), kind="remark", form="existence",
     statement="Perhaps the most philosophically disturbing feature of this cost is the fact that it allows the minimum "
     "to become negative! ... What can be said is that the negative minimum is the true global minimum, since the cost is "
     "strictly convex, and the minimizer is truly the matrix-valued RLS estimate.",
     reading="There are data (here RLS-CRF on noise-free data) where min J_k < 0 while A_k is positive definite and the "
     "recursion (6.17)-(6.18) gives the minimiser.",
-    hypotheses=H_THM7,
-    checks=[Given(R_NEGATIVE, CRF_QUARTER, CRF_NOTE, instance=False)],
+    hypotheses=H_THM7, checks=[Given(R_NEGATIVE, CRF_QUARTER, CRF_NOTE, instance=False)],
+    title="Section 6.1: the minimum of the matrix-forgetting cost may be negative.",
+    notes="One instance, exactly: min J_1 = -2/231, A_1 = 21/16 > 0, and the recursion's theta_2 is the minimiser.",
 )
-def check_negative_minimum(ctx: Any) -> Any:
-    """Section 6.1: the minimum of the matrix-forgetting cost may be negative.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    One instance, exactly: min J_1 = -2/231, A_1 = 21/16 > 0, and the recursion's theta_2 is the minimiser.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
 _ = qvec

@@ -46,7 +46,6 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles.numerics.backends import ExactBackend, UndecidableError
 from oracles.excitation import Family, Kernel, decide
 from oracles.excitation import grammar as G
 from oracles.excitation import linalg as XL
@@ -54,6 +53,7 @@ from oracles.excitation import series as SR
 from oracles.excitation.definitions import TITLES
 from oracles.excitation.kernel import _bip, bip_windows
 from oracles.excitation.rls_consequence import error_step
+from oracles.numerics.backends import ExactBackend, UndecidableError
 from theorems.engine.claims import Hypothesis, Measure, Relation
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz, witness_from
@@ -102,7 +102,6 @@ __all__ = [
     "Instances",
     "verified",
     "check_safe",
-    "Scaled",
     "horizon",
     "SEQ_REACH",
     "PE_REACH",
@@ -797,6 +796,15 @@ class Certified:
     def key(self) -> str:
         return self.statement or f"{self.spec.key}-{'has' if self.printed else 'lacks'}-{self.cls}"
 
+    def describe(self) -> tuple[str, str]:
+        says = "is" if self.printed else "is not"
+        scope = " (one instance of a statement about all sequences)" if self.instance else ""
+        return (
+            f"{self.spec.label} {says} {self.cls}: the excitation kernel's certificate, re-verified{scope}, its data "
+            "quick-checked on exact prefixes",
+            "the excitation kernel (oracles.excitation.kernel: exact rationals, sympy limits, certified bounds)",
+        )
+
     @property
     def relations(self) -> tuple[Relation, ...]:
         out = (class_relation(self.spec, self.cls, self.printed, name=self.key),)
@@ -940,6 +948,13 @@ class Instances:
             _instance_relation(s, self.check, f"{self.statement}@{s.key}", self.what) for s in self.specs + self.more
         )
 
+    def describe(self) -> tuple[str, str]:
+        more = f", {len(self.more)} more at the standard and deep budgets" if self.more else ""
+        return (
+            f"{self.what}: checked on {len(self.specs)} certified families{more} (the thesis's and the generator's)",
+            "the excitation kernel's certificates of each family (exact rationals, certified bounds); instances only",
+        )
+
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         specs = self.specs + (self.more if ctx.budget.scaled(0, 1, 1) else ())
         tags: set[str] = set()
@@ -996,36 +1011,6 @@ def verified(kern: Any, d: Any, cls: str) -> tuple[Any, frozenset[str]] | None:
         return None
     v = kern.verify(c)
     return (c, frozenset(v.trust)) if v.ok else None
-
-
-@dataclass(frozen=True)
-class Scaled:
-    """Evidence source: fuzz ``relation`` over ``make(ctx)``, a strategy whose sizes follow the budget (trajectory
-    horizons: ``ctx.budget.scaled(10, 60, 120)`` steps), with the regime reached stated in ``note``."""
-
-    relation: Relation
-    make: Callable[[Any], Any]
-    note: str = ""
-    examples: Callable[[Any], int] | None = None
-    role: str = "statement"
-
-    @property
-    def relations(self) -> tuple[Relation, ...]:
-        return (self.relation,)
-
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
-        from dataclasses import replace
-
-        ev = fuzz(
-            ctx,
-            self.relation,
-            self.make(ctx),
-            statement=self.relation.name,
-            examples=self.examples(ctx) if self.examples else None,
-            note=self.note,
-            shrink_steps=ctx.budget.shrink_steps,
-        )
-        yield replace(ev, role=self.role) if self.role != ev.role else ev
 
 
 def horizon(ctx: Any) -> int:

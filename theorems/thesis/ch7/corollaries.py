@@ -19,8 +19,8 @@ from oracles.excitation import constructions as XC
 from oracles.excitation import sequences as XS
 from oracles.excitation.findings import is_bip_prefix
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import lam_min
 from theorems.engine.sources import Fuzzed, Given
+from theorems.maths.spectra import lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
@@ -77,19 +77,15 @@ H_GEO = Hypothesis(
 )
 
 
-@claim(
-    "ch7.corollaries.variable-alpha-example",
-    **SEC,
-    label="Corollary 4 (example)",
-    kind="example",
+claim(
+    "ch7.corollaries.variable-alpha-example", **SEC, label="Corollary 4 (example)", kind="example",
     form="statement",
     statement="For example, the sequence 1, 0, 1/2, 0, 0, 1/4, 0, 0, 0, ... is more easily verified to be WPE using "
     "Definition 10 and the BIP W_1 = (1, 2), W_2 = (3, 4, 5), W_3 = (5, 6, 7, 8), ... than it would be from a "
     "definition that required a uniform lower bound.",
     reading="The values continue as printed, 2^-m (1, 1/2, 1/4, ...), the m-th followed by m + 1 zeros.  WPE is "
     "refuted through (7.15): a WPE sequence has sum_k S_k = inf (ch7.wpe.sufficiency).",
-    uses=("ch7.wpe.sufficiency",),
-    hypotheses=[H_GEO],
+    uses=("ch7.wpe.sufficiency",), hypotheses=[H_GEO],
     checks=[
         Certified(
             GEO,
@@ -99,61 +95,28 @@ H_GEO = Hypothesis(
             what="1, 0, 1/2, 0, 0, 1/4, ... is WPE, so sum_k S_k = inf",
         )
     ],
-)
-def check_variable_alpha_example(ctx: Any) -> Any:
-    """The example after Corollary 4 is not WPE as printed.
+    title="The example after Corollary 4 is not WPE as printed.",
+    notes="""The values 2^-m; WPE needs a divergent sum.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The values 2^-m; WPE needs a divergent sum.
-
-    Checks
-    ------
     The kernel verifies the summable direction: sum_k S_k = sum_m 2^-m = 2, exactly, so (7.15) fails and the sequence is
     not WPE.
 
-    Trust
-    -----
-    the excitation kernel (exact sum of a geometric series).
-
-    Notes
-    -----
-    Finding (section 7.6).  The harmonic values are WPE (ch7.corollaries.variable-alpha-example.corrected).
-    """
+    Finding (section 7.6).  The harmonic values are WPE (ch7.corollaries.variable-alpha-example.corrected).""",
+)
 
 
-@claim(
-    "ch7.corollaries.variable-alpha-example.corrected",
-    **SEC,
-    label="Corollary 4 (example)",
-    kind="example",
+claim(
+    "ch7.corollaries.variable-alpha-example.corrected", **SEC, label="Corollary 4 (example)", kind="example",
     form="statement",
     statement="Corrected: 1, 0, 1/2, 0, 0, 1/3, 0, 0, 0, ... (the values 1/(m+1)) is WPE with the BIP aligned with its "
     "nonzero terms and alpha_m = 1/(m+1), and -- the converse of Corollary 4 -- has a MEOP (a uniform lower bound after "
     "grouping the windows dyadically).",
     corrects="ch7.corollaries.variable-alpha-example",
     checks=[Certified(HARMONIC_PULSES, "WPE", True), Certified(HARMONIC_PULSES, "MEOP", True)],
+    title="The harmonic reading of the example after Corollary 4.",
+    notes="""The kernel verifies WPE (pulse-aligned BIP, lower bound (m+1)^-1, p-series divergence) and MEOP (dyadic groups, inf
+    g >= 1/2); each quick-checked on the exact prefix.""",
 )
-def check_variable_alpha_example_corrected(ctx: Any) -> Any:
-    """The harmonic reading of the example after Corollary 4.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The kernel verifies WPE (pulse-aligned BIP, lower bound (m+1)^-1, p-series divergence) and MEOP (dyadic groups, inf
-    g >= 1/2); each quick-checked on the exact prefix.
-
-    Trust
-    -----
-    the excitation kernel; exact prefixes.
-    """
 
 
 _PRINTED_BIP = [[1, 2], [3, 5], [5, 8]]
@@ -178,34 +141,15 @@ R_BIP = Relation(
 )
 
 
-@claim(
-    "ch7.corollaries.variable-alpha-bip",
-    **SEC,
-    label="Corollary 4 (example)",
-    kind="example",
-    form="statement",
+claim(
+    "ch7.corollaries.variable-alpha-bip", **SEC, label="Corollary 4 (example)", kind="example", form="statement",
     statement="... the BIP W_1 = (1, 2), W_2 = (3, 4, 5), W_3 = (5, 6, 7, 8), ...",
     checks=[Given(R_BIP, {"W": _PRINTED_BIP}, "the printed windows", instance=False)],
+    title="The BIP printed after Corollary 4 is not a partition.",
+    notes="""W_1 starts at 1 (0 is in no window) and W_2, W_3 share 5.
+
+    Finding (section 7.6); corrected: W_m = (m(m+3)/2, ..., (m+1)(m+4)/2 - 1).""",
 )
-def check_variable_alpha_bip(ctx: Any) -> Any:
-    """The BIP printed after Corollary 4 is not a partition.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    W_1 starts at 1 (0 is in no window) and W_2, W_3 share 5.
-
-    Trust
-    -----
-    exact integers.
-
-    Notes
-    -----
-    Finding (section 7.6); corrected: W_m = (m(m+3)/2, ..., (m+1)(m+4)/2 - 1).
-    """
 
 
 def _aligned(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -226,32 +170,15 @@ R_ALIGNED = Relation(
 )
 
 
-@claim(
-    "ch7.corollaries.variable-alpha-bip.corrected",
-    **SEC,
-    label="Corollary 4 (example)",
-    kind="example",
+claim(
+    "ch7.corollaries.variable-alpha-bip.corrected", **SEC, label="Corollary 4 (example)", kind="example",
     form="statement",
     statement="Corrected: W_0 = (0, 1), W_1 = (2, 3, 4), W_2 = (5, 6, 7, 8), ..., W_m = (m(m+3)/2, ..., (m+1)(m+4)/2 - 1), "
     "each holding one nonzero term.",
     corrects="ch7.corollaries.variable-alpha-bip",
     checks=[Given(R_ALIGNED, {"M": 40}, "the first 40 windows", instance=False)],
+    title="The BIP aligned with the nonzero terms.",
 )
-def check_variable_alpha_bip_corrected(ctx: Any) -> Any:
-    """The BIP aligned with the nonzero terms.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The first 40 windows, exactly.
-
-    Trust
-    -----
-    exact rationals.
-    """
 
 
 # ---- Corollaries 3 and 4 -------------------------------------------------------------------------------------------
@@ -275,37 +202,18 @@ def _cor3(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]
     )
 
 
-@claim(
-    "ch7.corollaries.corollary3",
-    **SEC,
-    label="Corollary 3",
-    kind="corollary",
-    form="statement",
+claim(
+    "ch7.corollaries.corollary3", **SEC, label="Corollary 3", kind="corollary", form="statement",
     statement="Let (a_k) subset [0, inf). Then sum_{k=0}^inf a_k = inf if and only if there exists an OP of (a_k).",
     reading="Theorem 12 with n = 1 (and Theorem 11: WPE iff (7.15), which for n = 1 is the divergence of the sum).",
     uses=("ch7.theorem12.wpe-iff-meop", "ch7.theorem11.wpe-iff-715", "ch7.oresme.proposition6"),
     checks=[Instances(SCALARS, _cor3, "scalar-families", "sum = inf iff an OP exists")],
-)
-def check_corollary3(ctx: Any) -> Any:
-    """Corollary 3: a nonnegative series diverges iff it has an Oresme partition.
+    title="Corollary 3: a nonnegative series diverges iff it has an Oresme partition.",
+    notes="""n = 1.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    n = 1.
-
-    Checks
-    ------
     On certified scalar families (1/(k+1), (k+1)^(-1/2), 1/(k+1)^2, the pulse sequences of the chapter): the kernel's OP
-    and divergence decisions agree.
-
-    Trust
-    -----
-    the excitation kernel.
-    """
+    and divergence decisions agree.""",
+)
 
 
 def _cor4(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]:
@@ -324,12 +232,8 @@ def _cor4(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]
     )
 
 
-@claim(
-    "ch7.corollaries.corollary4",
-    **SEC,
-    label="Corollary 4",
-    kind="corollary",
-    form="statement",
+claim(
+    "ch7.corollaries.corollary4", **SEC, label="Corollary 4", kind="corollary", form="statement",
     statement="The sequence (S_k) is WPE with lower bound sequence (alpha_k) if and only if it is WPE with a constant lower "
     "bound sequence alpha_k = alpha > 0.",
     uses=("ch7.theorem12.wpe-iff-meop",),
@@ -342,23 +246,10 @@ def _cor4(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]
             more=GENERATED_MORE,
         )
     ],
+    title="Corollary 4: a constant lower bound suffices.",
+    notes="""On certified WPE families (1/(k+1), (k+1)^(-1/2), the harmonic pulses, the generator's PE and WPE families): the
+    construction of Corollary 4 (the BIP of Theorem 12, bound alpha = inf g) is accepted by the kernel.""",
 )
-def check_corollary4(ctx: Any) -> Any:
-    """Corollary 4: a constant lower bound suffices.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On certified WPE families (1/(k+1), (k+1)^(-1/2), the harmonic pulses, the generator's PE and WPE families): the
-    construction of Corollary 4 (the BIP of Theorem 12, bound alpha = inf g) is accepted by the kernel.
-
-    Trust
-    -----
-    the excitation kernel.
-    """
 
 
 # ---- Proposition 7 ---------------------------------------------------------------------------------------------------
@@ -381,41 +272,20 @@ R_PE_MEOP = Relation(
 )
 
 
-@claim(
-    "ch7.corollaries.proposition7.proof.pe-to-meop",
-    **SEC,
-    label="Proposition 7",
-    kind="proof step",
+claim(
+    "ch7.corollaries.proposition7.proof.pe-to-meop", **SEC, label="Proposition 7", kind="proof step",
     form="statement",
     statement="Sufficiency follows immediately by using the BIP U_0 = (0, ..., N), U_1 = (N + 1, ..., 2N + 1), ...",
     reading="This paragraph proves PE => a MEOP of constant-length windows, the necessity of the MEOP condition for PE "
     "(the labels 'sufficiency' and 'necessity' are swapped: a slip that leaves the proof meaningful).",
-    hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(R_PE_MEOP, pe_cases(), note=PE_REACH)],
-)
-def check_pe_to_meop(ctx: Any) -> Any:
-    """Proposition 7's proof: PE gives a MEOP of windows of N + 1 steps.
+    hypotheses=[H_PSD, H_PE], checks=[Fuzzed(R_PE_MEOP, pe_cases(), note=PE_REACH)],
+    title="Proposition 7's proof: PE gives a MEOP of windows of N + 1 steps.",
+    notes="""The direction the paragraph proves.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The direction the paragraph proves.
-
-    Checks
-    ------
     Fuzzed PE prefixes (n = 1..3, alpha at the smallest window bound): every window U_m sums to >= alpha I.
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
-    Finding 15 of the toolkit (labels swapped).
-    """
+    Finding 15 of the toolkit (labels swapped).""",
+)
 
 
 def _h_uniform(b: Any, inputs: Mapping[str, Any]) -> bool:
@@ -489,44 +359,23 @@ def _uniform_cases(draw: Any) -> dict[str, Any]:
     return {"S": S, "L": L, "g": g}
 
 
-@claim(
-    "ch7.corollaries.proposition7.proof.meop-to-pe",
-    **SEC,
-    label="Proposition 7",
-    kind="proof step",
+claim(
+    "ch7.corollaries.proposition7.proof.meop-to-pe", **SEC, label="Proposition 7", kind="proof step",
     form="statement",
     statement="To prove necessity, suppose that (g_k) is a MEOP of (S_k) with BIP (U_k) of constant-length intervals and set "
     "N = 2|U_0| and alpha = inf_k g_k > 0. Since, for all k, |U_k| = N/2, for all j there exists k(j) such that U_{k(j)} "
     "subset (j, j + 1, ..., j + N), and thus sum_{i=0}^N S_{i+j} >= sum_{i in U_k(j)} S_i >= alpha.",
     reading="This paragraph proves a MEOP of constant-length windows => PE (labels swapped, as above); '>= alpha' read "
     ">= alpha I_n.",
-    hypotheses=[H_PSD, H_UNIFORM],
-    checks=[Fuzzed(R_MEOP_PE, _uniform_cases(), note=PE_REACH)],
-)
-def check_meop_to_pe(ctx: Any) -> Any:
-    """Proposition 7's proof: a uniform MEOP gives PE with N = 2|U_0|.
+    hypotheses=[H_PSD, H_UNIFORM], checks=[Fuzzed(R_MEOP_PE, _uniform_cases(), note=PE_REACH)],
+    title="Proposition 7's proof: a uniform MEOP gives PE with N = 2|U_0|.",
+    notes="""The direction the paragraph proves; alpha I_n.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The direction the paragraph proves; alpha I_n.
-
-    Checks
-    ------
     On fuzzed prefixes with a MEOP of windows of L = 1..3 steps: every window j..j+2L contains some U_k and sums to >=
     g I (exact, Arb eigenvalues).
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
-    Finding 15 of the toolkit (labels swapped).  N = 2L - 1 already suffices.
-    """
+    Finding 15 of the toolkit (labels swapped).  N = 2L - 1 already suffices.""",
+)
 
 
 def _prop7(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]:
@@ -545,12 +394,8 @@ def _prop7(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str
     return kind != "uniform", f"not PE; MEOP {m[0].holds} ({kind or m[0].method})", p[1] | m[1]
 
 
-@claim(
-    "ch7.corollaries.proposition7",
-    **SEC,
-    label="Proposition 7",
-    kind="proposition",
-    form="statement",
+claim(
+    "ch7.corollaries.proposition7", **SEC, label="Proposition 7", kind="proposition", form="statement",
     statement="Let (S_k) subset N^n. Then (S_k) is PE if and only if it has a MEOP whose BIP (U_k) consists of "
     "constant-length intervals. That is, for all k, k' in N_0, |U_k| = |U_k'|.",
     uses=("ch7.corollaries.proposition7.proof.pe-to-meop", "ch7.corollaries.proposition7.proof.meop-to-pe"),
@@ -564,23 +409,10 @@ def _prop7(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str
             more=GENERATED_MORE,
         )
     ],
+    title="Proposition 7: PE iff a MEOP of constant-length windows.",
+    notes="""Both directions on fuzzed prefixes (the proof steps); on certified families: PE families give a MEOP of windows of
+    N + 1 steps (accepted by the kernel); the non-PE WPE families' MEOPs have windows of growing length.""",
 )
-def check_proposition7(ctx: Any) -> Any:
-    """Proposition 7: PE iff a MEOP of constant-length windows.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Both directions on fuzzed prefixes (the proof steps); on certified families: PE families give a MEOP of windows of
-    N + 1 steps (accepted by the kernel); the non-PE WPE families' MEOPs have windows of growing length.
-
-    Trust
-    -----
-    the excitation kernel; the claims it uses.
-    """
 
 
 def _cor5(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]:
@@ -597,12 +429,8 @@ def _cor5(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]
     )
 
 
-@claim(
-    "ch7.corollaries.corollary5",
-    **SEC,
-    label="Corollary 5",
-    kind="corollary",
-    form="statement",
+claim(
+    "ch7.corollaries.corollary5", **SEC, label="Corollary 5", kind="corollary", form="statement",
     statement="The non-PE sequences that guarantee the GAS of RLS are exactly the sequences that have a MEOP with a "
     "variable BIP, but no MEOP with a uniform BIP.",
     uses=(
@@ -625,20 +453,7 @@ def _cor5(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]
             more=GENERATED_MORE,
         )
     ],
+    title="Corollary 5: the non-PE GAS sequences are those with only variable MEOPs.",
+    notes="""On certified families (the chapter's and the generator's, every level): non-PE with (7.15) exactly when the kernel's
+    MEOP has a variable BIP and the sequence is not PE (no uniform MEOP, by Proposition 7).""",
 )
-def check_corollary5(ctx: Any) -> Any:
-    """Corollary 5: the non-PE GAS sequences are those with only variable MEOPs.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On certified families (the chapter's and the generator's, every level): non-PE with (7.15) exactly when the kernel's
-    MEOP has a variable BIP and the sequence is not PE (no uniform MEOP, by Proposition 7).
-
-    Trust
-    -----
-    the excitation kernel; the claims it uses.
-    """

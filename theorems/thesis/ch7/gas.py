@@ -18,8 +18,8 @@ import flint
 from oracles.excitation import linalg as XL
 from oracles.excitation.rls_consequence import direction_witness, error_trajectory
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.engine.sources import Fuzzed
+from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
@@ -28,7 +28,6 @@ from theorems.thesis.ch7._excitation import (
     H_PSD,
     SEQ_REACH,
     Instances,
-    Scaled,
     as_mats,
     col,
     fl,
@@ -143,12 +142,8 @@ THESIS = (
 )
 
 
-@claim(
-    "ch7.gas.theorem10",
-    **SEC,
-    equations=("(7.15)", "(7.9)", "(7.10)"),
-    kind="theorem",
-    form="statement",
+claim(
+    "ch7.gas.theorem10", **SEC, equations=("(7.15)", "(7.9)", "(7.10)"), kind="theorem", form="statement",
     statement="The zero equilibrium of (7.9)-(7.10) is GAS if and only if lim_{n -> inf} lambda_min(sum_{k=0}^n S_k) = "
     "inf (7.15).",
     reading="GAS = Lyapunov stable and globally attractive (Definition 5 iv)); both directions in the finite forms "
@@ -156,8 +151,8 @@ THESIS = (
     uses=("ch7.gas.theorem10.proof.weyl", "ch7.gas.theorem10.proof.limits", "ch7.rls.proposition4"),
     hypotheses=[H_PSD, H_P0],
     checks=[
-        Scaled(R_SUFF, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx)), start=False), note=REACH),
-        Scaled(R_NEC, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx)), start=False), note=REACH),
+        Fuzzed(R_SUFF, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx)), start=False), note=REACH),
+        Fuzzed(R_NEC, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx)), start=False), note=REACH),
         Instances(
             THESIS + GENERATED_QUICK,
             _not_ga,
@@ -167,31 +162,16 @@ THESIS = (
             more=GENERATED_MORE,
         ),
     ],
-)
-def check_theorem10(ctx: Any) -> Any:
-    """Theorem 10: RLS is GAS iff lambda_min of the partial sums diverges (7.15).
+    title="Theorem 10: RLS is GAS iff lambda_min of the partial sums diverges (7.15).",
+    notes="""Finite forms.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Finite forms.
-
-    Checks
-    ------
     Sufficiency: the bound |theta~_k| <= |P_0^{-1} theta~_0| / (lambda_min(P_0^{-1}) + lambda_min(sum_{i<k} S_i)),
     fuzzed (n = 1..3, rank-deficient, tiny and huge terms, ill-conditioned P_0).  Necessity: |theta~_k| x^T P_k^{-1} x
     >= |x|^3 from theta~_0 = P_0 x, fuzzed; and on certified families lacking (7.15) (the thesis's 1/(k+1)^2 and
     1, 1, 1/4, 1/4, ..., the generator's GPE-2-not-WPE, GPE-1-not-GPE-2 and finite families in N^2) the kernel's
     summable direction x with sum x^T S_k x <= B gives |theta~_k|^2 >= |x|^6/(|x|^2 + B)^2 for all k, checked against
-    the exact trajectory; families with (7.15) (1/(k+1), the PE and WPE families) against the sufficiency bound.
-
-    Trust
-    -----
-    hypothesis cases and exact rationals; the excitation kernel's certificates.
-    """
+    the exact trajectory; families with (7.15) (1/(k+1), the PE and WPE families) against the sufficiency bound.""",
+)
 
 
 def _weyl(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -215,32 +195,14 @@ R_WEYL = Relation(
 )
 
 
-@claim(
-    "ch7.gas.theorem10.proof.weyl",
-    **SEC,
-    equations=("(7.12)", "(7.15)"),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.gas.theorem10.proof.weyl", **SEC, equations=("(7.12)", "(7.15)"), kind="proof step", form="inequality",
     statement="To prove the converse direction, note that, for all n in N_0, lambda_min(P_n^{-1}) <= "
     "lambda_max(P_0^{-1}) + lambda_min(sum_{k=0}^n S_k).",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_WEYL, CASES, note=SEQ_REACH)],
+    hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_WEYL, CASES, note=SEQ_REACH)],
+    title="Theorem 10's proof: Weyl's inequality on P_n^{-1} = P_0^{-1} + sum_{k<n} S_k.",
+    notes="Fuzzed prefixes, every n (eigenvalues exact or Arb from the exact characteristic polynomial).",
 )
-def check_weyl(ctx: Any) -> Any:
-    """Theorem 10's proof: Weyl's inequality on P_n^{-1} = P_0^{-1} + sum_{k<n} S_k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed prefixes, every n (eigenvalues exact or Arb from the exact characteristic polynomial).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 def _limits(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -274,37 +236,17 @@ R_LIMITS = Relation(
 )
 
 
-@claim(
-    "ch7.gas.theorem10.proof.limits",
-    **SEC,
-    equations=("(7.9)", "(7.15)"),
-    kind="proof step",
-    form="limit",
+claim(
+    "ch7.gas.theorem10.proof.limits", **SEC, equations=("(7.9)", "(7.15)"), kind="proof step", form="limit",
     statement="From (7.9), it follows that lim ||theta~_k|| = lim ||P_k P_0^{-1} theta~_0|| = 0, hence lim ||P_k|| = "
     "lim lambda_min^{-1}(P_k^{-1}) = 0, and therefore lim lambda_min(sum_{i=0}^k S_i) >= lim lambda_min(P_k^{-1}) - "
     "lambda_max(P_0^{-1}) = inf.",
     reading="'From (7.9)' read as from (7.11) (its solution); 'hence' uses the vanishing for every theta~_0 (global "
     "attractivity); each step in the finite form its limit rests on.",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_LIMITS, CASES, note=SEQ_REACH)],
-)
-def check_limits(ctx: Any) -> Any:
-    """Theorem 10's proof: from global attractivity to (7.15).
+    hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_LIMITS, CASES, note=SEQ_REACH)],
+    title="Theorem 10's proof: from global attractivity to (7.15).",
+    notes="""(7.9) is (7.11); finite forms.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    (7.9) is (7.11); finite forms.
-
-    Checks
-    ------
     The finite relations under the limits, fuzzed over prefixes (n = 1..3) at every k (||P_k|| = 1/lambda_min(P_k^{-1})
-    is the spectral theorem, not re-checked).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
+    is the spectral theorem, not re-checked).""",
+)

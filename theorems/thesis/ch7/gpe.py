@@ -23,8 +23,8 @@ from hypothesis import strategies as st
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.spectra import is_psd, lam_max, lam_min
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_PSD,
@@ -103,76 +103,35 @@ def _def89_cases(draw: Any) -> dict[str, Any]:
     }
 
 
-@claim(
-    "ch7.gpe.definition8",
-    **SEC,
-    label="Definition 8",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.gpe.definition8", **SEC, label="Definition 8", kind="definition", form="well-formed",
     statement="The sequence (S_k) subset N^n is GPE-1 if, for all k in N_0, there exist N_k >= 0 and alpha_k > 0 such "
     "that sum_{i=0}^{N_k} S_{k+i} >= alpha_k I_n.",
-    reading="N_k an integer (N_k in N_0).",
-    hypotheses=[H_PSD],
-    checks=[Fuzzed(R_DEF8, _def89_cases())],
-)
-def check_definition8(ctx: Any) -> Any:
-    """Definition 8: GPE-1 is well formed.
+    reading="N_k an integer (N_k in N_0).", hypotheses=[H_PSD], checks=[Fuzzed(R_DEF8, _def89_cases())],
+    title="Definition 8: GPE-1 is well formed.",
+    notes="""N_k in N_0.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    N_k in N_0.
-
-    Checks
-    ------
     On fuzzed prefixes (n = 1..3) and (k, N_k, alpha_k), the predicate at k evaluated with the other alpha_j completed
-    two ways (a divergent and a convergent sequence) has the same value: it depends on k, N_k and alpha_k only.
-
-    Trust
-    -----
-    hypothesis cases, exact Loewner order.
-    """
+    two ways (a divergent and a convergent sequence) has the same value: it depends on k, N_k and alpha_k only.""",
+)
 
 
 _DEF9_W = {"S": [[[1]]], "k": 0, "N": 0, "alpha": 1}
 
 
-@claim(
-    "ch7.gpe.definition9",
-    **SEC,
-    label="Definition 9",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.gpe.definition9", **SEC, label="Definition 9", kind="definition", form="well-formed",
     statement="The sequence (S_k) subset N^n is GPE-2 if, for all k in N_0, there exist N_k >= 0 and alpha_k > 0 such "
     "that sum_{i=0}^{N_k} S_{k+i} >= alpha_k I_n and sum_{k=0}^inf alpha_k = inf.",
-    hypotheses=[H_PSD],
-    checks=[Given(R_DEF9, _DEF9_W, "S_0 = 1, k = 0, N_0 = 0, alpha_0 = 1", instance=False)],
-)
-def check_definition9(ctx: Any) -> Any:
-    """Definition 9: the divergence of sum alpha_k sits inside 'for all k, there exist alpha_k' -- ill-formed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    At k = 0 with S_0 = 1, N_0 = 0, alpha_0 = 1, the printed predicate is true when the unbound alpha_j (j >= 1) are 1
+    hypotheses=[H_PSD], checks=[Given(R_DEF9, _DEF9_W, "S_0 = 1, k = 0, N_0 = 0, alpha_0 = 1", instance=False)],
+    title="Definition 9: the divergence of sum alpha_k sits inside 'for all k, there exist alpha_k' -- ill-formed.",
+    notes="""At k = 0 with S_0 = 1, N_0 = 0, alpha_0 = 1, the printed predicate is true when the unbound alpha_j (j >= 1) are 1
     and false when they are 2^-j: its value is not determined by what the quantifiers bind (k is bound twice; the
     alpha_j, j != k, are free).
 
-    Trust
-    -----
-    exact arithmetic.
-
-    Notes
-    -----
     Finding (Definition 9; the same in Table 7.1's GPE-2 row).  The reading "there exist sequences (N_k), (alpha_k)"
-    is ch7.gpe.definition9.corrected.
-    """
+    is ch7.gpe.definition9.corrected.""",
+)
 
 
 def _def9c(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -208,33 +167,14 @@ def _def9c_cases(draw: Any) -> dict[str, Any]:
     return {**seq, "Ns": Ns, "alphas": [Fraction(1, 2 ** draw(st.integers(0, 8))) for _ in range(K)]}
 
 
-@claim(
-    "ch7.gpe.definition9.corrected",
-    **SEC,
-    label="Definition 9",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.gpe.definition9.corrected", **SEC, label="Definition 9", kind="definition", form="well-formed",
     statement="Corrected: (S_k) subset N^n is GPE-2 if there exist sequences (N_k) subset N_0 and (alpha_k) subset (0, "
     "inf) such that, for all k in N_0, sum_{i=0}^{N_k} S_{k+i} >= alpha_k I_n, and sum_{k=0}^inf alpha_k = inf.",
-    corrects="ch7.gpe.definition9",
-    hypotheses=[H_PSD],
-    checks=[Fuzzed(R_DEF9C, _def9c_cases())],
+    corrects="ch7.gpe.definition9", hypotheses=[H_PSD], checks=[Fuzzed(R_DEF9C, _def9c_cases())],
+    title="Definition 9 with the sequences quantified first.",
+    notes="The predicate is a function of the data (fuzzed prefixes with (N_k), (alpha_k) drawn).",
 )
-def check_definition9_corrected(ctx: Any) -> Any:
-    """Definition 9 with the sequences quantified first.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The predicate is a function of the data (fuzzed prefixes with (N_k), (alpha_k) drawn).
-
-    Trust
-    -----
-    hypothesis cases, exact Loewner order.
-    """
 
 
 # ---- the example (1/k^2) -----------------------------------------------------------------------------------
@@ -254,136 +194,59 @@ def _ksq(b: Any, inputs: Mapping[str, Any]) -> Measure:
 R_KSQ = Relation("1/k^2-defined", "1/k^2 is defined for every k in N_0: k^2 != 0", _ksq, trust="exact rationals")
 
 
-@claim(
-    "ch7.gpe.one-over-k-squared",
-    **SEC,
-    label="Definition 8",
-    kind="example",
-    form="well-formed",
+claim(
+    "ch7.gpe.one-over-k-squared", **SEC, label="Definition 8", kind="example", form="well-formed",
     statement="Although necessary, GPE-1 is not sufficient for (7.15), as can be seen from the sequence (1/k^2), which "
     "satisfies GPE-1 with N_k = 0 and alpha_k = 1/k^2, but not (7.15).",
-    hypotheses=[H_K],
-    checks=[Given(R_KSQ, {"k": 0}, "k = 0", instance=False)],
+    hypotheses=[H_K], checks=[Given(R_KSQ, {"k": 0}, "k = 0", instance=False)],
+    title="The sequence (1/k^2) is undefined at k = 0.",
+    notes="""k^2 at k = 0 (sequences are indexed by N_0, section 7.3).
+
+    Finding (section 7.5).  Read as 1/(k+1)^2: ch7.gpe.one-over-k-squared.corrected.""",
 )
-def check_one_over_k_squared(ctx: Any) -> Any:
-    """The sequence (1/k^2) is undefined at k = 0.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    k^2 at k = 0 (sequences are indexed by N_0, section 7.3).
-
-    Trust
-    -----
-    exact arithmetic.
-
-    Notes
-    -----
-    Finding (section 7.5).  Read as 1/(k+1)^2: ch7.gpe.one-over-k-squared.corrected.
-    """
 
 
-@claim(
-    "ch7.gpe.one-over-k-squared.corrected",
-    **SEC,
-    label="Definition 8",
-    kind="example",
-    form="statement",
+claim(
+    "ch7.gpe.one-over-k-squared.corrected", **SEC, label="Definition 8", kind="example", form="statement",
     statement="Corrected: (1/(k+1)^2) satisfies GPE-1 with N_k = 0 and alpha_k = 1/(k+1)^2, but not (7.15).",
     corrects="ch7.gpe.one-over-k-squared",
     checks=[Certified(INV_SQ, "GPE-1", True), Certified(INV_SQ, "7.15", False)],
-)
-def check_one_over_k_squared_corrected(ctx: Any) -> Any:
-    """1/(k+1)^2 is GPE-1 and not (7.15).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The kernel verifies GPE-1 (every one-step window is positive definite: N_k = 0) and the refutation of (7.15)
+    title="1/(k+1)^2 is GPE-1 and not (7.15).",
+    notes="""The kernel verifies GPE-1 (every one-step window is positive definite: N_k = 0) and the refutation of (7.15)
     (sum_k 1/(k+1)^2 <= 1.645 by Arb's Hurwitz zeta); each quick-checked on the exact prefix; the data N_k = 0, alpha_k
-    = 1/(k+1)^2 are those of the GPE-1 certificate (every one-step window S_k >= S_k).
-
-    Trust
-    -----
-    the excitation kernel (exact decisions on the closed form, Arb sum); exact prefixes.
-    """
+    = 1/(k+1)^2 are those of the GPE-1 certificate (every one-step window S_k >= S_k).""",
+)
 
 
-@claim(
-    "ch7.gpe.gpe2-motivation",
-    **SEC,
-    label="Definition 9",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.gpe.gpe2-motivation", **SEC, label="Definition 9", kind="remark", form="statement",
     statement="This example suggests that GPE-1 is insufficient because (alpha_k) is not required to diverge, and thus "
     "cannot ultimately force the divergence of lim lambda_min(sum_{k=0}^n S_k). Hence, our first refinement of GPE-1 "
     "is to require that sum_{k=0}^inf alpha_k = inf.",
     reading="The example (read 1/(k+1)^2) is what the refinement excludes: no GPE-1 data (N_k, alpha_k) of it has "
     "sum_k alpha_k = inf, i.e. it is not GPE-2 (Definition 9, corrected).",
-    uses=("ch7.gpe.definition9.corrected",),
-    checks=[Certified(INV_SQ, "GPE-2", False)],
-)
-def check_gpe2_motivation(ctx: Any) -> Any:
-    """The motivation of GPE-2: its own example is GPE-2.
+    uses=("ch7.gpe.definition9.corrected",), checks=[Certified(INV_SQ, "GPE-2", False)],
+    title="The motivation of GPE-2: its own example is GPE-2.",
+    notes="""The example is not GPE-2.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The example is not GPE-2.
-
-    Checks
-    ------
     The kernel verifies a GPE-2 certificate of 1/(k+1)^2: N_k = k, alpha_k = (1/4)(k+1)^{-1} (the window k..2k holds
     k + 1 terms >= 1/(2k+1)^2), whose sum diverges by comparison with the harmonic series.
 
-    Trust
-    -----
-    the excitation kernel.
-
-    Notes
-    -----
     Finding (section 7.5): requiring sum alpha_k = inf does not exclude the example; the chapter gives no GPE-1 sequence
-    that is not GPE-2 (ch7.gpe.gpe2-motivation.corrected: 1/(k+1)^3).
-    """
+    that is not GPE-2 (ch7.gpe.gpe2-motivation.corrected: 1/(k+1)^3).""",
+)
 
 
-@claim(
-    "ch7.gpe.gpe2-motivation.corrected",
-    **SEC,
-    label="Definition 9",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.gpe.gpe2-motivation.corrected", **SEC, label="Definition 9", kind="remark", form="statement",
     statement="Corrected: 1/(k+1)^3 is GPE-1 but not GPE-2 (sum_k (k+1) s_k < inf bounds every sum of alpha_k): a "
     "sequence the refinement excludes.",
-    corrects="ch7.gpe.gpe2-motivation",
-    uses=("ch7.gpe.definition9.corrected",),
+    corrects="ch7.gpe.gpe2-motivation", uses=("ch7.gpe.definition9.corrected",),
     checks=[Certified(CUBE, "GPE-1", True), Certified(CUBE, "GPE-2", False)],
+    title="A GPE-1 sequence that is not GPE-2.",
+    notes="""The kernel verifies GPE-1 (N_k = 0) and the refutation of GPE-2 by the weighted summable direction: alpha_k <=
+    lambda_min(window from k) <= sum_{i >= k} s_i, so sum_k alpha_k <= sum_i (i+1) s_i = zeta(2) (Arb).""",
 )
-def check_gpe2_motivation_corrected(ctx: Any) -> Any:
-    """A GPE-1 sequence that is not GPE-2.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The kernel verifies GPE-1 (N_k = 0) and the refutation of GPE-2 by the weighted summable direction: alpha_k <=
-    lambda_min(window from k) <= sum_{i >= k} s_i, so sum_k alpha_k <= sum_i (i+1) s_i = zeta(2) (Arb).
-
-    Trust
-    -----
-    the excitation kernel; exact prefixes.
-    """
 
 
 # ---- necessity of GPE-1 / GPE-2 (Table 7.1's "N") ---------------------------------------------------------------
@@ -411,41 +274,20 @@ R_TAIL = Relation(
 )
 
 
-@claim(
-    "ch7.gpe.necessary",
-    **SEC,
-    label="Table 7.1",
-    equations=("(7.15)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.gpe.necessary", **SEC, label="Table 7.1", equations=("(7.15)",), kind="remark", form="statement",
     statement="GPE-1 and GPE-2 are necessary for (7.15) ('N' in Table 7.1; 'Although necessary, GPE-1 ...', 'GPE-2 is "
     "also necessary ...').",
-    uses=("ch7.gpe.definition9.corrected",),
-    hypotheses=[H_PSD],
+    uses=("ch7.gpe.definition9.corrected",), hypotheses=[H_PSD],
     checks=[Fuzzed(R_TAIL, sequences(n=(1, 3), length=(2, 8)), note=SEQ_REACH)],
-)
-def check_necessary(ctx: Any) -> Any:
-    """(7.15) implies GPE-2 (and GPE-1): not proved in the chapter, true.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The argument: by Weyl, lambda_min of a tail window is at least lambda_min of the partial sum minus lambda_max of
+    title="(7.15) implies GPE-2 (and GPE-1): not proved in the chapter, true.",
+    notes="""The argument: by Weyl, lambda_min of a tail window is at least lambda_min of the partial sum minus lambda_max of
     what precedes it; under (7.15) the right side passes 1 for some finite m, for every k, so alpha_k = 1 with finite
     N_k works and sum alpha_k = inf.  The inequality fuzzed on prefixes (n = 1..3), every k and m.
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
     Finding 14 of the toolkit: Table 7.1's "N" for GPE-2 is not proved in the chapter; it holds (not a finding about
-    the thesis's truth).
-    """
+    the thesis's truth).""",
+)
 
 
 # ---- the GPE-2 example -------------------------------------------------------------------------------------------
@@ -477,41 +319,10 @@ R_ALPHA = Relation(
 _kk = sp.Symbol("k", integer=True, nonnegative=True)
 
 
-@claim(
-    "ch7.gpe.gpe2-example",
-    **SEC,
-    label="Definition 9",
-    kind="example",
-    form="statement",
-    statement="GPE-2 is also necessary but not sufficient for (7.15), as can be seen from the sequence (s_k) = (1, 1, "
-    "1/2^2, 1/2^2, 1/3^2, 1/3^2, ..., 1/k^2, 1/k^2, ...), which satisfies GPE-2 with N_k = k + 1 and alpha_k = "
-    "sum_{i=0}^{N_k} s_{i+k}.",
-    reading="s_k = 1/(floor(k/2) + 1)^2 (the listed terms; '1/k^2, 1/k^2' as the pattern); GPE-2 as Definition 9 "
-    "corrected (the example exhibits the sequences (N_k), (alpha_k)).",
-    uses=("ch7.gpe.definition9.corrected",),
-    relations=[R_ALPHA],
-    checks=[Certified(GPE2EX, "GPE-2", True)],
-)
 def check_gpe2_example(ctx: Any) -> Any:
-    """The GPE-2 example: 1, 1, 1/4, 1/4, ... is GPE-2 with N_k = k + 1.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The pattern of the listed terms; Definition 9 corrected.
-
-    Checks
-    ------
-    With the printed N_k = k + 1: alpha_k >= 1/(k+1) exactly (fuzzed k up to 600) and sympy: sum_k 1/(k+1) = inf, under
+    """With the printed N_k = k + 1: alpha_k >= 1/(k+1) exactly (fuzzed k up to 600) and sympy: sum_k 1/(k+1) = inf, under
     one statement; the window inequality is an equality by the choice of alpha_k.  The kernel also verifies the deciders'
     GPE-2 certificate (N_k = k, alpha_k = 1/(k+1)).
-
-    Trust
-    -----
-    sympy summation; exact rationals; the excitation kernel.
     """
     key = "N_k=k+1-data"
     t0 = sp.summation(1 / (_kk + 1), (_kk, 0, sp.oo))
@@ -526,6 +337,20 @@ def check_gpe2_example(ctx: Any) -> Any:
     yield fuzz(
         ctx, R_ALPHA, st.fixed_dictionaries({"k": st.one_of(st.integers(0, 40), st.integers(0, 600))}), statement=key
     )
+
+
+claim(
+    "ch7.gpe.gpe2-example", **SEC, label="Definition 9", kind="example", form="statement",
+    statement="GPE-2 is also necessary but not sufficient for (7.15), as can be seen from the sequence (s_k) = (1, 1, "
+    "1/2^2, 1/2^2, 1/3^2, 1/3^2, ..., 1/k^2, 1/k^2, ...), which satisfies GPE-2 with N_k = k + 1 and alpha_k = "
+    "sum_{i=0}^{N_k} s_{i+k}.",
+    reading="s_k = 1/(floor(k/2) + 1)^2 (the listed terms; '1/k^2, 1/k^2' as the pattern); GPE-2 as Definition 9 "
+    "corrected (the example exhibits the sequences (N_k), (alpha_k)).",
+    uses=("ch7.gpe.definition9.corrected",), relations=[R_ALPHA],
+    checks=[Certified(GPE2EX, "GPE-2", True), Computed(check_gpe2_example, trust="sympy summation; exact rationals; the excitation kernel.")],
+    title="The GPE-2 example: 1, 1, 1/4, 1/4, ... is GPE-2 with N_k = k + 1.",
+    notes="The pattern of the listed terms; Definition 9 corrected.",
+)
 
 
 _DISPLAY = [
@@ -580,12 +405,8 @@ R_TERMWISE = Relation(
 _TERMS = [{"k": k} for k in range(4)]
 
 
-@claim(
-    "ch7.gpe.gpe2-example.display",
-    **SEC,
-    label="Definition 9",
-    kind="example",
-    form="equality",
+claim(
+    "ch7.gpe.gpe2-example.display", **SEC, label="Definition 9", kind="example", form="equality",
     statement="sum_{k=0}^inf alpha_k = 1 + (1 + 1/2^2) + (1/2^2 + 1/2^2 + 1/3^2) + (1/2^2 + 1/3^2 + 1/3^2 + 1/4^2) + ... "
     "> 1 + 2/2^2 + 3/3^2 + 4/4^2 + ... = 1 + 1/2 + 1/3 + 1/4 + ... = inf, with N_k = k + 1 and alpha_k = "
     "sum_{i=0}^{N_k} s_{i+k}.",
@@ -594,57 +415,24 @@ _TERMS = [{"k": k} for k in range(4)]
         Given(R_DISP, {"k": 0}, "the first displayed term", instance=False),
         *Given.each([(R_TERMWISE, t) for t in _TERMS], instance=False),
     ],
-)
-def check_gpe2_display(ctx: Any) -> Any:
-    """The display of sum alpha_k is computed with N_k = k, not the stated N_k = k + 1.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    With N_k = k + 1, alpha_0 = s_0 + s_1 = 2, but the display's first term is 1 (exact); the displayed terms are those
+    title="The display of sum alpha_k is computed with N_k = k, not the stated N_k = k + 1.",
+    notes="""With N_k = k + 1, alpha_0 = s_0 + s_1 = 2, but the display's first term is 1 (exact); the displayed terms are those
     of N_k = k (ch7.gpe.gpe2-example.display.corrected).  The second line's termwise comparison holds on the printed
     terms.
 
-    Trust
-    -----
-    exact rationals.
-
-    Notes
-    -----
-    Finding (section 7.5).  Either choice gives sum alpha_k = inf.
-    """
+    Finding (section 7.5).  Either choice gives sum alpha_k = inf.""",
+)
 
 
-@claim(
-    "ch7.gpe.gpe2-example.display.corrected",
-    **SEC,
-    label="Definition 9",
-    kind="example",
-    form="equality",
+claim(
+    "ch7.gpe.gpe2-example.display.corrected", **SEC, label="Definition 9", kind="example", form="equality",
     statement="Corrected: the displayed terms 1, 1 + 1/2^2, 1/2^2 + 1/2^2 + 1/3^2, 1/2^2 + 1/3^2 + 1/3^2 + 1/4^2 are "
     "alpha_k = sum_{i=0}^{N_k} s_{i+k} with N_k = k, and sum_k alpha_k > sum_k 1/(k+1) = inf.",
-    corrects="ch7.gpe.gpe2-example.display",
-    hypotheses=[H_TERM],
+    corrects="ch7.gpe.gpe2-example.display", hypotheses=[H_TERM],
     checks=Given.each([(R_DISP_C, t) for t in _TERMS] + [(R_TERMWISE, t) for t in _TERMS], instance=False),
+    title="The display with N_k = k.",
+    notes="The four printed terms against N_k = k, and the termwise comparison, exactly.",
 )
-def check_gpe2_display_corrected(ctx: Any) -> Any:
-    """The display with N_k = k.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The four printed terms against N_k = k, and the termwise comparison, exactly.
-
-    Trust
-    -----
-    exact rationals.
-    """
 
 
 def _fig73(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -666,140 +454,56 @@ R_FIG73 = Relation(
 )
 
 
-@claim(
-    "ch7.gpe.figure73",
-    **SEC,
-    label="Figure 7.3",
-    kind="example",
-    form="equality",
+claim(
+    "ch7.gpe.figure73", **SEC, label="Figure 7.3", kind="example", form="equality",
     statement="Figure 7.3: the first five summation windows defined by N_k = k + 1 for the GPE-2 sequence 1, 1, 1/2^2, "
     "1/2^2, ...; note the overcounting-like effect due to the intersecting windows.",
     reading="The figure's windows are those whose sums the display beside it lists.",
-    about=("ch7.gpe.gpe2-example.display",),
-    hypotheses=[H_TERM],
+    about=("ch7.gpe.gpe2-example.display",), hypotheses=[H_TERM],
     checks=[Given(R_FIG73, {"k": 0}, "the first window", instance=False)],
-)
-def check_figure73(ctx: Any) -> Any:
-    """Figure 7.3's windows (N_k = k + 1) are not those of the display (N_k = k).
+    title="Figure 7.3's windows (N_k = k + 1) are not those of the display (N_k = k).",
+    notes="""The caption as printed.
 
-    Statement
-    ---------
-    The caption as printed.
-
-    Reading
-    -------
     Figure and display go together.
 
-    Checks
-    ------
     The window 0..1 of N_0 = 1 sums to 2; the display's first term is 1 (exact).
 
-    Trust
-    -----
-    exact rationals.
-
-    Notes
-    -----
-    Finding 16 of the toolkit.  oracles.excitation.plot draws both (see the README).
-    """
+    Finding 16 of the toolkit.  oracles.excitation.plot draws both (see the README).""",
+)
 
 
-@claim(
-    "ch7.gpe.figure73.corrected",
-    **SEC,
-    label="Figure 7.3",
-    kind="example",
-    form="equality",
+claim(
+    "ch7.gpe.figure73.corrected", **SEC, label="Figure 7.3", kind="example", form="equality",
     statement="Corrected: with windows k .. 2k (N_k = k) the window sums are the displayed terms; the windows of N_k = "
     "k + 1 (as drawn) give alpha_k = 2, 1/2 + 1/4 + 1/4 + ..., also with sum alpha_k = inf.",
-    corrects="ch7.gpe.figure73",
-    hypotheses=[H_TERM],
-    checks=Given.each([(R_DISP_C, t) for t in _TERMS], instance=False),
+    corrects="ch7.gpe.figure73", hypotheses=[H_TERM],
+    checks=Given.each([(R_DISP_C, t) for t in _TERMS], instance=False), title="Figure 7.3 with N_k = k.",
+    notes="The displayed terms against the windows k .. 2k, exactly.",
 )
-def check_figure73_corrected(ctx: Any) -> Any:
-    """Figure 7.3 with N_k = k.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The displayed terms against the windows k .. 2k, exactly.
-
-    Trust
-    -----
-    exact rationals.
-    """
 
 
-@claim(
-    "ch7.gpe.gpe2-example.sum",
-    **SEC,
-    label="Definition 9",
-    kind="example",
-    form="well-formed",
+claim(
+    "ch7.gpe.gpe2-example.sum", **SEC, label="Definition 9", kind="example", form="well-formed",
     statement="However, since sum_{k=0}^inf s_k = 2 sum_{k=0}^inf 1/k^2 < inf, it follows that (7.15) is not satisfied.",
-    hypotheses=[H_K],
-    checks=[Given(R_KSQ, {"k": 0}, "the term k = 0 of sum_{k=0}^inf 1/k^2", instance=False)],
+    hypotheses=[H_K], checks=[Given(R_KSQ, {"k": 0}, "the term k = 0 of sum_{k=0}^inf 1/k^2", instance=False)],
+    title="The GPE-2 example's sum_{k=0}^inf 1/k^2 is undefined at k = 0.",
+    notes="Finding (section 7.5): read 2 sum_{k=1}^inf 1/k^2 = pi^2/3 (ch7.gpe.gpe2-example.sum.corrected).",
 )
-def check_gpe2_sum(ctx: Any) -> Any:
-    """The GPE-2 example's sum_{k=0}^inf 1/k^2 is undefined at k = 0.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    k^2 at k = 0.
-
-    Trust
-    -----
-    exact arithmetic.
-
-    Notes
-    -----
-    Finding (section 7.5): read 2 sum_{k=1}^inf 1/k^2 = pi^2/3 (ch7.gpe.gpe2-example.sum.corrected).
-    """
 
 
-@claim(
-    "ch7.gpe.gpe2-example.sum.corrected",
-    **SEC,
-    label="Definition 9",
-    equations=("(7.15)",),
-    kind="example",
+claim(
+    "ch7.gpe.gpe2-example.sum.corrected", **SEC, label="Definition 9", equations=("(7.15)",), kind="example",
     form="statement",
     statement="Corrected: sum_{k=0}^inf s_k = 2 sum_{k=1}^inf 1/k^2 = pi^2/3 < inf, so (7.15) is not satisfied.",
-    corrects="ch7.gpe.gpe2-example.sum",
-    checks=[Certified(GPE2EX, "7.15", False)],
+    corrects="ch7.gpe.gpe2-example.sum", checks=[Certified(GPE2EX, "7.15", False)],
+    title="The GPE-2 example is not (7.15).",
+    notes="""The kernel verifies the summable direction x = 1 with sum_k s_k <= 3.28986814 (2 zeta(2) = 3.2898681..., Arb);
+    quick-checked on exact partial sums.""",
 )
-def check_gpe2_sum_corrected(ctx: Any) -> Any:
-    """The GPE-2 example is not (7.15).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The kernel verifies the summable direction x = 1 with sum_k s_k <= 3.28986814 (2 zeta(2) = 3.2898681..., Arb);
-    quick-checked on exact partial sums.
-
-    Trust
-    -----
-    the excitation kernel (Arb Hurwitz zeta); exact prefixes.
-    """
 
 
-@claim(
-    "ch7.gpe.gpe1-not-sufficient",
-    **SEC,
-    label="Table 7.1",
-    equations=("(7.15)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.gpe.gpe1-not-sufficient", **SEC, label="Table 7.1", equations=("(7.15)",), kind="remark", form="statement",
     statement="GPE-1 is necessary but not sufficient for (7.15) (Table 7.1: 'N but not S'), as can be seen from the "
     "sequence (1/k^2).",
     uses=("ch7.gpe.one-over-k-squared", "ch7.gpe.necessary"),
@@ -807,31 +511,13 @@ def check_gpe2_sum_corrected(ctx: Any) -> Any:
         Certified(INV_SQ, "GPE-1", True, statement="example-GPE-1"),
         Certified(INV_SQ, "7.15", False, statement="example-not-715"),
     ],
+    title="GPE-1 does not give (7.15).",
+    notes="On the example (read 1/(k+1)^2): GPE-1 and not (7.15), both verified by the kernel.",
 )
-def check_gpe1_not_sufficient(ctx: Any) -> Any:
-    """GPE-1 does not give (7.15).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On the example (read 1/(k+1)^2): GPE-1 and not (7.15), both verified by the kernel.
-
-    Trust
-    -----
-    the excitation kernel; exact prefixes.
-    """
 
 
-@claim(
-    "ch7.gpe.gpe2-not-sufficient",
-    **SEC,
-    label="Table 7.1",
-    equations=("(7.15)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.gpe.gpe2-not-sufficient", **SEC, label="Table 7.1", equations=("(7.15)",), kind="remark", form="statement",
     statement="GPE-2 is necessary but not sufficient for (7.15) (Table 7.1: 'N but not S'), as can be seen from the "
     "sequence (s_k) = (1, 1, 1/2^2, 1/2^2, ...).",
     uses=("ch7.gpe.gpe2-example", "ch7.gpe.gpe2-example.sum", "ch7.gpe.necessary"),
@@ -839,19 +525,5 @@ def check_gpe1_not_sufficient(ctx: Any) -> Any:
         Certified(GPE2EX, "GPE-2", True, statement="example-GPE-2"),
         Certified(GPE2EX, "7.15", False, statement="example-not-715"),
     ],
+    title="GPE-2 does not give (7.15).", notes="On the example: GPE-2 and not (7.15), both verified by the kernel.",
 )
-def check_gpe2_not_sufficient(ctx: Any) -> Any:
-    """GPE-2 does not give (7.15).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On the example: GPE-2 and not (7.15), both verified by the kernel.
-
-    Trust
-    -----
-    the excitation kernel; exact prefixes.
-    """

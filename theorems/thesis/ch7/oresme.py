@@ -19,9 +19,9 @@ from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import lam_min
-from theorems.engine.symbolic import Statement
 from theorems.engine.sources import Fuzzed, Given, Proved, rel
+from theorems.engine.symbolic import Statement
+from theorems.maths.spectra import lam_min
 from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
@@ -75,32 +75,14 @@ _TW = st.builds(
 )
 
 
-@claim(
-    "ch7.oresme.harmonic-display",
-    **SEC,
-    label="Section 7.6 (Oresme)",
-    kind="example",
-    form="inequality",
+claim(
+    "ch7.oresme.harmonic-display", **SEC, label="Section 7.6 (Oresme)", kind="example", form="inequality",
     statement="1 + 1/2 + 1/3 + 1/4 + ... = 1 + 1/2 + (1/3 + 1/4) + (1/5 + 1/6 + 1/7 + 1/8) + ... >= 1 + 1/2 + (1/4 + 1/4) "
     "+ (1/8 + 1/8 + 1/8 + 1/8) + ... = 1 + 1/2 + 1/2 + 1/2 + ... = inf.",
-    checks=[Proved(TERMWISE, _TW), Fuzzed(R_GROUP, _J)],
+    checks=[Proved(TERMWISE, _TW), Fuzzed(R_GROUP, _J)], title="Oresme's divergence proof of the harmonic series.",
+    notes="""z3 proves the termwise bound 1/i >= 1/t for 0 < i <= t (each of the 2^(j-1) terms of group j is >= 2^-j); the group
+    sums are >= 1/2, exactly, for the groups up to j = 14 (fuzzed).""",
 )
-def check_harmonic_display(ctx: Any) -> Any:
-    """Oresme's divergence proof of the harmonic series.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    z3 proves the termwise bound 1/i >= 1/t for 0 < i <= t (each of the 2^(j-1) terms of group j is >= 2^-j); the group
-    sums are >= 1/2, exactly, for the groups up to j = 14 (fuzzed).
-
-    Trust
-    -----
-    z3; exact rationals.
-    """
 
 
 def _obip(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -129,12 +111,8 @@ R_OBIP = Relation(
 )
 
 
-@claim(
-    "ch7.oresme.harmonic-bip",
-    **SEC,
-    label="Section 7.6 (Oresme)",
-    kind="example",
-    form="statement",
+claim(
+    "ch7.oresme.harmonic-bip", **SEC, label="Section 7.6 (Oresme)", kind="example", form="statement",
     statement="This proof implicitly uses the BIP W_1 = (1), W_2 = (2), W_3 = (3, 4), W_4 = (5, 6, 7, 8), ... to define "
     "g_k = sum_{j in W_k} 1/j. Since inf_{k in N_0} g_k = 1/2 > 0, it follows that sum_{k=1}^inf g_k = inf and hence "
     "sum_{k=1}^inf 1/k = inf.",
@@ -146,27 +124,12 @@ R_OBIP = Relation(
         Proved(TERMWISE, _TW),
         Certified(HARMONIC, "OP", True),
     ],
-)
-def check_harmonic_bip(ctx: Any) -> Any:
-    """Oresme's BIP and inf g = 1/2.
+    title="Oresme's BIP and inf g = 1/2.",
+    notes="""Indices shifted to N_0.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Indices shifted to N_0.
-
-    Checks
-    ------
     The first 14 windows (exact): consecutive, g_2 = 1/2 the least; every later g_k >= 1/2 by the termwise bound (z3);
-    the kernel verifies an OP of 1/(k+1) (the dyadic grouping, inf g >= 1/2).
-
-    Trust
-    -----
-    exact rationals; z3; the excitation kernel.
-    """
+    the kernel verifies an OP of 1/(k+1) (the dyadic grouping, inf g >= 1/2).""",
+)
 
 
 # ---- Definitions 11-12, Proposition 6 ------------------------------------------------------------------------
@@ -198,60 +161,24 @@ R_MEOP = Relation(
 )
 
 
-@claim(
-    "ch7.oresme.definition11",
-    **SEC,
-    label="Definition 11",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.oresme.definition11", **SEC, label="Definition 11", kind="definition", form="well-formed",
     statement="The sequence (g_k) subset [0, inf) is an Oresme partition (OP) of the sequence (a_k) subset [0, inf) if there "
     "exists a BIP (W_k) of N_0 such that g_k = sum_{j in W_k} a_j and inf_{k in N_0} g_k > 0.",
-    hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_OP, bip_cases(n=(1, 1)))],
+    hypotheses=[H_PSD, H_BIP], checks=[Fuzzed(R_OP, bip_cases(n=(1, 1)))],
+    title="Definition 11: Oresme partitions.",
+    notes="The g_k land in [0, inf) for nonnegative sequences and any BIP (fuzzed scalar BIP prefixes, exact).",
 )
-def check_definition11(ctx: Any) -> Any:
-    """Definition 11: Oresme partitions.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The g_k land in [0, inf) for nonnegative sequences and any BIP (fuzzed scalar BIP prefixes, exact).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals.
-    """
 
 
-@claim(
-    "ch7.oresme.definition12",
-    **SEC,
-    label="Definition 12",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.oresme.definition12", **SEC, label="Definition 12", kind="definition", form="well-formed",
     statement="The sequence (g_k) subset [0, inf) is a minimum eigenvalue Oresme partition (MEOP) of (S_k) subset N^n if there "
     "exists a BIP (W_k) of N_0 such that g_k = lambda_min(sum_{j in W_k} S_j) and inf_{k in N_0} g_k > 0.",
-    hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_MEOP, bip_cases())],
+    hypotheses=[H_PSD, H_BIP], checks=[Fuzzed(R_MEOP, bip_cases())],
+    title="Definition 12: minimum eigenvalue Oresme partitions.",
+    notes="The g_k land in [0, inf) (fuzzed BIP prefixes, n = 1..3, exact rationals and Arb eigenvalues).",
 )
-def check_definition12(ctx: Any) -> Any:
-    """Definition 12: minimum eigenvalue Oresme partitions.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The g_k land in [0, inf) (fuzzed BIP prefixes, n = 1..3, exact rationals and Arb eigenvalues).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 def _prop6(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -274,31 +201,13 @@ R_P6 = Relation(
 )
 
 
-@claim(
-    "ch7.oresme.proposition6",
-    **SEC,
-    label="Proposition 6",
-    kind="proposition",
-    form="statement",
-    statement="If (a_k) subset [0, inf) has an OP, then sum_{k=0}^inf a_k = inf.",
-    hypotheses=[H_PSD, H_BIP],
+claim(
+    "ch7.oresme.proposition6", **SEC, label="Proposition 6", kind="proposition", form="statement",
+    statement="If (a_k) subset [0, inf) has an OP, then sum_{k=0}^inf a_k = inf.", hypotheses=[H_PSD, H_BIP],
     checks=[Fuzzed(R_P6, bip_cases(n=(1, 1)), note=BIP_REACH)],
+    title="Proposition 6: an Oresme partition forces divergence.",
+    notes="The finite form on fuzzed scalar BIP prefixes (exact).",
 )
-def check_proposition6(ctx: Any) -> Any:
-    """Proposition 6: an Oresme partition forces divergence.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The finite form on fuzzed scalar BIP prefixes (exact).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals.
-    """
 
 
 # ---- Lemma 10 -------------------------------------------------------------------------------------------------------
@@ -356,16 +265,11 @@ R_L10 = Relation(
 )
 
 
-@claim(
-    "ch7.oresme.lemma10",
-    **SEC,
-    label="Lemma 10",
-    kind="lemma",
-    form="existence",
+claim(
+    "ch7.oresme.lemma10", **SEC, label="Lemma 10", kind="lemma", form="existence",
     statement="Let (a_k) subset [0, inf) satisfy sum_{k=0}^inf a_k = inf. Then, for all p in N_0, there exists n > p such "
     "that sum_{j=p}^n a_j >= a_0.",
-    uses=("ch7.oresme.lemma10.proof",),
-    hypotheses=[H_DIV],
+    uses=("ch7.oresme.lemma10.proof",), hypotheses=[H_DIV],
     checks=[
         Fuzzed(
             R_L10,
@@ -373,23 +277,10 @@ R_L10 = Relation(
             note="divergent families 1/(k+1), 1/(k+3), pulses with growing gaps (weights 1 and 1/(m+1)); p up to 30",
         )
     ],
+    title="Lemma 10: every tail of a divergent series reaches a_0.",
+    notes="""On certified divergent families (1/(k+1), 1/(k+3), pulses with growing gaps and weights 1 or 1/(m+1)), for
+    fuzzed p an n > p with sum_{j=p}^n a_j >= a_0, found and decided exactly.""",
 )
-def check_lemma10(ctx: Any) -> Any:
-    """Lemma 10: every tail of a divergent series reaches a_0.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On certified divergent families (1/(k+1), 1/(k+3), pulses with growing gaps and weights 1 or 1/(m+1)), for
-    fuzzed p an n > p with sum_{j=p}^n a_j >= a_0, found and decided exactly.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals; the kernel's divergence certificates.
-    """
 
 
 def _h_contra(b: Any, inputs: Mapping[str, Any]) -> bool:
@@ -440,31 +331,13 @@ def _contra_cases(draw: Any) -> dict[str, Any]:
     return {"a": a, "l": ell}
 
 
-@claim(
-    "ch7.oresme.lemma10.proof",
-    **SEC,
-    label="Lemma 10",
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.oresme.lemma10.proof", **SEC, label="Lemma 10", kind="proof step", form="inequality",
     statement="Since the result is immediate for a_0 = 0, let a_0 > 0 and suppose for contrapositive that there exists l >= "
     "0 such that, for all n > l, sum_{j=l}^n a_j < a_0. Hence, for all n > l, sum_{j=0}^n a_j = sum_{j=0}^{l-1} a_j + "
     "sum_{j=l}^n a_j <= sum_{j=0}^{l-1} a_j + a_0, and thus sum_k a_k is finite.",
-    hypotheses=[H_CONTRA],
-    checks=[Fuzzed(R_L10P, _contra_cases())],
+    hypotheses=[H_CONTRA], checks=[Fuzzed(R_L10P, _contra_cases())],
+    title="Lemma 10's proof: the contrapositive bounds the partial sums.",
+    notes="""On fuzzed nonnegative prefixes satisfying the contrapositive's assumption (l >= 1
+    ...), the bound at every n > l, exactly (l = 0 never satisfies the assumption when a_0 > 0).""",
 )
-def check_lemma10_proof(ctx: Any) -> Any:
-    """Lemma 10's proof: the contrapositive bounds the partial sums.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On fuzzed nonnegative prefixes satisfying the contrapositive's assumption (l >= 1
-    ...), the bound at every n > l, exactly (l = 0 never satisfies the assumption when a_0 > 0).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals.
-    """

@@ -19,9 +19,9 @@ from hypothesis import strategies as st
 
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.limits import prove_limit
 from theorems.maths.spectra import lam_max, lam_min
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
@@ -29,7 +29,6 @@ from theorems.thesis.ch7._excitation import (
     H_PSD,
     PE_REACH,
     Certified,
-    Scaled,
     as_mats,
     col,
     eye,
@@ -89,33 +88,14 @@ R_DEF7 = Relation(
 )
 
 
-@claim(
-    "ch7.pe.definition7",
-    **SEC,
-    label="Definition 7",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.pe.definition7", **SEC, label="Definition 7", kind="definition", form="well-formed",
     statement="(S_k) subset N^n is persistently exciting (PE) if there exist alpha > 0 and N in N_0 such that, for all "
     "j in N_0, sum_{i=0}^N S_{i+j} >= alpha I_n.",
-    hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(R_DEF7, pe_cases())],
+    hypotheses=[H_PSD, H_PE], checks=[Fuzzed(R_DEF7, pe_cases())], title="Definition 7: PE, with N = 0 allowed.",
+    notes="""The definition is well formed; N = 0 (which chapter 4's Definition 3 excludes) gives the same class: on fuzzed
+    prefixes inside Definition 7 (n = 1..3, alpha at the smallest window bound), every window of N + 2 steps is >= alpha I.""",
 )
-def check_definition7(ctx: Any) -> Any:
-    """Definition 7: PE, with N = 0 allowed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The definition is well formed; N = 0 (which chapter 4's Definition 3 excludes) gives the same class: on fuzzed
-    prefixes inside Definition 7 (n = 1..3, alpha at the smallest window bound), every window of N + 2 steps is >= alpha I.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals (Arb eigenvalues).
-    """
 
 
 # ---- Proposition 5 -----------------------------------------------------------------------------------------
@@ -154,66 +134,27 @@ R_P5 = [
 ]
 
 
-@claim(
-    "ch7.pe.proposition5",
-    **SEC,
-    label="Proposition 5",
-    kind="proposition",
-    form="inequality",
+claim(
+    "ch7.pe.proposition5", **SEC, label="Proposition 5", kind="proposition", form="inequality",
     statement="Let (S_k) subset N^n be PE. Then, for all k in N_0, sum_{i=0}^k S_i >= floor((k+1)/(N+1)) alpha I_n.",
-    reading="N and alpha are the window and bound of Definition 7.",
-    uses=("ch7.pe.proposition5.proof",),
-    hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(R_P5[0], pe_cases(), note=PE_REACH)],
-)
-def check_proposition5(ctx: Any) -> Any:
-    """Proposition 5: a PE sequence's partial sums grow linearly.
+    reading="N and alpha are the window and bound of Definition 7.", uses=("ch7.pe.proposition5.proof",),
+    hypotheses=[H_PSD, H_PE], checks=[Fuzzed(R_P5[0], pe_cases(), note=PE_REACH)],
+    title="Proposition 5: a PE sequence's partial sums grow linearly.",
+    notes="""N and alpha those of Definition 7.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    N and alpha those of Definition 7.
-
-    Checks
-    ------
     Fuzzed prefixes inside Definition 7 (n = 1..3; alpha at the smallest window bound, halved or tiny), every k of the
-    prefix, exactly.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals (Arb eigenvalues).
-    """
+    prefix, exactly.""",
+)
 
 
-@claim(
-    "ch7.pe.proposition5.proof",
-    **SEC,
-    label="Proposition 5",
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.pe.proposition5.proof", **SEC, label="Proposition 5", kind="proof step", form="inequality",
     statement="floor((k+1)/(N+1)) alpha I_n <= sum_{j=0}^{floor((k+1)/(N+1))-1} sum_{i=0}^N S_{i+j(N+1)} <= "
     "sum_{i=0}^{(N+1) floor((k+1)/(N+1))-1} S_i <= sum_{i=0}^k S_i.",
-    hypotheses=[H_PSD, H_PE],
-    checks=[Fuzzed(r, pe_cases(), note=PE_REACH) for r in R_P5[1:]],
+    hypotheses=[H_PSD, H_PE], checks=[Fuzzed(r, pe_cases(), note=PE_REACH) for r in R_P5[1:]],
+    title="Proposition 5's chain, link by link.",
+    notes="Each link fuzzed on prefixes inside Definition 7, every k, exactly (the middle link is an equality).",
 )
-def check_proposition5_proof(ctx: Any) -> Any:
-    """Proposition 5's chain, link by link.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Each link fuzzed on prefixes inside Definition 7, every k, exactly (the middle link is an equality).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals (Arb eigenvalues).
-    """
 
 
 # ---- Theorem 9 ---------------------------------------------------------------------------------------------
@@ -244,41 +185,20 @@ R_THM9 = Relation(
 _c, _a, _N, _k = sp.symbols("c alpha N k", positive=True)
 
 
-@claim(
-    "ch7.pe.theorem9",
-    **SEC,
-    label="Theorem 9",
-    equations=("(7.9)", "(7.10)"),
-    kind="theorem",
-    form="statement",
+claim(
+    "ch7.pe.theorem9", **SEC, label="Theorem 9", equations=("(7.9)", "(7.10)"), kind="theorem", form="statement",
     statement="Let (S_k) be PE, and, for all k in N_0, define P_k by (7.10). Then i) lim_{k -> inf} P_k = 0, and ii) "
     "(7.9)-(7.10) is GAS.",
     reading="GAS = Lyapunov stable (Definition 5 i), see ch7.pe.theorem9.proof.stability.corrected) and globally "
     "attractive; both limits in the finite form the proof's bounds give.",
     uses=("ch7.pe.proposition5", "ch7.pe.theorem9.proof.stability", "ch7.pe.theorem9.proof.attractivity"),
-    hypotheses=[H_PSD, H_PE, H_P0],
-    checks=[Scaled(R_THM9, lambda ctx: _pe_rls(horizon(ctx)), note=REACH)],
-)
-def check_theorem9(ctx: Any) -> Any:
-    """Theorem 9: PE gives P_k -> 0 and GAS.
+    hypotheses=[H_PSD, H_PE, H_P0], checks=[Fuzzed(R_THM9, lambda ctx: _pe_rls(horizon(ctx)), note=REACH)],
+    title="Theorem 9: PE gives P_k -> 0 and GAS.",
+    notes="""Finite forms of both limits.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Finite forms of both limits.
-
-    Checks
-    ------
     Fuzzed PE prefixes with P_0 of condition up to 2^24 and any theta~_0: both bounds at every k, exactly; the bounds
-    tend to 0 as floor(k/(N+1)) alpha grows.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals (Arb eigenvalues); sympy limit.
-    """
+    tend to 0 as floor(k/(N+1)) alpha grows.""",
+)
 
 
 R_T9_STAB = uniform_relation(
@@ -295,43 +215,21 @@ def _h_C(b: Any, inputs: Mapping[str, Any]) -> bool:
 H_C = Hypothesis("C > 0", "a candidate bound C = eps / delta(eps) (eps = 1)", _h_C)
 
 
-@claim(
-    "ch7.pe.theorem9.proof.stability",
-    **SEC,
-    label="Theorem 9",
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.pe.theorem9.proof.stability", **SEC, label="Theorem 9", kind="proof step", form="statement",
     statement="... and the uniform Lyapunov stability of (7.9)-(7.10) follows from Proposition 4.",
     reading="Under Theorem 9's hypothesis (PE): uniform Lyapunov stability of (7.9)-(7.10).",
-    uses=("ch7.rls.proposition4",),
-    hypotheses=[H_C],
+    uses=("ch7.rls.proposition4",), hypotheses=[H_C],
     checks=[Given(R_T9_STAB, {"C": 10**6}, "C = 10^6", instance=False)],
-)
-def check_theorem9_stability(ctx: Any) -> Any:
-    """Theorem 9's proof: uniform stability from Proposition 4 -- false even for PE sequences.
+    title="Theorem 9's proof: uniform stability from Proposition 4 -- false even for PE sequences.",
+    notes="""Under PE.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Under PE.
-
-    Checks
-    ------
     The sequence X of ch7.rls.proposition4 is PE (every window of two steps contains some S_{2j-2} = T_j diag(1, 16^j)
     >= I, checked on the prefix used) and its one-step error growth exceeds any C (witness C = 10^6, stage 11).
 
-    Trust
-    -----
-    exact rational arithmetic on the stages of X.
-
-    Notes
-    -----
     Finding: Proposition 4 fails for n >= 2 even under PE; GAS needs only Lyapunov stability, which holds
-    (ch7.pe.theorem9.proof.stability.corrected).
-    """
+    (ch7.pe.theorem9.proof.stability.corrected).""",
+)
 
 
 def _stable_pe(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -361,41 +259,23 @@ R_STAB_PE = Relation(
 )
 
 
-@claim(
-    "ch7.pe.theorem9.proof.stability.corrected",
-    **SEC,
-    label="Theorem 9",
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.pe.theorem9.proof.stability.corrected", **SEC, label="Theorem 9", kind="proof step", form="statement",
     statement="Corrected: (7.9)-(7.10) is Lyapunov stable (Proposition 4 corrected), which is what GAS (Definition 5 "
     "iv)) requires.",
-    corrects="ch7.pe.theorem9.proof.stability",
-    uses=("ch7.rls.proposition4.corrected",),
+    corrects="ch7.pe.theorem9.proof.stability", uses=("ch7.rls.proposition4.corrected",),
     hypotheses=[H_PSD, H_PE, H_P0],
     checks=[
-        Scaled(
+        Fuzzed(
             R_STAB_PE,
             lambda ctx: _pe_rls(horizon(ctx)),
             examples=lambda ctx: ctx.budget.scaled(80, 800, 8000),
             note=REACH,
         )
     ],
+    title="Theorem 9's stability step with Lyapunov stability.",
+    notes="Trajectories on PE prefixes from every start k_0, steered toward the largest growth.",
 )
-def check_theorem9_stability_corrected(ctx: Any) -> Any:
-    """Theorem 9's stability step with Lyapunov stability.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Trajectories on PE prefixes from every start k_0, steered toward the largest growth.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals (Arb eigenvalues).
-    """
 
 
 def _attr_identity(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -456,12 +336,8 @@ R_PRINTED = Relation(
 )
 
 
-@claim(
-    "ch7.pe.theorem9.proof.attractivity",
-    **SEC,
-    label="Theorem 9",
-    equations=("(7.9)",),
-    kind="proof step",
+claim(
+    "ch7.pe.theorem9.proof.attractivity", **SEC, label="Theorem 9", equations=("(7.9)",), kind="proof step",
     form="statement",
     statement="To prove attractivity, let k_0 in N_0 and theta_{k0} in R^n. From (7.9) it follows that theta~_k = P_k "
     "P_{k0}^{-1} theta_{k0} and thus lim_{k -> inf} theta~_k = 0 implies lim_{k -> inf} P_k = 0.",
@@ -484,63 +360,26 @@ R_PRINTED = Relation(
             role="justification",
         ),
     ],
-)
-def check_theorem9_attractivity(ctx: Any) -> Any:
-    """Theorem 9's proof: attractivity -- the implication is printed the wrong way round.
+    title="Theorem 9's proof: attractivity -- the implication is printed the wrong way round.",
+    notes="""theta~_{k0}; the needed direction as the statement, the printed one as its justification.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    theta~_{k0}; the needed direction as the statement, the printed one as its justification.
-
-    Checks
-    ------
     The identity and the bound |theta~_k| <= ||P_k|| |P_k0^{-1} theta~_k0| fuzzed on PE prefixes (holds); the printed
     "lim theta~_k = 0 implies lim P_k = 0" on the solution of (7.9)-(7.10) with S_k = e_1 e_1^T, theta~_0 = e_1:
     theta~_k = e_1/(1+k) -> 0 while P_k -> diag(0, 1) (exact closed-form limits).
 
-    Trust
-    -----
-    hypothesis cases and exact rationals.
-
-    Notes
-    -----
     Finding (proof of Theorem 9): the implication is reversed (the proof needs P_k -> 0 implies theta~_k -> 0), and
-    theta_{k0} is written for theta~_{k0}.
-    """
+    theta_{k0} is written for theta~_{k0}.""",
+)
 
 
-@claim(
-    "ch7.pe.theorem9.proof.attractivity.corrected",
-    **SEC,
-    label="Theorem 9",
-    equations=("(7.9)",),
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.pe.theorem9.proof.attractivity.corrected", **SEC, label="Theorem 9", equations=("(7.9)",),
+    kind="proof step", form="statement",
     statement="Corrected: theta~_k = P_k P_{k_0}^{-1} theta~_{k_0}, so |theta~_k| <= ||P_k|| |P_{k_0}^{-1} theta~_{k_0}| "
     "and lim P_k = 0 (part i)) implies lim theta~_k = 0.",
-    corrects="ch7.pe.theorem9.proof.attractivity",
-    hypotheses=[H_PSD, H_PE, H_P0],
-    checks=[Fuzzed(R_ATTR, PE_RLS)],
+    corrects="ch7.pe.theorem9.proof.attractivity", hypotheses=[H_PSD, H_PE, H_P0], checks=[Fuzzed(R_ATTR, PE_RLS)],
+    title="Theorem 9's attractivity with the implication the right way round.",
 )
-def check_theorem9_attractivity_corrected(ctx: Any) -> Any:
-    """Theorem 9's attractivity with the implication the right way round.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed on PE prefixes (exact).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals (Arb eigenvalues).
-    """
 
 
 # ---- Example 1 -------------------------------------------------------------------------------------------------
@@ -563,34 +402,10 @@ R_HARM_P = Relation(
 _h = sp.Symbol("x", positive=True)
 
 
-@claim(
-    "ch7.pe.example1",
-    **SEC,
-    label="Example 1",
-    equations=("(7.12)", "(7.3)"),
-    kind="example",
-    form="limit",
-    statement="Let S_k = 1/(k+1). From (7.12), lim_{k -> inf} P_k = lim_{k -> inf} (P_0^{-1} + H_k)^{-1} = 0, and thus "
-    "(7.9)-(7.10) is GAS.",
-    uses=("ch7.rls.proposition4.corrected",),
-    relations=[R_HARM_P],
-)
 def check_example1(ctx: Any) -> Any:
-    """Example 1: the harmonic regressor makes RLS GAS.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    P_k = (P_0^{-1} + H_k)^{-1} from (7.12), fuzzed exactly (k up to 5000, any P_0 > 0); sympy: lim 1/(c + H_k) = 0
+    """P_k = (P_0^{-1} + H_k)^{-1} from (7.12), fuzzed exactly (k up to 5000, any P_0 > 0); sympy: lim 1/(c + H_k) = 0
     (harmonic numbers diverge), the same statement; GAS then by (7.11) (theta~_k = P_k P_0^{-1} theta~_0) and Lyapunov
     stability (uniform for n = 1).
-
-    Trust
-    -----
-    sympy limit; hypothesis cases in exact rationals.
     """
     key = "P_k->0"
     ev = prove_limit(key, "lim (P_0^{-1} + H_k)^{-1} = 0", 1 / (_c + sp.harmonic(_k)), _k, 0)
@@ -604,34 +419,26 @@ def check_example1(ctx: Any) -> Any:
     yield fuzz(ctx, R_HARM_P, strat, statement=key, examples=max(8, ctx.budget.examples // 4))
 
 
-@claim(
-    "ch7.pe.example1.not-pe",
-    **SEC,
-    label="Example 1",
-    kind="example",
-    form="statement",
+claim(
+    "ch7.pe.example1", **SEC, label="Example 1", equations=("(7.12)", "(7.3)"), kind="example", form="limit",
+    statement="Let S_k = 1/(k+1). From (7.12), lim_{k -> inf} P_k = lim_{k -> inf} (P_0^{-1} + H_k)^{-1} = 0, and thus "
+    "(7.9)-(7.10) is GAS.",
+    uses=("ch7.rls.proposition4.corrected",), relations=[R_HARM_P],
+    checks=[Computed(check_example1, trust="sympy limit; hypothesis cases in exact rationals.")],
+    title="Example 1: the harmonic regressor makes RLS GAS.",
+)
+
+
+claim(
+    "ch7.pe.example1.not-pe", **SEC, label="Example 1", kind="example", form="statement",
     statement="S_k = 1/(k+1) is not PE (suppose for contradiction that (S_k) is PE with lower bound alpha > 0 and window "
     "parameter N ... contradicting Proposition 5).",
     uses=("ch7.pe.example1.harmonic-bound", "ch7.pe.example1.contradiction", "ch7.pe.proposition5"),
-    checks=[Certified(HARMONIC, "PE", False, statement="harmonic-not-PE")],
-)
-def check_example1_not_pe(ctx: Any) -> Any:
-    """Example 1: 1/(k+1) is not PE.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The kernel verifies the deciders' vanishing-direction certificate: for every N and alpha the window j(N, alpha) =
+    checks=[Certified(HARMONIC, "PE", False, statement="harmonic-not-PE")], title="Example 1: 1/(k+1) is not PE.",
+    notes="""The kernel verifies the deciders' vanishing-direction certificate: for every N and alpha the window j(N, alpha) =
     ceil((N+1)/alpha) .. j + N has sum below alpha (a closed form, proved on the weights' normal form); quick-checked by
-    fuzzing (N, alpha) on the exact prefix.
-
-    Trust
-    -----
-    the excitation kernel (exact decisions on the closed forms); exact prefixes.
-    """
+    fuzzing (N, alpha) on the exact prefix.""",
+)
 
 
 def _hb(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -665,63 +472,23 @@ R_HB_C = Relation(
 _K = st.fixed_dictionaries({"k": st.one_of(st.integers(0, 50), st.integers(0, 4000))})
 
 
-@claim(
-    "ch7.pe.example1.harmonic-bound",
-    **SEC,
-    label="Example 1",
-    equations=("(7.3)",),
-    kind="proof step",
-    form="inequality",
-    statement="Noting that, for all k in N_0, sum_{i=0}^k S_i = H_{k+1} < log(k+1) + 1, ...",
+claim(
+    "ch7.pe.example1.harmonic-bound", **SEC, label="Example 1", equations=("(7.3)",), kind="proof step",
+    form="inequality", statement="Noting that, for all k in N_0, sum_{i=0}^k S_i = H_{k+1} < log(k+1) + 1, ...",
     checks=[Given(R_HB, {"k": 0}, "k = 0", instance=False), Fuzzed(R_HB, _K)],
+    title="Example 1: H_{k+1} < log(k+1) + 1 -- an equality at k = 0.",
+    notes="""At k = 0: H_1 = 1 = log(1) + 1 (the strict inequality fails); fuzzed k up to 4000 (exact H, Arb log).
+
+    Finding (Example 1): < holds only for k >= 1; <= is what holds for all k.""",
 )
-def check_harmonic_bound(ctx: Any) -> Any:
-    """Example 1: H_{k+1} < log(k+1) + 1 -- an equality at k = 0.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    At k = 0: H_1 = 1 = log(1) + 1 (the strict inequality fails); fuzzed k up to 4000 (exact H, Arb log).
-
-    Trust
-    -----
-    exact rationals, Arb log.
-
-    Notes
-    -----
-    Finding (Example 1): < holds only for k >= 1; <= is what holds for all k.
-    """
 
 
-@claim(
-    "ch7.pe.example1.harmonic-bound.corrected",
-    **SEC,
-    label="Example 1",
-    equations=("(7.3)",),
-    kind="proof step",
+claim(
+    "ch7.pe.example1.harmonic-bound.corrected", **SEC, label="Example 1", equations=("(7.3)",), kind="proof step",
     form="inequality",
     statement="Corrected: for all k in N_0, H_{k+1} <= log(k+1) + 1, with equality only at k = 0.",
-    corrects="ch7.pe.example1.harmonic-bound",
-    checks=[Fuzzed(R_HB_C, _K)],
+    corrects="ch7.pe.example1.harmonic-bound", checks=[Fuzzed(R_HB_C, _K)], title="H_{k+1} <= log(k+1) + 1.",
 )
-def check_harmonic_bound_corrected(ctx: Any) -> Any:
-    """H_{k+1} <= log(k+1) + 1.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed k up to 4000 (k = 0 included).
-
-    Trust
-    -----
-    hypothesis cases, exact H, Arb log.
-    """
 
 
 def _h_N(b: Any, inputs: Mapping[str, Any]) -> bool:
@@ -740,12 +507,8 @@ def _den(b: Any, inputs: Mapping[str, Any]) -> Measure:
 R_DEN = Relation("alpha-k/(2N)-defined", "alpha k / (2N) is defined: 2N != 0", _den, trust="exact rationals")
 
 
-@claim(
-    "ch7.pe.example1.contradiction",
-    **SEC,
-    label="Example 1",
-    kind="proof step",
-    form="well-formed",
+claim(
+    "ch7.pe.example1.contradiction", **SEC, label="Example 1", kind="proof step", form="well-formed",
     statement="... suppose for contradiction that (S_k) is PE with lower bound alpha > 0 and window parameter N in N_0. "
     "Then alpha k / (2N) < log(k+1) + 1, which is false for all sufficiently large k in N_0, contradicting "
     "Proposition 5.",
@@ -754,28 +517,11 @@ R_DEN = Relation("alpha-k/(2N)-defined", "alpha k / (2N) is defined: 2N != 0", _
         Given(R_DEN, {"N": 0}, "N = 0", instance=False),
         Fuzzed(R_DEN, st.fixed_dictionaries({"N": st.integers(0, 20)})),
     ],
-)
-def check_contradiction(ctx: Any) -> Any:
-    """Example 1: alpha k / (2N) is undefined at N = 0, which Definition 7 allows.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    2N at N = 0.
-
-    Trust
-    -----
-    exact rationals.
-
-    Notes
-    -----
-    Finding (Example 1).  Also, for N >= 2 the bound alpha k / (2N) <= floor((k+1)/(N+1)) alpha it takes from
+    title="Example 1: alpha k / (2N) is undefined at N = 0, which Definition 7 allows.",
+    notes="""Finding (Example 1).  Also, for N >= 2 the bound alpha k / (2N) <= floor((k+1)/(N+1)) alpha it takes from
     Proposition 5 fails at k = N - 1 (floor(N/(N+1)) = 0); it holds for large k, which is all the argument needs.  The
-    corrected argument uses floor((k+1)/(N+1)) >= (k+1)/(N+1) - 1 (ch7.pe.example1.contradiction.corrected).
-    """
+    corrected argument uses floor((k+1)/(N+1)) >= (k+1)/(N+1) - 1 (ch7.pe.example1.contradiction.corrected).""",
+)
 
 
 def _contra_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -804,12 +550,8 @@ R_CONTRA_C = Relation(
 )
 
 
-@claim(
-    "ch7.pe.example1.contradiction.corrected",
-    **SEC,
-    label="Example 1",
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.pe.example1.contradiction.corrected", **SEC, label="Example 1", kind="proof step", form="inequality",
     statement="Corrected: by Proposition 5 and floor((k+1)/(N+1)) >= (k+1)/(N+1) - 1, alpha ((k+1)/(N+1) - 1) <= H_{k+1} "
     "<= log(k+1) + 1, which is false for all sufficiently large k, for every N in N_0.",
     corrects="ch7.pe.example1.contradiction",
@@ -825,19 +567,6 @@ R_CONTRA_C = Relation(
             ),
         )
     ],
+    title="Example 1's contradiction for every N in N_0.",
+    notes="For fuzzed N (0 included) and alpha down to 2^-11, a k where the linear bound passes log(k+1) + 1 (Arb).",
 )
-def check_contradiction_corrected(ctx: Any) -> Any:
-    """Example 1's contradiction for every N in N_0.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    For fuzzed N (0 included) and alpha down to 2^-11, a k where the linear bound passes log(k+1) + 1 (Arb).
-
-    Trust
-    -----
-    hypothesis cases, Arb balls.
-    """

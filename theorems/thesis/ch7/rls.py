@@ -22,18 +22,17 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
+from oracles.excitation import findings as XF
 from oracles.numerics import recursions as RR
 from oracles.numerics.backends import ExactBackend
-from oracles.excitation import findings as XF
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.engine.sources import Fuzzed, Given
+from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
     H_PSD,
     Pinv_at,
-    Scaled,
     as_mats,
     col,
     eye,
@@ -104,39 +103,21 @@ R_MIN = Relation(
 )
 
 
-@claim(
-    "ch7.rls.recursion",
-    **SEC,
-    label="Section 7.4.1",
-    equations=("(7.6)", "(7.7)", "(7.8)"),
-    kind="remark",
+claim(
+    "ch7.rls.recursion", **SEC, label="Section 7.4.1", equations=("(7.6)", "(7.7)", "(7.8)"), kind="remark",
     form="equality",
     statement="For all k, J_k (7.6) is strictly convex with a unique global minimiser theta_{k+1} = min J_k; the "
     "RLS algorithm (7.7)-(7.8) computes theta_{k+1} recursively.",
     reading="'theta_{k+1} = min_{theta~} J_k(theta~)' read as the minimiser (argmin), as the sentence says.",
-    checks=[Fuzzed(R_MIN, RLS_DATA)],
-)
-def check_recursion(ctx: Any) -> Any:
-    """(7.7)-(7.8) compute the minimiser of (7.6).
+    checks=[Fuzzed(R_MIN, RLS_DATA)], title="(7.7)-(7.8) compute the minimiser of (7.6).",
+    notes="""As printed, (7.6)-(7.8).
 
-    Statement
-    ---------
-    As printed, (7.6)-(7.8).
-
-    Reading
-    -------
     min read as argmin.
 
-    Checks
-    ------
     Fuzzed RLS problems (n = 1..3, p = 1..2, rank-deficient and spread-spectrum regressors, y_k = phi_k theta): the
     recursion (7.7)-(7.8) run exactly; J_k evaluated as printed is stationary at theta_{k+1} for every k (for a strictly
-    convex quadratic: the minimiser).
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
+    convex quadratic: the minimiser).""",
+)
 
 
 @guarded
@@ -161,33 +142,14 @@ R_ERR = Relation(
 )
 
 
-@claim(
-    "ch7.rls.error-recursion",
-    **SEC,
-    label="Section 7.4.1",
-    equations=("(7.9)", "(7.10)"),
-    kind="remark",
+claim(
+    "ch7.rls.error-recursion", **SEC, label="Section 7.4.1", equations=("(7.9)", "(7.10)"), kind="remark",
     form="equality",
     statement="Defining theta~_k = theta_k - theta and S_k = phi_k^T phi_k, the update equations (7.9) theta~_{k+1} = "
     "P_{k+1} P_k^{-1} theta~_k and (7.10) P_{k+1}^{-1} = P_k^{-1} + S_k follow from (7.7) and (7.8).",
-    uses=("ch7.rls.recursion",),
-    checks=[Fuzzed(R_ERR, RLS_DATA)],
+    uses=("ch7.rls.recursion",), checks=[Fuzzed(R_ERR, RLS_DATA)], title="(7.9)-(7.10) from (7.7)-(7.8).",
+    notes="Fuzzed noise-free problems: (7.7)-(7.8) run exactly and both identities decided exactly at every step.",
 )
-def check_error_recursion(ctx: Any) -> Any:
-    """(7.9)-(7.10) from (7.7)-(7.8).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed noise-free problems: (7.7)-(7.8) run exactly and both identities decided exactly at every step.
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
 
 
 def _sol(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -213,34 +175,16 @@ R_SOL = Relation(
 )
 
 
-@claim(
-    "ch7.rls.solution",
-    **SEC,
-    label="Section 7.4.1",
-    equations=("(7.11)", "(7.12)"),
-    kind="remark",
+claim(
+    "ch7.rls.solution", **SEC, label="Section 7.4.1", equations=("(7.11)", "(7.12)"), kind="remark",
     form="equality",
     statement="Equations (7.9) and (7.10) can be solved to yield theta~_k = P_k P_0^{-1} theta~_0 (7.11) and P_k^{-1} "
     "= P_0^{-1} + sum_{i=0}^{k-1} S_i (7.12).",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_SOL, rls_cases(n=(1, 3), length=(1, 10), start=False))],
+    hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_SOL, rls_cases(n=(1, 3), length=(1, 10), start=False))],
+    title="(7.11)-(7.12) solve (7.9)-(7.10).",
+    notes="""Fuzzed prefixes (n = 1..3; rank-one, zero, tiny and huge terms; P_0 with condition up to 2^24): (7.9)-(7.10)
+    iterated exactly against the closed forms at every k.""",
 )
-def check_solution(ctx: Any) -> Any:
-    """(7.11)-(7.12) solve (7.9)-(7.10).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed prefixes (n = 1..3; rank-one, zero, tiny and huge terms; P_0 with condition up to 2^24): (7.9)-(7.10)
-    iterated exactly against the closed forms at every k.
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
 
 
 # ---- nonzero equilibria (section 7.4.1) ---------------------------------------------------------------------
@@ -290,12 +234,8 @@ def _null_cases(draw: Any) -> dict[str, Any]:
     return {"P0": base["P0"], "S": S, "p": p, "k0": draw(st.integers(0, K - 1))}
 
 
-@claim(
-    "ch7.rls.nonzero-equilibria",
-    **SEC,
-    label="Section 7.4.1",
-    equations=("(7.9)", "(7.10)"),
-    kind="remark",
+claim(
+    "ch7.rls.nonzero-equilibria", **SEC, label="Section 7.4.1", equations=("(7.9)", "(7.10)"), kind="remark",
     form="statement",
     statement="If there exists p in N(S_k) minus {0} for all k in N_0, then p is a nonzero equilibrium of "
     "(7.9)-(7.10). Thus we restrict our attention to the case where the intersection over k of N(S_k) is the empty "
@@ -305,33 +245,17 @@ def _null_cases(draw: Any) -> dict[str, Any]:
     "would be empty: a typo); 'corresponds to' read as necessary: a common null vector p != 0 is an equilibrium, so "
     "convergence from every initial condition needs the intersection to be {0} (it is not sufficient: S_k = "
     "1/(k+1)^2 has it and RLS does not converge, section 7.5).",
-    hypotheses=[H_PSD, H_P0, H_NULL],
-    checks=[Fuzzed(R_EQ, _null_cases())],
-)
-def check_nonzero_equilibria(ctx: Any) -> Any:
-    """A common null vector of (S_k) is a nonzero equilibrium of (7.9)-(7.10).
+    hypotheses=[H_PSD, H_P0, H_NULL], checks=[Fuzzed(R_EQ, _null_cases())],
+    title="A common null vector of (S_k) is a nonzero equilibrium of (7.9)-(7.10).",
+    notes="""As printed (section 7.4.1).
 
-    Statement
-    ---------
-    As printed (section 7.4.1).
-
-    Reading
-    -------
     The intersection of the null spaces is read {0}, not the empty set.
 
-    Checks
-    ------
     Fuzzed sequences in N^2, N^3 whose terms all annihilate a drawn p != 0 (projections of drawn directions, weights
     from 2^-12 to 2^12), any P_0 and start k_0: theta~_k = p for every k >= k_0, exactly.
 
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-
-    Notes
-    -----
-    Finding (typo, section 7.4.1): the intersection of the N(S_k) is written = emptyset where {0} is meant.
-    """
+    Finding (typo, section 7.4.1): the intersection of the N(S_k) is written = emptyset where {0} is meant.""",
+)
 
 
 # ---- Proposition 4 -------------------------------------------------------------------------------------------
@@ -348,12 +272,8 @@ R_UNIFORM = uniform_relation(
 )
 
 
-@claim(
-    "ch7.rls.proposition4",
-    **PROP4,
-    equations=("(7.9)", "(7.10)"),
-    kind="proposition",
-    form="statement",
+claim(
+    "ch7.rls.proposition4", **PROP4, equations=("(7.9)", "(7.10)"), kind="proposition", form="statement",
     statement="Let (S_k) subset N^n and P_0 in P^n. Then the zero equilibrium of (7.9)-(7.10) is uniformly Lyapunov "
     "stable.",
     reading="Definition 5 ii) for the linear system theta~_{k+1} = P_{k+1} P_k^{-1} theta~_k with P_k from (7.12): "
@@ -366,37 +286,19 @@ R_UNIFORM = uniform_relation(
         "ch7.rls.proposition4.proof.decrease",
         "ch7.rls.proposition4.proof.conclusion",
     ),
-    hypotheses=[H_C],
-    checks=[Given(R_UNIFORM, {"C": 10**6}, "C = 10^6", instance=False)],
-)
-def check_proposition4(ctx: Any) -> Any:
-    """Proposition 4: the RLS error is uniformly Lyapunov stable -- false for n >= 2.
+    hypotheses=[H_C], checks=[Given(R_UNIFORM, {"C": 10**6}, "C = 10^6", instance=False)],
+    title="Proposition 4: the RLS error is uniformly Lyapunov stable -- false for n >= 2.",
+    notes="""Definition 5 ii) for the error recursion with P_k fixed by (7.12).
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Definition 5 ii) for the error recursion with P_k fixed by (7.12).
-
-    Checks
-    ------
     The fixed sequence X in N^2 (theorems.thesis.ch7._excitation.x_stages; P_0 = I; X is PE with N = 1, alpha = 1): at its j-th
     stage a single step from theta~_{2j-1} = e_2 multiplies the error norm by about 4^j / 2 (exactly 2.1 x 10^6 at
     j = 11).  For any C the relation finds a stage whose growth exceeds C, so no delta(eps) serves every k_0; the
     witness is C = 10^6 (replay it with any C).  For n = 1 the growth is P_k / P_k0 <= 1 and the proposition holds
     (ch7.rls.proposition4.corrected).
 
-    Trust
-    -----
-    exact rational arithmetic (flint fmpq_mat) on the stages of X.
-
-    Notes
-    -----
     Finding: uniform Lyapunov stability fails for n >= 2 (the proof's Lyapunov function does not decrease and its lower
-    bound fails, see the proof steps); Lyapunov stability (Definition 5 i)), which GAS needs, holds.
-    """
+    bound fails, see the proof steps); Lyapunov stability (Definition 5 i)), which GAS needs, holds.""",
+)
 
 
 def _stable(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -435,37 +337,20 @@ R_STABLE = Relation(
 )
 
 
-@claim(
-    "ch7.rls.proposition4.corrected",
-    **PROP4,
-    equations=("(7.9)", "(7.10)", "(7.11)", "(7.12)"),
-    kind="proposition",
-    form="statement",
+claim(
+    "ch7.rls.proposition4.corrected", **PROP4, equations=("(7.9)", "(7.10)", "(7.11)", "(7.12)"),
+    kind="proposition", form="statement",
     statement="Corrected: the zero equilibrium of (7.9)-(7.10) is Lyapunov stable for every (S_k) subset N^n and P_0 "
     "in P^n, with delta(k_0, eps) = eps / (lambda_max(P_0) lambda_max(P_{k_0}^{-1})) (|theta~_k| = |P_k P_{k_0}^{-1} "
     "theta~_{k_0}| and P_k <= P_0); for n = 1 it is uniformly Lyapunov stable with delta = eps (P_k / P_{k_0} <= 1).",
-    corrects="ch7.rls.proposition4",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Scaled(R_STABLE, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx))), examples=TRAJ, note=REACH)],
-)
-def check_proposition4_corrected(ctx: Any) -> Any:
-    """Proposition 4 corrected: Lyapunov stable for every n, uniformly for n = 1.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Trajectories of (7.9)-(7.10) from every start k_0, fuzzed over n = 1..3 (rank-one, zero, tiny and huge terms,
+    corrects="ch7.rls.proposition4", hypotheses=[H_PSD, H_P0],
+    checks=[Fuzzed(R_STABLE, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx))), examples=TRAJ, note=REACH)],
+    title="Proposition 4 corrected: Lyapunov stable for every n, uniformly for n = 1.",
+    notes="""Trajectories of (7.9)-(7.10) from every start k_0, fuzzed over n = 1..3 (rank-one, zero, tiny and huge terms,
     directions turning toward each other, P_0 with condition up to 2^24, theta~_{k_0} anywhere), the search steered
     toward the largest growth |theta~_k| relative to the bound; both bounds decided exactly (lambda_max(P_0) an Arb
-    ball from the exact characteristic polynomial).
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic (Arb for lambda_max).
-    """
+    ball from the exact characteristic polynomial).""",
+)
 
 
 # ---- the proof ---------------------------------------------------------------------------------------------
@@ -514,36 +399,17 @@ R_UPPER = Relation(
     trust=FUZZ_TRUST,
 )
 
-UPPER_ID = "ch7.rls.proposition4.proof.upper-bound"
 
 
-@claim(
-    UPPER_ID,
-    **PROP4,
-    equations=("(7.13)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.upper-bound", **PROP4, equations=("(7.13)",), kind="proof step", form="inequality",
     statement="V(k, theta~) = theta~^T P_k^{-1} (I_n + P_k^{-2})^{-1} P_k^{-1} theta~ (7.13) is continuous with V(k, 0) "
     "= 0; since (I + P_k^{-2})^{-1} in P^n satisfies I - P_k^{-1}(I + P_k^{-2})^{-1} P_k^{-1} = (I + P_k^{-2})^{-1}, "
     "V(k, theta~) <= ||theta~||^2.",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_UPPER, CASES)],
+    hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_UPPER, CASES)],
+    title="Proposition 4's proof: the upper bound h(r) = r^2 of V (7.13).",
+    notes="At states P_k^{-1} reached by (7.12) from fuzzed data, the identity (exactly, entrywise) and the bound.",
 )
-def check_upper(ctx: Any) -> Any:
-    """Proposition 4's proof: the upper bound h(r) = r^2 of V (7.13).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    At states P_k^{-1} reached by (7.12) from fuzzed data, the identity (exactly, entrywise) and the bound.
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
 
 
 def _lower_links(b: Any, inputs: Mapping[str, Any], link: int) -> Measure:
@@ -587,16 +453,11 @@ R_LINKS = [
     )
     for i in range(1, 5)
 ]
-LOWER_ID = "ch7.rls.proposition4.proof.lower-bound"
 _P4_WITNESS = {"P0": [[1, 0], [0, Fraction(1, 2)]], "S": [[[0, 0], [0, 0]]], "theta": [1, 0], "k0": 0}
 
 
-@claim(
-    LOWER_ID,
-    **PROP4,
-    equations=("(7.13)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.lower-bound", **PROP4, equations=("(7.13)",), kind="proof step", form="inequality",
     statement="Since S_k >= 0, P_k^{-1} is nondecreasing, and thus theta~^T P_k^{-1}(I_n + P_k^{-2})^{-1} P_k^{-1} "
     "theta~ >= lambda_min((I_n + P_k^{-2})^{-1}) ||P_k^{-1} theta~||^2 = ||I_n + P_k^{-2}||^{-1} ||P_k^{-1} theta~||^2 "
     ">= (1 + ||P_k^{-1}||^2)^{-1} ||P_k^{-1}||^2 ||theta~||^2 >= (1 + ||P_0^{-1}||^2)^{-1} ||P_0^{-1}||^2 "
@@ -608,32 +469,15 @@ _P4_WITNESS = {"P0": [[1, 0], [0, Fraction(1, 2)]], "S": [[[0, 0], [0, 0]]], "th
         *[Fuzzed(r, CASES) for r in R_LINKS],
         Given(R_LINKS[2], _P4_WITNESS, "P_0^{-1} = diag(1, 2), theta = e_1, k = 0", instance=False),
     ],
-)
-def check_lower(ctx: Any) -> Any:
-    """Proposition 4's proof: the lower bound g of V -- its third link fails for n >= 2.
+    title="Proposition 4's proof: the lower bound g of V -- its third link fails for n >= 2.",
+    notes="""Spectral norms; every link separately.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Spectral norms; every link separately.
-
-    Checks
-    ------
     Each link fuzzed at reachable states (n = 1..3); link 3, which uses ||P_k^{-1} theta|| >= ||P_k^{-1}|| ||theta||,
     decided at P_0^{-1} = diag(1, 2), theta = e_1, k = 0: ||P_0^{-1} theta||^2 / ||I + P_0^{-2}|| = 1/5 against
     ||P_0^{-1}||^2 / (1 + ||P_0^{-1}||^2) = 4/5 (and V = 1/2 < 4/5: the chain's two ends).
 
-    Trust
-    -----
-    exact rationals and Arb eigenvalues (exact characteristic polynomial).
-
-    Notes
-    -----
-    Finding: the lower bound needs lambda_min(P_0^{-1}) in place of the norm (ch7.rls.proposition4.proof.lower-bound.corrected).
-    """
+    Finding: the lower bound needs lambda_min(P_0^{-1}) in place of the norm (ch7.rls.proposition4.proof.lower-bound.corrected).""",
+)
 
 
 def _lower_corr(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -653,32 +497,12 @@ R_LOWER_C = Relation(
 )
 
 
-@claim(
-    LOWER_ID + ".corrected",
-    **PROP4,
-    equations=("(7.13)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.lower-bound.corrected", **PROP4, equations=("(7.13)",), kind="proof step", form="inequality",
     statement="Corrected: V(k, theta~) >= (1 + lambda_min(P_0^{-1})^2)^{-1} lambda_min(P_0^{-1})^2 ||theta~||^2.",
-    corrects=LOWER_ID,
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_LOWER_C, CASES)],
+    corrects="ch7.rls.proposition4.proof.lower-bound", hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_LOWER_C, CASES)],
+    title="Proposition 4's lower bound with lambda_min.",
 )
-def check_lower_corrected(ctx: Any) -> Any:
-    """Proposition 4's lower bound with lambda_min.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed at reachable states, n = 1..3.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 def _dv714(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -699,32 +523,13 @@ R_714 = Relation(
 )
 
 
-@claim(
-    "ch7.rls.proposition4.proof.7-14",
-    **PROP4,
-    equations=("(7.14)",),
-    kind="proof step",
-    form="identity",
+claim(
+    "ch7.rls.proposition4.proof.7-14", **PROP4, equations=("(7.14)",), kind="proof step", form="identity",
     statement="Delta V(k, theta~) = V(k+1, P_{k+1} P_k^{-1} theta~) - V(k, theta~) = theta~^T P_k^{-1} [(I + "
     "P_{k+1}^{-2})^{-1} - (I + P_k^{-2})^{-1}] P_k^{-1} theta~ (7.14).",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_714, CASES)],
+    hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_714, CASES)], title="(7.14): the difference of V along (7.9).",
+    notes="Decided exactly at fuzzed reachable states (n = 1..3).",
 )
-def check_714(ctx: Any) -> Any:
-    """(7.14): the difference of V along (7.9).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Decided exactly at fuzzed reachable states (n = 1..3).
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
 
 
 def _monotone(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -742,43 +547,23 @@ R_MONO = Relation(
     trust=FUZZ_TRUST,
 )
 _MONO_W = {"P0": [[1, 0], [0, 100]], "S": [[[1, 1], [1, 1]]], "theta": [1, 0], "k0": 0}
-MONO_ID = "ch7.rls.proposition4.proof.monotone"
 
 
-@claim(
-    MONO_ID,
-    **PROP4,
-    equations=("(7.14)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.monotone", **PROP4, equations=("(7.14)",), kind="proof step", form="inequality",
     statement="P_{k+1}^{-1} >= P_k^{-1} implies that (I + P_{k+1}^{-2})^{-1} <= (I + P_k^{-2})^{-1}.",
     hypotheses=[H_PSD, H_P0],
     checks=[
         Given(R_MONO, _MONO_W, "P_k^{-1} = diag(1, 1/100), S_k = [1 1; 1 1]", instance=False),
         Fuzzed(R_MONO, CASES),
     ],
-)
-def check_monotone(ctx: Any) -> Any:
-    """Proposition 4's proof: the order of P^{-1} carried to (I + P^{-2})^{-1} -- false for n >= 2.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    At P_k^{-1} = diag(1, 1/100) (k = 0) and S_k = [1 1; 1 1] (phi_k = (1, 1)): (I + P_k^{-2})^{-1} - (I +
+    title="Proposition 4's proof: the order of P^{-1} carried to (I + P^{-2})^{-1} -- false for n >= 2.",
+    notes="""At P_k^{-1} = diag(1, 1/100) (k = 0) and S_k = [1 1; 1 1] (phi_k = (1, 1)): (I + P_k^{-2})^{-1} - (I +
     P_{k+1}^{-2})^{-1} has a negative eigenvalue (P_{k+1}^{-2} - P_k^{-2} is indefinite: squaring is not operator
     monotone); also fuzzed.
 
-    Trust
-    -----
-    exact rationals, Arb eigenvalue of the exact characteristic polynomial.
-
-    Notes
-    -----
-    Finding (proof of Proposition 4).  For n = 1 the implication holds (ch7.rls.proposition4.proof.monotone.corrected).
-    """
+    Finding (proof of Proposition 4).  For n = 1 the implication holds (ch7.rls.proposition4.proof.monotone.corrected).""",
+)
 
 
 @st.composite
@@ -786,33 +571,13 @@ def _scalar_cases(draw: Any) -> dict[str, Any]:
     return draw(rls_cases(n=(1, 1), length=(1, 8)))
 
 
-@claim(
-    MONO_ID + ".corrected",
-    **PROP4,
-    equations=("(7.14)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.monotone.corrected", **PROP4, equations=("(7.14)",), kind="proof step", form="inequality",
     statement="Corrected: for n = 1 (or, generally, when P_{k+1}^{-1} and P_k^{-1} commute), P_{k+1}^{-1} >= P_k^{-1} "
     "implies (I + P_{k+1}^{-2})^{-1} <= (I + P_k^{-2})^{-1}.",
-    corrects=MONO_ID,
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_MONO, _scalar_cases())],
+    corrects="ch7.rls.proposition4.proof.monotone", hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_MONO, _scalar_cases())],
+    title="The order step for scalars.", notes="Fuzzed scalar states (weights from 2^-40 to 2^40).",
 )
-def check_monotone_corrected(ctx: Any) -> Any:
-    """The order step for scalars.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed scalar states (weights from 2^-40 to 2^40).
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
 
 
 def _decrease(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -825,46 +590,25 @@ def _decrease(b: Any, inputs: Mapping[str, Any]) -> Measure:
 R_DEC = Relation("DeltaV<=0", "Delta V(k, theta) <= 0 along (7.9)-(7.10) (Theorem 8 iii))", _decrease, trust=FUZZ_TRUST)
 _f4 = XF.proposition4_lyapunov()
 _DEC_W = {"P0": [[1, 0], [0, 100]], "S": [[[1, 1], [1, 1]]], "theta": [Fraction(x) for x in _f4["theta_k"]], "k0": 0}
-DEC_ID = "ch7.rls.proposition4.proof.decrease"
 
 
-@claim(
-    DEC_ID,
-    **PROP4,
-    equations=("(7.14)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.decrease", **PROP4, equations=("(7.14)",), kind="proof step", form="inequality",
     statement="... and since P_{k+1}^{-1} >= P_k^{-1} implies (I + P_{k+1}^{-2})^{-1} <= (I + P_k^{-2})^{-1}, it follows "
     "that Delta V(k, theta~) <= 0 [Theorem 8 iii)].",
-    uses=(MONO_ID, "ch7.rls.proposition4.proof.7-14"),
-    hypotheses=[H_PSD, H_P0],
+    uses=("ch7.rls.proposition4.proof.monotone", "ch7.rls.proposition4.proof.7-14"), hypotheses=[H_PSD, H_P0],
     checks=[
         Given(R_DEC, _DEC_W, "P_k^{-1} = diag(1, 1/100), S_k = [1 1; 1 1], theta of findings", instance=False),
         Fuzzed(R_DEC, CASES, examples=TRAJ),
     ],
-)
-def check_decrease(ctx: Any) -> Any:
-    """Proposition 4's proof: Delta V <= 0 -- false for n >= 2.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The state of ch7.rls.proposition4.proof.monotone with theta along the eigenvector of the positive eigenvalue
+    title="Proposition 4's proof: Delta V <= 0 -- false for n >= 2.",
+    notes="""The state of ch7.rls.proposition4.proof.monotone with theta along the eigenvector of the positive eigenvalue
     (oracles.excitation.findings.proposition4_lyapunov): Delta V = 0.0909... > 0, exactly; also fuzzed over
     trajectories (n = 1..3).
 
-    Trust
-    -----
-    exact rational arithmetic.
-
-    Notes
-    -----
     Finding (proof of Proposition 4): V (7.13) is not a Lyapunov function of (7.9)-(7.10).  The corrected decrease is
-    that of theta~^T P_k^{-1} theta~ (ch7.rls.proposition4.proof.decrease.corrected).
-    """
+    that of theta~^T P_k^{-1} theta~ (ch7.rls.proposition4.proof.decrease.corrected).""",
+)
 
 
 def _decrease_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -883,35 +627,15 @@ R_DEC_C = Relation(
 )
 
 
-@claim(
-    DEC_ID + ".corrected",
-    **PROP4,
-    equations=("(7.9)", "(7.10)"),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.rls.proposition4.proof.decrease.corrected", **PROP4, equations=("(7.9)", "(7.10)"), kind="proof step", form="inequality",
     statement="Corrected: U(k, theta~) = theta~^T P_k^{-1} theta~ is nonincreasing along (7.9)-(7.10) (U(k+1, "
     "theta~_{k+1}) = theta~_k^T P_k^{-1} P_{k+1} P_k^{-1} theta~_k <= U(k, theta~_k) since P_{k+1} <= P_k); its "
     "bounds lambda_min(P_0^{-1}) |theta|^2 <= U <= lambda_max(P_k^{-1}) |theta|^2 depend on k, which gives Lyapunov "
     "stability, not uniform stability.",
-    corrects=DEC_ID,
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_DEC_C, CASES)],
+    corrects="ch7.rls.proposition4.proof.decrease", hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_DEC_C, CASES)],
+    title="The quadratic form of P_k^{-1} decreases along the RLS error.",
 )
-def check_decrease_corrected(ctx: Any) -> Any:
-    """The quadratic form of P_k^{-1} decreases along the RLS error.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed at reachable states, n = 1..3.
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
 
 
 def _conclusion(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -943,42 +667,22 @@ R_CONCL = Relation(
 )
 
 
-@claim(
-    "ch7.rls.proposition4.proof.conclusion",
-    **PROP4,
-    equations=("(7.13)", "(7.14)"),
-    kind="proof step",
+claim(
+    "ch7.rls.proposition4.proof.conclusion", **PROP4, equations=("(7.13)", "(7.14)"), kind="proof step",
     form="inequality",
     statement="... it follows that V(k, theta~) satisfies Theorem 5, and thus (7.9)-(7.10) is uniformly Lyapunov "
     "stable.",
     reading="'Theorem 5' read as Theorem 8 (Theorem 5 is chapter 4's rate theorem).  The conclusion Theorem 8 gives "
     "with the proof's g and h: |theta~_k| <= sqrt((1 + ||P_0^{-1}||^2)/||P_0^{-1}||^2) |theta~_{k_0}| for every "
     "k >= k_0.",
-    uses=(UPPER_ID, LOWER_ID, DEC_ID, "ch7.stability.theorem8", "ch7.stability.definition6"),
+    uses=("ch7.rls.proposition4.proof.upper-bound", "ch7.rls.proposition4.proof.lower-bound", "ch7.rls.proposition4.proof.decrease", "ch7.stability.theorem8", "ch7.stability.definition6"),
     hypotheses=[H_PSD, H_P0],
-    checks=[Scaled(R_CONCL, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx))), examples=TRAJ, note=REACH)],
-)
-def check_conclusion(ctx: Any) -> Any:
-    """Proposition 4's proof: the bound Theorem 8 would give -- exceeded by trajectories for n >= 2.
+    checks=[Fuzzed(R_CONCL, lambda ctx: rls_cases(n=(1, 3), length=(1, horizon(ctx))), examples=TRAJ, note=REACH)],
+    title="Proposition 4's proof: the bound Theorem 8 would give -- exceeded by trajectories for n >= 2.",
+    notes="""Theorem 5 is Theorem 8.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Theorem 5 is Theorem 8.
-
-    Checks
-    ------
     Trajectories of (7.9)-(7.10) from every start k_0 fuzzed over n = 1..3, the search steered toward the largest
     growth |theta~_k| / |theta~_k0| relative to the bound; each case exact (||P_0^{-1}|| an Arb eigenvalue).
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
-    Finding (typo): the proof cites Theorem 5 for Theorem 8.
-    """
+    Finding (typo): the proof cites Theorem 5 for Theorem 8.""",
+)

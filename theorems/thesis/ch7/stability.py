@@ -22,14 +22,13 @@ from hypothesis import strategies as st
 
 from oracles.excitation import linalg as XL
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import is_psd
-from theorems.engine.symbolic import Statement
 from theorems.engine.sources import Fuzzed, Proved, rel
+from theorems.engine.symbolic import Statement
+from theorems.maths.spectra import is_psd
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
     H_PSD,
-    Scaled,
     as_mats,
     col,
     mat,
@@ -69,12 +68,8 @@ R_DEF5 = Relation(
 )
 
 
-@claim(
-    "ch7.stability.definition5",
-    **SEC,
-    label="Definition 5",
-    equations=("(7.4)", "(7.5)"),
-    kind="definition",
+claim(
+    "ch7.stability.definition5", **SEC, label="Definition 5", equations=("(7.4)", "(7.5)"), kind="definition",
     form="well-formed",
     statement="Let D subset R^n, f_k: D -> D, x_e an equilibrium of (f_k), x_{k+1} = f_k(x_k) (7.4), x_{k0} in D "
     "(7.5). Then x_e is i) Lyapunov stable if for all k_0 and eps > 0 there exists delta(k_0, eps) > 0 such that "
@@ -84,34 +79,18 @@ R_DEF5 = Relation(
     reading="iii) 'for all k in N_0' read 'for all k_0 in N_0' (k is the variable of the limit; k_0 is otherwise "
     "free): a typo that leaves the definition meaningful.  Applied to (7.9)-(7.10) with D = R^n and the maps f_k "
     "fixed by P_0 and (S_k) through (7.12), whatever the start k_0.",
-    hypotheses=[H_PSD, H_P0],
-    checks=[Fuzzed(R_DEF5, rls_cases(n=(1, 3), length=(1, 8)))],
-)
-def check_definition5(ctx: Any) -> Any:
-    """Definition 5: the stability notions, applied to the RLS error (7.9)-(7.10).
+    hypotheses=[H_PSD, H_P0], checks=[Fuzzed(R_DEF5, rls_cases(n=(1, 3), length=(1, 8)))],
+    title="Definition 5: the stability notions, applied to the RLS error (7.9)-(7.10).",
+    notes="""Definition 5 i)-iv) as printed, for the initial value problem (7.4)-(7.5).
 
-    Statement
-    ---------
-    Definition 5 i)-iv) as printed, for the initial value problem (7.4)-(7.5).
-
-    Reading
-    -------
     In iii) "for all k in N_0" is read "for all k_0 in N_0" (the typo of section 7.3).
 
-    Checks
-    ------
     The chapter applies the definition to (7.9)-(7.10): on fuzzed prefixes (n = 1..3, rank-deficient, tiny and huge
     terms, ill-conditioned P_0) and every start k_0, each f_k maps R^n into R^n and f_k(0) = 0 (exact rationals),
     so the definition's objects exist for the chapter's system.
 
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-
-    Notes
-    -----
-    Finding (typo, section 7.3): Definition 5 iii) writes k for k_0.
-    """
+    Finding (typo, section 7.3): Definition 5 iii) writes k for k_0.""",
+)
 
 
 # ---- Definition 6 ---------------------------------------------------------------------------------------
@@ -141,38 +120,19 @@ def _def6_inputs() -> Any:
     )
 
 
-@claim(
-    "ch7.stability.definition6",
-    **SEC,
-    label="Definition 6",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.stability.definition6", **SEC, label="Definition 6", kind="definition", form="well-formed",
     statement="Let a > 0. A function f: [0, a) -> [0, inf) is class K if it is increasing and f(0) = 0.",
     reading="'increasing' read as strictly increasing (the standard class K).  The functions the chapter uses with "
     "Theorem 8 (the proof of Proposition 4: g(r) = c r^2 with c = ||P_0^{-1}||^2 / (1 + ||P_0^{-1}||^2) > 0, and "
     "h(r) = r^2) are of this class.",
     checks=[Proved(DEF6, _def6_inputs())],
-)
-def check_definition6(ctx: Any) -> Any:
-    """Definition 6: class K functions, and the quadratic ones Proposition 4 uses.
+    title="Definition 6: class K functions, and the quadratic ones Proposition 4 uses.",
+    notes="""Increasing = strictly increasing.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Increasing = strictly increasing.
-
-    Checks
-    ------
     z3 proves that r -> c r^2 with c > 0 is strictly increasing on [0, a) (and vanishes at 0), the form of the class
-    K functions g, h of Proposition 4's proof; the same statement is fuzzed first.
-
-    Trust
-    -----
-    z3 (nonlinear real arithmetic); hypothesis cases decided with Arb balls.
-    """
+    K functions g, h of Proposition 4's proof; the same statement is fuzzed first.""",
+)
 
 
 # ---- Theorem 8 ------------------------------------------------------------------------------------------
@@ -287,12 +247,8 @@ def lyapunov_systems(draw: Any, steps: int = 6) -> dict[str, Any]:
     }
 
 
-@claim(
-    "ch7.stability.theorem8",
-    **SEC,
-    label="Theorem 8",
-    kind="theorem",
-    form="statement",
+claim(
+    "ch7.stability.theorem8", **SEC, label="Theorem 8", kind="theorem", form="statement",
     statement="Assume (7.4)-(7.5) has an equilibrium x_e and let N be a neighborhood of x_e. If there exist a "
     "continuous V: N_0 x N -> [0, inf) and class K functions g, h such that, for all k and x in N, i) V_k(x_e) = 0, "
     "ii) g(||x||) <= V(k, x) <= h(||x||), iii) Delta V(k, x) = V(k+1, f_k(x)) - V(k, x) <= 0, then x_e is "
@@ -301,7 +257,7 @@ def lyapunov_systems(draw: Any, steps: int = 6) -> dict[str, Any]:
     "conclusion takes the form the proof gives: delta(eps) = h^{-1}(g(eps)) for every k_0.",
     hypotheses=[H_T8],
     checks=[
-        Scaled(
+        Fuzzed(
             R_T8,
             lambda ctx: lyapunov_systems(ctx.budget.scaled(6, 50, 100)),
             examples=lambda ctx: ctx.budget.scaled(60, 400, 4000),
@@ -309,27 +265,12 @@ def lyapunov_systems(draw: Any, steps: int = 6) -> dict[str, Any]:
             "(standard), 100 (deep) steps",
         )
     ],
-)
-def check_theorem8(ctx: Any) -> Any:
-    """Theorem 8: a Lyapunov function with class K bounds gives uniform Lyapunov stability.
+    title="Theorem 8: a Lyapunov function with class K bounds gives uniform Lyapunov stability.",
+    notes="""Quadratic Lyapunov functions on linear time-varying systems.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Quadratic Lyapunov functions on linear time-varying systems.
-
-    Checks
-    ------
     Fuzzed systems x_{k+1} = A_k x_k, n = 1..3, with V(k, x) = x^T Q_k x: Q_k = M_k^T M_k for rational M_k (condition
     numbers up to about 2^24), A_k = rho_k M_{k+1}^{-1} R_k M_k with R_k rational orthogonal and rho_k = 1 (Delta V
     = 0 on every x: the boundary of iii)), 99/100 or 1/2; a, b exact bounds of the spectra.  Hypotheses i)-iii)
     decided exactly; the conclusion |x_k|^2 <= (b/a) |x_k0|^2 for every k >= k_0 and every start k_0 decided exactly,
-    the search steered toward the largest growth |x_k| / |x_k0| relative to sqrt(b/a).
-
-    Trust
-    -----
-    hypothesis cases, exact rational arithmetic.
-    """
+    the search steered toward the largest growth |x_k| / |x_k0| relative to sqrt(b/a).""",
+)

@@ -22,8 +22,8 @@ from hypothesis import strategies as st
 from oracles.excitation import linalg as XL
 from oracles.excitation.kernel import _bip, bip_windows
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.maths.spectra import is_psd, lam_max, lam_min
 from theorems.engine.sources import Fuzzed
+from theorems.maths.spectra import is_psd, lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
@@ -123,45 +123,23 @@ R_716 = Relation(
 )
 
 
-@claim(
-    "ch7.theorem11.proof.7-16",
-    **SEC,
-    equations=("(7.16)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.theorem11.proof.7-16", **SEC, equations=("(7.16)",), kind="proof step", form="inequality",
     statement="Let eps > 0; m_0 > 0 with h_{m_0} >= eps, U~_0 = {0, ..., m_0}; ... there exists M > 0 such that, for all m "
     ">= M, h_m >= lambda_max(sum_{j in cup_{l<=k} U~_l} S_j) + eps. Hence let m_{k+1} = max(M, max_{0<=l<=k}(max U_l) + "
     "1) and U~_{k+1} = {max_l (max U~_l) + 1, ..., m_{k+1}} ... eps I_n <= [lambda_max(...) + eps] I_n - sum ... <= "
     "h_{m_{k+1}} I_n - sum ... <= sum_{j=0}^{m_{k+1}} S_j - sum ... = sum_{j in U~_{k+1}} S_j (7.16).",
-    reading="max U_l read max U~_l (the U_l are defined only later): a typo.",
-    hypotheses=[H_PSD],
+    reading="max U_l read max U~_l (the U_l are defined only later): a typo.", hypotheses=[H_PSD],
     checks=[Fuzzed(R_716, GROWING, note=PE_REACH)],
-)
-def check_716(ctx: Any) -> Any:
-    """Theorem 11's construction (7.16): each new window sums to at least eps I.
+    title="Theorem 11's construction (7.16): each new window sums to at least eps I.",
+    notes="""U~_l for U_l.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    U~_l for U_l.
-
-    Checks
-    ------
     The construction of the module docstring on fuzzed prefixes whose partial sums grow (n = 1..3, eps from 2^-10 to 1
     and the prefix's own window bound): the choice of M (Arb, certain), the windows consecutive from 0, and each window's
     sum >= eps I (exact Loewner order).
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
-    Finding 8 of the toolkit: U_l for U~_l (a typo).
-    """
+    Finding 8 of the toolkit: U_l for U~_l (a typo).""",
+)
 
 
 def _hseq(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -183,33 +161,15 @@ R_HSEQ = Relation(
 )
 
 
-@claim(
-    "ch7.theorem11.proof.h-sequence",
-    **SEC,
-    equations=("(7.15)",),
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.theorem11.proof.h-sequence", **SEC, equations=("(7.15)",), kind="proof step", form="statement",
     statement="To prove necessity, note that (7.15) is equivalent to the existence of a non-decreasing, unbounded sequence "
     "(h_k) subset [0, inf) such that, for all n in N_0, sum_{k=0}^n S_k >= h_n I_n.",
-    hypotheses=[H_PSD],
-    checks=[Fuzzed(R_HSEQ, sequences(n=(1, 3), length=(2, 10)), note=SEQ_REACH)],
+    hypotheses=[H_PSD], checks=[Fuzzed(R_HSEQ, sequences(n=(1, 3), length=(2, 10)), note=SEQ_REACH)],
+    title="Theorem 11's proof: (7.15) as a nondecreasing unbounded lower bound.",
+    notes="""h_n = lambda_min of the partial sums is nondecreasing (fuzzed prefixes, n = 1..3; then it is the sequence, and any
+    such (h_n) is below it).""",
 )
-def check_h_sequence(ctx: Any) -> Any:
-    """Theorem 11's proof: (7.15) as a nondecreasing unbounded lower bound.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    h_n = lambda_min of the partial sums is nondecreasing (fuzzed prefixes, n = 1..3; then it is the sequence, and any
-    such (h_n) is below it).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 def _merge(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -236,38 +196,19 @@ R_MERGE = Relation(
 )
 
 
-@claim(
-    "ch7.theorem11.proof.merge",
-    **SEC,
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.theorem11.proof.merge", **SEC, kind="proof step", form="statement",
     statement="Finally, define U_k = U~_k cup {l : max U~_k + 1 <= l <= min U~_{k+1} - 1}. ... (U_k) is a BIP of N_0. "
     "Finally, since sum_{j in U_k} S_j >= sum_{j in U~_k} S_j >= eps I_n, setting alpha_k = eps for all k, it follows "
     "that (S_k) is WPE.",
-    hypotheses=[H_PSD],
-    checks=[Fuzzed(R_MERGE, GROWING, note=PE_REACH)],
-)
-def check_merge(ctx: Any) -> Any:
-    """Theorem 11's proof: the windows form a BIP with the constant bound eps.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On the construction over fuzzed prefixes: the U_k are consecutive from 0 and each sums to >= eps I (exact).  The gaps
+    hypotheses=[H_PSD], checks=[Fuzzed(R_MERGE, GROWING, note=PE_REACH)],
+    title="Theorem 11's proof: the windows form a BIP with the constant bound eps.",
+    notes="""On the construction over fuzzed prefixes: the U_k are consecutive from 0 and each sums to >= eps I (exact).  The gaps
     {max U~_k + 1, ..., min U~_{k+1} - 1} are always empty (U~_{k+1} starts at max U~_k + 1 by construction): the
     merging step is vacuous, not wrong.
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
-    Finding 8 of the toolkit (vacuous step; the proof gives Corollary 4's constant bound directly).
-    """
+    Finding 8 of the toolkit (vacuous step; the proof gives Corollary 4's constant bound directly).""",
+)
 
 
 THESIS = (
@@ -316,12 +257,8 @@ def _agree(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str
     return True, f"WPE by a {bip['kind']} BIP; partial sums above its bound to n = {K - 1}; (7.15) holds", w[1] | c[1]
 
 
-@claim(
-    "ch7.theorem11.wpe-iff-715",
-    **SEC,
-    equations=("(7.15)",),
-    kind="theorem",
-    form="statement",
+claim(
+    "ch7.theorem11.wpe-iff-715", **SEC, equations=("(7.15)",), kind="theorem", form="statement",
     statement="The sequence (S_k) subset N^n satisfies condition (7.15) if and only if it is WPE.",
     uses=(
         "ch7.wpe.sufficiency",
@@ -334,23 +271,10 @@ def _agree(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str
         Fuzzed(R_MERGE, GROWING, note=PE_REACH),
         Instances(THESIS + GENERATED_QUICK, _agree, "families", "(7.15) iff WPE", more=GENERATED_MORE),
     ],
-)
-def check_theorem11(ctx: Any) -> Any:
-    """Theorem 11: (7.15) iff WPE.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Necessity: the proof's construction on fuzzed prefixes gives a BIP prefix with the constant bound eps (exact).
+    title="Theorem 11: (7.15) iff WPE.",
+    notes="""Necessity: the proof's construction on fuzzed prefixes gives a BIP prefix with the constant bound eps (exact).
     Sufficiency: ch7.wpe.sufficiency (fuzzed).  On certified families (the chapter's 1/(k+1), 1/(k+1)^2 and 1, 0, 1, 0, 0,
     1, ...; the generator's, one per level, n = 2): WPE by a BIP certificate and the exact partial sums above its bound,
     or neither; the kernel refutes WPE through (7.15) (the sufficiency direction), so these agree by construction -- they
-    check the certificates, not the theorem's hard direction.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues; the excitation kernel.
-    """
+    check the certificates, not the theorem's hard direction.""",
+)

@@ -20,8 +20,8 @@ from hypothesis import strategies as st
 
 from oracles.excitation import constructions as XC
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import is_psd, lam_min
 from theorems.engine.sources import Fuzzed, Given
+from theorems.maths.spectra import is_psd, lam_min
 from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
@@ -149,11 +149,8 @@ def _positive_bips(draw: Any) -> dict[str, Any]:
     return {"S": case["S"][:used], "L": lengths, "alpha": [Fraction(0)] * len(lengths)}
 
 
-@claim(
-    "ch7.theorem12.proof.grouping",
-    **SEC,
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch7.theorem12.proof.grouping", **SEC, kind="proof step", form="inequality",
     statement="Define W_0 = {0} ... Lemma 10 implies that there exists n_{k+1} > max(W_k) + 1 such that sum_{j=max(W_k)+1}^"
     "{n_{k+1}} lambda_j >= lambda_0. Defining W_{k+1} = {max(W_k) + 1, ..., n_{k+1}}, ... for all 0 <= j+1 <= k, "
     "sum_{i in W_j} lambda_i >= lambda_0 ... V_k = union_{j in W_k} U_j ... lambda_min(sum_{i in V_k} S_i) = "
@@ -161,35 +158,17 @@ def _positive_bips(draw: Any) -> dict[str, Any]:
     "follows that inf_k lambda_min(sum_{i in V_k} S_i) = lambda_0 > 0.",
     reading="'0 <= j+1 <= k' read '0 <= j <= k+1'; 'U_k' inside the last sum read 'U_j' (typos); under the proof's "
     "assumption lambda_k > 0 for every k.",
-    uses=("ch7.oresme.lemma10",),
-    hypotheses=[H_PSD, H_POS],
+    uses=("ch7.oresme.lemma10",), hypotheses=[H_PSD, H_POS],
     checks=[Fuzzed(R_GROUPING, _positive_bips(), note=POS_REACH)],
-)
-def check_grouping(ctx: Any) -> Any:
-    """Theorem 12's proof: the grouping and its display.
+    title="Theorem 12's proof: the grouping and its display.",
+    notes="""The two index typos; lambda_k > 0.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The two index typos; lambda_k > 0.
-
-    Checks
-    ------
     The printed grouping on fuzzed BIP prefixes (n = 1..3, 4-9 windows, every lambda_k > 0): each group's lambda_min
     against the sum of its windows' bounds and lambda_0, and g_0 = lambda_0 (exact rationals, Arb eigenvalues, certain
     comparisons).
 
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-
-    Notes
-    -----
-    Finding 7 of the toolkit: U_k written for U_j, and 0 <= j+1 <= k for 0 <= j <= k+1.
-    """
+    Finding 7 of the toolkit: U_k written for U_j, and 0 <= j+1 <= k for 0 <= j <= k+1.""",
+)
 
 
 def _h_s0c(b: Any, inputs: Mapping[str, Any]) -> bool:
@@ -243,11 +222,8 @@ R_MERGE_RUNS = Relation(
 )
 
 
-@claim(
-    "ch7.theorem12.proof.bip-choice",
-    **SEC,
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.theorem12.proof.bip-choice", **SEC, kind="proof step", form="statement",
     statement="To prove necessity, suppose that (S_k) is WPE and let (U_k) be a BIP such that, for all k in N_0, "
     "lambda_min(sum_{j in U_k} S_j) > 0 and sum_{k=0}^inf lambda_min(sum_{j in U_k} S_j) = inf. ... Since lambda_0 > 0 "
     "by construction, ...",
@@ -263,33 +239,16 @@ R_MERGE_RUNS = Relation(
         Fuzzed(R_MERGE_RUNS, bip_cases(n=(1, 3), windows=(2, 7))),
         Given(R_GAP, {"s0": 0, "c": 1}, "S = (0, 1, 1, ...), singleton BIP", instance=False, role="justification"),
     ],
-)
-def check_bip_choice(ctx: Any) -> Any:
-    """Theorem 12's proof assumes a BIP with every window bound positive -- true, but not given by Definition 10.
+    title="Theorem 12's proof assumes a BIP with every window bound positive -- true, but not given by Definition 10.",
+    notes="""Statement: existence; justification: the remark after Table 7.1.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Statement: existence; justification: the remark after Table 7.1.
-
-    Checks
-    ------
     The statement: on fuzzed BIP prefixes with zero bounds, merging each run of zero windows into the next positive one
     leaves every window with lambda_min at least that bound (exact).  The justification: S = (0, 1, 1, ...) with the
     singleton BIP is WPE by Definition 10 (alpha_0 = 0, alpha_k = 1), and the printed construction on it has threshold
     lambda_0 = 0, so inf g = 0: no MEOP from that BIP (oracles.excitation.constructions.theorem12_gap_witness).
 
-    Trust
-    -----
-    hypothesis cases and exact rationals.
-
-    Notes
-    -----
-    Finding 7 of the toolkit (the proof needs lambda_0 > 0).
-    """
+    Finding 7 of the toolkit (the proof needs lambda_0 > 0).""",
+)
 
 
 def _corrected(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -317,33 +276,16 @@ R_CORRECTED = Relation(
 )
 
 
-@claim(
-    "ch7.theorem12.proof.bip-choice.corrected",
-    **SEC,
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.theorem12.proof.bip-choice.corrected", **SEC, kind="proof step", form="statement",
     statement="Corrected: from any BIP of Definition 10 (alpha_k >= 0, sum alpha_k = inf), take the threshold at the first "
     "window with lambda_min > 0, merge the windows before it into the first group, and group the rest until their bounds "
     "reach the threshold: inf g >= that bound > 0.",
-    corrects="ch7.theorem12.proof.bip-choice",
-    hypotheses=[H_PSD, H_BIP],
+    corrects="ch7.theorem12.proof.bip-choice", hypotheses=[H_PSD, H_BIP],
     checks=[Fuzzed(R_CORRECTED, bip_cases(n=(1, 3), windows=(2, 8)), note=BIP_REACH)],
+    title="Theorem 12's construction from any WPE BIP.",
+    notes="The corrected grouping on fuzzed BIP prefixes with zero bounds (exact rationals, Arb eigenvalues).",
 )
-def check_bip_choice_corrected(ctx: Any) -> Any:
-    """Theorem 12's construction from any WPE BIP.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The corrected grouping on fuzzed BIP prefixes with zero bounds (exact rationals, Arb eigenvalues).
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 def _suff(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -365,30 +307,13 @@ R_SUFF = Relation(
 )
 
 
-@claim(
-    "ch7.theorem12.proof.sufficiency",
-    **SEC,
-    kind="proof step",
-    form="statement",
+claim(
+    "ch7.theorem12.proof.sufficiency", **SEC, kind="proof step", form="statement",
     statement="Let (g_k) be a MEOP of (S_k). Then sufficiency follows immediately from setting alpha_k = g_k for all k in N_0.",
-    hypotheses=[H_PSD, H_POS],
-    checks=[Fuzzed(R_SUFF, _positive_bips(), note=POS_REACH)],
+    hypotheses=[H_PSD, H_POS], checks=[Fuzzed(R_SUFF, _positive_bips(), note=POS_REACH)],
+    title="Theorem 12's proof: a MEOP is WPE data.",
+    notes="On fuzzed BIP prefixes with positive bounds: the partial sums of alpha_k = g_k grow at least like (m+1) inf g.",
 )
-def check_sufficiency(ctx: Any) -> Any:
-    """Theorem 12's proof: a MEOP is WPE data.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On fuzzed BIP prefixes with positive bounds: the partial sums of alpha_k = g_k grow at least like (m+1) inf g.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 THESIS = (
@@ -417,11 +342,8 @@ def _t12(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]
     return True, f"WPE {w[0].holds} ({w[0].method}), MEOP {m[0].holds} ({m[0].method})", w[1] | m[1]
 
 
-@claim(
-    "ch7.theorem12.wpe-iff-meop",
-    **SEC,
-    kind="theorem",
-    form="statement",
+claim(
+    "ch7.theorem12.wpe-iff-meop", **SEC, kind="theorem", form="statement",
     statement="The sequence (S_k) subset N^n is WPE if and only if it has a MEOP.",
     uses=(
         "ch7.theorem12.proof.sufficiency",
@@ -434,22 +356,9 @@ def _t12(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]
         Fuzzed(R_CORRECTED, bip_cases(n=(1, 3), windows=(2, 8)), note=BIP_REACH),
         Instances(THESIS + GENERATED_QUICK, _t12, "families", "WPE iff MEOP", more=GENERATED_MORE),
     ],
-)
-def check_theorem12(ctx: Any) -> Any:
-    """Theorem 12: WPE iff a MEOP exists.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Necessity on fuzzed BIP prefixes (the corrected grouping, exact).  On certified families (1/(k+1), the pulse
+    title="Theorem 12: WPE iff a MEOP exists.",
+    notes="""Necessity on fuzzed BIP prefixes (the corrected grouping, exact).  On certified families (1/(k+1), the pulse
     sequences of the chapter, 1/(k+1)^2 and the generator's, one per level, n = 2): the WPE certificate's BIP grouped by
     Theorem 12 in closed form (oracles.excitation.constructions.theorem12: the dyadic grouping when the bounds decay) is
-    a MEOP the kernel accepts; where WPE fails, so does MEOP.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues; the excitation kernel.
-    """
+    a MEOP the kernel accepts; where WPE fails, so does MEOP.""",
+)

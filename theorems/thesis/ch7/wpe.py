@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import is_psd, lam_min
 from theorems.engine.sources import Fuzzed, Given
+from theorems.maths.spectra import is_psd, lam_min
 from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
@@ -98,34 +98,17 @@ def _interval_lists(draw: Any) -> dict[str, Any]:
     return {"W": [[draw(st.integers(0, 8)), draw(st.integers(0, 10))] for _ in range(m)]}
 
 
-@claim(
-    "ch7.wpe.bip",
-    **SEC,
-    label="Section 7.5 (BIP)",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.wpe.bip", **SEC, label="Section 7.5 (BIP)", kind="definition", form="well-formed",
     statement="A bounded interval partition (BIP) of N_0 is a sequence (W_k) of subsets of N_0 such that, for all k, k': "
     "i) W_k is a bounded interval (n, n + 1, ..., n + m), n, m in N_0; ii) k != k' implies W_k and W_k' are disjoint; "
     "iii) the union of the W_k is N_0; its order is inherited from the order of the minimal elements (so min W_{k+1} = "
     "max W_k + 1).",
     checks=[Fuzzed(R_BIP, _interval_lists())],
+    title="BIPs: conditions i)-iii) and the adjacency of consecutive windows.",
+    notes="""On fuzzed lists of intervals (BIP prefixes, perturbed ones, arbitrary ones), i)-iii) (on the covered part) hold iff
+    the windows, ordered by their minima, are consecutive from 0 (oracles.excitation.findings.is_bip_prefix).""",
 )
-def check_bip(ctx: Any) -> Any:
-    """BIPs: conditions i)-iii) and the adjacency of consecutive windows.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On fuzzed lists of intervals (BIP prefixes, perturbed ones, arbitrary ones), i)-iii) (on the covered part) hold iff
-    the windows, ordered by their minima, are consecutive from 0 (oracles.excitation.findings.is_bip_prefix).
-
-    Trust
-    -----
-    hypothesis cases, exact integer arithmetic.
-    """
 
 
 # ---- Definition 10 ------------------------------------------------------------------------------------------------
@@ -149,39 +132,19 @@ R_DEF10 = Relation(
 )
 
 
-@claim(
-    "ch7.wpe.definition10",
-    **SEC,
-    label="Definition 10",
-    kind="definition",
-    form="well-formed",
+claim(
+    "ch7.wpe.definition10", **SEC, label="Definition 10", kind="definition", form="well-formed",
     statement="The sequence (S_k) is weakly persistently exciting (WPE) if there exists a BIP (W_k) and a sequence "
     "(alpha_k) subset [0, inf) such that sum_{k=0}^inf alpha_k = inf and, for all k in N_0, sum_{i in W_k} S_i >= "
     "alpha_k I_n.",
-    hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_DEF10, bip_cases())],
-)
-def check_definition10(ctx: Any) -> Any:
-    """Definition 10: WPE is well formed (the sequences are quantified before 'for all k').
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On fuzzed BIP prefixes with bounds in [0, lambda_min] (zero bounds included), the window inequalities are decided
+    hypotheses=[H_PSD, H_BIP], checks=[Fuzzed(R_DEF10, bip_cases())],
+    title="Definition 10: WPE is well formed (the sequences are quantified before 'for all k').",
+    notes="""On fuzzed BIP prefixes with bounds in [0, lambda_min] (zero bounds included), the window inequalities are decided
     from the data.
 
-    Trust
-    -----
-    hypothesis cases, exact Loewner order.
-
-    Notes
-    -----
     Definition 10 allows alpha_k = 0, Table 7.1 and the remark after it ask alpha_k > 0 (the same class, not the same
-    BIPs: ch7.wpe.remark-positivity).
-    """
+    BIPs: ch7.wpe.remark-positivity).""",
+)
 
 
 # ---- first observation: WPE is sufficient for (7.1) -----------------------------------------------------------------
@@ -220,39 +183,18 @@ R_SUFF = [
 ]
 
 
-@claim(
-    "ch7.wpe.sufficiency",
-    **SEC,
-    label="Definition 10",
-    equations=("(7.1)",),
-    kind="remark",
-    form="inequality",
+claim(
+    "ch7.wpe.sufficiency", **SEC, label="Definition 10", equations=("(7.1)",), kind="remark", form="inequality",
     statement="First, unlike GPE-1 or 2, WPE is sufficient for (7.1), as is seen by noting that lambda_min[sum_{k=0}^n "
     "S_k] >= sum_{k=0}^{K_n} lambda_min[sum_{j in W_k} S_j] >= sum_{k=0}^{K_n} alpha_k, where K_n = max{l in N_0 : max "
     "W_l <= n}. Since K_n -> inf as n -> inf, lim lambda_min(sum_{k=0}^n S_k) >= sum_{k=0}^inf alpha_k = inf.",
     reading="For n < max W_0 the set defining K_n is empty; its max read as -1 (the empty sum, section 7.3's convention).",
-    hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(r, bip_cases(), note=BIP_REACH) for r in R_SUFF],
+    hypotheses=[H_PSD, H_BIP], checks=[Fuzzed(r, bip_cases(), note=BIP_REACH) for r in R_SUFF],
+    title="WPE implies (7.1): the display after Definition 10.",
+    notes="""The empty maximum.
+
+    Both links on fuzzed BIP prefixes (n = 1..3, windows of 1-4 steps, zero bounds included), every n of the prefix.""",
 )
-def check_sufficiency(ctx: Any) -> Any:
-    """WPE implies (7.1): the display after Definition 10.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The empty maximum.
-
-    Checks
-    ------
-    Both links on fuzzed BIP prefixes (n = 1..3, windows of 1-4 steps, zero bounds included), every n of the prefix.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
 
 
 # ---- second observation: every PE sequence is WPE ----------------------------------------------------------------------
@@ -320,12 +262,8 @@ R_CORR_BIP = Relation(
 _PE_H = [Hypothesis(h.name, h.text, h.fn, relations=("pe-bip-windows",)) for h in (H_PSD, H_PE)]
 
 
-@claim(
-    "ch7.wpe.pe-implies-wpe",
-    **SEC,
-    label="Definition 10",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.wpe.pe-implies-wpe", **SEC, label="Definition 10", kind="remark", form="statement",
     statement="Second, every PE sequence is WPE, as can be seen by setting alpha_k = alpha for all k and taking the BIP "
     "W_k = (kN + k + 1, ..., (k+1)N + k + 2): W_0 = (0, ..., N + 1), W_1 = (N + 2, ..., 2N + 3), W_2 = (2N + 3, ..., 3N "
     "+ 4), ...",
@@ -335,59 +273,26 @@ _PE_H = [Hypothesis(h.name, h.text, h.fn, relations=("pe-bip-windows",)) for h i
         Given(R_PRINTED_BIP, {"N": 0}, "N = 0", instance=False, role="justification"),
         Fuzzed(R_PRINTED_BIP, st.fixed_dictionaries({"N": st.integers(0, 50)}), role="justification"),
     ],
-)
-def check_pe_implies_wpe(ctx: Any) -> Any:
-    """Every PE sequence is WPE -- true, but the printed BIP is not a partition.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The statement: on fuzzed PE prefixes, windows of N + 1 steps each sum to >= alpha I (so alpha_k = alpha works).  The
+    title="Every PE sequence is WPE -- true, but the printed BIP is not a partition.",
+    notes="""The statement: on fuzzed PE prefixes, windows of N + 1 steps each sum to >= alpha I (so alpha_k = alpha works).  The
     justification: the printed formula gives W_0 = (1, ..., N + 2), which misses 0, and W_1 = (N + 2, ...) overlaps it;
     the listed W_1 and W_2 share 2N + 3 (every N; witness N = 0).
 
-    Trust
-    -----
-    hypothesis cases, exact rationals; exact integers.
-
-    Notes
-    -----
-    Finding (section 7.5): corrected BIP W_k = (k(N+1), ..., k(N+1) + N) (ch7.wpe.pe-implies-wpe.corrected).
-    """
+    Finding (section 7.5): corrected BIP W_k = (k(N+1), ..., k(N+1) + N) (ch7.wpe.pe-implies-wpe.corrected).""",
+)
 
 
-@claim(
-    "ch7.wpe.pe-implies-wpe.corrected",
-    **SEC,
-    label="Definition 10",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.wpe.pe-implies-wpe.corrected", **SEC, label="Definition 10", kind="remark", form="statement",
     statement="Corrected: every PE sequence is WPE with alpha_k = alpha and the BIP W_k = (k(N+1), ..., k(N+1) + N).",
-    corrects="ch7.wpe.pe-implies-wpe",
-    hypotheses=[*_PE_H, H_NAT_C],
+    corrects="ch7.wpe.pe-implies-wpe", hypotheses=[*_PE_H, H_NAT_C],
     checks=[
         Fuzzed(R_PE_WIN, pe_cases(), note=PE_REACH),
         Fuzzed(R_CORR_BIP, st.fixed_dictionaries({"N": st.integers(0, 50)})),
     ],
+    title="PE implies WPE with windows of N + 1 steps.",
+    notes="The windows on fuzzed PE prefixes; the windows form a BIP prefix for every N.",
 )
-def check_pe_implies_wpe_corrected(ctx: Any) -> Any:
-    """PE implies WPE with windows of N + 1 steps.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The windows on fuzzed PE prefixes; the windows form a BIP prefix for every N.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and integers.
-    """
 
 
 # ---- third observation: 1, 0, 1, 0, 0, 1, ... ---------------------------------------------------------------------------
@@ -416,12 +321,8 @@ R_LISTED = Relation(
 )
 
 
-@claim(
-    "ch7.wpe.pulse-example",
-    **SEC,
-    label="Definition 10",
-    kind="example",
-    form="statement",
+claim(
+    "ch7.wpe.pulse-example", **SEC, label="Definition 10", kind="example", form="statement",
     statement="Third, WPE is strictly weaker than PE. For example, the sequence 1, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, "
     "..., in which the n-th 1 is followed by n 0's, is WPE but not PE.",
     checks=[
@@ -429,24 +330,11 @@ R_LISTED = Relation(
         Certified(PULSES, "WPE", True),
         Certified(PULSES, "PE", False),
     ],
-)
-def check_pulse_example(ctx: Any) -> Any:
-    """1, 0, 1, 0, 0, 1, ... is WPE but not PE.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The printed terms against the rule and the family (pulses at m(m+3)/2); the kernel verifies WPE (the BIP aligned with
+    title="1, 0, 1, 0, 0, 1, ... is WPE but not PE.",
+    notes="""The printed terms against the rule and the family (pulses at m(m+3)/2); the kernel verifies WPE (the BIP aligned with
     the pulses, one 1 per window, alpha_m = 1) and the refutation of PE (for N and alpha, the window after the (N+1)-th
-    gap is all zeros; closed form), each quick-checked on the exact prefix.
-
-    Trust
-    -----
-    the excitation kernel; exact rationals.
-    """
+    gap is all zeros; closed form), each quick-checked on the exact prefix.""",
+)
 
 
 def _wpe_not_pe(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozenset[str]]:
@@ -456,12 +344,8 @@ def _wpe_not_pe(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozense
     return w[0].holds and not p[0].holds, f"WPE by {w[0].method}, PE fails by {p[0].method}", w[1] | p[1]
 
 
-@claim(
-    "ch7.wpe.strictly-weaker",
-    **SEC,
-    label="Definition 10",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.wpe.strictly-weaker", **SEC, label="Definition 10", kind="remark", form="statement",
     statement="These observations show that WPE improves PE as a sufficient condition for GAS.",
     reading="PE implies WPE, WPE does not imply PE, and WPE is sufficient for (7.1) (hence GAS, Theorem 10).",
     uses=("ch7.wpe.pe-implies-wpe", "ch7.wpe.pulse-example", "ch7.wpe.sufficiency", "ch7.gas.theorem10"),
@@ -474,27 +358,12 @@ def _wpe_not_pe(fam: Any, d: Any, kern: Any) -> tuple[bool | None, str, frozense
             more=tuple(s for s in GENERATED_MORE if s.params["level"] == 4),
         )
     ],
-)
-def check_strictly_weaker(ctx: Any) -> Any:
-    """WPE is strictly weaker than PE.
+    title="WPE is strictly weaker than PE.",
+    notes="""The three observations together.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    The three observations together.
-
-    Checks
-    ------
     The generator's WPE-but-not-PE families (pulses with growing gaps, decaying weights on cycles of directions, n = 2;
-    more at the standard budget), each classified by kernel-verified certificates.
-
-    Trust
-    -----
-    the excitation kernel.
-    """
+    more at the standard budget), each classified by kernel-verified certificates.""",
+)
 
 
 # ---- Table 7.1 ------------------------------------------------------------------------------------------------------------
@@ -522,67 +391,29 @@ R_ROW = Relation(
 )
 
 
-@claim(
-    "ch7.wpe.table71",
-    **SEC,
-    label="Table 7.1",
-    kind="remark",
-    form="well-formed",
+claim(
+    "ch7.wpe.table71", **SEC, label="Table 7.1", kind="remark", form="well-formed",
     statement="Table 7.1: GPE-2: for all k >= 0 exists N_k >= 0 exists alpha_k > 0 [sum_{i=0}^{N_k} S_{k+i} >= alpha_k I_n "
     "and sum_{k=0}^inf alpha_k = inf]; WPE: exists BIP (W_k) for all k >= 0 exists alpha_k > 0 [sum_{i in W_k} S_i >= "
     "alpha_k I_n and sum_{k=0}^inf alpha_k = inf].",
     checks=[Given(R_ROW, {"S": [[[1]]], "alpha": 1}, "S_0 = 1, W_0 = (0), alpha_0 = 1", instance=False)],
-)
-def check_table71(ctx: Any) -> Any:
-    """Table 7.1's GPE-2 and WPE rows bind k twice -- ill-formed.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    At k = 0 (S_0 = 1, alpha_0 = 1) the WPE row's bracket is true with the unbound alpha_j = 1 and false with alpha_j =
+    title="Table 7.1's GPE-2 and WPE rows bind k twice -- ill-formed.",
+    notes="""At k = 0 (S_0 = 1, alpha_0 = 1) the WPE row's bracket is true with the unbound alpha_j = 1 and false with alpha_j =
     2^-j (the GPE-2 row: ch7.gpe.definition9).
 
-    Trust
-    -----
-    exact arithmetic.
-
-    Notes
-    -----
-    Finding (Table 7.1); also its WPE row asks alpha_k > 0 where Definition 10 allows 0.
-    """
+    Finding (Table 7.1); also its WPE row asks alpha_k > 0 where Definition 10 allows 0.""",
+)
 
 
-@claim(
-    "ch7.wpe.table71.corrected",
-    **SEC,
-    label="Table 7.1",
-    kind="remark",
-    form="well-formed",
+claim(
+    "ch7.wpe.table71.corrected", **SEC, label="Table 7.1", kind="remark", form="well-formed",
     statement="Corrected: GPE-2: exists (N_k) exists (alpha_k) subset (0, inf) [for all k, sum_{i=0}^{N_k} S_{k+i} >= "
     "alpha_k I_n] and sum_k alpha_k = inf; WPE: exists BIP (W_k) exists (alpha_k) [for all k, sum_{i in W_k} S_i >= "
     "alpha_k I_n] and sum_k alpha_k = inf.",
-    corrects="ch7.wpe.table71",
-    hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_DEF10, bip_cases())],
+    corrects="ch7.wpe.table71", hypotheses=[H_PSD, H_BIP], checks=[Fuzzed(R_DEF10, bip_cases())],
+    title="Table 7.1 with the sequences quantified first.",
+    notes="The bracket is decided from the data (fuzzed BIP prefixes).",
 )
-def check_table71_corrected(ctx: Any) -> Any:
-    """Table 7.1 with the sequences quantified first.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The bracket is decided from the data (fuzzed BIP prefixes).
-
-    Trust
-    -----
-    hypothesis cases, exact Loewner order.
-    """
 
 
 HARMONIC = scalar_spec("harmonic", "S_k = 1/(k+1)", p=1)
@@ -590,13 +421,8 @@ INV_SQ = scalar_spec("inv-square", "S_k = 1/(k+1)^2", p=2)
 GPE2EX = scalar_spec("gpe2-example", "1, 1, 1/2^2, 1/2^2, ...", p=2, repeat=2)
 
 
-@claim(
-    "ch7.wpe.table71-status",
-    **SEC,
-    label="Table 7.1",
-    equations=("(7.15)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.wpe.table71-status", **SEC, label="Table 7.1", equations=("(7.15)",), kind="remark", form="statement",
     statement="Table 7.1, necessity/sufficiency for the GAS of RLS: PE 'S but not N'; GPE-1 'N but not S'; GPE-2 'N but "
     "not S'; WPE 'Both N and S'. Only WPE is both necessary and sufficient.",
     uses=("ch7.pe.theorem9", "ch7.gas.theorem10", "ch7.gpe.necessary", "ch7.theorem11.wpe-iff-715"),
@@ -610,24 +436,11 @@ GPE2EX = scalar_spec("gpe2-example", "1, 1, 1/2^2, 1/2^2, ...", p=2, repeat=2)
         Certified(GPE2EX, "GPE-2", True, statement="gpe2-not-sufficient", what="1, 1, 1/4, 1/4, ... is GPE-2"),
         Certified(GPE2EX, "7.15", False, statement="gpe2-not-sufficient-715", what="1, 1, 1/4, 1/4, ... is not (7.15)"),
     ],
-)
-def check_table71_status(ctx: Any) -> Any:
-    """Table 7.1's status column.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The separations, each verified by the kernel on the chapter's sequences (1/(k+1): GAS, not PE; 1/(k+1)^2: GPE-1, not
+    title="Table 7.1's status column.",
+    notes="""The separations, each verified by the kernel on the chapter's sequences (1/(k+1): GAS, not PE; 1/(k+1)^2: GPE-1, not
     (7.15); 1, 1, 1/4, 1/4, ...: GPE-2, not (7.15)); the implications rest on Theorems 9-11 and the necessity of
-    GPE-1/GPE-2 (uses).
-
-    Trust
-    -----
-    the excitation kernel; the claims it uses.
-    """
+    GPE-1/GPE-2 (uses).""",
+)
 
 
 # ---- the remark after Table 7.1 -----------------------------------------------------------------------------------------
@@ -656,69 +469,28 @@ R_INEQ_C = Relation(
 )
 
 
-@claim(
-    "ch7.wpe.remark-inequality",
-    **SEC,
-    label="Table 7.1 (remark)",
-    kind="remark",
-    form="inequality",
+claim(
+    "ch7.wpe.remark-inequality", **SEC, label="Table 7.1 (remark)", kind="remark", form="inequality",
     statement="Note that by summing over k on each side of the inequality lambda_min[sum_{j in W_k} S_j] <= alpha_k I_n "
     "under the assumption that sum_k alpha_k = inf, we obtain ...",
     reading="A scalar compared with alpha_k I_n read as compared with alpha_k (n = 1 makes both sides scalars).",
     hypotheses=[H_PSD, H_BIP],
     checks=[Given(R_INEQ, {"S": [[[2]]], "L": [1], "alpha": [1]}, "S_0 = 2, W_0 = (0), alpha_0 = 1", instance=False)],
-)
-def check_remark_inequality(ctx: Any) -> Any:
-    """The remark after Table 7.1 reverses Definition 10's inequality.
+    title="The remark after Table 7.1 reverses Definition 10's inequality.",
+    notes="""Scalar against alpha_k.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    Scalar against alpha_k.
-
-    Checks
-    ------
     With S_0 = 2, W_0 = (0), alpha_0 = 1 (Definition 10's S_0 >= alpha_0): lambda_min = 2 > 1.
 
-    Trust
-    -----
-    exact rationals.
-
-    Notes
-    -----
-    Finding: the inequality is reversed (and mixes a scalar with I_n).
-    """
-
-
-@claim(
-    "ch7.wpe.remark-inequality.corrected",
-    **SEC,
-    label="Table 7.1 (remark)",
-    kind="remark",
-    form="inequality",
-    statement="Corrected: lambda_min[sum_{j in W_k} S_j] >= alpha_k (Definition 10: sum_{j in W_k} S_j >= alpha_k I_n).",
-    corrects="ch7.wpe.remark-inequality",
-    hypotheses=[H_PSD, H_BIP],
-    checks=[Fuzzed(R_INEQ_C, bip_cases())],
+    Finding: the inequality is reversed (and mixes a scalar with I_n).""",
 )
-def check_remark_inequality_corrected(ctx: Any) -> Any:
-    """The remark's inequality the right way round.
 
-    Statement
-    ---------
-    As stated.
 
-    Checks
-    ------
-    Fuzzed BIP prefixes inside Definition 10.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """
+claim(
+    "ch7.wpe.remark-inequality.corrected", **SEC, label="Table 7.1 (remark)", kind="remark", form="inequality",
+    statement="Corrected: lambda_min[sum_{j in W_k} S_j] >= alpha_k (Definition 10: sum_{j in W_k} S_j >= alpha_k I_n).",
+    corrects="ch7.wpe.remark-inequality", hypotheses=[H_PSD, H_BIP], checks=[Fuzzed(R_INEQ_C, bip_cases())],
+    title="The remark's inequality the right way round.", notes="Fuzzed BIP prefixes inside Definition 10.",
+)
 
 
 def _h_s0c(b: Any, inputs: Mapping[str, Any]) -> bool:
@@ -753,12 +525,8 @@ R_POS = Relation(
 )
 
 
-@claim(
-    "ch7.wpe.remark-positivity",
-    **SEC,
-    label="Table 7.1 (remark)",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.wpe.remark-positivity", **SEC, label="Table 7.1 (remark)", kind="remark", form="statement",
     statement="... we obtain the conditions that, for all k in N_0, lambda_min[sum_{j in W_k} S_j] > 0 and sum_{k=0}^inf "
     "lambda_min[sum_{j in W_k} S_j] = inf, which are equivalent to the predicate of WPE given in Table 7.1 and shows "
     "that WPE can be stated without reference to (alpha_k).",
@@ -767,32 +535,15 @@ R_POS = Relation(
     checks=[
         Given(R_POS, {"s0": 0, "c": 1}, "S = (0, 1, 1, ...), singleton BIP, alpha = (0, 1, 1, ...)", instance=False)
     ],
-)
-def check_remark_positivity(ctx: Any) -> Any:
-    """The remark's positivity does not follow from Definition 10 for the given BIP.
+    title="The remark's positivity does not follow from Definition 10 for the given BIP.",
+    notes="""For the BIP of Definition 10's data.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    For the BIP of Definition 10's data.
-
-    Checks
-    ------
     S = (0, 1, 1, ...) with the singleton BIP and alpha = (0, 1, 1, ...) satisfies Definition 10 (sum alpha = inf), yet
     lambda_min(S_0) = 0.
 
-    Trust
-    -----
-    exact rationals.
-
-    Notes
-    -----
     Finding: Definition 10 allows alpha_k = 0 where Table 7.1 asks alpha_k > 0; the classes agree after merging windows
-    (ch7.wpe.remark-positivity.corrected).  Theorem 12's proof takes its BIP from this remark (ch7.theorem12.proof.bip-choice).
-    """
+    (ch7.wpe.remark-positivity.corrected).  Theorem 12's proof takes its BIP from this remark (ch7.theorem12.proof.bip-choice).""",
+)
 
 
 def _merge(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -816,31 +567,13 @@ R_MERGE = Relation(
 )
 
 
-@claim(
-    "ch7.wpe.remark-positivity.corrected",
-    **SEC,
-    label="Table 7.1 (remark)",
-    kind="remark",
-    form="statement",
+claim(
+    "ch7.wpe.remark-positivity.corrected", **SEC, label="Table 7.1 (remark)", kind="remark", form="statement",
     statement="Corrected: with alpha_k > 0 (Table 7.1) the conditions lambda_min > 0 and sum lambda_min = inf hold for that "
     "BIP and are equivalent to its predicate; a BIP of Definition 10 (alpha_k >= 0) gives such a BIP by merging each run "
     "of windows with lambda_min = 0 into the next window with lambda_min > 0.",
-    corrects="ch7.wpe.remark-positivity",
-    hypotheses=[H_PSD, H_BIP],
+    corrects="ch7.wpe.remark-positivity", hypotheses=[H_PSD, H_BIP],
     checks=[Fuzzed(R_MERGE, bip_cases(), note=BIP_REACH), Fuzzed(R_INEQ_C, bip_cases())],
+    title="The remark for positive bounds, and Definition 10 after merging.",
+    notes="Superadditivity of lambda_min over adjacent windows and lambda_min >= alpha_k, on fuzzed BIP prefixes.",
 )
-def check_remark_positivity_corrected(ctx: Any) -> Any:
-    """The remark for positive bounds, and Definition 10 after merging.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Superadditivity of lambda_min over adjacent windows and lambda_min >= alpha_k, on fuzzed BIP prefixes.
-
-    Trust
-    -----
-    hypothesis cases, exact rationals and Arb eigenvalues.
-    """

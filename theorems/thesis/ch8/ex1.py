@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths.limits import prove_limit
 from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, Given, reduction
 from theorems.thesis.common.problems import guarded
 
 SEC = {"chapter": 8, "section": "8.2.5", "label": "Example 1"}
@@ -108,31 +108,13 @@ R_A1 = Relation(
 )
 
 
-@claim(
-    "ch8.ex1.assumptions",
-    **SEC,
-    kind="example",
-    form="statement",
+claim(
+    "ch8.ex1.assumptions", **SEC, kind="example", form="statement",
     statement="Let A in N^n \\ {0}, ||A|| <= 1, and rank(A) < n, define J_1(x) = x^T A x and J_2 = x^T (I_n - A) x, and "
     "let calJ = {J_1, J_2} and (J_k) = (J_1, J_2, J_1, J_2, ...). Then calJ satisfies A1 and (J_k) satisfies A2.",
-    hypotheses=[H_EX1],
-    checks=[Fuzzed(R_A1, _examples(top="any"))],
+    hypotheses=[H_EX1], checks=[Fuzzed(R_A1, _examples(top="any"))], title="Example 1: A1 and A2 hold.",
+    notes='Fuzzed A (n = 2, 3; eigenvalues in [0, 1] with a zero one, lambda_max = 1 or below): N(A) cap N(I - A) = {0} (exact rank), I - A in N^n \\ {0}.',
 )
-def check_assumptions(ctx: Any) -> Any:
-    """Example 1: A1 and A2 hold.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed A (n = 2, 3; eigenvalues in [0, 1] with a zero one, lambda_max = 1 or below): N(A) cap N(I - A) = {0} (exact rank), I - A in N^n \\ {0}.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- N(I - A) != {0} -----------------------------------------------------------------------------------------------
@@ -157,34 +139,15 @@ R_NULLS = Relation(
 A_HALF = {"A": [[Fraction(1, 2), Fraction(0)], [Fraction(0), Fraction(0)]]}
 
 
-@claim(
-    "ch8.ex1.null-spaces",
-    **SEC,
-    kind="example",
-    form="statement",
+claim(
+    "ch8.ex1.null-spaces", **SEC, kind="example", form="statement",
     statement="Since N(A), N(I_n - A) != {0}, there exist y_1 in N(A) \\ {0} and y_2 in N(I_n - A) \\ {0}.",
-    hypotheses=[H_EX1],
-    checks=[Given(R_NULLS, A_HALF, "A = diag(1/2, 0)"), Fuzzed(R_NULLS, _examples(top="any"))],
+    hypotheses=[H_EX1], checks=[Given(R_NULLS, A_HALF, "A = diag(1/2, 0)"), Fuzzed(R_NULLS, _examples(top="any"))],
+    title="Example 1: both null spaces are nontrivial.",
+    notes="""A = diag(1/2, 0) (inside the hypotheses: PSD, nonzero, ||A|| = 1/2 <= 1, rank 1 < 2), and fuzzed A with lambda_max(A) in (0, 1]: the dimensions of N(A) and N(I - A), exactly.
+
+    N(A) != {0} follows from rank(A) < n, but N(I_n - A) != {0} needs the eigenvalue 1: for ||A|| < 1, I_n - A is positive definite and y_2 does not exist (A = diag(1/2, 0): I - A = diag(1/2, 1)).  The example needs ||A|| = 1, e.g. an orthogonal projection.""",
 )
-def check_null_spaces(ctx: Any) -> Any:
-    """Example 1: both null spaces are nontrivial.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    A = diag(1/2, 0) (inside the hypotheses: PSD, nonzero, ||A|| = 1/2 <= 1, rank 1 < 2), and fuzzed A with lambda_max(A) in (0, 1]: the dimensions of N(A) and N(I - A), exactly.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    N(A) != {0} follows from rank(A) < n, but N(I_n - A) != {0} needs the eigenvalue 1: for ||A|| < 1, I_n - A is positive definite and y_2 does not exist (A = diag(1/2, 0): I - A = diag(1/2, 1)).  The example needs ||A|| = 1, e.g. an orthogonal projection.
-    """
 
 
 @guarded
@@ -209,32 +172,14 @@ R_NULLS_C = Relation(
 )
 
 
-@claim(
-    "ch8.ex1.null-spaces.corrected",
-    **SEC,
-    kind="example",
-    form="statement",
+claim(
+    "ch8.ex1.null-spaces.corrected", **SEC, kind="example", form="statement",
     statement="Corrected: with ||A|| = 1 (lambda_max(A) = 1, e.g. an orthogonal projection of rank < n), N(A) and "
     "N(I_n - A) are both nontrivial; N(I_n - A) != {0} if and only if ||A|| = 1.",
-    corrects="ch8.ex1.null-spaces",
-    hypotheses=[H_EX1, H_NORM1],
-    checks=[Fuzzed(R_NULLS_C, _examples(top="one"))],
+    corrects="ch8.ex1.null-spaces", hypotheses=[H_EX1, H_NORM1], checks=[Fuzzed(R_NULLS_C, _examples(top="one"))],
+    title="Example 1 with ||A|| = 1.",
+    notes="Fuzzed A with lambda_max(A) = 1 and a zero eigenvalue (n = 2, 3): both null spaces nontrivial, and the equivalence (exact eigenvalues).",
 )
-def check_null_spaces_corrected(ctx: Any) -> Any:
-    """Example 1 with ||A|| = 1.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed A with lambda_max(A) = 1 and a zero eigenvalue (n = 2, 3): both null spaces nontrivial, and the equivalence (exact eigenvalues).
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- (8.8): zero regret --------------------------------------------------------------------------------------------
@@ -279,39 +224,18 @@ R_REGRET = Relation(
 )
 
 
-@claim(
-    "ch8.ex1.zero-regret",
-    **SEC,
-    equations=("(8.7)", "(8.8)"),
-    kind="example",
-    form="equality",
+claim(
+    "ch8.ex1.zero-regret", **SEC, equations=("(8.7)", "(8.8)"), kind="example", form="equality",
     statement="For all alpha in R, the sequence x_k = alpha^k y_1 (k even), alpha^k y_2 (k odd) (8.8) is well-defined "
     "and has R_T = 0 for all T > 0.",
     reading="y_2 exists only when ||A|| = 1 (ch8.ex1.null-spaces): decided there, for T up to 10.  J_k is J_1 for even "
     "k (the sequence (J_1, J_2, ...) starts at k = 0).",
-    uses=("ch8.ex1.null-spaces",),
-    hypotheses=[H_EX1, H_NORM1],
-    checks=[Fuzzed(R_REGRET, _examples(top="one"))],
+    uses=("ch8.ex1.null-spaces",), hypotheses=[H_EX1, H_NORM1], checks=[Fuzzed(R_REGRET, _examples(top="one"))],
+    title="Example 1 (8.8): identically zero regret.",
+    notes="""As stated.
+
+    Fuzzed A (||A|| = 1, rank < n), y_1, y_2 scaled from 1e-3 to 1e3, alpha in [-2, 4]: R_T of (8.7) for T = 1..10, exactly (the minimum of the sum from its stationarity equation).""",
 )
-def check_zero_regret(ctx: Any) -> Any:
-    """Example 1 (8.8): identically zero regret.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed A (||A|| = 1, rank < n), y_1, y_2 scaled from 1e-3 to 1e3, alpha in [-2, 4]: R_T of (8.7) for T = 1..10, exactly (the minimum of the sum from its stationarity equation).
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- divergence -----------------------------------------------------------------------------------------------------
@@ -363,38 +287,8 @@ def H_ALPHA(b: Any, inputs: Mapping[str, Any]) -> bool:
     return G.fq(inputs["alpha"]) > 1
 
 
-@claim(
-    "ch8.ex1.divergence",
-    **SEC,
-    equations=("(8.8)",),
-    kind="example",
-    form="limit",
-    statement="For all alpha > 1, however, it follows that lim_{k -> oo} ||x_k - x*|| = oo.",
-    reading="x* = 0, the common minimiser; y_2 exists for ||A|| = 1 (ch8.ex1.null-spaces).",
-    uses=("ch8.ex1.null-spaces",),
-    hypotheses=[G.only(h, R_DIV) for h in (H_EX1, H_NORM1, H_ALPHA)],
-    relations=[R_DIV_SYM],
-    checks=[Fuzzed(R_DIV, _examples(top="one", alpha_gt_1=True), examples=lambda ctx: ctx.budget.scaled(12, 60, 300))],
-)
 def check_divergence(ctx: Any) -> Any:
-    """Example 1: the zero-regret sequence diverges for alpha > 1.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed A, y_i, alpha in (1, 4]: the lower bound alpha^(2k) min ||y_i||^2 on the prefix (exact) and its limit (sympy); sympy proves lim (1 + a)^(2k) c = oo for symbolic a, c > 0.
-
-    Trust
-    -----
-    exact rational arithmetic; sympy limit
-    """
+    """Fuzzed A, y_i, alpha in (1, 4]: the lower bound alpha^(2k) min ||y_i||^2 on the prefix (exact) and its limit (sympy); sympy proves lim (1 + a)^(2k) c = oo for symbolic a, c > 0."""
     yield fuzz(
         ctx,
         R_DIV_SYM,
@@ -406,6 +300,17 @@ def check_divergence(ctx: Any) -> Any:
         prove_limit(R_DIV_SYM.name, R_DIV_SYM.text, GROWTH, kk, sp.oo, assumptions="a > 0, c > 0"),
         "the growth of the lower bound",
     )
+
+
+claim(
+    "ch8.ex1.divergence", **SEC, equations=("(8.8)",), kind="example", form="limit",
+    statement="For all alpha > 1, however, it follows that lim_{k -> oo} ||x_k - x*|| = oo.",
+    reading="x* = 0, the common minimiser; y_2 exists for ||A|| = 1 (ch8.ex1.null-spaces).",
+    uses=("ch8.ex1.null-spaces",), hypotheses=[G.only(h, R_DIV) for h in (H_EX1, H_NORM1, H_ALPHA)],
+    relations=[R_DIV_SYM],
+    checks=[Fuzzed(R_DIV, _examples(top="one", alpha_gt_1=True), examples=lambda ctx: ctx.budget.scaled(12, 60, 300)), Computed(check_divergence, trust="exact rational arithmetic; sympy limit")],
+    title="Example 1: the zero-regret sequence diverges for alpha > 1.", notes="As stated.",
+)
 
 
 # ---- the conclusion ---------------------------------------------------------------------------------------------
@@ -438,33 +343,16 @@ R_CONC = Relation(
 )
 
 
-@claim(
-    "ch8.ex1.conclusion",
-    **SEC,
-    kind="remark",
-    form="existence",
+claim(
+    "ch8.ex1.conclusion", **SEC, kind="remark", form="existence",
     statement="If calJ has costs with multiple global minimizers, then even achieving the ideal OCO performance of R_T = "
     "0 for all T > 0 is insufficient to guarantee GAS, or even attractivity of x*.",
-    uses=("ch8.ex1.zero-regret", "ch8.ex1.divergence"),
-    hypotheses=[H_EX1, H_NORM1, H_ALPHA],
+    uses=("ch8.ex1.zero-regret", "ch8.ex1.divergence"), hypotheses=[H_EX1, H_NORM1, H_ALPHA],
     checks=[
         Given(
             R_CONC, PROJ, "A = diag(1, 0) (an orthogonal projection), y_1 = e_2, y_2 = e_1, alpha = 2", instance=False
         )
     ],
+    title="Section 8.2.5: zero regret does not imply attractivity.",
+    notes="One instance of Example 1 inside its hypotheses (A = diag(1, 0), alpha = 2): R_T = 0 for T = 1..10 and ||x_k - x*|| = 2^k.",
 )
-def check_conclusion(ctx: Any) -> Any:
-    """Section 8.2.5: zero regret does not imply attractivity.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    One instance of Example 1 inside its hypotheses (A = diag(1, 0), alpha = 2): R_T = 0 for T = 1..10 and ||x_k - x*|| = 2^k.
-
-    Trust
-    -----
-    exact rational arithmetic; sympy limit
-    """

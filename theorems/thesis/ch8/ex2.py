@@ -21,10 +21,10 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.maths.spectra import is_psd, qmat
+from theorems.engine.sources import Computed, Fuzzed, Given, prove_and_fuzz
 from theorems.engine.symbolic import Statement
+from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, Given, prove_and_fuzz
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 2"}
 TRUST = "exact rational arithmetic (spectra from the exact characteristic polynomial)"
@@ -133,79 +133,36 @@ REPS = [
 ]
 
 
-@claim(
-    "ch8.ex2.hypotheses",
-    **SEC,
-    kind="example",
-    form="parameters",
+claim(
+    "ch8.ex2.hypotheses", **SEC, kind="example", form="parameters",
     statement="Considering the cost set and sequence of Example 1, for all k in N_0, let mu_k = min(1, "
     "lambda_max^{-1}(A)), and let (U_k) = ({0, 1}, {2, 3}, {4, 5}, ...). Then Theorem 14 [applies].",
     reading="Example 1's costs are least-squares costs with y = 0 and phi^T phi their Hessians 2A and 2(I - A); the "
     "printed numbers are checked against Theorem 14's hypotheses.",
-    about=("ch8.gas.theorem14",),
-    hypotheses=_hyps(False, R_GAS.name),
-    checks=[Given(R_GAS, inp, what) for inp, what in REPS],
-)
-def check_hypotheses(ctx: Any) -> Any:
-    """Example 2's numbers against Theorem 14.
+    about=("ch8.gas.theorem14",), hypotheses=_hyps(False, R_GAS.name),
+    checks=[Given(R_GAS, inp, what) for inp, what in REPS], title="Example 2's numbers against Theorem 14.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     Three admissible A (a coordinate and a rotated projection, and ||A|| = 1/2): (8.14) for both costs, weak ultimate positivity over the printed partition, exactly.
 
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    mu_k = 1 while 1/lambda_max(2(I - A)) = 1/2 for every admissible A (lambda_min(A) = 0): (8.14) fails at every odd k, by a factor 2, and at the even k too when ||A|| > 1/2 (1/lambda_max(2A) = 1/(2 ||A||)).  The printed mu_k treats A as the Hessian, i.e. J_1 = 1/2 x^T A x.
-    """
+    mu_k = 1 while 1/lambda_max(2(I - A)) = 1/2 for every admissible A (lambda_min(A) = 0): (8.14) fails at every odd k, by a factor 2, and at the even k too when ||A|| > 1/2 (1/lambda_max(2A) = 1/(2 ||A||)).  The printed mu_k treats A as the Hessian, i.e. J_1 = 1/2 x^T A x.""",
+)
 
 
-@claim(
-    "ch8.ex2.gas",
-    **SEC,
-    kind="example",
-    form="behaviour",
+claim(
+    "ch8.ex2.gas", **SEC, kind="example", form="behaviour",
     statement="Then Theorem 14 implies that x* = 0 is the GAS equilibrium of (8.5)-(8.6).",
     reading="With the printed costs of Example 1 (J_1 = x^T A x, J_2 = x^T (I_n - A) x) and mu_k = min(1, 1/lambda_max(A)): "
     "on these period-2 data GAS holds iff the period product has spectral radius < 1.",
-    about=("ch8.gas.theorem14",),
-    hypotheses=_hyps(False, R_GAS.name)[:1],
+    about=("ch8.gas.theorem14",), hypotheses=_hyps(False, R_GAS.name)[:1],
     checks=[Given(R_GAS, REPS[0][0], REPS[0][1]), Fuzzed(R_GAS, _admissible(), try_exact=True)],
-)
-def check_gas(ctx: Any) -> Any:
-    """Example 2 as printed: the error along N(A) never decays.
+    title="Example 2 as printed: the error along N(A) never decays.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     A = diag(1, 0) and fuzzed admissible A (n = 2, 3): the spectral radius of (2A - I)(I - 2A) = -(I - 2A)^2, exactly.
 
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    For x_0 = v in N(A): x_1 = v (J_1's gradient 2 A v = 0), x_2 = v - 2 (I - A) v = -v, and so on: x_k = +-v for every k.
-    """
+    For x_0 = v in N(A): x_1 = v (J_1's gradient 2 A v = 0), x_2 = v - 2 (I - A) v = -v, and so on: x_k = +-v for every k.""",
+)
 
 
 t = sp.Symbol("t", real=True)
@@ -218,35 +175,20 @@ PERIOD_EIG = Statement(
 )
 
 
-@claim(
-    "ch8.ex2.gas.corrected",
-    **SEC,
-    kind="example",
-    form="behaviour",
-    statement="Corrected: with A4's normalisation J_1(x) = 1/2 x^T A x, J_2(x) = 1/2 x^T (I_n - A) x, mu_k = min(1, "
-    "lambda_max^{-1}(A)) = 1 satisfies (8.14) (with equality at the J_2 steps), (phi_k) is weakly ultimately positive "
-    "over the printed partition, and x* = 0 is GAS: the period product A (I - A) has spectral radius <= 1/4.",
-    corrects="ch8.ex2.gas",
-    about=("ch8.gas.theorem14",),
-    hypotheses=_hyps(True, R_GAS_HALF.name),
-    relations=[PERIOD_EIG.relation()],
-    checks=[*(Given(R_GAS_HALF, inp, what) for inp, what in REPS), Fuzzed(R_GAS_HALF, _admissible(), try_exact=True)],
-)
 def check_gas_corrected(ctx: Any) -> Any:
-    """Example 2 with A4's normalisation: Theorem 14 applies and GAS holds.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The three representative A and fuzzed admissible A: Theorem 14's hypotheses (as this claim's, decided exactly) and the spectral radius of A (I - A); z3 proves t (1 - t) <= 1/4 on [0, 1] (the eigenvalues of the period product, a reduction).
-
-    Trust
-    -----
-    exact rational arithmetic; z3 (the scalar core)
-    """
+    """The three representative A and fuzzed admissible A: Theorem 14's hypotheses (as this claim's, decided exactly) and the spectral radius of A (I - A); z3 proves t (1 - t) <= 1/4 on [0, 1] (the eigenvalues of the period product, a reduction)."""
     yield from prove_and_fuzz(
         ctx, PERIOD_EIG, st.fixed_dictionaries({"t": S.unit(closed=True)}), lemma=True, examples=10
     )
+
+
+claim(
+    "ch8.ex2.gas.corrected", **SEC, kind="example", form="behaviour",
+    statement="Corrected: with A4's normalisation J_1(x) = 1/2 x^T A x, J_2(x) = 1/2 x^T (I_n - A) x, mu_k = min(1, "
+    "lambda_max^{-1}(A)) = 1 satisfies (8.14) (with equality at the J_2 steps), (phi_k) is weakly ultimately positive "
+    "over the printed partition, and x* = 0 is GAS: the period product A (I - A) has spectral radius <= 1/4.",
+    corrects="ch8.ex2.gas", about=("ch8.gas.theorem14",), hypotheses=_hyps(True, R_GAS_HALF.name),
+    relations=[PERIOD_EIG.relation()],
+    checks=[*[*(Given(R_GAS_HALF, inp, what) for inp, what in REPS), Fuzzed(R_GAS_HALF, _admissible(), try_exact=True)], Computed(check_gas_corrected, trust="exact rational arithmetic; z3 (the scalar core)")],
+    title="Example 2 with A4's normalisation: Theorem 14 applies and GAS holds.",
+)

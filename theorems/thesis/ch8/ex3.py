@@ -20,8 +20,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
-from theorems.thesis.ch8 import _sgd as G
 from theorems.engine.sources import Fuzzed, Given
+from theorems.thesis.ch8 import _sgd as G
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 3"}
 kk = sp.Symbol("k", positive=True, integer=True)
@@ -47,35 +47,14 @@ R_DEF = Relation(
 )
 
 
-@claim(
-    "ch8.ex3.regressor",
-    **SEC,
-    equations=("(8.15)",),
-    kind="example",
-    form="well-formed",
+claim(
+    "ch8.ex3.regressor", **SEC, equations=("(8.15)",), kind="example", form="well-formed",
     statement="For all k in N_0, define phi_k = [[0, 0], [0, 1/k]] for k = 0, 2, 4, ..., and phi_k = [[1/sqrt(k), 0], "
     "[0, 0]] for k = 1, 3, 5, ... (8.15).",
     checks=[Fuzzed(R_DEF, st.fixed_dictionaries({"k": st.integers(0, 40)}), try_exact=True)],
+    title="(8.15) for every k in N_0.",
+    notes="phi_0 has the entry 1/0.  With mu_0 = 0^2 = 0 the step k = 0 does nothing whatever phi_0 is, so the example's conclusion does not depend on it; the claims below read phi_0 = 0.",
 )
-def check_regressor(ctx: Any) -> Any:
-    """(8.15) for every k in N_0.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The entries of phi_k for k = 0..40.
-
-    Trust
-    -----
-    arithmetic
-
-    Notes
-    -----
-    phi_0 has the entry 1/0.  With mu_0 = 0^2 = 0 the step k = 0 does nothing whatever phi_0 is, so the example's conclusion does not depend on it; the claims below read phi_0 = 0.
-    """
 
 
 def _maps(K: int) -> list[flint.fmpq_mat]:
@@ -139,50 +118,23 @@ H_WUP = Hypothesis(
 PRINTED = {"K": 12}
 
 
-@claim(
-    "ch8.ex3.hypotheses",
-    **SEC,
-    equations=("(8.15)", "(8.14)"),
-    kind="example",
-    form="parameters",
+claim(
+    "ch8.ex3.hypotheses", **SEC, equations=("(8.15)", "(8.14)"), kind="example", form="parameters",
     statement="Let theta = [1 2]^T, phi_k by (8.15), y_k = phi_k theta, J_k(x) = 1/2 ||y_k - phi_k x||^2. Let mu_k = k^2 "
     "and consider the uniformly bounded interval partition given in Example 2. Then Theorem 14 [applies].",
     reading="phi_0 read as 0 (ch8.ex3.regressor).  The printed numbers are checked against Theorem 14's hypotheses.",
-    about=("ch8.gas.theorem14",),
-    hypotheses=[H_814, H_WUP],
-    checks=[Given(R_GAS, PRINTED, "(8.15), mu_k = k^2, k < 12")],
-)
-def check_hypotheses(ctx: Any) -> Any:
-    """Example 3's numbers against Theorem 14.
+    about=("ch8.gas.theorem14",), hypotheses=[H_814, H_WUP],
+    checks=[Given(R_GAS, PRINTED, "(8.15), mu_k = k^2, k < 12")], title="Example 3's numbers against Theorem 14.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     (8.14) on k = 1..11 exactly; weak ultimate positivity by sympy limits of the block sums' lambda_min.
 
-    Trust
-    -----
-    exact rational arithmetic; sympy limits
-
-    Notes
-    -----
-    mu_k lambda_max(phi_k^T phi_k) = 1 at even k (the (8.14) boundary) and k at odd k: (8.14) fails from k = 3 on (9 > 3).  The block sums diag(1/(2j+1), 1/(4j^2)) tend to 0, so (phi_k) is not weakly ultimately positive either; (mu_k) is ultimately positive.
-    """
+    mu_k lambda_max(phi_k^T phi_k) = 1 at even k (the (8.14) boundary) and k at odd k: (8.14) fails from k = 3 on (9 > 3).  The block sums diag(1/(2j+1), 1/(4j^2)) tend to 0, so (phi_k) is not weakly ultimately positive either; (mu_k) is ultimately positive.""",
+)
 
 
-@claim(
-    "ch8.ex3.gas",
-    **SEC,
-    equations=("(8.15)",),
-    kind="example",
-    form="behaviour",
+claim(
+    "ch8.ex3.gas", **SEC, equations=("(8.15)",), kind="example", form="behaviour",
     statement="Then Theorem 14 implies that theta is the GAS equilibrium of (8.5)-(8.6). Note that theta is GAS even "
     "though mu_k is unbounded.",
     reading="phi_0 read as 0 (any value: mu_0 = 0).  The statement: theta is GAS with mu_k -> oo; the justification: "
@@ -200,27 +152,10 @@ def check_hypotheses(ctx: Any) -> Any:
             role="justification",
         ),
     ],
-)
-def check_gas(ctx: Any) -> Any:
-    """Example 3: GAS with unbounded steps, but not by Theorem 14.
+    title="Example 3: GAS with unbounded steps, but not by Theorem 14.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     The products of the error maps I - k^2 phi_k^T phi_k: zero from k = 3 on, every partial product of norm <= 1, theta fixed by every map (exact); lim k^2 = oo (sympy).  Justification: (8.14) at k = 3.
 
-    Trust
-    -----
-    exact rational arithmetic; sympy limit
-
-    Notes
-    -----
-    The convergence is exact in three steps: the odd steps overshoot (factor 1 - k) only in the coordinate the first step has already zeroed.
-    """
+    The convergence is exact in three steps: the odd steps overshoot (factor 1 - k) only in the coordinate the first step has already zeroed.""",
+)

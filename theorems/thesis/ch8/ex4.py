@@ -25,9 +25,9 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
+from theorems.engine.sources import Fuzzed, Given
 from theorems.maths.spectra import qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.problems import Outside, guarded, rmax
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 4"}
@@ -45,11 +45,8 @@ def _range(b: Any, inputs: Mapping[str, Any]) -> Measure:
 R_RANGE = Relation("ex4-step-range-defined", "1/(N_w beta) is defined: N_w beta != 0", _range, trust="arithmetic")
 
 
-@claim(
-    "ch8.ex4.step-range",
-    **SEC,
-    kind="example",
-    form="well-formed",
+claim(
+    "ch8.ex4.step-range", **SEC, kind="example", form="well-formed",
     statement="Let theta in R^n, let N_w >= 0, ... and assume that beta = sup_{j >= 0} lambda_max(phi_j^T phi_j) < oo. "
     "... Finally, let (mu_k) be an ultimately positive sequence such that mu_k in [0, 1/(N_w beta)].",
     checks=[
@@ -59,26 +56,9 @@ R_RANGE = Relation("ex4-step-range-defined", "1/(N_w beta) is defined: N_w beta 
             try_exact=True,
         )
     ],
+    title="Example 4: the step range for every N_w >= 0.",
+    notes="N_w = 0 (a window of the current measurement, allowed by N_w >= 0) gives 1/0.  With the corrected bound the range is [0, 1/((N_w + 1) beta)], defined for every N_w >= 0.",
 )
-def check_step_range(ctx: Any) -> Any:
-    """Example 4: the step range for every N_w >= 0.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The divisor N_w beta for N_w = 0..4.
-
-    Trust
-    -----
-    arithmetic
-
-    Notes
-    -----
-    N_w = 0 (a window of the current measurement, allowed by N_w >= 0) gives 1/0.  With the corrected bound the range is [0, 1/((N_w + 1) beta)], defined for every N_w >= 0.
-    """
 
 
 # ---- the bound on lambda_max of the window sum --------------------------------------------------------------------------
@@ -153,67 +133,31 @@ ONES = {"window": [[[1]], [[1]]], "others": [], "Nw": 1, "c": 1}
 H_NW1 = Hypothesis("N_w >= 1 (where 1/(N_w beta) is defined)", "integer", lambda b, i: int(Fraction(i["Nw"])) >= 1)
 
 
-@claim(
-    "ch8.ex4.bound",
-    **SEC,
-    kind="example",
-    form="inequality",
+claim(
+    "ch8.ex4.bound", **SEC, kind="example", form="inequality",
     statement="lambda_max(sum_{i=0}^{N_w} phi_{k-i}^T phi_{k-i}) <= N_w beta.",
     reading="For k >= N_w (a full window); beta is the largest lambda_max(phi_j^T phi_j) of the regressors given (the "
     "window and others of the sequence).  Weak ultimate positivity of (phi_k) does not constrain one window (the "
     "sequence can continue with exciting regressors of norm <= beta).",
     checks=[Given(R_BOUND, ONES, "N_w = 1, phi_{k-1} = phi_k = 1 (beta = 1)"), Fuzzed(R_BOUND, _windows())],
-)
-def check_bound(ctx: Any) -> Any:
-    """Example 4: the bound on the window's Hessian.
+    title="Example 4: the bound on the window's Hessian.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     N_w = 1 with two equal unit regressors, and fuzzed windows (n <= 3, p <= 2, N_w = 0..3, entries 1e-2 to 1e2, aligned windows on half the draws), eigenvalues exact or in Arb.
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls
-
-    Notes
-    -----
-    The sum has N_w + 1 terms: lambda_max = (N_w + 1) beta for aligned regressors at the top of their range, exceeding the printed N_w beta by beta (a factor (N_w + 1)/N_w; 2 at N_w = 1, and for N_w = 0 the bound 0 fails for every nonzero phi).
-    """
+    The sum has N_w + 1 terms: lambda_max = (N_w + 1) beta for aligned regressors at the top of their range, exceeding the printed N_w beta by beta (a factor (N_w + 1)/N_w; 2 at N_w = 1, and for N_w = 0 the bound 0 fails for every nonzero phi).""",
+)
 
 
-@claim(
-    "ch8.ex4.bound.corrected",
-    **SEC,
-    kind="example",
-    form="inequality",
+claim(
+    "ch8.ex4.bound.corrected", **SEC, kind="example", form="inequality",
     statement="Corrected: lambda_max(sum_{i=0}^{N_w} phi_{k-i}^T phi_{k-i}) <= (N_w + 1) beta, with equality for aligned "
     "regressors of the largest norm.",
     corrects="ch8.ex4.bound",
     checks=[Given(R_BOUND_C, ONES, "N_w = 1, phi = 1: equality"), Fuzzed(R_BOUND_C, _windows())],
+    title="Example 4: the bound (N_w + 1) beta.",
+    notes="As for the printed form; the two-unit window attains it (margin 0).",
 )
-def check_bound_corrected(ctx: Any) -> Any:
-    """Example 4: the bound (N_w + 1) beta.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for the printed form; the two-unit window attains it (margin 0).
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls
-    """
 
 
 # ---- (mu_k) satisfies (8.14) ----------------------------------------------------------------------------------------
@@ -253,71 +197,28 @@ R_STEP_C = Relation(
 )
 
 
-@claim(
-    "ch8.ex4.step-condition",
-    **SEC,
-    equations=("(8.14)",),
-    kind="example",
-    form="inequality",
+claim(
+    "ch8.ex4.step-condition", **SEC, equations=("(8.14)",), kind="example", form="inequality",
     statement="Then (mu_k) satisfies (8.14), since lambda_max(sum_{i=0}^{N_w} phi_{k-i}^T phi_{k-i}) <= N_w beta.",
     reading="mu_k anywhere in the printed range [0, 1/(N_w beta)], N_w >= 1 (ch8.ex4.step-range); full windows.",
-    uses=("ch8.ex4.bound",),
-    about=("ch8.gas.theorem14",),
-    hypotheses=[H_NW1],
+    uses=("ch8.ex4.bound",), about=("ch8.gas.theorem14",), hypotheses=[H_NW1],
     checks=[Given(R_STEP, ONES, "N_w = 1, phi = 1, mu_k = 1/(N_w beta) = 1"), Fuzzed(R_STEP, _windows(Nw_min=1))],
-)
-def check_step_condition(ctx: Any) -> Any:
-    """Example 4: the printed steps against (8.14).
+    title="Example 4: the printed steps against (8.14).",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     As for the bound, with mu_k = c/(N_w beta), c = 1 (the top of the range) or in [0, 1].
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls
-
-    Notes
-    -----
-    At the top of the range mu_k lambda_max(A_k) reaches (N_w + 1)/N_w > 1: (8.14) holds for every window only for mu_k <= 1/((N_w + 1) beta).
-    """
-
-
-@claim(
-    "ch8.ex4.step-condition.corrected",
-    **SEC,
-    equations=("(8.14)",),
-    kind="example",
-    form="inequality",
-    statement="Corrected: mu_k in [0, 1/((N_w + 1) beta)] satisfies (8.14).",
-    corrects="ch8.ex4.step-condition",
-    uses=("ch8.ex4.bound.corrected",),
-    about=("ch8.gas.theorem14",),
-    checks=[Given(R_STEP_C, ONES, "N_w = 1, phi = 1, mu_k = 1/2: equality"), Fuzzed(R_STEP_C, _windows())],
+    At the top of the range mu_k lambda_max(A_k) reaches (N_w + 1)/N_w > 1: (8.14) holds for every window only for mu_k <= 1/((N_w + 1) beta).""",
 )
-def check_step_condition_corrected(ctx: Any) -> Any:
-    """Example 4 with the corrected step range.
 
-    Statement
-    ---------
-    As stated.
 
-    Checks
-    ------
-    As for the printed form (N_w = 0 included).
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls
-    """
+claim(
+    "ch8.ex4.step-condition.corrected", **SEC, equations=("(8.14)",), kind="example", form="inequality",
+    statement="Corrected: mu_k in [0, 1/((N_w + 1) beta)] satisfies (8.14).", corrects="ch8.ex4.step-condition",
+    uses=("ch8.ex4.bound.corrected",), about=("ch8.gas.theorem14",),
+    checks=[Given(R_STEP_C, ONES, "N_w = 1, phi = 1, mu_k = 1/2: equality"), Fuzzed(R_STEP_C, _windows())],
+    title="Example 4 with the corrected step range.", notes="As for the printed form (N_w = 0 included).",
+)
 
 
 # ---- the conclusion: GAS ---------------------------------------------------------------------------------------------
@@ -430,106 +331,44 @@ def _periodic(draw: Any, Nw: tuple[int, int] = (1, 3)) -> dict[str, Any]:
 WITNESS = {"phis": [[[Fraction(1, 2)]], [[1]]], "T0": 1, "Nw": 1, "c": 1}
 
 
-@claim(
-    "ch8.ex4.gas",
-    **SEC,
-    equations=("(8.5)", "(8.6)"),
-    kind="example",
-    form="behaviour",
+claim(
+    "ch8.ex4.gas", **SEC, equations=("(8.5)", "(8.6)"), kind="example", form="behaviour",
     statement="Then ... Theorem 14 implies that theta is the GAS equilibrium of (8.5), (8.6).",
     reading="With mu_k anywhere in the printed range (the top of it included), N_w >= 1 (the range is undefined for "
     "N_w = 0), windows l_k = min(N_w, k); decided on periodic regressors (after a transient) by the spectral radius of "
     "the steady period's product of error maps, restricted to the errors the transient steps reach.",
-    about=("ch8.gas.theorem14",),
-    hypotheses=_gas_hyps(nw_min=1),
+    about=("ch8.gas.theorem14",), hypotheses=_gas_hyps(nw_min=1),
     checks=[
         Given(R_GAS, WITNESS, "n = p = 1, phi_0 = 1/2, phi_k = 1 (k >= 1), N_w = 1, mu_k = 1/(N_w beta) = 1"),
         Fuzzed(R_GAS, _periodic(), try_exact=True),
     ],
-)
-def check_gas(ctx: Any) -> Any:
-    """Example 4 as printed: GAS fails at N_w = 1.
+    title="Example 4 as printed: GAS fails at N_w = 1.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     The witness (beta = 1; e_1 = (3/4) e_0, e_2 = -(1/4) e_1, then e_{k+1} = -e_k: |e_k| = 3/16 |e_0| forever), and fuzzed periodic rank-one regressors (n <= 3, each direction of a rational basis repeated in aligned runs, N_w = 1..3, c = 1 or in (0, 1)).
 
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    phi_0 = 1/2 keeps the first step from annihilating the error (with phi_0 = 1 the single-term window at k = 0 has mu lambda_max = 1 and x_1 = theta).  For N_w >= 2 the printed range is safe for GAS (see the variant ch8.ex4.gas.nw-2).
-    """
+    phi_0 = 1/2 keeps the first step from annihilating the error (with phi_0 = 1 the single-term window at k = 0 has mu lambda_max = 1 and x_1 = theta).  For N_w >= 2 the printed range is safe for GAS (see the variant ch8.ex4.gas.nw-2).""",
+)
 
 
-@claim(
-    "ch8.ex4.gas.corrected",
-    **SEC,
-    equations=("(8.5)", "(8.6)"),
-    kind="example",
-    form="behaviour",
+claim(
+    "ch8.ex4.gas.corrected", **SEC, equations=("(8.5)", "(8.6)"), kind="example", form="behaviour",
     statement="Corrected: with mu_k ultimately positive in [0, 1/((N_w + 1) beta)], theta is the GAS equilibrium "
     "(Theorem 14 applies).",
-    corrects="ch8.ex4.gas",
-    about=("ch8.gas.theorem14",),
-    hypotheses=_gas_hyps(nw_min=0),
+    corrects="ch8.ex4.gas", about=("ch8.gas.theorem14",), hypotheses=_gas_hyps(nw_min=0),
     checks=[
         Given(R_GAS_C, WITNESS, "the same data, mu_k = 1/((N_w + 1) beta) = 1/2"),
         Fuzzed(R_GAS_C, _periodic(Nw=(0, 3)), try_exact=True),
     ],
+    title="Example 4 with the corrected steps: GAS.",
 )
-def check_gas_corrected(ctx: Any) -> Any:
-    """Example 4 with the corrected steps: GAS.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for the printed form, N_w = 0..3.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """
 
 
-@claim(
-    "ch8.ex4.gas.nw-2",
-    **SEC,
-    equations=("(8.5)", "(8.6)"),
-    kind="example",
-    form="behaviour",
+claim(
+    "ch8.ex4.gas.nw-2", **SEC, equations=("(8.5)", "(8.6)"), kind="example", form="behaviour",
     statement="Variant: for N_w >= 2 the printed steps mu_k in [0, 1/(N_w beta)] still make theta GAS, although they "
     "break (8.14) (mu_k lambda_max(A_k) <= (N_w + 1)/N_w <= 3/2 < 2).",
-    variant="N_w >= 2 only (the printed example covers N_w >= 0)",
-    about=("ch8.ex4.gas",),
-    hypotheses=_gas_hyps(nw_min=2),
-    checks=[Fuzzed(R_GAS, _periodic(Nw=(2, 3)), try_exact=True)],
+    variant="N_w >= 2 only (the printed example covers N_w >= 0)", about=("ch8.ex4.gas",),
+    hypotheses=_gas_hyps(nw_min=2), checks=[Fuzzed(R_GAS, _periodic(Nw=(2, 3)), try_exact=True)],
+    title="Example 4 for N_w >= 2: the printed range is safe (a variant).",
 )
-def check_gas_nw2(ctx: Any) -> Any:
-    """Example 4 for N_w >= 2: the printed range is safe (a variant).
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for the printed form, N_w = 2, 3.
-
-    Trust
-    -----
-    exact rational arithmetic
-    """

@@ -25,11 +25,11 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, reduction
 from theorems.maths.limits import prove_limit
 from theorems.maths.sequences import rational_orthogonal
 from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, reduction
 from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.3"}
@@ -154,41 +154,8 @@ def _qlim(b: Any, inputs: Mapping[str, Any]) -> Measure:
 R_QLIM = Relation("prop8-product-limit", "lim_{m -> oo} Q^m = 0 for 0 < Q < 1", _qlim, trust="sympy exact limit")
 
 
-@claim(
-    "ch8.fixedpoint.proposition8",
-    **SEC,
-    label="Proposition 8",
-    kind="proposition",
-    form="limit",
-    statement="For all k in N_0, let f_k: M -> M be nonexpansive with nonexpansion coefficient q_k. Let x_0 in M, define "
-    "x_{k+1} = f_k(x_k), and assume that p is a fixed point of (f_k). Then lim d(x_k, p) <= (prod_{k=0}^oo q_k) "
-    "d(x_0, p), and, furthermore, if prod q_k = 0, then p is the only fixed point of (f_k) and lim x_k = p.",
-    reading="The limit exists: d(x_k, p) is nonincreasing.  Decided in finite forms on (R^n, Euclidean distance): the "
-    "bound at every step of a prefix (so the limit is at most the infinite product), and, for periodic coefficients "
-    "whose product tends to 0, that no other point is fixed by every f_k.",
-    hypotheses=[G.only(H_NONEXP, R_P8, R_P8U)],
-    relations=[R_QLIM, R_P8],
-    checks=[Fuzzed(R_P8U, _maps(K=(1, 4)).filter(lambda d: any(q < 1 for q in d["qs"])))],
-)
 def check_proposition8(ctx: Any) -> Any:
-    """Proposition 8: the product of the nonexpansion coefficients bounds the distance to p.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed maps f_k(x) = p + q_k clip_r(O_k (x - p)) (n <= 3, q_k in (0, 1] including 1, rational rotations, boxes from 1e-2 to 1e6, up to 24 steps at the quick budget, 60 at the standard, 200 at the deep): d(x_k, p)^2 <= (prod q)^2 d(x_0, p)^2 at every step, and uniqueness of p for periodic q with a factor < 1; sympy: Q^m -> 0.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases; sympy limit
-    """
+    """Fuzzed maps f_k(x) = p + q_k clip_r(O_k (x - p)) (n <= 3, q_k in (0, 1] including 1, rational rotations, boxes from 1e-2 to 1e6, up to 24 steps at the quick budget, 60 at the standard, 200 at the deep): d(x_k, p)^2 <= (prod q)^2 d(x_0, p)^2 at every step, and uniqueness of p for periodic q with a factor < 1; sympy: Q^m -> 0."""
     H = ctx.budget.scaled(24, 60, 200)
     yield fuzz(
         ctx, R_P8, _maps(horizon=H), statement=R_P8.name, shrink_steps=ctx.budget.shrink_steps, note=f"up to {H} steps"
@@ -200,6 +167,21 @@ def check_proposition8(ctx: Any) -> Any:
         ),
         "the product of periodic coefficients",
     )
+
+
+claim(
+    "ch8.fixedpoint.proposition8", **SEC, label="Proposition 8", kind="proposition", form="limit",
+    statement="For all k in N_0, let f_k: M -> M be nonexpansive with nonexpansion coefficient q_k. Let x_0 in M, define "
+    "x_{k+1} = f_k(x_k), and assume that p is a fixed point of (f_k). Then lim d(x_k, p) <= (prod_{k=0}^oo q_k) "
+    "d(x_0, p), and, furthermore, if prod q_k = 0, then p is the only fixed point of (f_k) and lim x_k = p.",
+    reading="The limit exists: d(x_k, p) is nonincreasing.  Decided in finite forms on (R^n, Euclidean distance): the "
+    "bound at every step of a prefix (so the limit is at most the infinite product), and, for periodic coefficients "
+    "whose product tends to 0, that no other point is fixed by every f_k.",
+    hypotheses=[G.only(H_NONEXP, R_P8, R_P8U)], relations=[R_QLIM, R_P8],
+    checks=[*[Fuzzed(R_P8U, _maps(K=(1, 4)).filter(lambda d: any(q < 1 for q in d["qs"])))], Computed(check_proposition8, trust="exact rational arithmetic, hypothesis cases; sympy limit")],
+    title="Proposition 8: the product of the nonexpansion coefficients bounds the distance to p.",
+    notes="As stated.",
+)
 
 
 # ---- Proposition 9 ---------------------------------------------------------------------------------------------------
@@ -224,43 +206,8 @@ R_P9 = Relation(
 )
 
 
-@claim(
-    "ch8.fixedpoint.proposition9",
-    **SEC,
-    label="Proposition 9",
-    equations=("(8.9)", "(8.10)"),
-    kind="proposition",
-    form="statement",
-    statement="Let (f_k) be a sequence of nonexpansive functions on (M, d) with fixed point p. Then p is a Lyapunov stable "
-    "equilibrium of the system x_{k+1} = f_k(x_k) (8.9), x_0 in M (8.10).",
-    reading="Decided in its finite form: d(x_k, p) <= d(x_0, p) on prefixes, with coefficients q_k = 1 (isometries, no "
-    "contraction) included.",
-    hypotheses=[H_NONEXP],
-    relations=[R_P9],
-)
 def check_proposition9(ctx: Any) -> Any:
-    """Proposition 9: nonexpansive maps with a common fixed point are Lyapunov stable.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    As for Proposition 8, and with every q_k = 1 (rotations and box projections, no contraction).
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-
-    Notes
-    -----
-    The proof writes d(f_{k-1}(x_{k-1}), f_k(p)); f_{k-1}(p) is meant (equal, p being fixed by every map).
-    """
+    """As for Proposition 8, and with every q_k = 1 (rotations and box projections, no contraction)."""
     H = ctx.budget.scaled(24, 60, 200)
     for q_one in (False, True):
         yield fuzz(
@@ -271,6 +218,22 @@ def check_proposition9(ctx: Any) -> Any:
             shrink_steps=ctx.budget.shrink_steps,
             note=f"up to {H} steps" + (", every q_k = 1" if q_one else ""),
         )
+
+
+claim(
+    "ch8.fixedpoint.proposition9", **SEC, label="Proposition 9", equations=("(8.9)", "(8.10)"), kind="proposition",
+    form="statement",
+    statement="Let (f_k) be a sequence of nonexpansive functions on (M, d) with fixed point p. Then p is a Lyapunov stable "
+    "equilibrium of the system x_{k+1} = f_k(x_k) (8.9), x_0 in M (8.10).",
+    reading="Decided in its finite form: d(x_k, p) <= d(x_0, p) on prefixes, with coefficients q_k = 1 (isometries, no "
+    "contraction) included.",
+    hypotheses=[H_NONEXP], relations=[R_P9],
+    checks=[Computed(check_proposition9, trust="exact rational arithmetic, hypothesis cases")],
+    title="Proposition 9: nonexpansive maps with a common fixed point are Lyapunov stable.",
+    notes="""As stated.
+
+    The proof writes d(f_{k-1}(x_{k-1}), f_k(p)); f_{k-1}(p) is meant (equal, p being fixed by every map).""",
+)
 
 
 # ---- Proposition 10 --------------------------------------------------------------------------------------------------
@@ -350,41 +313,19 @@ R_P10 = Relation(
 )
 
 
-@claim(
-    "ch8.fixedpoint.proposition10",
-    **SEC,
-    label="Proposition 10",
-    equations=("(8.11)",),
-    kind="proposition",
+claim(
+    "ch8.fixedpoint.proposition10", **SEC, label="Proposition 10", equations=("(8.11)",), kind="proposition",
     form="statement",
     statement="Let (f_k) be a sequence of nonexpansive functions on (M, d) with fixed point p, let (U_k) be a bounded "
     "interval partition of N_0, and define F_k = f_{max U_k} o ... o f_{min U_k} (8.11). Then i) p is a fixed point of "
     "(F_k); ii) (F_k) is nonexpansive; iii) for all x in M, lim F_k o ... o F_0(x) = p iff lim f_k o ... o f_0(x) = p.",
     reading="(U_k) enumerates the intervals in increasing order (min U_{k+1} = max U_k + 1), as the proof's 'subsequence' "
     "needs; (iii) is decided through the two facts its proof rests on, on finite prefixes.",
-    hypotheses=[H_NONEXP],
-    checks=[Fuzzed(R_P10, _bip())],
-)
-def check_proposition10(ctx: Any) -> Any:
-    """Proposition 10 (8.11): composing nonexpansive maps over a bounded interval partition.
+    hypotheses=[H_NONEXP], checks=[Fuzzed(R_P10, _bip())],
+    title="Proposition 10 (8.11): composing nonexpansive maps over a bounded interval partition.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     Fuzzed maps as for Proposition 8 over partitions with blocks of sizes 1, 2, 3, ... (bounded, not uniformly), random sizes up to 5, and singletons: (i), (ii) and the subsequence identity and monotonicity of (iii), exactly.
 
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-
-    Notes
-    -----
-    The proof defines (y_k) and then uses (z_k); it writes f_m^{n_m} o ... o f_M^{n_M} for the composition of the maps between M and m.
-    """
+    The proof defines (y_k) and then uses (z_k); it writes f_m^{n_m} o ... o f_M^{n_M} for the composition of the maps between M and m.""",
+)

@@ -16,13 +16,13 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles.numerics import definitions as D
 from oracles import exact_strategies as S
+from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Fuzzed
 from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.problems import Outside, guarded
 
 EX = G.EXACT
@@ -92,45 +92,22 @@ R_INSTANT = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.instantaneous-cost",
-    chapter=8,
-    section="8.1",
-    label="(8.1)",
-    equations=("(8.1)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.iteration.instantaneous-cost", chapter=8, section="8.1", label="(8.1)", equations=("(8.1)",),
+    kind="remark", form="statement",
     statement="When phi_k is not full-rank, (8.1) J_k(theta) = 1/2 ||y_k - phi_k theta||^2 does not have an analytic "
     "formula for its minimizer. In fact, this cost is in general convex, but not strictly convex, and thus admits an "
     "uncountably infinite number of minimizers, consisting of all the points in some subspace.",
     reading="'Some subspace' is the affine set phi_k^+ y_k + N(phi_k) (a linear subspace only when phi_k^T y_k = 0); "
     "'not full-rank' is rank(phi_k) < min(p, n).",
-    hypotheses=[H_NOT_FULL],
-    checks=[Fuzzed(R_INSTANT, _ls_instant())],
-)
-def check_instantaneous_cost(ctx: Any) -> Any:
-    """(8.1): a rank-deficient instantaneous cost has an affine set of minimisers.
+    hypotheses=[H_NOT_FULL], checks=[Fuzzed(R_INSTANT, _ls_instant())],
+    title="(8.1): a rank-deficient instantaneous cost has an affine set of minimisers.",
+    notes="""'Subspace' read as an affine subspace.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    'Subspace' read as an affine subspace.
-
-    Checks
-    ------
     Fuzzed p x n regressors (p, n <= 3) of rank < min(p, n) (dependent and zero rows, entries from 1e-3 to 1e3): the minimum-norm minimiser of the definition oracle, a null vector v of phi_k and the point x_0 + t v (t from 1e-3 to 1e3) are all minimisers, the gradient vanishes there and J_k is affine along the line.
 
-    Trust
-    -----
-    exact rational arithmetic (definition oracle and row reduction), hypothesis cases
-
-    Notes
-    -----
-    'Not full-rank' is sufficient but not necessary: a full-rank row regressor (p = 1 < n), the case of most of chapter 8, also has a line of minimisers.  The minimiser set is affine, not a linear subspace, unless phi_k^T y_k = 0.
-    """
+    'Not full-rank' is sufficient but not necessary: a full-rank row regressor (p = 1 < n), the case of most of chapter 8, also has a line of minimisers.  The minimiser set is affine, not a linear subspace, unless phi_k^T y_k = 0.""",
+)
 
 
 # ---- (8.3)-(8.4): gradient maps with many fixed points ------------------------------------------------------------
@@ -187,14 +164,9 @@ R_FIXED = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.lyapunov-difference",
-    chapter=8,
-    section="8.1",
-    label="(8.3)-(8.4)",
-    equations=("(8.3)", "(8.4)"),
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.iteration.lyapunov-difference", chapter=8, section="8.1", label="(8.3)-(8.4)",
+    equations=("(8.3)", "(8.4)"), kind="remark", form="statement",
     statement="Since J_k is not strictly convex, there exist multiple minima, and hence multiple stationary points of "
     "J_k. Thus, the gradient map f_k(theta) = theta - mu_k grad J_k(theta) (8.3) has multiple distinct fixed points. "
     "Exactly one of these is the equilibrium of the sequence (f_k), and thus there exists at least one non-equilibrium "
@@ -202,24 +174,10 @@ R_FIXED = Relation(
     "= V_k o f_k(theta*) - V_k(theta*) = 0 (8.4).",
     reading="J_k a quadratic cost (A4) with a singular Hessian, mu_k > 0, x* a minimiser (the equilibrium of a sequence "
     "with the common minimiser x*).",
-    hypotheses=[H_NOT_STRICT],
-    checks=[Fuzzed(R_FIXED, _quad_one())],
+    hypotheses=[H_NOT_STRICT], checks=[Fuzzed(R_FIXED, _quad_one())],
+    title="(8.3)-(8.4): fixed points of a gradient map of a non-strictly convex cost.",
+    notes="Fuzzed singular A_k in N^n (n = 2, 3; rational eigenvectors, eigenvalues up to 4), x* and mu_k > 0 (1e-3 to 10): theta* = x* + t v with v in N(A_k) is a fixed point of (8.3) distinct from x* (the step computed by oracles.numerics.recursions.gradient_step), so (8.4) vanishes whatever V_k.",
 )
-def check_lyapunov_difference(ctx: Any) -> Any:
-    """(8.3)-(8.4): fixed points of a gradient map of a non-strictly convex cost.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed singular A_k in N^n (n = 2, 3; rational eigenvectors, eigenvalues up to 4), x* and mu_k > 0 (1e-3 to 10): theta* = x* + t v with v in N(A_k) is a fixed point of (8.3) distinct from x* (the step computed by oracles.numerics.recursions.gradient_step), so (8.4) vanishes whatever V_k.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- 8.2.3: instantaneous least-squares costs with one common minimiser --------------------------------------------
@@ -283,36 +241,17 @@ R_FAMILY = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.common-minimiser",
-    chapter=8,
-    section="8.2.3",
-    label="section 8.2.3",
-    kind="remark",
+claim(
+    "ch8.iteration.common-minimiser", chapter=8, section="8.2.3", label="section 8.2.3", kind="remark",
     form="statement",
     statement="The set of instantaneous least squares costs J_k(x) = 1/2 ||y_k - phi_k x||^2, k >= 0, where (y_k) in "
     "R^m and (phi_k) in R^{m x n} is a sequence of regressor matrices such that rank(phi_k) < min(m, n), satisfies "
     "|M_J| > 1 for all J but |M_calJ| = 1 in the case where y_k = phi_k x* and the intersection over k >= 1 of "
     "N(phi_k) is {0}.",
-    reading="Decided on finite families of costs (the intersection over the family).",
-    hypotheses=[H_FAMILY],
-    checks=[Fuzzed(R_FAMILY, _family())],
+    reading="Decided on finite families of costs (the intersection over the family).", hypotheses=[H_FAMILY],
+    checks=[Fuzzed(R_FAMILY, _family())], title="Section 8.2.3: many minimisers per cost, one common minimiser.",
+    notes="Fuzzed families of 2-4 rank-deficient m x n regressors (n = 2, 3, m = n, n + 1; rows along directions of a rational basis, nearly parallel ones included) whose null spaces meet in {0}: each minimiser set x* + N(phi_k) and the common one, by exact row reduction.",
 )
-def check_common_minimiser(ctx: Any) -> Any:
-    """Section 8.2.3: many minimisers per cost, one common minimiser.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed families of 2-4 rank-deficient m x n regressors (n = 2, 3, m = n, n + 1; rows along directions of a rational basis, nearly parallel ones included) whose null spaces meet in {0}: each minimiser set x* + N(phi_k) and the common one, by exact row reduction.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- A4: minimisers of a quadratic cost, and the range condition ---------------------------------------------------
@@ -382,38 +321,16 @@ R_A4 = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.a4-minimisers",
-    chapter=8,
-    section="8.2.4",
-    label="A1-A4",
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.iteration.a4-minimisers", chapter=8, section="8.2.4", label="A1-A4", kind="remark", form="statement",
     statement="Note that a quadratic cost sequence satisfies A1-2 if and only if |cap_{k >= 0} [-A_k^+ b_k + N(A_k)]| = 1.",
     reading="The set calJ of A1 is the set of the sequence's costs; the statement rests on M_{J_k} = -A_k^+ b_k + "
     "N(A_k), which is what is decided (the equivalence is then the definition of A1-A2).",
-    hypotheses=[H_A4B],
-    checks=[Fuzzed(R_A4, _a4_family())],
+    hypotheses=[H_A4B], checks=[Fuzzed(R_A4, _a4_family())], title="A1-A4: the minimiser sets of quadratic costs.",
+    notes="""As stated.
+
+    Fuzzed families of 1-3 quadratics (n <= 3, rank-deficient A_k, b_k in R(A_k), with and without a common minimiser): -A_k^+ b_k (exact pseudo-inverse) solves A_k x + b_k = 0, whose solution set has dimension n - rank(A_k) along N(A_k); the intersection is reported.""",
 )
-def check_a4_minimisers(ctx: Any) -> Any:
-    """A1-A4: the minimiser sets of quadratic costs.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed families of 1-3 quadratics (n <= 3, rank-deficient A_k, b_k in R(A_k), with and without a common minimiser): -A_k^+ b_k (exact pseudo-inverse) solves A_k x + b_k = 0, whose solution set has dimension n - rank(A_k) along N(A_k); the intersection is reported.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 @st.composite
@@ -452,32 +369,13 @@ R_RANGE = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.range-condition",
-    chapter=8,
-    section="8.2.4",
-    label="A4",
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.iteration.range-condition", chapter=8, section="8.2.4", label="A4", kind="remark", form="statement",
     statement="The assumption that b_k in R(A_k) is necessary to ensure the existence of finite-norm minimizers.",
-    hypotheses=[H_NOT_RANGE],
-    checks=[Fuzzed(R_RANGE, _outside_range())],
+    hypotheses=[H_NOT_RANGE], checks=[Fuzzed(R_RANGE, _outside_range())],
+    title="A4: without b_k in R(A_k) the quadratic has no minimiser.",
+    notes="Fuzzed rank-one A_k (n = 2, 3) and b_k with a component in N(A_k): that component v has b_k^T v = ||v||^2 > 0, so J_k(-t v) = c_k - t ||v||^2 is unbounded below (exact).",
 )
-def check_range_condition(ctx: Any) -> Any:
-    """A4: without b_k in R(A_k) the quadratic has no minimiser.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed rank-one A_k (n = 2, 3) and b_k with a component in N(A_k): that component v has b_k^T v = ||v||^2 > 0, so J_k(-t v) = c_k - t ||v||^2 is unbounded below (exact).
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- (8.5)-(8.6): x* is an equilibrium -------------------------------------------------------------------------------
@@ -514,34 +412,15 @@ R_EQ = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.equilibrium",
-    chapter=8,
-    section="8.2.4",
-    label="(8.5)-(8.6)",
-    equations=("(8.5)", "(8.6)"),
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.iteration.equilibrium", chapter=8, section="8.2.4", label="(8.5)-(8.6)", equations=("(8.5)", "(8.6)"),
+    kind="remark", form="statement",
     statement="Let (mu_k) in [0, oo). The gradient iteration of (J_k) is x_{k+1} = x_k - mu_k grad J_k(x_k) (8.5), x_0 "
     "in R^n (8.6). Note that x* is an equilibrium point of the gradient iteration (8.5)-(8.6).",
-    hypotheses=[H_EQ],
-    checks=[Fuzzed(R_EQ, _equilibrium())],
+    hypotheses=[H_EQ], checks=[Fuzzed(R_EQ, _equilibrium())],
+    title="(8.5)-(8.6): the common minimiser is an equilibrium.",
+    notes="Fuzzed quadratic costs with the common minimiser x* (rank-deficient A_k, any mu_k >= 0 from 1e-3 to 1e3, beyond (8.12) too): (8.5) by oracles.numerics.recursions.gradient_step from x_0 = x* stays at x*.",
 )
-def check_equilibrium(ctx: Any) -> Any:
-    """(8.5)-(8.6): the common minimiser is an equilibrium.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed quadratic costs with the common minimiser x* (rank-deficient A_k, any mu_k >= 0 from 1e-3 to 1e3, beyond (8.12) too): (8.5) by oracles.numerics.recursions.gradient_step from x_0 = x* stays at x*.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- 8.1: subiterations ------------------------------------------------------------------------------------------------
@@ -579,39 +458,17 @@ R_SUBIT = Relation(
 )
 
 
-@claim(
-    "ch8.iteration.subiterations",
-    chapter=8,
-    section="8.1",
-    label="section 8.1",
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.iteration.subiterations", chapter=8, section="8.1", label="section 8.1", kind="remark", form="statement",
     statement="It is possible to consider subiterations of (8.2); that is, multiple gradient-descent iterations using "
     "the same cost and executed in the time between successive measurement updates; these subiterations will only "
     "affect the convergence-rate, not asymptotic convergence or global asymptotic stability.",
     reading="Within the hypotheses of Theorem 13 (A4, (8.12), weak ultimate positivity), decided on periodic data: "
     "x* stays GAS when step k applies f_k m_k >= 1 times (each power is nonexpansive and the period product "
     "contracts).",
-    about=("ch8.gas.theorem13",),
-    hypotheses=[G.H_PARTITION, G.H_A4, G.H_812, G.H_WUP],
-    checks=[Fuzzed(R_SUBIT, _subiterations())],
+    about=("ch8.gas.theorem13",), hypotheses=[G.H_PARTITION, G.H_A4, G.H_812, G.H_WUP],
+    checks=[Fuzzed(R_SUBIT, _subiterations())], title="Section 8.1: subiterations do not change GAS.",
+    notes="""As stated.
+
+    Periodic quadratic data inside Theorem 13's hypotheses (see ch8.gas.theorem13; barely exciting blocks, c_k = 1 at the (8.12) boundary) with 1-4 subiterations per step: the squared norm of the period product of the powered maps is below 1 (exact or Arb), target toward 1.""",
 )
-def check_subiterations(ctx: Any) -> Any:
-    """Section 8.1: subiterations do not change GAS.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Periodic quadratic data inside Theorem 13's hypotheses (see ch8.gas.theorem13; barely exciting blocks, c_k = 1 at the (8.12) boundary) with 1-4 subiterations per step: the squared norm of the period product of the powered maps is below 1 (exact or Arb), target toward 1.
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-    """

@@ -22,9 +22,9 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics.backends import UndecidableError
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Fuzzed, Given
 from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
 
 SEC = {"chapter": 8, "section": "8.4"}
@@ -131,42 +131,21 @@ R_L11C = Relation(
 )
 
 
-@claim(
-    "ch8.lemmas.lemma11",
-    **SEC,
-    label="Lemma 11",
-    kind="lemma",
-    form="limit",
+claim(
+    "ch8.lemmas.lemma11", **SEC, label="Lemma 11", kind="lemma", form="limit",
     statement="Let (U_k) be a bounded interval partition of N_0 and, for all k >= 0, let A_k in N^n, with ||A_k|| <= 1 "
     "and lim_k ||prod_{j in U_k} A_j|| = 1. Then lim_k ||A_k|| = 1.",
     reading="Decided exactly on periodic data (the limit of a periodic sequence exists iff it is constant) and, for "
     "the proof, its termwise chain on any blocks.",
     hypotheses=[H_L11, G.only(H_L11_LIM, "lemma11-periodic")],
     checks=[Fuzzed(R_L11, _l11(hold=True)), Fuzzed(R_L11C, _l11(hold=False), try_exact=True)],
-)
-def check_lemma11(ctx: Any) -> Any:
-    """Lemma 11: block products of norm 1 force factors of norm 1.
+    title="Lemma 11: block products of norm 1 force factors of norm 1.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     Periodic A_k in N^n (n <= 3, blocks of 1-3, eigenvalues in [0, 1] at both ends) whose block products have norm exactly 1: every ||A_k|| = 1 (exact); on any such A_k, the chain ||prod A_j|| <= prod ||A_j|| <= ||A_j|| <= 1 (Arb or exact eigenvalues).
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-
-    Notes
-    -----
-    The proof uses j both as the product's index and as a fixed element of U_k.
-    """
+    The proof uses j both as the product's index and as a fixed element of U_k.""",
+)
 
 
 # ---- Lemma 12 ------------------------------------------------------------------------------------------------------
@@ -213,12 +192,8 @@ R_L12 = Relation(
 )
 
 
-@claim(
-    "ch8.lemmas.lemma12",
-    **SEC,
-    label="Lemma 12",
-    kind="lemma",
-    form="limit",
+claim(
+    "ch8.lemmas.lemma12", **SEC, label="Lemma 12", kind="lemma", form="limit",
     statement="Let (U_k) be a uniformly bounded interval partition of N_0 and let (a_k) in R be a sequence such that "
     "lim a_k = 0. Then lim_k sum_{j in U_k} a_j = 0.",
     reading="Decided by exact limits of closed-form sequences over uniform blocks.",
@@ -236,26 +211,11 @@ R_L12 = Relation(
             examples=lambda ctx: ctx.budget.scaled(10, 40, 200),
         )
     ],
+    title="Lemma 12: block sums of a null sequence over a uniformly bounded partition vanish.",
+    notes="""As stated.
+
+    sympy exact limits of the block sums of C (j+1)^-s (s down to 0+, the slowest decay), C s^j and C (-1)^j/(j+1), blocks of 1-5.""",
 )
-def check_lemma12(ctx: Any) -> Any:
-    """Lemma 12: block sums of a null sequence over a uniformly bounded partition vanish.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    sympy exact limits of the block sums of C (j+1)^-s (s down to 0+, the slowest decay), C s^j and C (-1)^j/(j+1), blocks of 1-5.
-
-    Trust
-    -----
-    sympy exact limits
-    """
 
 
 # ---- the remark after Lemma 12 -------------------------------------------------------------------------------------
@@ -279,12 +239,8 @@ R_LABELS = Relation(
 )
 
 
-@claim(
-    "ch8.lemmas.uniformity-example",
-    **SEC,
-    label="Lemma 12 (remark)",
-    kind="remark",
-    form="well-formed",
+claim(
+    "ch8.lemmas.uniformity-example", **SEC, label="Lemma 12 (remark)", kind="remark", form="well-formed",
     statement="To see that the assumption of uniform boundedness is essential, let U_0 = {0}, U_1 = {1}, U_3 = {2, 3}, "
     "U_4 = {4, 5, 6}, U_5 = {7, 8, 9, 10}, .... For all k in N_0, let {a_j}_{j in U_k} = {1/(k+1), ..., 1/(2k)}.",
     checks=[
@@ -295,26 +251,11 @@ R_LABELS = Relation(
             instance=False,
         )
     ],
+    title="The example after Lemma 12 as printed: the labels of the blocks.",
+    notes="""Whether each printed U_k holds the k values assigned to it.
+
+    U_2 is skipped: U_3 = {2, 3} has 2 elements for the 3 values 1/4, 1/5, 1/6, and U_0 = {0} one element for the empty list 1/1, ..., 1/0.  Meant: U_0 = {0}, U_k = {k(k-1)/2 + 1, ..., k(k+1)/2} (k elements) for k >= 1.""",
 )
-def check_uniformity_example(ctx: Any) -> Any:
-    """The example after Lemma 12 as printed: the labels of the blocks.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Whether each printed U_k holds the k values assigned to it.
-
-    Trust
-    -----
-    counting
-
-    Notes
-    -----
-    U_2 is skipped: U_3 = {2, 3} has 2 elements for the 3 values 1/4, 1/5, 1/6, and U_0 = {0} one element for the empty list 1/1, ..., 1/0.  Meant: U_0 = {0}, U_k = {k(k-1)/2 + 1, ..., k(k+1)/2} (k elements) for k >= 1.
-    """
 
 
 def _harmonic(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -347,33 +288,16 @@ R_HARM = Relation(
 )
 
 
-@claim(
-    "ch8.lemmas.uniformity-example.corrected",
-    **SEC,
-    label="Lemma 12 (remark)",
-    kind="remark",
-    form="limit",
+claim(
+    "ch8.lemmas.uniformity-example.corrected", **SEC, label="Lemma 12 (remark)", kind="remark", form="limit",
     statement="Corrected labels: U_0 = {0} and U_k = {k(k-1)/2 + 1, ..., k(k+1)/2} for k >= 1, {a_j}_{j in U_k} = "
     "{1/(k+1), ..., 1/(2k)}. Then (U_k) is bounded but not uniformly bounded, lim a_k = 0, and sum_{j in U_k} a_j = "
     "ln(2) + eps_{2k} - eps_k -> ln(2).",
     corrects="ch8.lemmas.uniformity-example",
     checks=[Given(R_HARM, {"K": 30}, "k = 1..30 exactly, and the limits", instance=False)],
+    title="The example after Lemma 12, relabelled: block sums tend to log 2.",
+    notes="Exact block sums for k = 1..30 against H_{2k} - H_k; sympy: lim (H_{2k} - H_k) = log 2 and the largest term of U_k tends to 0.",
 )
-def check_uniformity_example_corrected(ctx: Any) -> Any:
-    """The example after Lemma 12, relabelled: block sums tend to log 2.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Exact block sums for k = 1..30 against H_{2k} - H_k; sympy: lim (H_{2k} - H_k) = log 2 and the largest term of U_k tends to 0.
-
-    Trust
-    -----
-    exact rational arithmetic; sympy exact limits
-    """
 
 
 # ---- Lemma 13 -----------------------------------------------------------------------------------------------------
@@ -398,13 +322,8 @@ R_L13 = Relation(
 QUAD = G.quadratic_inputs()
 
 
-@claim(
-    "ch8.lemmas.lemma13",
-    **SEC,
-    label="Lemma 13",
-    equations=("(8.12)",),
-    kind="lemma",
-    form="inequality",
+claim(
+    "ch8.lemmas.lemma13", **SEC, label="Lemma 13", equations=("(8.12)",), kind="lemma", form="inequality",
     statement="For all k in N_0, let A_k in N^n \\ {0}, mu_k in [0, lambda_max^{-1}(A_k)] (8.12), and define q_k = "
     "||prod_{j in U_k} (I_n - mu_j A_j)||. Furthermore, assume that (mu_k A_k) is weakly ultimately positive. Then "
     "limsup_k q_k < 1.",
@@ -416,32 +335,14 @@ QUAD = G.quadratic_inputs()
         "ch8.lemmas.lemma13.proof.eigenvector",
         "ch8.lemmas.lemma13.proof.limsup",
     ),
-    hypotheses=T13_HYP,
-    checks=[Fuzzed(R_L13, QUAD)],
-)
-def check_lemma13(ctx: Any) -> Any:
-    """Lemma 13: weak ultimate positivity makes the block contractions uniform.
+    hypotheses=T13_HYP, checks=[Fuzzed(R_L13, QUAD)],
+    title="Lemma 13: weak ultimate positivity makes the block contractions uniform.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     Periodic quadratic data: rank-deficient A_k in N^n (n <= 3) with rational eigenvectors and eigenvalues from 1e-3 to 1e3, mu_k = c_k / lambda_max(A_k) with c_k = 1 (the (8.12) boundary), generic or 1e-6, blocks of 1-3 steps that excite every direction jointly, barely (two directions 1e-9 apart) on half the draws; the largest block norm over the period is below 1, the search steered toward the slowest contraction.
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-
-    Notes
-    -----
-    The statement holds (a block of at most L maps I - M_j with 0 <= M_j <= I and sum M_j >= c I contracts: a unit vector kept at norm 1 by every factor lies in every N(M_j)); its proof does not: see the proof steps.
-    """
+    The statement holds (a block of at most L maps I - M_j with 0 <= M_j <= I and sum M_j >= c I contracts: a unit vector kept at norm 1 by every factor lies in every N(M_j)); its proof does not: see the proof steps.""",
+)
 
 
 # ---- Lemma 13, proof ---------------------------------------------------------------------------------------------
@@ -515,67 +416,28 @@ DIAG = {
 H_EIG_ALL = [H_EIG]
 
 
-@claim(
-    "ch8.lemmas.lemma13.proof.eigenvector",
-    **SEC,
-    label="Lemma 13 (proof)",
-    equations=("(8.12)",),
-    kind="proof step",
-    form="equality",
+claim(
+    "ch8.lemmas.lemma13.proof.eigenvector", **SEC, label="Lemma 13 (proof)", equations=("(8.12)",),
+    kind="proof step", form="equality",
     statement="For all k in N_0, let x_k be the unit eigenvector of A_k corresponding to lambda_max(A_k) ... Since "
     "mu_k A_k x_k = (1 - ||I - mu_k A_k||) x_k, ...",
     hypotheses=H_EIG_ALL,
     checks=[Given(R_EIG, DIAG, "A_k = diag(1, 0), mu_k = 1 (the (8.12) boundary)"), Fuzzed(R_EIG, _eig_case())],
+    title="Lemma 13's proof: the eigenvector identity.",
+    notes=r"""A_k = diag(1, 0), mu_k = 1, and fuzzed A_k in N^n \ {0} (rational orthonormal eigenvectors, singular ones included) with mu_k in [0, 1/lambda_max]: the residual of the identity, exactly.
+
+    Under (8.12), ||I - mu_k A_k|| = 1 - mu_k lambda_min(A_k), while mu_k A_k x_k = mu_k lambda_max(A_k) x_k: the identity holds for the eigenvector of lambda_min (or when lambda_max = lambda_min), not of lambda_max.  For a rank-deficient A_k its right side is 0.""",
 )
-def check_l13_eigenvector(ctx: Any) -> Any:
-    """Lemma 13's proof: the eigenvector identity.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    A_k = diag(1, 0), mu_k = 1, and fuzzed A_k in N^n \\ {0} (rational orthonormal eigenvectors, singular ones included) with mu_k in [0, 1/lambda_max]: the residual of the identity, exactly.
-
-    Trust
-    -----
-    exact rational arithmetic
-
-    Notes
-    -----
-    Under (8.12), ||I - mu_k A_k|| = 1 - mu_k lambda_min(A_k), while mu_k A_k x_k = mu_k lambda_max(A_k) x_k: the identity holds for the eigenvector of lambda_min (or when lambda_max = lambda_min), not of lambda_max.  For a rank-deficient A_k its right side is 0.
-    """
 
 
-@claim(
-    "ch8.lemmas.lemma13.proof.eigenvector.corrected",
-    **SEC,
-    label="Lemma 13 (proof)",
-    equations=("(8.12)",),
-    kind="proof step",
-    form="equality",
+claim(
+    "ch8.lemmas.lemma13.proof.eigenvector.corrected", **SEC, label="Lemma 13 (proof)", equations=("(8.12)",),
+    kind="proof step", form="equality",
     statement="Corrected: with x_k the unit eigenvector of A_k for lambda_min(A_k), mu_k A_k x_k = (1 - ||I - mu_k "
     "A_k||) x_k under (8.12).",
-    corrects="ch8.lemmas.lemma13.proof.eigenvector",
-    hypotheses=H_EIG_ALL,
-    checks=[Fuzzed(R_EIG_C, _eig_case())],
+    corrects="ch8.lemmas.lemma13.proof.eigenvector", hypotheses=H_EIG_ALL, checks=[Fuzzed(R_EIG_C, _eig_case())],
+    title="Lemma 13's proof: the identity with the eigenvector of lambda_min.",
 )
-def check_l13_eigenvector_corrected(ctx: Any) -> Any:
-    """Lemma 13's proof: the identity with the eigenvector of lambda_min.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for the printed form.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 def _norms(pr: G.Quadratic, ex: bool) -> list[Any]:
@@ -654,12 +516,8 @@ MIXED_GIVEN = {
 }
 
 
-@claim(
-    "ch8.lemmas.lemma13.proof.limsup",
-    **SEC,
-    label="Lemma 13 (proof)",
-    kind="proof step",
-    form="statement",
+claim(
+    "ch8.lemmas.lemma13.proof.limsup", **SEC, label="Lemma 13 (proof)", kind="proof step", form="statement",
     statement="Hence, suppose for contradiction that limsup q_k = 1. From Lemma 11, it follows that limsup ||I_n - mu_k "
     "A_k|| = 1, and thus limsup (1 - ||I_n - mu_k A_k||) = 0.",
     reading="The display is derived under the supposition, which never holds under the lemma's hypotheses (the lemma "
@@ -673,27 +531,10 @@ MIXED_GIVEN = {
         ),
         Fuzzed(R_LS_JUST, _mixed(), role="justification"),
     ],
-)
-def check_l13_limsup(ctx: Any) -> Any:
-    """Lemma 13's proof: from a limsup of norms to a limsup of their complements.
+    title="Lemma 13's proof: from a limsup of norms to a limsup of their complements.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     In context (statement): on the periodic data of Lemma 13 the supposition limsup q_k = 1 fails, so the step holds; the inference (justification): on periodic data inside the lemma's hypotheses with singular and nonsingular costs alternating, limsup ||I - mu_k A_k|| = 1 while limsup (1 - ||I - mu_k A_k||) = 1 - liminf ||I - mu_k A_k|| > 0.
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-
-    Notes
-    -----
-    limsup (1 - a_k) = 1 - liminf a_k.  The argument can be repaired along the blocks where q_k -> 1 (Lemma 11 applied to that subsequence gives ||I - mu_j A_j|| -> 1 for j in those blocks), which is what the contradiction needs.
-    """
+    limsup (1 - a_k) = 1 - liminf a_k.  The argument can be repaired along the blocks where q_k -> 1 (Lemma 11 applied to that subsequence gives ||I - mu_j A_j|| -> 1 for j in those blocks), which is what the contradiction needs.""",
+)

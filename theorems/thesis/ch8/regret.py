@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Fuzzed
 from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed
 from theorems.thesis.common.problems import guarded
 
 
@@ -71,36 +71,14 @@ R_WD = Relation(
 )
 
 
-@claim(
-    "ch8.regret.well-defined",
-    chapter=8,
-    section="8.2.5",
-    label="(8.7)",
-    equations=("(8.7)",),
-    kind="definition",
+claim(
+    "ch8.regret.well-defined", chapter=8, section="8.2.5", label="(8.7)", equations=("(8.7)",), kind="definition",
     form="well-formed",
     statement="The regret of an OCO algorithm is defined by R_T = sum_{k=0}^T J_k(x_k) - min_{x in R^n} sum_{k=0}^T "
     "J_k(x) (8.7), where x_k is the estimated minimum of J_k at step k.",
     reading="Under A1-A4 (the standing assumptions of the section): the minimum in (8.7) exists.",
-    hypotheses=[H_A4B],
-    checks=[Fuzzed(R_WD, _costs())],
+    hypotheses=[H_A4B], checks=[Fuzzed(R_WD, _costs())], title="(8.7) is well defined for quadratic costs.",
+    notes="""As stated.
+
+    Fuzzed sums of 1-4 quadratics (n <= 3, rank-deficient A_k, each with its own minimiser): the sum's stationarity equation is solvable (exact row reduction), so the minimum is attained.""",
 )
-def check_well_defined(ctx: Any) -> Any:
-    """(8.7) is well defined for quadratic costs.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed sums of 1-4 quadratics (n <= 3, rank-deficient A_k, each with its own minimiser): the sum's stationarity equation is solvable (exact row reduction), so the minimum is attained.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """

@@ -20,8 +20,8 @@ from typing import Any
 import flint
 import numpy as np
 
-from theorems.maths.covariance import Moments, propagate
 from theorems.engine.stochastic import Interval, bonferroni, mean_interval, montecarlo_evidence, wilson
+from theorems.maths.covariance import Moments, propagate
 from theorems.thesis.common.problems import Problem, eye, outer, vrf_step
 
 __all__ = ["error_moments", "mc_errors", "tail_evidence", "float_problem"]

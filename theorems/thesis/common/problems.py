@@ -46,7 +46,6 @@ __all__ = [
     "worst",
     "fq",
     "fl",
-    "FuzzedScaled",
     "PERSISTENT_KINDS",
     "SHORT",
     "scaled_problems",
@@ -398,42 +397,19 @@ def scaled_problems(
     min_window: int = 1,
     **kw: Any,
 ) -> Any:
-    """A strategy factory ``budget -> problems(...)`` whose horizon and window grow with the budget
+    """A strategy factory ``ctx -> problems(...)`` (for :class:`~theorems.engine.sources.Fuzzed`) whose horizon and window grow with the budget
     (the termwise justifications of limsup displays use ``length=SHORT``):
     up to ``length[tier]`` regressors (50 at the standard budget, so trajectory claims reach long
     horizons) and windows ``N`` in ``min_window..window[tier]`` (Definition 3: ``N >= 1``; the
-    longest windows the horizon allows).  For :class:`FuzzedScaled`."""
+    longest windows the horizon allows). """
 
     kw.setdefault("kinds", PERSISTENT_KINDS)
 
-    def factory(budget: Any) -> Any:
+    def factory(ctx: Any) -> Any:
+        budget = ctx.budget
         return problems(length=(min_length, budget.scaled(*length)), window=(min_window, budget.scaled(*window)), **kw)
 
     return factory
-
-
-_SCALED: dict[tuple[Any, int], Any] = {}
-
-
-class FuzzedScaled:
-    """:class:`~theorems.engine.sources.Fuzzed` over a strategy the budget chooses: ``factory(budget)``
-    returns the strategy (sizes through ``budget.scaled``; see :func:`scaled_problems`).  Options and ``role``
-    as for ``Fuzzed``."""
-
-    def __init__(self, relation: Any, factory: Any, *, role: str = "statement", **options: Any):
-        self.relation, self.factory, self.role, self.options = relation, factory, role, dict(options)
-
-    @property
-    def relations(self) -> tuple[Any, ...]:
-        return (self.relation,)
-
-    def evidence(self, ctx: Any) -> Any:
-        from theorems.engine.sources import Fuzzed
-
-        key = (self.factory, int(ctx.budget.tier))
-        if key not in _SCALED:
-            _SCALED[key] = self.factory(ctx.budget)
-        yield from Fuzzed(self.relation, _SCALED[key], role=self.role, **self.options).evidence(ctx)
 
 
 EXACT_FUZZ = "hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)"

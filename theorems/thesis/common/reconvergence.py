@@ -53,17 +53,16 @@ name the related claims instead.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 import numpy as np
 import sympy as sp
 
-from theorems.engine.claims import Measure, Relation
 from theorems.engine import simulation as bh
-from theorems.thesis.ch3._bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E
+from theorems.engine.claims import Measure, Relation
 from theorems.engine.sources import hypotheses_on
+from theorems.thesis.ch3._bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E
 
 Q = Fraction
 
@@ -258,32 +257,12 @@ def within_bounds(key: str, lo_label: str, hi_label: str, k_from: int):
 
 
 # ---- declarations ----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class ScenarioRuns:
-    """Evidence source: behaviour relations measured on simulated runs of a scenario.
-
-    ``runs`` are ``(seed relation, inputs(ctx))`` pairs (:mod:`theorems.engine.simulation`).
-    ``printed = (scenario, keys, refer)``: the claim is about the thesis's printed configuration;
-    configurations that break their theorem's hypotheses give ``inapplicable`` evidence and the
-    relations are then not evaluated.
-    """
-
-    runs: Sequence[tuple[bh.SeedRelation, Any]]
-    printed: tuple[str, Sequence[str], Sequence[str]] | None = None
-
-    @property
-    def relations(self) -> tuple[Any, ...]:
-        return tuple(sr.relation for sr, _ in self.runs)
-
-    def evidence(self, ctx: Any) -> Any:
-        if self.printed is not None:
-            evs = list(bh.printed_configuration(ctx, self.printed[0], self.printed[1], refer=self.printed[2]))
-            if evs:
-                yield from evs
-                return
-        for sr, make_inputs in self.runs:
-            inputs = make_inputs(ctx)
-            yield bh.evidence(ctx, sr, inputs, details=budget_note(ctx, sr.scenario, int(inputs["horizon"])))
+def ScenarioRuns(  # noqa: N802 -- the source of the engine, with this module's criterion note
+    runs: Sequence[tuple[bh.SeedRelation, Any]], printed: tuple[str, Sequence[str], Sequence[str]] | None = None
+) -> bh.ScenarioRuns:
+    """:class:`theorems.engine.simulation.ScenarioRuns` whose evidence notes the reconvergence criterion
+    and the quick budget's shortened horizons (:func:`budget_note`)."""
+    return bh.ScenarioRuns(tuple(runs), printed, note=budget_note)
 
 
 def std_inputs(name: str, **params: Any):

@@ -18,13 +18,11 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
+from theorems.engine.sources import Computed, Fuzzed, instance
 from theorems.maths import sequences as SQ
 from theorems.maths.spectra import is_psd
-from theorems.engine.sources import instance
-from theorems.thesis.common.rls_hypotheses import PERSISTENT_DEF3, UPPER_BOUND, WINDOW_DEF3
 from theorems.thesis.common.problems import (
     PERSISTENT_KINDS,
-    FuzzedScaled,
     Q,
     eye,
     fl,
@@ -35,6 +33,7 @@ from theorems.thesis.common.problems import (
     rho_seq,
     xi,
 )
+from theorems.thesis.common.rls_hypotheses import PERSISTENT_DEF3, UPPER_BOUND, WINDOW_DEF3
 
 SEC = {"chapter": 4, "section": "4.5.2"}
 
@@ -206,46 +205,27 @@ ALT_GIVEN = {
 }
 
 
-@claim(
-    "ch4.rate.lemma2",
-    **SEC,
-    label="Lemma 2",
-    equations=("(4.16)", "(4.17)", "(4.18)"),
-    kind="lemma",
+def check_lemma2(ctx: Any) -> Any:
+    """Both bounds in the exact Loewner order on fuzzed persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors) with a_i = rho_i of every forgetting kind or nondecreasing sums of increments (zeros included); one exact instance each showing that the printed indices are the tight ones (l_{xi} and r_{xi-1} fail)."""
+    from theorems.engine.sources import given
+
+    for r in R_L2_ALT:
+        yield instance(given(ctx, r, ALT_GIVEN, what="phi cycling e_1, e_2, N = 1, alpha = beta = 1, a_i = 1"))
+
+
+claim(
+    "ch4.rate.lemma2", **SEC, label="Lemma 2", equations=("(4.16)", "(4.17)", "(4.18)"), kind="lemma",
     form="inequality",
     statement="Let (S_i) in N^n be persistent with window N, lower bound alpha and upper bound beta, and (a_i) a "
     "nondecreasing sequence of nonnegative numbers. Then for all k >= 0, alpha l_{xi(k,N)-1} I_n <= sum_{i=0}^k a_i "
     "S_i <= beta r_{xi(k,N)} I_n (4.18), l_j = sum_{i=0}^j a_{i(N+1)}, r_j = sum_{i=0}^j a_{i(N+1)+N}.",
     reading="S_i = phi_i^T phi_i of finite data; k runs up to K - 1 - N so that every window the bounds involve "
     "lies in the data (beta is the upper bound (4.17) over those windows).",
-    uses=("ch4.rate.lemma2.proof", "ch4.rate.definition4"),
-    relations=R_L2_ALT,
-    hypotheses=LEMMA2,
-    checks=[FuzzedScaled(R_L2["lower"], L2_IN, note=L2_REACH), FuzzedScaled(R_L2["upper"], L2_IN, note=L2_REACH)],
+    uses=("ch4.rate.lemma2.proof", "ch4.rate.definition4"), relations=R_L2_ALT, hypotheses=LEMMA2,
+    checks=[Fuzzed(R_L2["lower"], L2_IN, note=L2_REACH), Fuzzed(R_L2["upper"], L2_IN, note=L2_REACH), Computed(check_lemma2, trust="hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)")],
+    title="Lemma 2 (4.18) and its indices.",
+    notes="l_{xi(k,N)-1} counts xi(k, N) windows; k + 1 terms hold floor((k+1)/(N+1)) full windows, so the lower bound could use floor((k+1)/(N+1)) windows; the printed count is valid and tight at k = xi (N + 1).",
 )
-def check_lemma2(ctx: Any) -> Any:
-    """Lemma 2 (4.18) and its indices.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Both bounds in the exact Loewner order on fuzzed persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors) with a_i = rho_i of every forgetting kind or nondecreasing sums of increments (zeros included); one exact instance each showing that the printed indices are the tight ones (l_{xi} and r_{xi-1} fail).
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    l_{xi(k,N)-1} counts xi(k, N) windows; k + 1 terms hold floor((k+1)/(N+1)) full windows, so the lower bound could use floor((k+1)/(N+1)) windows; the printed count is valid and tight at k = xi (N + 1).
-    """
-    from theorems.engine.sources import given
-
-    for r in R_L2_ALT:
-        yield instance(given(ctx, r, ALT_GIVEN, what="phi cycling e_1, e_2, N = 1, alpha = beta = 1, a_i = 1"))
 
 
 def _l2_proof(which: str):
@@ -320,32 +300,13 @@ R_L2P = [
 ]
 
 
-@claim(
-    "ch4.rate.lemma2.proof",
-    **SEC,
-    label="Lemma 2 (proof)",
-    equations=("(4.16)", "(4.17)", "(4.18)"),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch4.rate.lemma2.proof", **SEC, label="Lemma 2 (proof)", equations=("(4.16)", "(4.17)", "(4.18)"),
+    kind="proof step", form="inequality",
     statement="Since (a_i) is nondecreasing, a_{i+j} <= a_{N+j} and a_j <= a_{i+j}. From (4.16) and (4.17), alpha a_j "
     "I <= a_j sum S_{i+j} <= sum a_{i+j} S_{i+j}, thus alpha l_{xi-1} I <= sum_{q=0}^{xi-1} sum_{i=0}^N a_{i+q(N+1)} "
     "S_{i+q(N+1)} <= sum_{i=0}^k a_i S_i. Similarly sum a_{i+j} S_{i+j} <= a_{N+j} sum S_{i+j} <= a_{N+j} beta I, and "
     "thus sum_{i=0}^k a_i S_i <= sum_{q=0}^{xi-1} a_{q(N+1)+N} beta I + a_k beta I <= beta r_{xi} I.",
-    hypotheses=LEMMA2,
-    checks=[FuzzedScaled(r, L2_IN) for r in R_L2P],
+    hypotheses=LEMMA2, checks=[Fuzzed(r, L2_IN) for r in R_L2P],
+    title="The displays of the proof of Lemma 2.",
 )
-def check_lemma2_proof(ctx: Any) -> Any:
-    """The displays of the proof of Lemma 2.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Each display, exactly.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-    """

@@ -22,9 +22,9 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, Given, chain, prove_and_fuzz
 from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, Given, chain, prove_and_fuzz
 from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
 
 SEC = {"chapter": 8, "section": "8.4", "label": "Theorem 13"}
@@ -120,12 +120,22 @@ R_TRAJ = Relation(
 )
 
 
-@claim(
-    "ch8.gas.theorem13",
-    **SEC,
-    equations=("(8.5)", "(8.6)", "(8.12)"),
-    kind="theorem",
-    form="statement",
+def check_theorem13(ctx: Any) -> Any:
+    """Periodic quadratic data (n <= 3): rank-deficient A_k with rational eigenvectors and eigenvalues from 1e-3 to 1e3, mu_k = c_k / lambda_max(A_k) with c_k = 1 (the (8.12) boundary), generic or 1e-6, blocks of 1-3 steps exciting every direction jointly, barely (two directions 1e-9 apart) on half the draws, one or two blocks per period; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 blocks at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) from x_0 at distance 1e-3 to 1e3 of x*."""
+    blocks = ctx.budget.scaled(6, 25, 60)
+    yield fuzz(
+        ctx,
+        R_TRAJ,
+        _traj_inputs(blocks),
+        statement=R_TRAJ.name,
+        examples=ctx.budget.scaled(10, 60, 400),
+        shrink_steps=ctx.budget.shrink_steps,
+        note=f"{blocks} independent blocks of 2-3 steps ({2 * blocks}-{3 * blocks} steps)",
+    )
+
+
+claim(
+    "ch8.gas.theorem13", **SEC, equations=("(8.5)", "(8.6)", "(8.12)"), kind="theorem", form="statement",
     statement=STATEMENT,
     reading="Decided in finite forms: periodic data (the partition repeating with the data) decide GAS exactly -- "
     "Lyapunov stability by nonexpansive error maps, attractivity by a contracting period product; long non-periodic "
@@ -140,39 +150,10 @@ R_TRAJ = Relation(
         "ch8.gas.theorem13.proof.margin",
         "ch8.gas.theorem13.proof.unique-fixed-point",
     ),
-    hypotheses=HYP,
-    relations=[R_TRAJ],
-    checks=[Fuzzed(R_ATTR, QUAD), Fuzzed(R_STAB, QUAD)],
+    hypotheses=HYP, relations=[R_TRAJ],
+    checks=[Fuzzed(R_ATTR, QUAD), Fuzzed(R_STAB, QUAD), Computed(check_theorem13, trust="exact rational arithmetic and Arb balls, hypothesis cases")],
+    title="Theorem 13: GAS of sequential-cost gradient descent on quadratic costs.", notes="As stated.",
 )
-def check_theorem13(ctx: Any) -> Any:
-    """Theorem 13: GAS of sequential-cost gradient descent on quadratic costs.
-
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
-    Periodic quadratic data (n <= 3): rank-deficient A_k with rational eigenvectors and eigenvalues from 1e-3 to 1e3, mu_k = c_k / lambda_max(A_k) with c_k = 1 (the (8.12) boundary), generic or 1e-6, blocks of 1-3 steps exciting every direction jointly, barely (two directions 1e-9 apart) on half the draws, one or two blocks per period; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 blocks at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) from x_0 at distance 1e-3 to 1e3 of x*.
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-    """
-    blocks = ctx.budget.scaled(6, 25, 60)
-    yield fuzz(
-        ctx,
-        R_TRAJ,
-        _traj_inputs(blocks),
-        statement=R_TRAJ.name,
-        examples=ctx.budget.scaled(10, 60, 400),
-        shrink_steps=ctx.budget.shrink_steps,
-        note=f"{blocks} independent blocks of 2-3 steps ({2 * blocks}-{3 * blocks} steps)",
-    )
 
 
 # ---- proof: ||I - mu A|| = 1 - mu lambda_min in [0, 1] -----------------------------------------------------------
@@ -227,35 +208,20 @@ def _scalars(draw: Any) -> dict[str, Any]:
     return {"lam": la, "lambda_min": ln, "lambda_max": lx, "mu": draw(S.unit(closed=True)) / lx}
 
 
-@claim(
-    "ch8.gas.theorem13.proof.nonexpansive",
-    **PROOF,
-    equations=("(8.12)",),
-    kind="proof step",
-    form="inequality",
-    statement="Since (8.12) implies that ||I - mu_k A_k|| = 1 - mu_k lambda_min(A_k) in [0, 1], it follows that, for all "
-    "x, y in R^n, ||f_k(x) - f_k(y)|| <= ||I - mu_k A_k|| ||x - y|| <= ||x - y||, and thus (f_k) is nonexpansive.",
-    hypotheses=[G.only(h, R_NONEXP) for h in (G.H_A4, G.H_812)],
-    relations=[s.relation() for s in SCALAR],
-    checks=[Fuzzed(R_NONEXP, _one())],
-)
 def check_t13_nonexpansive(ctx: Any) -> Any:
-    """Theorem 13's proof: the norm of an error map under (8.12).
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed A_k in N^n \\ {0} (rational spectra, singular ones included) and mu_k = c_k / lambda_max(A_k), c_k in [0, 1] with the boundary: ||I - mu A||^2 = (1 - mu lambda_min)^2 and 1 - mu lambda_min in [0, 1], exactly; z3 proves the scalar core (every eigenvalue 1 - mu lam of I - mu A lies in [0, 1 - mu lambda_min] within [0, 1]), the division 1/lambda_max guarded by lambda_max > 0.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases; z3 (the scalar core, a reduction)
-    """
+    r"""Fuzzed A_k in N^n \ {0} (rational spectra, singular ones included) and mu_k = c_k / lambda_max(A_k), c_k in [0, 1] with the boundary: ||I - mu A||^2 = (1 - mu lambda_min)^2 and 1 - mu lambda_min in [0, 1], exactly; z3 proves the scalar core (every eigenvalue 1 - mu lam of I - mu A lies in [0, 1 - mu lambda_min] within [0, 1]), the division 1/lambda_max guarded by lambda_max > 0."""
     for s in SCALAR:
         yield from prove_and_fuzz(ctx, s, _scalars(), lemma=True, examples=ctx.budget.scaled(10, 100, 1000))
+
+
+claim(
+    "ch8.gas.theorem13.proof.nonexpansive", **PROOF, equations=("(8.12)",), kind="proof step", form="inequality",
+    statement="Since (8.12) implies that ||I - mu_k A_k|| = 1 - mu_k lambda_min(A_k) in [0, 1], it follows that, for all "
+    "x, y in R^n, ||f_k(x) - f_k(y)|| <= ||I - mu_k A_k|| ||x - y|| <= ||x - y||, and thus (f_k) is nonexpansive.",
+    hypotheses=[G.only(h, R_NONEXP) for h in (G.H_A4, G.H_812)], relations=[s.relation() for s in SCALAR],
+    checks=[Fuzzed(R_NONEXP, _one()), Computed(check_t13_nonexpansive, trust="exact rational arithmetic, hypothesis cases; z3 (the scalar core, a reduction)")],
+    title="Theorem 13's proof: the norm of an error map under (8.12).",
+)
 
 
 # ---- proof: block contraction of F_k ---------------------------------------------------------------------------------
@@ -299,36 +265,16 @@ R_BLOCK = Relation(
 )
 
 
-@claim(
-    "ch8.gas.theorem13.proof.block-contraction",
-    **PROOF,
-    equations=("(8.11)",),
-    kind="proof step",
+claim(
+    "ch8.gas.theorem13.proof.block-contraction", **PROOF, equations=("(8.11)",), kind="proof step",
     form="inequality",
     statement="Using (8.11), it follows that, for all k in N_0, ||F_k(x) - F_k(y)|| = ||[prod_{j in U_k} (I_n - mu_j "
     "A_j)](x - y)|| <= q_k ||x - y||. Finally, ||I_n - mu_k A_k|| <= 1 implies that q_k in [0, 1].",
-    hypotheses=HYP,
-    checks=[Fuzzed(R_BLOCK, _block_xy())],
+    hypotheses=HYP, checks=[Fuzzed(R_BLOCK, _block_xy())], title="Theorem 13's proof: each F_k contracts by q_k.",
+    notes="""Periodic quadratic data as for Theorem 13 and points x, y (1e-3 to 1e3): F_k computed by composing (8.5) over the block equals the block product applied to x - y, within q_k, q_k <= 1.
+
+    The display writes J_k for U_k.""",
 )
-def check_t13_block(ctx: Any) -> Any:
-    """Theorem 13's proof: each F_k contracts by q_k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Periodic quadratic data as for Theorem 13 and points x, y (1e-3 to 1e3): F_k computed by composing (8.5) over the block equals the block product applied to x - y, within q_k, q_k <= 1.
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-
-    Notes
-    -----
-    The display writes J_k for U_k.
-    """
 
 
 # ---- proof: 1 - limsup q_k in (0, 1) ------------------------------------------------------------------------------------
@@ -354,63 +300,26 @@ R_MARGIN_C = Relation("theorem13-margin-corrected", "1 - limsup q_k in (0, 1]", 
 IDENTITY = {"As": [[[1, 0], [0, 1]]], "cs": [Fraction(1)], "L": 1}
 
 
-@claim(
-    "ch8.gas.theorem13.proof.margin",
-    **PROOF,
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch8.gas.theorem13.proof.margin", **PROOF, kind="proof step", form="inequality",
     statement="Next, since (mu_k A_k) is weakly ultimately positive, it follows that Lemma 13 holds, and thus (13) "
     "implies that 1 - limsup q_k in (0, 1). Hence, let alpha in (0, 1 - limsup q_k).",
     hypotheses=HYP,
     checks=[Given(R_MARGIN, IDENTITY, "A_k = I_2, mu_k = 1 (the (8.12) boundary), U_k = {k}"), Fuzzed(R_MARGIN, QUAD)],
+    title="Theorem 13's proof: the margin 1 - limsup q_k.",
+    notes="""A_k = I_2 with mu_k = 1 (inside every hypothesis: A4, (8.12) at its boundary, mu_k A_k = I weakly ultimately positive), and fuzzed periodic data: 0 < limsup q_k < 1.
+
+    When mu_k A_k = I (or any block product vanishes), q_k = 0 and 1 - limsup q_k = 1 is not in (0, 1); the interval is (0, 1], and alpha in (0, 1 - limsup q_k) still exists.  '(13)' refers to Lemma 13.  The next paragraph calls q~_k a nonexpansion coefficient of f_k; it is one of F_k.""",
 )
-def check_t13_margin(ctx: Any) -> Any:
-    """Theorem 13's proof: the margin 1 - limsup q_k.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    A_k = I_2 with mu_k = 1 (inside every hypothesis: A4, (8.12) at its boundary, mu_k A_k = I weakly ultimately positive), and fuzzed periodic data: 0 < limsup q_k < 1.
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls
-
-    Notes
-    -----
-    When mu_k A_k = I (or any block product vanishes), q_k = 0 and 1 - limsup q_k = 1 is not in (0, 1); the interval is (0, 1], and alpha in (0, 1 - limsup q_k) still exists.  '(13)' refers to Lemma 13.  The next paragraph calls q~_k a nonexpansion coefficient of f_k; it is one of F_k.
-    """
 
 
-@claim(
-    "ch8.gas.theorem13.proof.margin.corrected",
-    **PROOF,
-    kind="proof step",
-    form="inequality",
-    statement="Corrected: 1 - limsup q_k in (0, 1].",
-    corrects="ch8.gas.theorem13.proof.margin",
-    uses=("ch8.lemmas.lemma13",),
-    hypotheses=HYP,
+claim(
+    "ch8.gas.theorem13.proof.margin.corrected", **PROOF, kind="proof step", form="inequality",
+    statement="Corrected: 1 - limsup q_k in (0, 1].", corrects="ch8.gas.theorem13.proof.margin",
+    uses=("ch8.lemmas.lemma13",), hypotheses=HYP,
     checks=[Given(R_MARGIN_C, IDENTITY, "A_k = I_2, mu_k = 1"), Fuzzed(R_MARGIN_C, QUAD)],
+    title="Theorem 13's proof: 1 - limsup q_k in (0, 1].",
 )
-def check_t13_margin_corrected(ctx: Any) -> Any:
-    """Theorem 13's proof: 1 - limsup q_k in (0, 1].
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    As for the printed form.
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-    """
 
 
 # ---- proof: x* is the unique fixed point of (f_k) ------------------------------------------------------------------------
@@ -452,11 +361,8 @@ ZERO_GIVEN = {"As": [[[1, 0], [0, 0]], [[0, 0], [0, 1]]], "cs": [Fraction(1), Fr
 R_FIX_A1 = Relation("theorem13-unique-fixed-point-from-A1", "A1 alone: " + R_FIX.text, _fix, trust=R_FIX.trust)
 
 
-@claim(
-    "ch8.gas.theorem13.proof.unique-fixed-point",
-    **PROOF,
-    kind="proof step",
-    form="statement",
+claim(
+    "ch8.gas.theorem13.proof.unique-fixed-point", **PROOF, kind="proof step", form="statement",
     statement="From A1, it follows that x* is the unique fixed point of (f_k).",
     reading="The statement is decided under the theorem's hypotheses (weak ultimate positivity included); the "
     "justification 'from A1' on A1-A4 and (8.12) alone.",
@@ -466,30 +372,13 @@ R_FIX_A1 = Relation("theorem13-unique-fixed-point-from-A1", "A1 alone: " + R_FIX
         Given(R_FIX_A1, ZERO_GIVEN, "A_0 = diag(1, 0), A_1 = diag(0, 1), mu_0 = 1, mu_1 = 0", role="justification"),
         Fuzzed(R_FIX_A1, _zero_steps(), role="justification"),
     ],
-)
-def check_t13_fixed(ctx: Any) -> Any:
-    """Theorem 13's proof: the fixed points of (f_k).
+    title="Theorem 13's proof: the fixed points of (f_k).",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     Statement: on the periodic data of Theorem 13 the steps with mu_k > 0 pin x* (exact ranks).  Justification: A1-A4 and (8.12) with mu_k = 0 allowed -- A_0 = diag(1, 0), A_1 = diag(0, 1), mu_1 = 0 satisfies A1, yet every x* + t e_2 is a fixed point of every f_k.
 
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-
-    Notes
-    -----
-    (8.12) allows mu_k = 0, and f_k is then the identity: Fix[(f_k)] is x* plus the intersection of the N(A_k) over the steps with mu_k > 0, which A1 does not control.  Weak ultimate positivity of (mu_k A_k) does, so the conclusion holds for another reason than the one given.
-    """
+    (8.12) allows mu_k = 0, and f_k is then the identity: Fix[(f_k)] is x* plus the intersection of the N(A_k) over the steps with mu_k > 0, which A1 does not control.  Weak ultimate positivity of (mu_k A_k) does, so the conclusion holds for another reason than the one given.""",
+)
 
 
 # ---- the note after Theorem 13 ---------------------------------------------------------------------------------------------
@@ -528,32 +417,14 @@ R_NOTE = Relation(
 )
 
 
-@claim(
-    "ch8.gas.theorem13-note",
-    **SEC,
-    equations=("(8.12)",),
-    kind="remark",
-    form="statement",
+claim(
+    "ch8.gas.theorem13.note", **SEC, equations=("(8.12)",), kind="remark", form="statement",
     statement="Note that Theorem 13 combined with the uniqueness of the universal fixed point in Proposition 8 implies "
     "that if (mu_k) satisfies (8.12), (mu_k A_k) is weakly ultimately positive, and cap_{k >= 0} [-A_k^+ b_k + N(A_k)] "
     "!= {}, then, moreover, |cap_{k >= 0} [-A_k^+ b_k + N(A_k)]| = 1 and x* in cap_{k >= 0} [-A_k^+ b_k + N(A_k)] is "
     "the GAS equilibrium of (8.5)-(8.6).",
-    uses=("ch8.gas.theorem13", "ch8.fixedpoint.proposition8"),
-    hypotheses=[*HYP, H_NONEMPTY],
+    uses=("ch8.gas.theorem13", "ch8.fixedpoint.proposition8"), hypotheses=[*HYP, H_NONEMPTY],
     checks=[Fuzzed(R_NOTE, _note())],
+    title="The note after Theorem 13: a nonempty intersection of minimiser sets is a point.",
+    notes="Periodic quadratic data as for Theorem 13 with b_k = -A_k x_0 (a nonempty intersection): the intersection has dimension 0, exactly.",
 )
-def check_theorem13_note(ctx: Any) -> Any:
-    """The note after Theorem 13: a nonempty intersection of minimiser sets is a point.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Periodic quadratic data as for Theorem 13 with b_k = -A_k x_0 (a nonempty intersection): the intersection has dimension 0, exactly.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """

@@ -24,14 +24,14 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles.numerics import definitions as D
 from oracles import exact_strategies as S
+from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
+from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.spectra import is_psd, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.common.problems import Outside, guarded, rmin
 
 SEC = {"chapter": 8, "section": "8.5", "label": "Theorem 14"}
@@ -165,12 +165,8 @@ H_LIT = [
 DECAY = {"phi": Fraction(1), "w": Fraction(1, 4), "r": Fraction(1, 4), "mu": Fraction(1)}
 
 
-@claim(
-    "ch8.gas.theorem14",
-    **SEC,
-    equations=("(8.13)", "(8.14)", "(8.5)", "(8.6)"),
-    kind="theorem",
-    form="statement",
+claim(
+    "ch8.gas.theorem14", **SEC, equations=("(8.13)", "(8.14)", "(8.5)", "(8.6)"), kind="theorem", form="statement",
     statement=STATEMENT,
     reading="The weights are p x p (ch8.gas.theorem14-weights); W_{k,0}, used by (8.13) but not introduced "
     "(ch8.gas.definition15), is a weight in P^p like the others, and the lower bound xi is read as printed, for 1 <= "
@@ -187,37 +183,31 @@ DECAY = {"phi": Fraction(1), "w": Fraction(1, 4), "r": Fraction(1, 4), "mu": Fra
         Given(R_LIT, DECAY, "n = p = 1, phi_k = 1, l_k = 0, W_{k,0} = 4^-(k+1), mu_k = 1"),
         Fuzzed(R_ATTR, LS_BELOW),
     ],
-)
-def check_theorem14(ctx: Any) -> Any:
-    """Theorem 14 as printed: GAS on least-squares costs.
+    title="Theorem 14 as printed: GAS on least-squares costs.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     The closed form: n = p = 1, phi_k = 1 (weakly ultimately positive), l_k = 0 (so the printed lower bound is vacuous), W_{k,0} = 4^-(k+1) in P^1, mu_k = 1 (ultimately positive, and (8.14): 1 <= 4^(k+1)); the limit of |x_k - x*| / |x_0 - x*| enclosed in Arb.  Periodic data as for the corrected theorem with W_{k,0} between xi/1000 and xi/2 (what the printed range allows).
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-
-    Notes
-    -----
-    prod_{k >= 0} (1 - 4^-(k+1)) = 0.6885...: the error keeps 69% of its initial size.  On periodic data a W_{k,0} below xi is still bounded below and GAS holds; what breaks it is a weight of the newest measurement decaying to 0, which the printed range allows and the proof's first inequality excludes.
-    """
+    prod_{k >= 0} (1 - 4^-(k+1)) = 0.6885...: the error keeps 69% of its initial size.  On periodic data a W_{k,0} below xi is still bounded below and GAS holds; what breaks it is a weight of the newest measurement decaying to 0, which the printed range allows and the proof's first inequality excludes.""",
+)
 
 
-@claim(
-    "ch8.gas.theorem14.corrected",
-    **SEC,
-    equations=("(8.13)", "(8.14)", "(8.5)", "(8.6)"),
-    kind="theorem",
+def check_theorem14_corrected(ctx: Any) -> Any:
+    """Periodic (8.13) data: rank-deficient phi_k in R^{p x n} (n <= 3, p <= 2; rows along a rational basis, two directions 1e-9 apart when barely exciting, scales 1e-3 to 1e3), blocks of ceil(n/p)-3 steps exciting every direction jointly, windows l_k up to 3, weights from xi I (the boundary) to 1000 xi, xi from 1e-6 to 1, the rule mu_k = c_k / lambda_max(A_k) with c_k = 1 at the (8.14) boundary; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) on (8.13)."""
+    blocks = ctx.budget.scaled(6, 25, 60)
+    yield fuzz(
+        ctx,
+        R_TRAJ,
+        _traj_inputs(blocks),
+        statement=R_TRAJ.name,
+        examples=ctx.budget.scaled(8, 60, 400),
+        shrink_steps=ctx.budget.shrink_steps,
+        note=f"{blocks} independent blocks of 2-3 steps ({2 * blocks}-{3 * blocks} steps)",
+    )
+
+
+claim(
+    "ch8.gas.theorem14.corrected", **SEC, equations=("(8.13)", "(8.14)", "(8.5)", "(8.6)"), kind="theorem",
     form="statement",
     statement="Corrected: with W_{k,i} in P^p and W_{k,i} >= xi I_p for 0 <= i <= l_k (the range the proof uses), and "
     "the other hypotheses as printed, x* is the globally asymptotically stable equilibrium of (8.5)-(8.6) with (8.13).",
@@ -229,35 +219,10 @@ def check_theorem14(ctx: Any) -> Any:
         "ch8.gas.theorem14.proof.quadratic",
         "ch8.gas.theorem14.proof.lower-bound.corrected",
     ),
-    hypotheses=G.H_T14(),
-    relations=[R_TRAJ],
-    checks=[Fuzzed(R_ATTR, LS)],
+    hypotheses=G.H_T14(), relations=[R_TRAJ],
+    checks=[Fuzzed(R_ATTR, LS), Computed(check_theorem14_corrected, trust="exact rational arithmetic and Arb balls, hypothesis cases")],
+    title="Theorem 14 with the lower bound on every weight.",
 )
-def check_theorem14_corrected(ctx: Any) -> Any:
-    """Theorem 14 with the lower bound on every weight.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Periodic (8.13) data: rank-deficient phi_k in R^{p x n} (n <= 3, p <= 2; rows along a rational basis, two directions 1e-9 apart when barely exciting, scales 1e-3 to 1e3), blocks of ceil(n/p)-3 steps exciting every direction jointly, windows l_k up to 3, weights from xi I (the boundary) to 1000 xi, xi from 1e-6 to 1, the rule mu_k = c_k / lambda_max(A_k) with c_k = 1 at the (8.14) boundary; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) on (8.13).
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-    """
-    blocks = ctx.budget.scaled(6, 25, 60)
-    yield fuzz(
-        ctx,
-        R_TRAJ,
-        _traj_inputs(blocks),
-        statement=R_TRAJ.name,
-        examples=ctx.budget.scaled(8, 60, 400),
-        shrink_steps=ctx.budget.shrink_steps,
-        note=f"{blocks} independent blocks of 2-3 steps ({2 * blocks}-{3 * blocks} steps)",
-    )
 
 
 # ---- proof: (8.13) as a quadratic in x~ ------------------------------------------------------------------------------
@@ -302,32 +267,16 @@ R_QUAD = Relation(
 )
 
 
-@claim(
-    "ch8.gas.theorem14.proof.quadratic",
-    **PROOF,
-    equations=("(8.13)", "(8.12)", "(8.14)"),
-    kind="proof step",
+claim(
+    "ch8.gas.theorem14.proof.quadratic", **PROOF, equations=("(8.13)", "(8.12)", "(8.14)"), kind="proof step",
     form="identity",
     statement="Note that (8.13) can be written as J_k(x~) = 1/2 x~^T A_k x~, where A_k = sum_{i=0}^{l_k} phi_{k-i}^T "
     "W_{k,i} phi_{k-i} and x~ = x* - x. Then mu_k satisfies (8.12) by construction.",
     hypotheses=G.H_T14(),
     checks=[Fuzzed(R_QUAD, _quad_in(), examples=lambda ctx: ctx.budget.scaled(20, 200, 2000))],
+    title="Theorem 14's proof: (8.13) as a quadratic in the error.",
+    notes="Fuzzed (8.13) data as for the corrected theorem, a step k <= 7 and a point x: the definition oracle's J_k(x) equals 1/2 x~^T A_k x~ with A_k by oracles.numerics.recursions.ls_window, which is in N^n \\ {0}, exactly.",
 )
-def check_t14_quadratic(ctx: Any) -> Any:
-    """Theorem 14's proof: (8.13) as a quadratic in the error.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    Fuzzed (8.13) data as for the corrected theorem, a step k <= 7 and a point x: the definition oracle's J_k(x) equals 1/2 x~^T A_k x~ with A_k by oracles.numerics.recursions.ls_window, which is in N^n \\ {0}, exactly.
-
-    Trust
-    -----
-    exact rational arithmetic, hypothesis cases
-    """
 
 
 # ---- proof: the lower bound of lambda_min(sum mu_j A_j) -------------------------------------------------------------
@@ -388,12 +337,8 @@ HALF_W0 = {
 }
 
 
-@claim(
-    "ch8.gas.theorem14.proof.lower-bound",
-    **PROOF,
-    equations=("(8.13)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch8.gas.theorem14.proof.lower-bound", **PROOF, equations=("(8.13)",), kind="proof step", form="inequality",
     statement="liminf lambda_min(sum_{j in U_k} mu_j A_j) >= xi liminf mu_k^- lambda_min(sum_{j in U_k} sum_{i=0}^{l_j} "
     "phi_{j-i}^T phi_{j-i}) >= xi liminf mu_k^- lambda_min(sum_{j in U_k} phi_j^T phi_j) > 0, with mu_k^- = min_{j in "
     "U_k} mu_j.",
@@ -404,55 +349,20 @@ HALF_W0 = {
         Given(R_LOWER, HALF_W0, "n = p = 1, phi_k = 1, l_k = 0, W_{k,0} = xi/2, xi = 1, mu_k = 1/lambda_max(A_k) = 2"),
         Fuzzed(R_LOWER, LS_BELOW),
     ],
-)
-def check_t14_lower(ctx: Any) -> Any:
-    """Theorem 14's proof: the lower bound of the block sums, as printed.
+    title="Theorem 14's proof: the lower bound of the block sums, as printed.",
+    notes="""As stated.
 
-    Statement
-    ---------
-    As printed.
-
-    Reading
-    -------
-    As stated.
-
-    Checks
-    ------
     A one-dimensional instance with W_{k,0} = xi/2 (allowed: l_k = 0 leaves no weight under the bound), and fuzzed periodic data with W_{k,0} from xi/1000 to xi/2: each link per block.
 
-    Trust
-    -----
-    exact rational arithmetic and Arb balls
-
-    Notes
-    -----
-    The first inequality needs W_{k,i} >= xi I for every i of the window, the newest measurement i = 0 included.
-    """
-
-
-@claim(
-    "ch8.gas.theorem14.proof.lower-bound.corrected",
-    **PROOF,
-    equations=("(8.13)",),
-    kind="proof step",
-    form="inequality",
-    statement="Corrected: with W_{k,i} >= xi I_p for 0 <= i <= l_k, the chain holds.",
-    corrects="ch8.gas.theorem14.proof.lower-bound",
-    hypotheses=G.H_T14(),
-    checks=[Fuzzed(R_LOWER, LS, try_exact=True)],
+    The first inequality needs W_{k,i} >= xi I for every i of the window, the newest measurement i = 0 included.""",
 )
-def check_t14_lower_corrected(ctx: Any) -> Any:
-    """Theorem 14's proof: the lower bound with every weight bounded below.
 
-    Statement
-    ---------
-    As stated.
 
-    Checks
-    ------
-    Fuzzed periodic data as for the corrected theorem, each link per block of the periodic regime (where mu_k^- is the minimum over the block).
-
-    Trust
-    -----
-    exact rational arithmetic and Arb balls, hypothesis cases
-    """
+claim(
+    "ch8.gas.theorem14.proof.lower-bound.corrected", **PROOF, equations=("(8.13)",), kind="proof step",
+    form="inequality", statement="Corrected: with W_{k,i} >= xi I_p for 0 <= i <= l_k, the chain holds.",
+    corrects="ch8.gas.theorem14.proof.lower-bound", hypotheses=G.H_T14(),
+    checks=[Fuzzed(R_LOWER, LS, try_exact=True)],
+    title="Theorem 14's proof: the lower bound with every weight bounded below.",
+    notes="Fuzzed periodic data as for the corrected theorem, each link per block of the periodic regime (where mu_k^- is the minimum over the block).",
+)

@@ -1,5 +1,7 @@
-"""Example 2 (section 3.9, sudden change of parameters): the behaviours it describes, measured by
-simulation (readings, variants and uses as in :mod:`theorems.thesis.common.reconvergence`).
+"""Example 2 (section 3.9, sudden change of parameters): the parameter sets (3.49)-(3.50) against
+their theorems' hypotheses, the first update from the printed P_0 = 100 I, and the behaviours it
+describes, measured by simulation (readings, variants and uses as in
+:mod:`theorems.thesis.common.reconvergence`).
 """
 
 from __future__ import annotations
@@ -9,26 +11,84 @@ from typing import Any
 
 import numpy as np
 
-from theorems.engine.claims import claim
 from theorems.engine import simulation as bh
+from theorems.engine.claims import claim
+from theorems.engine.sources import Computed, Given
 from theorems.thesis.common.reconvergence import (
     CRIT,
     CRITERIA,
     CRITERIA_TEXT,
     EX2_CHANGE_PLUS_BAND,
     LAMBDA,
+    P0_VALUE,
+    R_FIRST_E,
+    SETS,
     Q,
     ScenarioRuns,
     budget_note,
     criterion_of,
     ex2_inputs,
     over_criteria,
+    printed_hypotheses,
     scenario_horizon,
     segments_of,
     steps_of,
     within_bounds,
 )
 
+
+# ---- from parameters.py -----------------------------------------------------------------------------------
+def check_params_3_49(ctx: Any) -> Any:
+    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
+    yield from printed_hypotheses(ctx, "EFRA", "3.49", "Example 2")
+
+
+claim(
+    "ch3.ex2.params-3-49", chapter=3, section="3.9", label="Example 2", equations=("(3.49)",), kind="example",
+    form="parameters",
+    statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.49), P_0 = 100.",
+    about=("ch3.efra.bounds-i",),
+    checks=[Computed(check_params_3_49, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
+    title="The EFRA parameters (3.49) of Example 2 against the hypotheses of Theorem 3.1 (EFRA).",
+)
+
+
+def check_params_3_50(ctx: Any) -> Any:
+    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
+    yield from printed_hypotheses(ctx, "MRLS", "3.50", "Example 2")
+
+
+claim(
+    "ch3.ex2.params-3-50", chapter=3, section="3.9", label="Example 2", equations=("(3.50)",), kind="example",
+    form="parameters",
+    statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 0.00001, beta = 0.001, eta = 1, eps = 0.999 (3.50), P_0 = 100.",
+    about=("ch3.mrls.covariance-bounds",),
+    checks=[Computed(check_params_3_50, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
+    title="The MRLS parameters (3.50) of Example 2 against the hypotheses of Theorem 3.1 (MRLS).",
+)
+
+
+claim(
+    "ch3.ex2.efra-covariance", chapter=3, section="3.9", label="Example 2", equations=("(3.10)", "(3.49)"),
+    kind="example", form="behaviour",
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. Consider the EFRA parameters (3.49) ... Figure 3.3 shows the "
+    "parameter estimates and covariance eigenvalues for RLS, EFRA, and MRLS, along with the EFRA and MRLS covariance bounds.",
+    reading="The EFRA (3.49) run of the figure starts from the one initial covariance the example prints, P_0 = 100 I, and "
+    "its P_k is a covariance matrix: positive semidefinite. (3.10) is read with the outer product P phi^T phi P: as "
+    "printed it does not typecheck for this example's n = 4 (ch3.efra.update-well-formed), so the claim rests on it. "
+    "Decided at k = 1 on a unit v orthogonal to phi(0), where v^T P_1 v = (1 + gamma) P_0 + beta - delta P_0^2 whatever "
+    "the data -- an upper bound of lambda_min(P_1).",
+    uses=("ch3.efra.update-well-formed",), about=("ch3.ex2.params-3-49",),
+    checks=[Given(R_FIRST_E, {**SETS["3.49"], "P0": P0_VALUE}, "(3.49), P_0 = 100 I, n = 4", instance=False)],
+    title="The first covariance update of Example 2 from the printed P_0 = 100 I with (3.49).",
+    notes="""On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    (1 + gamma) P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.
+
+    v^T P_1 v = 100.1 + 1.2525 - 500 = -398.65.  (3.49) with P_0 = 100 I also breaks (3.8) (ch3.ex2.params-3-49).""",
+)
+
+
+# ---- from simulation.py -----------------------------------------------------------------------------------
 MEMORY = 1 / (1 - LAMBDA)  # 1000 steps
 
 
@@ -115,11 +175,8 @@ QUICK = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex2.sim.quick-convergence",
-    kind="example",
-    form="behaviour",
-    **EX2,
+claim(
+    "ch3.ex2.sim.quick-convergence", kind="example", form="behaviour", **EX2,
     equations=("(3.47)", "(3.48)", "(3.50)"),
     statement="In contrast, RLS and MRLS quickly converge to the true parameter values.",
     reading="Printed configuration (RLS lambda = 0.999, MRLS (3.50), P_0 = 100 I, which (3.50) satisfies). 'Converge': the "
@@ -129,23 +186,8 @@ QUICK = bh.seed_relation(
     "under one of them (it would be refuted only under all); 'quickly': within the memory length 1/(1 - lambda) = 1000 "
     "steps of RLS with lambda = 0.999. Noise free with a deterministic input: one run.",
     checks=[ScenarioRuns(((QUICK, ex2_inputs(memory=MEMORY, **CRITERIA)),))],
+    title="Example 2: initial convergence of RLS and MRLS.",
 )
-def check_sim_quick_convergence(ctx: Any) -> Any:
-    """Example 2: initial convergence of RLS and MRLS.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    One deterministic simulation.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 BAND = bh.seed_relation(
@@ -184,44 +226,10 @@ def _sensitivity(ctx: Any) -> dict[str, Any]:
     return out
 
 
-@claim(
-    "ch3.ex2.sim.reconvergence-20000",
-    **EX2,
-    equations=("(3.47)", "(3.48)", "(3.50)"),
-    kind="example",
-    form="behaviour",
-    statement="In contrast, RLS and MRLS quickly converge to the true parameter values, and then reconverge to the new values after approximately 20,000 steps.",
-    reading="Printed configuration (RLS lambda = 0.999, MRLS (3.50), P_0 = 100 I). 'Reconverge': the thesis prints no "
-    "criterion, so the statement is decided over the family " + CRITERIA_TEXT + ", steps counted from the change (data "
-    "index j = 50,000, thesis k = 50,001); it holds if, under one criterion, both RLS and MRLS reconverge within "
-    "'approximately 20,000' read at its printed precision, one significant digit: [15,000, 25,000] (it would be refuted "
-    "only under every criterion). Noise free with a deterministic input: one run. The evidence lists the margin under "
-    "each reading; the 5 %, hold 10 reading alone is the labelled variant ch3.ex2.sim.reconvergence-20000-at-5pct.",
-    relations=(BAND.relation,),
-)
 def check_sim_reconvergence_20000(ctx: Any):
-    """Example 2: 'reconverge to the new values after approximately 20,000 steps'.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    One deterministic simulation; the steps to reconverge under each criterion of the family, their distance to the
+    """One deterministic simulation; the steps to reconverge under each criterion of the family, their distance to the
     band of one significant digit.  In the deep budget, the float64 step counts at thresholds 1-10 % are cross-checked
     against the same runs in mpmath at 30 digits (:func:`theorems.engine.simulation.cross_check_steps`).
-
-    Trust
-    -----
-    float64 simulation, re-run by replay; the mpmath re-run in the deep budget.
-
-    Notes
-    -----
-    An earlier version refuted the sentence under the 5 % criterion alone (RLS 14,894 steps, 106 below the band);
-    under 1 % and 2 % (hold 10) both RLS and MRLS reconverge inside [15,000, 25,000], so the refutation depended on
-    our criterion (rule 5) and is now the variant ch3.ex2.sim.reconvergence-20000-at-5pct.  The quick-convergence half
-    of the sentence is ch3.ex2.sim.quick-convergence.
     """
     from estimators.systems import ReconvergenceCriterion
 
@@ -236,41 +244,29 @@ def check_sim_reconvergence_20000(ctx: Any):
         yield bh.cross_check_steps("example2", ("rls", "mrls"), EX2_CHANGE_PLUS_BAND, crits)
 
 
-@claim(
-    "ch3.ex2.sim.reconvergence-20000-at-5pct",
-    **EX2,
-    equations=("(3.47)", "(3.48)", "(3.50)"),
-    kind="example",
+claim(
+    "ch3.ex2.sim.reconvergence-20000", **EX2, equations=("(3.47)", "(3.48)", "(3.50)"), kind="example",
     form="behaviour",
-    variant="convergence criterion 5 %, hold 10 (ours: the thesis prints none)",
-    about=("ch3.ex2.sim.reconvergence-20000",),
-    statement="RLS and MRLS ... reconverge to the new values after approximately 20,000 steps -- under the criterion "
-    "relative error <= 5 % for 10 consecutive estimates.",
-    reading="Printed configuration; the scenarios' default criterion (estimators.systems.ReconvergenceCriterion: 5 %, "
-    "hold 10), steps counted from the change; 'approximately 20,000' at one significant digit, [15,000, 25,000], for "
-    "both RLS and MRLS. One deterministic run.",
-    relations=(BAND_5.relation,),
+    statement="In contrast, RLS and MRLS quickly converge to the true parameter values, and then reconverge to the new values after approximately 20,000 steps.",
+    reading="Printed configuration (RLS lambda = 0.999, MRLS (3.50), P_0 = 100 I). 'Reconverge': the thesis prints no "
+    "criterion, so the statement is decided over the family " + CRITERIA_TEXT + ", steps counted from the change (data "
+    "index j = 50,000, thesis k = 50,001); it holds if, under one criterion, both RLS and MRLS reconverge within "
+    "'approximately 20,000' read at its printed precision, one significant digit: [15,000, 25,000] (it would be refuted "
+    "only under every criterion). Noise free with a deterministic input: one run. The evidence lists the margin under "
+    "each reading; the 5 %, hold 10 reading alone is the labelled variant ch3.ex2.sim.reconvergence-20000-at-5pct.",
+    relations=(BAND.relation,),
+    checks=[Computed(check_sim_reconvergence_20000, trust="float64 simulation, re-run by replay; the mpmath re-run in the deep budget.")],
+    title="Example 2: 'reconverge to the new values after approximately 20,000 steps'.",
+    notes="""An earlier version refuted the sentence under the 5 % criterion alone (RLS 14,894 steps, 106 below the band);
+    under 1 % and 2 % (hold 10) both RLS and MRLS reconverge inside [15,000, 25,000], so the refutation depended on
+    our criterion (rule 5) and is now the variant ch3.ex2.sim.reconvergence-20000-at-5pct.  The quick-convergence half
+    of the sentence is ch3.ex2.sim.quick-convergence.""",
 )
+
+
 def check_sim_reconvergence_20000_at_5pct(ctx: Any):
-    """Example 2's reconvergence under the 5 % criterion alone (a labelled variant).
-
-    Statement
-    ---------
-    As stated (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    One deterministic simulation; the steps to reconverge under the default criterion, their distance to the band of
+    """One deterministic simulation; the steps to reconverge under the default criterion, their distance to the band of
     one significant digit, and their sensitivity to the threshold.
-
-    Trust
-    -----
-    float64 simulation, re-run by replay.
-
-    Notes
-    -----
-    RLS reconverges in 14,894 steps under this criterion, 106 below the band; MRLS in 16,262.  Under 1 % and 2 % both
-    are inside the band.  A variant's failure is never a finding.
     """
     inputs = ex2_inputs(band_lo=Q(15_000), band_hi=Q(25_000))(ctx)
     details = {
@@ -282,6 +278,23 @@ def check_sim_reconvergence_20000_at_5pct(ctx: Any):
         yield bh.cross_check_steps("example2", ("rls", "mrls"), EX2_CHANGE_PLUS_BAND, criterion_of(inputs))
 
 
+claim(
+    "ch3.ex2.sim.reconvergence-20000-at-5pct", **EX2, equations=("(3.47)", "(3.48)", "(3.50)"), kind="example",
+    form="behaviour", variant="convergence criterion 5 %, hold 10 (ours: the thesis prints none)",
+    about=("ch3.ex2.sim.reconvergence-20000",),
+    statement="RLS and MRLS ... reconverge to the new values after approximately 20,000 steps -- under the criterion "
+    "relative error <= 5 % for 10 consecutive estimates.",
+    reading="Printed configuration; the scenarios' default criterion (estimators.systems.ReconvergenceCriterion: 5 %, "
+    "hold 10), steps counted from the change; 'approximately 20,000' at one significant digit, [15,000, 25,000], for "
+    "both RLS and MRLS. One deterministic run.",
+    relations=(BAND_5.relation,),
+    checks=[Computed(check_sim_reconvergence_20000_at_5pct, trust="float64 simulation, re-run by replay.")],
+    title="Example 2's reconvergence under the 5 % criterion alone (a labelled variant).",
+    notes="""RLS reconverges in 14,894 steps under this criterion, 106 below the band; MRLS in 16,262.  Under 1 % and 2 % both
+    are inside the band.  A variant's failure is never a finding.""",
+)
+
+
 NOCONV = bh.seed_relation(
     "efra-no-convergence",
     "example2: EFRA (3.49) meets the convergence criterion in neither segment",
@@ -291,35 +304,15 @@ NOCONV = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex2.sim.efra-no-convergence",
-    kind="example",
-    form="behaviour",
-    **EX2,
-    equations=("(3.49)",),
+claim(
+    "ch3.ex2.sim.efra-no-convergence", kind="example", form="behaviour", **EX2, equations=("(3.49)",),
     statement="The choice of constraint on the covariance prevents convergence of EFRA to the true value both before and after the parameter change.",
     reading="Printed configuration (EFRA (3.49) from P_0 = 100 I). The EFRA run is defined by (3.10), which as printed "
     "does not typecheck for this example's n = 4 (ch3.efra.update-well-formed): the claim rests on it.",
-    uses=("ch3.efra.update-well-formed",),
-    about=("ch3.ex2.params-3-49", "ch3.ex2.efra-covariance"),
+    uses=("ch3.efra.update-well-formed",), about=("ch3.ex2.params-3-49", "ch3.ex2.efra-covariance"),
     checks=[ScenarioRuns(((NOCONV, ex2_inputs()),), printed=("example2", ("efra",), ("ch3.ex2.efra-covariance",)))],
+    title="Example 2, EFRA as printed.",
 )
-def check_sim_efra_no_convergence(ctx: Any) -> Any:
-    """Example 2, EFRA as printed.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    The hypotheses of the printed run; simulation if they hold.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 NOCONV_NU = bh.seed_relation(
@@ -331,33 +324,14 @@ NOCONV_NU = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex2.sim.efra-no-convergence-at-nu",
     variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite); convergence criterion 5 %, hold 10 (ours)",
-    kind="example",
-    form="behaviour",
-    **EX2,
-    equations=("(3.49)", "(3.7)"),
+    kind="example", form="behaviour", **EX2, equations=("(3.49)", "(3.7)"),
     statement="The choice of constraint on the covariance prevents convergence of EFRA to the true value both before and after the parameter change -- for the variant started at P_0 = nu I.",
     reading="Variant efra@nu (ours): EFRA (3.49) started at P_0 = nu I = 5.015 I, the largest P_0 that (3.8) allows (the printed P_0 = 100 I makes P_1 indefinite, ch3.ex2.efra-covariance). 'Prevents convergence before and after the change': in neither segment (before j = 50,000; after it, to the horizon) do 10 consecutive estimates have relative error <= 5% (the criterion of estimators.systems.ReconvergenceCriterion); the margin is the smallest, over windows of 10 estimates, of the largest error in the window minus 5%. One deterministic run.",
-    checks=[ScenarioRuns(((NOCONV_NU, ex2_inputs()),))],
+    checks=[ScenarioRuns(((NOCONV_NU, ex2_inputs()),))], title="Example 2, EFRA from P_0 = nu I.",
 )
-def check_sim_efra_no_convergence_at_nu(ctx: Any) -> Any:
-    """Example 2, EFRA from P_0 = nu I.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    One deterministic simulation.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 B_350 = bh.seed_relation(
@@ -370,32 +344,12 @@ B_350 = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex2.sim.bounds-3-50",
-    kind="example",
-    form="behaviour",
-    **EX2,
-    equations=("(3.50)", "(3.14)", "(3.19)"),
+claim(
+    "ch3.ex2.sim.bounds-3-50", kind="example", form="behaviour", **EX2, equations=("(3.50)", "(3.14)", "(3.19)"),
     statement="Figure 3.3 shows the parameter estimates and covariance eigenvalues for RLS, EFRA, and MRLS, along with the EFRA and MRLS covariance bounds -- the MRLS (3.50) eigenvalues inside its bounds.",
     reading="Printed configuration (MRLS (3.50), P_0 = 100 I, which satisfies (3.16)). Measured fact: every eigenvalue of every P_k, k >= 1, in [sigma(alpha), sigma(0)] by (3.14) (0.00101 and 101.0), up to a relative float64 rounding allowance of 64 n u. One deterministic run.",
-    checks=[ScenarioRuns(((B_350, ex2_inputs()),))],
+    checks=[ScenarioRuns(((B_350, ex2_inputs()),))], title="Example 2: the MRLS covariance bounds observed.",
 )
-def check_sim_bounds_3_50(ctx: Any) -> Any:
-    """Example 2: the MRLS covariance bounds observed.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Eigenvalues of the simulated P_k.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 B_349 = bh.seed_relation(
@@ -408,30 +362,12 @@ B_349 = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex2.sim.bounds-3-49-at-nu",
-    variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
-    kind="example",
-    form="behaviour",
-    **EX2,
-    equations=("(3.49)", "(3.6)", "(3.7)"),
+    variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite)", kind="example",
+    form="behaviour", **EX2, equations=("(3.49)", "(3.6)", "(3.7)"),
     statement="Figure 3.3 shows ... the EFRA and MRLS covariance bounds -- the EFRA (3.49) eigenvalues inside [sigma, nu], for the variant started at P_0 = nu I.",
     reading="Variant efra@nu (ours, P_0 = nu I: the printed P_0 = 100 I makes P_1 indefinite, ch3.ex2.efra-covariance). Measured fact: every eigenvalue of every P_k, k >= 0, in [sigma, nu] by (3.6)-(3.7) (2.508 and 5.015), up to a relative rounding allowance of 64 n u. One deterministic run.",
     checks=[ScenarioRuns(((B_349, ex2_inputs()),))],
+    title="Example 2: the EFRA covariance bounds observed (variant).",
 )
-def check_sim_bounds_3_49_at_nu(ctx: Any) -> Any:
-    """Example 2: the EFRA covariance bounds observed (variant).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Eigenvalues of the simulated P_k.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """

@@ -1,4 +1,7 @@
-"""Section 3.6, approximation of RLS by MRLS: the limits (3.36)-(3.37) and (3.38)-(3.39)."""
+"""Section 3.6, approximation of RLS by MRLS: the limits (3.36)-(3.37) and (3.38)-(3.39), and (3.38)-(3.39)
+against (3.3)-(3.4) on the examples' data, measured by simulation (readings as in
+:mod:`theorems.thesis.common.reconvergence`).
+"""
 
 from __future__ import annotations
 
@@ -10,12 +13,22 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from theorems.engine import simulation as bh
 from theorems.engine.claims import claim
 from theorems.engine.evidence import Evidence
+from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
 from theorems.engine.symbolic import Statement
 from theorems.thesis.ch3._bounded import ALPHA_BAR, MRLS_H, MRLS_V, beta, declared, delta, gamma, mrls_params
-from theorems.engine.sources import Proved, prove_and_fuzz, rel
+from theorems.thesis.common.reconvergence import (
+    RHO,
+    SEEDS_TEXT,
+    ScenarioRuns,
+    ex2_inputs,
+    similar_to_rls,
+    std_inputs,
+)
 
+# ---- from remarks.py --------------------------------------------------------------------------------------
 SEC = {"chapter": 3, "section": "3.6", "label": "Section 3.6 (approximation of RLS by MRLS)"}
 FINITE = Statement(
     "alpha-bar-near-1",
@@ -46,31 +59,9 @@ def _limit_evidence(expr: sp.Expr, what: str) -> Evidence:
 t_ = sp.Symbol("t", positive=True)
 
 
-@claim(
-    "ch3.approx.3-36",
-    **SEC,
-    hypotheses=list(declared(MRLS_H)),
-    equations=("(3.13)", "(3.36)"),
-    kind="remark",
-    form="limit",
-    statement="For all gamma in (1, 3/2), lim_{beta -> 0} alpha_bar = (gamma^2 - 3 gamma + 2)/(gamma^2 - 3 gamma + 2) = 1 (3.36).",
-    relations=(FINITE.relation(),),
-)
 def check_3_36(ctx: Any):
-    """(3.36): alpha_bar -> 1 as beta -> 0.
-
-    Statement
-    ---------
-    lim_{beta -> 0} alpha_bar = 1 for gamma in (1, 3/2), delta > 0 fixed.
-
-    Checks
-    ------
-    sympy limit of (3.13) with gamma = 1 + t, t > 0; the printed middle expression simplified; the finite form
+    """sympy limit of (3.13) with gamma = 1 + t, t > 0; the printed middle expression simplified; the finite form
     0 < 1 - alpha_bar < 2 sqrt(beta delta) proved by z3 and fuzzed (it gives the limit, uniformly in gamma).
-
-    Trust
-    -----
-    sympy limit; z3 nlsat; hypothesis with Arb.
     """
     expr = ALPHA_BAR.subs(gamma, 1 + t_)
     lim = sp.limit(expr, beta, 0, "+")
@@ -80,39 +71,34 @@ def check_3_36(ctx: Any):
     yield from prove_and_fuzz(ctx, FINITE, mrls_params(with_alpha=False))
 
 
-@claim(
-    "ch3.approx.3-37",
-    **SEC,
-    hypotheses=list(declared(MRLS_H)),
-    equations=("(3.37)",),
-    kind="remark",
+claim(
+    "ch3.approx.3-36", **SEC, hypotheses=list(declared(MRLS_H)), equations=("(3.13)", "(3.36)"), kind="remark",
     form="limit",
-    statement="Hence, by L'Hopital's rule, lim_{gamma -> 1} lim_{beta -> 0} alpha_bar = lim_{gamma -> 1} (gamma^2 - 3 gamma + 2)/(gamma^2 - 3 gamma + 2) = 1 (3.37).",
-    uses=("ch3.approx.3-36",),
+    statement="For all gamma in (1, 3/2), lim_{beta -> 0} alpha_bar = (gamma^2 - 3 gamma + 2)/(gamma^2 - 3 gamma + 2) = 1 (3.36).",
     relations=(FINITE.relation(),),
+    checks=[Computed(check_3_36, trust="sympy limit; z3 nlsat; hypothesis with Arb.")],
+    title="(3.36): alpha_bar -> 1 as beta -> 0.",
+    notes="lim_{beta -> 0} alpha_bar = 1 for gamma in (1, 3/2), delta > 0 fixed.",
 )
+
+
 def check_3_37(ctx: Any):
-    """(3.37): the iterated limit, and the joint limit (gamma, beta delta) -> (1, 0).
-
-    Statement
-    ---------
-    lim_{gamma -> 1} lim_{beta -> 0} alpha_bar = 1.
-
-    Checks
-    ------
-    sympy limit of the inner limit; the finite form (uniform in gamma in [1, 3/2)) proved by z3 and fuzzed.
-
-    Trust
-    -----
-    sympy; z3 nlsat; hypothesis with Arb.
-
-    Notes
-    -----
-    The inner limit is the constant 1, so no L'Hopital rule is needed.
-    """
+    """sympy limit of the inner limit; the finite form (uniform in gamma in [1, 3/2)) proved by z3 and fuzzed."""
     inner = sp.limit(ALPHA_BAR.subs(gamma, 1 + t_), beta, 0, "+")
     yield _limit_evidence(sp.limit(inner, t_, 0, "+"), "lim_{t -> 0+} lim_{beta -> 0+} alpha_bar")
     yield from prove_and_fuzz(ctx, FINITE, mrls_params(with_alpha=False))
+
+
+claim(
+    "ch3.approx.3-37", **SEC, hypotheses=list(declared(MRLS_H)), equations=("(3.37)",), kind="remark", form="limit",
+    statement="Hence, by L'Hopital's rule, lim_{gamma -> 1} lim_{beta -> 0} alpha_bar = lim_{gamma -> 1} (gamma^2 - 3 gamma + 2)/(gamma^2 - 3 gamma + 2) = 1 (3.37).",
+    uses=("ch3.approx.3-36",), relations=(FINITE.relation(),),
+    checks=[Computed(check_3_37, trust="sympy; z3 nlsat; hypothesis with Arb.")],
+    title="(3.37): the iterated limit, and the joint limit (gamma, beta delta) -> (1, 0).",
+    notes="""lim_{gamma -> 1} lim_{beta -> 0} alpha_bar = 1.
+
+    The inner limit is the constant 1, so no L'Hopital rule is needed.""",
+)
 
 
 # ---- the update maps, scalar case (n = p = 1) -------------------------------------------------------
@@ -171,33 +157,14 @@ RLS_LIMIT = [
 ]
 
 
-@claim(
-    "ch3.approx.rls-limit",
-    **SEC,
-    hypotheses=list(declared(H1)),
-    equations=("(3.3)", "(3.4)", "(3.17)", "(3.18)"),
-    kind="remark",
-    form="limit",
+claim(
+    "ch3.approx.rls-limit", **SEC, hypotheses=list(declared(H1)), equations=("(3.3)", "(3.4)", "(3.17)", "(3.18)"),
+    kind="remark", form="limit",
     statement="Letting beta -> 0, gamma -> 1, delta -> 0, alpha -> 1, eps_k = 1, eta_k = 1, and setting lambda = 1, (3.17), (3.18) approximate (3.3), (3.4).",
     reading="The maps are continuous in the parameters where eps I + phi P phi^T is invertible, so the claim is the identity at the limit point; checked for n = p = 1 (for matrices both sides are literally P phi^T [I + phi P phi^T]^{-1} ...).",
-    uses=("ch3.approx.3-37",),
-    checks=[Proved(s, _strat()) for s in RLS_LIMIT],
+    uses=("ch3.approx.3-37",), checks=[Proved(s, _strat()) for s in RLS_LIMIT],
+    title="The MRLS map at the limit point is the RLS map.",
 )
-def check_rls_limit(ctx: Any) -> Any:
-    """The MRLS map at the limit point is the RLS map.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    sympy identities, fuzz.
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
-    """
 
 
 g_ = gamma
@@ -229,36 +196,14 @@ CHOICE = [
 ]
 
 
-@claim(
-    "ch3.approx.eps-eta-choice",
-    **SEC,
-    hypotheses=list(declared(H_G)),
-    equations=("(3.17)", "(3.18)", "(3.38)", "(3.39)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch3.approx.eps-eta-choice", **SEC, hypotheses=list(declared(H_G)),
+    equations=("(3.17)", "(3.18)", "(3.38)", "(3.39)"), kind="remark", form="identity",
     statement="Let gamma in (1, 3/2). Letting beta -> 0, delta -> 0, alpha -> 1, eps_k = 1, eta_k = 1/gamma, and setting lambda = lim_{gamma -> 1} 1/gamma, (3.17), (3.18) are given by (3.38), (3.39).",
     reading="lambda = lim_{gamma -> 1} 1/gamma is 1 for gamma fixed in (1, 3/2); both that literal reading and lambda = 1/gamma are checked. n = p = 1.",
-    checks=[Proved(s, _strat()) for s in CHOICE],
+    checks=[Proved(s, _strat()) for s in CHOICE], title="Which eps_k, eta_k turn MRLS into (3.38)-(3.39).",
+    notes="With eps = 1, eta = 1/gamma the gain is lambda P phi/(1 + phi^2 P), not P phi/(lambda + phi^2 P), and the covariance has [I + phi P phi^T]^{-1} instead of [lambda I + ...]^{-1}.  eps_k = lambda, eta_k = 1 (as section 3.7 vi recommends) gives (3.38)-(3.39) exactly.",
 )
-def check_eps_eta_choice(ctx: Any) -> Any:
-    """Which eps_k, eta_k turn MRLS into (3.38)-(3.39).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    sympy, and search for counterexamples.
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
-
-    Notes
-    -----
-    With eps = 1, eta = 1/gamma the gain is lambda P phi/(1 + phi^2 P), not P phi/(lambda + phi^2 P), and the covariance has [I + phi P phi^T]^{-1} instead of [lambda I + ...]^{-1}.  eps_k = lambda, eta_k = 1 (as section 3.7 vi recommends) gives (3.38)-(3.39) exactly.
-    """
 
 
 m_corr = mrls_map(g_, 1, 0, 0, 1 / g_, 1)
@@ -280,32 +225,13 @@ CHOICE_C = [
 ]
 
 
-@claim(
-    "ch3.approx.eps-eta-choice.corrected",
-    **SEC,
-    hypotheses=list(declared(H_G)),
-    equations=("(3.17)", "(3.18)", "(3.38)", "(3.39)"),
-    kind="remark",
-    form="identity",
+claim(
+    "ch3.approx.eps-eta-choice.corrected", **SEC, hypotheses=list(declared(H_G)),
+    equations=("(3.17)", "(3.18)", "(3.38)", "(3.39)"), kind="remark", form="identity",
     statement="Corrected: with eps_k = lambda = 1/gamma and eta_k = 1 (alpha -> 1, beta, delta -> 0), (3.17), (3.18) are given by (3.38), (3.39).",
-    corrects="ch3.approx.eps-eta-choice",
-    checks=[Proved(s, _strat()) for s in CHOICE_C],
+    corrects="ch3.approx.eps-eta-choice", checks=[Proved(s, _strat()) for s in CHOICE_C],
+    title="The choice that does give (3.38)-(3.39).",
 )
-def check_eps_eta_choice_corrected(ctx: Any) -> Any:
-    """The choice that does give (3.38)-(3.39).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    sympy identities, fuzz.
-
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
-    """
 
 
 D = map_338(lam)[1] - crf_map(lam)[1]
@@ -335,29 +261,42 @@ DIFF = [
 ]
 
 
-@claim(
-    "ch3.approx.3-39-vs-3-4",
-    **SEC,
-    hypotheses=list(declared(H_L)),
-    equations=("(3.4)", "(3.39)"),
-    kind="remark",
+claim(
+    "ch3.approx.3-39-vs-3-4", **SEC, hypotheses=list(declared(H_L)), equations=("(3.4)", "(3.39)"), kind="remark",
     form="inequality",
     statement="Comparing (3.39) and (3.4), the only difference is in the second term. For lambda ~ 1, this difference is small.",
     reading="'Small' made quantitative: the difference is (1/lambda - 1) P phi^T S^{-1} phi P, between 0 and (1/lambda - 1) P; checked for n = p = 1.",
-    checks=[Proved(s, _strat()) for s in DIFF],
+    checks=[Proved(s, _strat()) for s in DIFF], title="(3.39) against (3.4).",
 )
-def check_3_39_vs_3_4(ctx: Any) -> Any:
-    """(3.39) against (3.4).
 
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
 
-    Checks
-    ------
-    sympy identity, z3 bound, fuzz.
+# ---- from simulation.py -----------------------------------------------------------------------------------
+# ---- Section 3.6: (3.38)-(3.39) against (3.3)-(3.4) on the examples' data --------------------
+APPROX_1 = bh.seed_relation(
+    "approx-example1",
+    "example1: (3.38)-(3.39) and (3.3)-(3.4) (lambda = 0.999) estimates similar: rho < 1",
+    "example1",
+    ("rls", "rec-3.38"),
+    similar_to_rls("rec-3.38"),
+)
 
-    Trust
-    -----
-    Per statement: z3 QF_NRA (inequalities) or sympy (identities); hypothesis cases decided with Arb balls.
-    """
+APPROX_2 = bh.seed_relation(
+    "approx-example2",
+    "example2: (3.38)-(3.39) and (3.3)-(3.4) (lambda = 0.999) estimates similar: rho < 1",
+    "example2",
+    ("rls", "rec-3.38"),
+    similar_to_rls("rec-3.38"),
+)
+
+
+claim(
+    "ch3.approx.examples-3-38", chapter=3, kind="example", form="behaviour", section="3.6",
+    label="Section 3.6 (approximation of RLS by MRLS)", equations=("(3.3)", "(3.4)", "(3.38)", "(3.39)"),
+    statement="For lambda ~ 1, this difference is small, and the examples in Section VIII show that (3.38), (3.39) numerically approximate (3.3), (3.4).",
+    reading=f"(3.38)-(3.39) with lambda = 0.999 (run as MRLS with alpha = 1, gamma = 1/lambda, beta = delta = 0, eps_k = lambda, eta_k = 1, which is (3.38)-(3.39) term by term) and RLS (3.3)-(3.4) with lambda = 0.999, both from P_0 = 100 I, on the data of Example 1 (section 3.8, the example of MRLS approximating RLS) and of Example 2 (section 3.9: 'Section VIII' in the paper's numbering, where Sections VII-IX are the three examples): {RHO} with A = (3.38)-(3.39) is below 1 on each. Example 2 is noise free with a deterministic input (one run); on Example 1: "
+    + SEEDS_TEXT,
+    uses=("ch3.approx.eps-eta-choice.corrected",),
+    checks=[ScenarioRuns(((APPROX_1, std_inputs("example1")), (APPROX_2, ex2_inputs())))],
+    title="(3.38)-(3.39) against (3.3)-(3.4) on the examples' data.",
+    notes="No example of the thesis runs (3.38)-(3.39): the examples run MRLS (3.45), (3.46), (3.50), (3.54); 'Section VIII' is Example 2 in the paper's numbering while the conclusions cite 'Section VII' for the approximation.",
+)

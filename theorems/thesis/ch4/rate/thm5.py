@@ -11,21 +11,16 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import flint
-
 from theorems.engine.claims import Measure, Relation, claim
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.engine.sources import Fuzzed, Given
-from theorems.thesis.common.rls_hypotheses import PERSISTENT_DEF3, SQUARE_REGRESSOR, THEOREM4, WINDOW_DEF3
+from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.common.problems import (
-    FuzzedScaled,
     M_sum,
     Q,
     given_data,
     guarded,
     outer,
     problem,
-    problems,
     rho_seq,
     s_l,
     scaled_problems,
@@ -34,6 +29,7 @@ from theorems.thesis.common.problems import (
     worst,
     xi,
 )
+from theorems.thesis.common.rls_hypotheses import SQUARE_REGRESSOR, THEOREM4
 
 SEC = {"chapter": 4, "section": "4.5.2"}
 
@@ -85,9 +81,8 @@ THM5 = {
 }
 
 
-@claim(
-    "ch4.rate.thm5",
-    **THM5,
+claim(
+    "ch4.rate.thm5", **THM5,
     statement="Under the assumptions and notation of Theorem 4, ||theta~_k|| ~ O(1 / sum_{i=0}^{xi(k,N)-1} "
     "rho_{i(N+1)}) (4.19) [proof: with M = ||P_0^{-1} theta~_0|| / alpha].",
     reading="O(.) as defined in section 4.2 (exists M, K with a_k <= M b_k for k >= K), checked with the printed "
@@ -102,32 +97,16 @@ THM5 = {
         "ch4.rate.thm5.proof.chain",
     ),
     hypotheses=[*THEOREM4, SQUARE_REGRESSOR],
-    checks=[FuzzedScaled(R_T5, PE_SQUARE, note=REACH.replace("rank-one regressors (p < n)", "square regressors"))],
+    checks=[Fuzzed(R_T5, PE_SQUARE, note=REACH.replace("rank-one regressors (p < n)", "square regressors"))],
+    title="Theorem 5 (4.19) as printed, with its constant M.",
+    notes="""The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent square regressors (p = n = 1, 2), beta_k >= 1 of every kind; horizons up to 8/50/100 steps, windows N = 1 up to 3/12/24.
+
+    Headline ill-formed: it rests on ch4.convergence.regressor-shape through Theorem 4's assumptions.""",
 )
-def check_thm5(ctx: Any) -> Any:
-    """Theorem 5 (4.19) as printed, with its constant M.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent square regressors (p = n = 1, 2), beta_k >= 1 of every kind; horizons up to 8/50/100 steps, windows N = 1 up to 3/12/24.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    Headline ill-formed: it rests on ch4.convergence.regressor-shape through Theorem 4's assumptions.
-    """
 
 
-@claim(
-    "ch4.rate.thm5.corrected",
-    **THM5,
+claim(
+    "ch4.rate.thm5.corrected", **THM5,
     statement="Corrected: under the assumptions of Theorem 4 with (phi_k) in R^{p x n} (ch4.convergence.thm4.corrected), "
     "||theta~_k|| ~ O(1 / sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)}) (4.19), with M = ||P_0^{-1} theta~_0|| / alpha.",
     reading="O(.) as defined in section 4.2, checked with the printed M and K = N + 1 (the bound is infinite before).",
@@ -143,28 +122,13 @@ def check_thm5(ctx: Any) -> Any:
     checks=[
         Given(R_T5, given_data(60, "crf"), "the given cyclic sequence, beta_k = 2, 60 steps"),
         Given(R_T5, given_data(60, "rls"), "the given cyclic sequence, beta_k = 1, 60 steps"),
-        FuzzedScaled(R_T5, PE, note=REACH),
+        Fuzzed(R_T5, PE, note=REACH),
     ],
+    title="Theorem 5 (4.19) with p x n regressors and its constant M.",
+    notes="""The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
+
+    The printed M works although the printed chain has a false link (ch4.rate.thm5.proof.chain): the corrected chain gives ||theta~_k|| <= ||P_0^{-1} theta~_0|| / (lambda_min(P_0^{-1}) + alpha s_l) <= M / s_l.""",
 )
-def check_thm5_corrected(ctx: Any) -> Any:
-    """Theorem 5 (4.19) with p x n regressors and its constant M.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    The finite-k inequality with the printed M for every k >= N + 1, exactly, on fuzzed persistent data (beta_k >= 1 of every kind) and on the given cyclic sequence over 60 steps.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products.
-
-    Trust
-    -----
-    hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)
-
-    Notes
-    -----
-    The printed M works although the printed chain has a false link (ch4.rate.thm5.proof.chain): the corrected chain gives ||theta~_k|| <= ||P_0^{-1} theta~_0|| / (lambda_min(P_0^{-1}) + alpha s_l) <= M / s_l.
-    """
 
 
 def _lemma2_bound(printed: bool):
@@ -200,68 +164,29 @@ R_LBC = Relation(
 )
 
 
-@claim(
-    "ch4.rate.thm5.proof.lemma2-bound",
-    **SEC,
-    label="Theorem 5 (proof)",
-    equations=("(4.18)",),
-    kind="proof step",
+claim(
+    "ch4.rate.thm5.proof.lemma2-bound", **SEC, label="Theorem 5 (proof)", equations=("(4.18)",), kind="proof step",
     form="inequality",
     statement="From Lemma 2, for all k >= 0, lambda_min(P_0^{-1}) + alpha sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= "
     "lambda_min(P_0^{-1} + sum_{i=0}^k rho_i phi_k^T phi_k).",
-    uses=("ch4.rate.lemma2",),
-    hypotheses=THEOREM4,
-    checks=[FuzzedScaled(R_LB, PE, note=REACH)],
-)
-def check_thm5_proof_lemma2_bound(ctx: Any) -> Any:
-    """The Lemma-2 bound in the proof of Theorem 5.
+    uses=("ch4.rate.lemma2",), hypotheses=THEOREM4, checks=[Fuzzed(R_LB, PE, note=REACH)],
+    title="The Lemma-2 bound in the proof of Theorem 5.",
+    notes="""As printed: phi_k inside the sum over i.
 
-    Statement
-    ---------
-    As printed: phi_k inside the sum over i.
-
-    Checks
-    ------
     Arb eigenvalues of exact matrices on fuzzed persistent data.
 
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-
-    Notes
-    -----
-    With phi_k the sum is (sum_i rho_i) phi_k^T phi_k, of rank p: for p < n its lambda_min does not grow. The index must be phi_i (then it is Lemma 2 with a_i = rho_i and Weyl's inequality).
-    """
+    With phi_k the sum is (sum_i rho_i) phi_k^T phi_k, of rank p: for p < n its lambda_min does not grow. The index must be phi_i (then it is Lemma 2 with a_i = rho_i and Weyl's inequality).""",
+)
 
 
-@claim(
-    "ch4.rate.thm5.proof.lemma2-bound.corrected",
-    **SEC,
-    label="Theorem 5 (proof)",
-    equations=("(4.18)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch4.rate.thm5.proof.lemma2-bound.corrected", **SEC, label="Theorem 5 (proof)", equations=("(4.18)",),
+    kind="proof step", form="inequality",
     statement="Corrected: lambda_min(P_0^{-1}) + alpha sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)} <= lambda_min(P_0^{-1} + "
     "sum_{i=0}^k rho_i phi_i^T phi_i).",
-    corrects="ch4.rate.thm5.proof.lemma2-bound",
-    hypotheses=THEOREM4,
-    checks=[FuzzedScaled(R_LBC, PE, note=REACH)],
+    corrects="ch4.rate.thm5.proof.lemma2-bound", hypotheses=THEOREM4, checks=[Fuzzed(R_LBC, PE, note=REACH)],
+    title="The bound with phi_i.",
 )
-def check_thm5_proof_lemma2_bound_corrected(ctx: Any) -> Any:
-    """The bound with phi_i.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-    """
 
 
 def _t5chain(link: str):
@@ -319,19 +244,14 @@ R_T5C = {
 }
 
 
-@claim(
-    "ch4.rate.thm5.proof.chain",
-    **SEC,
-    label="Theorem 5 (proof)",
-    equations=("(4.19)",),
-    kind="proof step",
+claim(
+    "ch4.rate.thm5.proof.chain", **SEC, label="Theorem 5 (proof)", equations=("(4.19)",), kind="proof step",
     form="inequality",
     statement="||theta~_k|| <= ||P_k|| ||P_0^{-1} theta~_0|| <= ||P_0^{-1} theta~_0|| / lambda_min ||P_k^{-1}|| = "
     "(||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1})) (1 + (alpha / lambda_min(P_0^{-1})) sum_{i=0}^{xi(k,N)-1} "
     "rho_{i(N+1)})^{-1} <= M (sum_{i=0}^{xi(k,N)-1} rho_{i(N+1)})^{-1}.",
     reading="'lambda_min ||P_k^{-1}||' is read as lambda_min(P_k^{-1}).",
-    uses=("ch4.rate.thm5.proof.lemma2-bound",),
-    hypotheses=THEOREM4,
+    uses=("ch4.rate.thm5.proof.lemma2-bound",), hypotheses=THEOREM4,
     checks=[
         Given(
             R_T5C["link3-le"],
@@ -347,107 +267,24 @@ R_T5C = {
             "n = p = 1, phi_k = 1, beta_k = 10, N = 1, alpha = 2, theta~_0 = -1",
             instance=False,
         ),
-        *[FuzzedScaled(R_T5C[k], PE, note=REACH) for k in ("link1", "link2", "link3-eq", "link3-le", "link4")],
+        *[Fuzzed(R_T5C[k], PE, note=REACH) for k in ("link1", "link2", "link3-eq", "link3-le", "link4")],
     ],
-)
-def check_thm5_proof_chain(ctx: Any) -> Any:
-    """The chain of the proof of Theorem 5, link by link.
+    title="The chain of the proof of Theorem 5, link by link.",
+    notes="""As printed (the third link as the equality printed and, weaker, as '<=').
 
-    Statement
-    ---------
-    As printed (the third link as the equality printed and, weaker, as '<=').
-
-    Checks
-    ------
     Each link on fuzzed persistent data, beta_k >= 1 of every kind; Arb eigenvalues of exact matrices.
 
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-
-    Notes
-    -----
-    lambda_min(P_k^{-1}) = lambda_min(P_0^{-1} + M_{k-1}) / rho_{k-1}: with forgetting P_k does not shrink, so the third link fails even as '<='.  The first link silently drops 1/rho_{k-1} (theta~_k = rho_{k-1}^{-1} P_k P_0^{-1} theta~_0); keeping it, the chain closes: see the corrected form.
-    """
+    lambda_min(P_k^{-1}) = lambda_min(P_0^{-1} + M_{k-1}) / rho_{k-1}: with forgetting P_k does not shrink, so the third link fails even as '<='.  The first link silently drops 1/rho_{k-1} (theta~_k = rho_{k-1}^{-1} P_k P_0^{-1} theta~_0); keeping it, the chain closes: see the corrected form.""",
+)
 
 
-@claim(
-    "ch4.rate.thm5.proof.chain.corrected",
-    **SEC,
-    label="Theorem 5 (proof)",
-    equations=("(4.19)",),
-    kind="proof step",
-    form="inequality",
+claim(
+    "ch4.rate.thm5.proof.chain.corrected", **SEC, label="Theorem 5 (proof)", equations=("(4.19)",),
+    kind="proof step", form="inequality",
     statement="Corrected: ||theta~_k|| <= ||(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i)^{-1}|| ||P_0^{-1} theta~_0|| "
     "= ||P_0^{-1} theta~_0|| / lambda_min(P_0^{-1} + sum_{i<k} rho_i phi_i^T phi_i) <= ||P_0^{-1} theta~_0|| / "
     "(lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)}) <= M / s_{l,xi(k,N)}.",
-    corrects="ch4.rate.thm5.proof.chain",
-    hypotheses=THEOREM4,
-    checks=[FuzzedScaled(R_T5C[k], PE, note=REACH) for k in ("c1", "c2", "link4")],
+    corrects="ch4.rate.thm5.proof.chain", hypotheses=THEOREM4,
+    checks=[Fuzzed(R_T5C[k], PE, note=REACH) for k in ("c1", "c2", "link4")],
+    title="The chain with 1/rho_{k-1} kept.",
 )
-def check_thm5_proof_chain_corrected(ctx: Any) -> Any:
-    """The chain with 1/rho_{k-1} kept.
-
-    Statement
-    ---------
-    As stated.
-
-    Checks
-    ------
-    Each link, fuzzed.
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-    """
-
-
-# ---- Definition 4 ---------------------------------------------------------------------------------------------------------
-@guarded
-def _def4(b: Any, inputs: Mapping[str, Any]) -> Measure:
-    pr = problem(inputs, need_pd=False, persistent=True)
-    items = []
-    for j in range(pr.K - pr.N):
-        W = flint.fmpq_mat(pr.n, pr.n)
-        for i in range(pr.N + 1):
-            W = W + outer(pr.phis[i + j])
-        lm = lam_max(W)
-        items.append((lm - pr.alpha, pr.alpha, lm, {"j": j}))
-    return worst(items)
-
-
-R_D4 = Relation(
-    "4.17-beta>=alpha>0",
-    "for a persistent sequence, every window has lambda_max(sum_{i=0}^N S_{i+j}) >= alpha > 0, so the upper bound "
-    "(4.17) lies in (0, oo) or is oo",
-    _def4,
-)
-
-
-@claim(
-    "ch4.rate.definition4",
-    **SEC,
-    label="Definition 4",
-    equations=("(4.16)", "(4.17)"),
-    kind="definition",
-    form="well-formed",
-    statement="Let (S_i) in N^n be persistent with lower bound alpha and window N. Then the upper bound beta in "
-    "(0, oo) or beta = oo of (S_i) is beta = sup_j lambda_max(sum_{i=0}^N S_{i+j}) (4.17).",
-    hypotheses=[WINDOW_DEF3, PERSISTENT_DEF3],
-    checks=[Fuzzed(R_D4, problems(n=(1, 3), p=(1, 2), length=(2, 12), window=(1, 4), ys=False))],
-)
-def check_definition4(ctx: Any) -> Any:
-    """Definition 4: the upper bound is positive.
-
-    Statement
-    ---------
-    As printed.
-
-    Checks
-    ------
-    On fuzzed persistent data, every window's lambda_max is at least alpha (Arb eigenvalues of exact matrices).
-
-    Trust
-    -----
-    hypothesis cases, each decided exactly or with Arb balls (eigenvalues from the exact characteristic polynomial)
-    """

@@ -1,25 +1,35 @@
-"""Example 3 (section 3.10, loss of persistency with sensor noise): the behaviours it describes,
-measured by simulation (readings, variants and uses as in :mod:`theorems.thesis.common.reconvergence`).
+"""Example 3 (section 3.10, loss of persistency with sensor noise): the parameter sets (3.53)-(3.55)
+against their theorems' hypotheses, the step of the loss of persistency, the first update from the
+printed P_0 = 100 I, and the behaviours it describes, measured by simulation (readings, variants
+and uses as in :mod:`theorems.thesis.common.reconvergence`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
-from theorems.engine.claims import claim
 from theorems.engine import simulation as bh
+from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.fuzz import check_given
+from theorems.engine.sources import Computed, Given
 from theorems.thesis.common.reconvergence import (
     CRIT,
     LAMBDA,
+    P0_VALUE,
+    R_FIRST_E,
+    R_FIRST_M,
     SEEDS_TEXT,
+    SETS,
     Q,
     ScenarioRuns,
     criterion_of,
     criterion_text,
     norm_true,
+    printed_hypotheses,
     scenario_inputs,
     segments_of,
     std_inputs,
@@ -27,6 +37,112 @@ from theorems.thesis.common.reconvergence import (
     within_bounds,
 )
 
+
+# ---- from parameters.py -----------------------------------------------------------------------------------
+def check_params_3_53(ctx: Any) -> Any:
+    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
+    yield from printed_hypotheses(ctx, "EFRA", "3.53", "Example 3")
+
+
+claim(
+    "ch3.ex3.params-3-53", chapter=3, section="3.10", label="Example 3", equations=("(3.53)",), kind="example",
+    form="parameters",
+    statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.53), P_0 = 100.",
+    about=("ch3.efra.bounds-i",),
+    checks=[Computed(check_params_3_53, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
+    title="The EFRA parameters (3.53) of Example 3 against the hypotheses of Theorem 3.1 (EFRA).",
+)
+
+
+def check_params_3_54(ctx: Any) -> Any:
+    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
+    yield from printed_hypotheses(ctx, "MRLS", "3.54", "Example 3")
+
+
+claim(
+    "ch3.ex3.params-3-54", chapter=3, section="3.10", label="Example 3", equations=("(3.54)",), kind="example",
+    form="parameters",
+    statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 1 (3.54), beta = 0.001, eta = 1, eps = 0.999 (3.55), P_0 = 100.",
+    about=("ch3.mrls.covariance-bounds",),
+    checks=[Computed(check_params_3_54, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
+    title="The MRLS parameters (3.54) of Example 3 against the hypotheses of Theorem 3.1 (MRLS).",
+)
+
+
+claim(
+    "ch3.ex3.efra-covariance", chapter=3, section="3.10", label="Example 3", equations=("(3.10)", "(3.53)"),
+    kind="example", form="behaviour",
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. Consider the EFRA parameters (3.53) ... Since EFRA and MRLS "
+    "both have bounded covariance, neither can diverge.",
+    reading="The EFRA (3.53) run starts from the one initial covariance the example prints, P_0 = 100 I, and 'bounded "
+    "covariance' presupposes that its P_k is a covariance matrix: positive semidefinite. (3.10) is read with the outer "
+    "product P phi^T phi P: as printed it does not typecheck for this example's n = 4 (ch3.efra.update-well-formed), so "
+    "the claim rests on it. Decided at k = 1 on a unit v orthogonal to phi(0), where v^T P_1 v = (1 + gamma) P_0 + beta "
+    "- delta P_0^2 whatever the data -- an upper bound of lambda_min(P_1).",
+    uses=("ch3.efra.update-well-formed",), about=("ch3.ex3.params-3-53",),
+    checks=[Given(R_FIRST_E, {**SETS["3.53"], "P0": P0_VALUE}, "(3.53), P_0 = 100 I, n = 4", instance=False)],
+    title="The first covariance update of Example 3 from the printed P_0 = 100 I with (3.53).",
+    notes="""On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    (1 + gamma) P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.""",
+)
+
+
+claim(
+    "ch3.ex3.mrls-covariance", chapter=3, section="3.10", label="Example 3",
+    equations=("(3.18)", "(3.54)", "(3.55)"), kind="example", form="behaviour",
+    statement="Let lambda = 0.999, P_0 = 100, and theta_0 = 0. ... the MRLS parameters (3.54)-(3.55) ... Since EFRA and MRLS "
+    "both have bounded covariance, neither can diverge. The MRLS covariance is bounded to be close to zero.",
+    reading="The MRLS (3.54)-(3.55) run starts from the one initial covariance the example prints, P_0 = 100 I, and "
+    "'bounded covariance' presupposes that its P_k is a covariance matrix: positive semidefinite. Decided at k = 1 on a "
+    "unit v orthogonal to phi(0) (n = 4), where v^T P_1 v = gamma P_0 + beta - delta P_0^2 whatever the data -- an upper "
+    "bound of lambda_min(P_1).",
+    about=("ch3.ex3.params-3-54",),
+    checks=[Given(R_FIRST_M, {**SETS["3.54"], "P0": P0_VALUE}, "(3.54), P_0 = 100 I, n = 4", instance=False)],
+    title="The first covariance update of Example 3 from the printed P_0 = 100 I with (3.54).",
+    notes="""On a unit vector v orthogonal to phi(0) (the regressor has n = 4 entries), v^T P_1 v is exactly
+    gamma P_0 + beta - delta P_0^2 whatever the data; a negative value means P_1 is not positive semidefinite.
+
+    v^T P_1 v = 100.1 + 0.001 - 10^4 = -9899.9.""",
+)
+
+
+def _switch(b: Any, inp: Any) -> Measure:
+    # (3.52): u(k) = nu(k) for k <= 5000 and sin(k/10) for k > 5000: the deterministic branch starts at
+    k = 1
+    while k <= int(inp["horizon"]) and not k > 5000:
+        k += 1
+    return Measure(
+        margin=b.num(int(inp["caption_step"]) - (k - 1)),
+        test="==0",
+        quantities={
+            "last step of the random input by (3.52)": b.num(k - 1),
+            "step in the caption": b.num(int(inp["caption_step"])),
+        },
+    )
+
+
+R_SWITCH = Relation(
+    "loss-step",
+    "the loss of persistency in Figure 3.4's caption (k = 10,000) is the step where (3.52) switches",
+    _switch,
+    trust="integer arithmetic on the definition (3.52)",
+)
+
+
+def check_loss_step(ctx: Any):
+    """The switch step of the input (3.52), computed from its definition."""
+    yield check_given(ctx, R_SWITCH, {"horizon": Fraction(20000), "caption_step": Fraction(10000)}, what="(3.52)")
+
+
+claim(
+    "ch3.ex3.loss-step", chapter=3, section="3.10", label="Example 3", equations=("(3.52)",), kind="example",
+    form="number", statement="Figure 3.4: Example 3: Loss of persistency at k = 10,000.", relations=(R_SWITCH,),
+    checks=[Computed(check_loss_step, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
+    title="Figure 3.4's caption against (3.52) and the text ('u suddenly loses persistency at k = 5000').",
+)
+
+
+# ---- from simulation.py -----------------------------------------------------------------------------------
 P0_PRINTED = Q(100)  # "P_0 = 100" (read as P_0 = 100 I)
 
 EX3_LONG = 100_000  # the longest horizon the chapter's examples use (Example 2)
@@ -168,33 +284,8 @@ HOLD_LONG = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex3.sim.mrls-holds-estimates-long-at-sigma0",
-    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 100,000 (60,000 quick) (ours)",
-    **EX3,
-    equations=("(3.52)", "(3.54)", "(3.55)"),
-    kind="example",
-    form="behaviour",
-    statement="The MRLS covariance is bounded to be close to zero, ... but also maintaining the estimates close to the converged values, even when persistency is lost -- for as long as it stays lost.",
-    reading=f"Variant mrls@sigma0 (ours, P_0 = sigma(0) I = 0.0321 I). 'Even when persistency is lost' read for as long as (3.52) keeps it lost: to a horizon of {EX3_LONG} samples (the longest horizon the chapter's examples use, Example 2's; {EX3_LONG_QUICK} in the quick budget). 'Close to the converged values': ||theta_j - theta_loss|| / ||theta^true|| <= 5% (the criterion's threshold) for every j {LOSS}, theta_loss = theta_5000. "
-    + SEEDS_TEXT,
-    relations=(HOLD_LONG.relation,),
-)
 def check_sim_mrls_holds_estimates_long_at_sigma0(ctx: Any):
-    """Example 3, MRLS variant: the estimates kept near their converged values, long horizon.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds to 100,000 samples (60,000 in the quick budget).
-
-    Trust
-    -----
-    float64 simulation, re-run by replay; Wilson interval in Arb balls.
-    """
+    """Simulation over seeds to 100,000 samples (60,000 in the quick budget)."""
     inputs = _ex3_long(ctx)
     details = {"criterion": criterion_text()}
     if int(inputs["horizon"]) < EX3_LONG:
@@ -202,6 +293,19 @@ def check_sim_mrls_holds_estimates_long_at_sigma0(ctx: Any):
             f"quick budget: horizon {inputs['horizon']} instead of {EX3_LONG}; standard and deep run {EX3_LONG}"
         )
     yield bh.evidence(ctx, HOLD_LONG, inputs, details=details)
+
+
+claim(
+    "ch3.ex3.sim.mrls-holds-estimates-long-at-sigma0",
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 100,000 (60,000 quick) (ours)",
+    **EX3, equations=("(3.52)", "(3.54)", "(3.55)"), kind="example", form="behaviour",
+    statement="The MRLS covariance is bounded to be close to zero, ... but also maintaining the estimates close to the converged values, even when persistency is lost -- for as long as it stays lost.",
+    reading=f"Variant mrls@sigma0 (ours, P_0 = sigma(0) I = 0.0321 I). 'Even when persistency is lost' read for as long as (3.52) keeps it lost: to a horizon of {EX3_LONG} samples (the longest horizon the chapter's examples use, Example 2's; {EX3_LONG_QUICK} in the quick budget). 'Close to the converged values': ||theta_j - theta_loss|| / ||theta^true|| <= 5% (the criterion's threshold) for every j {LOSS}, theta_loss = theta_5000. "
+    + SEEDS_TEXT,
+    relations=(HOLD_LONG.relation,),
+    checks=[Computed(check_sim_mrls_holds_estimates_long_at_sigma0, trust="float64 simulation, re-run by replay; Wilson interval in Arb balls.")],
+    title="Example 3, MRLS variant: the estimates kept near their converged values, long horizon.",
+)
 
 
 # declared before the other Example 3 claims so that its long run is made first and the
@@ -215,33 +319,14 @@ RLS_COV = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex3.sim.rls-covariance-diverges",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.51)", "(3.52)"),
+claim(
+    "ch3.ex3.sim.rls-covariance-diverges", kind="example", form="behaviour", **EX3, equations=("(3.51)", "(3.52)"),
     statement="When the driving signal loses persistency at k = 5000, the RLS covariance diverges.",
     reading=f"Printed configuration (RLS lambda = 0.999 from P_0 = 100 I). 'Diverges' within the scenario's horizon (20,000 samples, our choice: the figure is missing): the largest eigenvalue of P_j exceeds that of the initial covariance P_0 (the prior uncertainty, 100) for some j {LOSS}, i.e. the estimator becomes less certain than before any data; the margin is log10 of the largest ratio; the growth rate of log lambda_max is reported against ln(1/lambda). "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((RLS_COV, std_inputs("example3")),))],
+    title="Example 3: the RLS covariance after the loss of persistency.",
 )
-def check_sim_rls_covariance_diverges(ctx: Any) -> Any:
-    """Example 3: the RLS covariance after the loss of persistency.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 RLS_EST = bh.seed_relation(
@@ -253,33 +338,14 @@ RLS_EST = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex3.sim.rls-estimates-diverge",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.51)", "(3.52)"),
+claim(
+    "ch3.ex3.sim.rls-estimates-diverge", kind="example", form="behaviour", **EX3, equations=("(3.51)", "(3.52)"),
     statement="When the driving signal loses persistency at k = 5000, ... the RLS parameter estimates diverge from the true parameter values.",
     reading=f"Printed configuration (RLS lambda = 0.999, theta_0 = 0, P_0 = 100 I). 'Diverge from the true values' within the scenario's horizon (20,000): for some j {LOSS} the estimate is farther from the true parameters than the initial guess theta_0 = 0, relative error > 1; margin = largest relative error after the loss minus 1. "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((RLS_EST, std_inputs("example3")),))],
+    title="Example 3: the RLS estimates after the loss of persistency.",
 )
-def check_sim_rls_estimates_diverge(ctx: Any) -> Any:
-    """Example 3: the RLS estimates after the loss of persistency.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 NODIV = bh.seed_relation(
@@ -291,12 +357,8 @@ NODIV = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex3.sim.no-divergence",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.53)", "(3.54)", "(3.55)"),
+claim(
+    "ch3.ex3.sim.no-divergence", kind="example", form="behaviour", **EX3, equations=("(3.53)", "(3.54)", "(3.55)"),
     statement="Since EFRA and MRLS both have bounded covariance, neither can diverge.",
     reading="Printed configuration (EFRA (3.53) and MRLS (3.54)-(3.55), both from P_0 = 100 I). The EFRA run is defined "
     "by (3.10), which as printed does not typecheck for this example's n = 4 (ch3.efra.update-well-formed): the claim "
@@ -309,23 +371,9 @@ NODIV = bh.seed_relation(
             printed=("example3", ("efra", "mrls"), ("ch3.ex3.efra-covariance", "ch3.ex3.mrls-covariance")),
         )
     ],
+    title="Example 3, EFRA and MRLS as printed.",
+    notes="The hypotheses of the printed runs; simulation if they hold.",
 )
-def check_sim_no_divergence(ctx: Any) -> Any:
-    """Example 3, EFRA and MRLS as printed.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    The hypotheses of the printed runs; simulation if they hold.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 NODIV_V = bh.seed_relation(
@@ -337,34 +385,16 @@ NODIV_V = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex3.sim.no-divergence-variants",
     variant="EFRA from P_0 = nu I, MRLS from P_0 = sigma(0) I (ours: the printed P_0 = 100 I makes P_1 indefinite for both); horizon 20,000 (ours)",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.53)", "(3.54)", "(3.55)"),
+    kind="example", form="behaviour", **EX3, equations=("(3.53)", "(3.54)", "(3.55)"),
     statement="Since EFRA and MRLS both have bounded covariance, neither can diverge -- for the variants started at P_0 = nu I and P_0 = sigma(0) I.",
     reading=f"Variants efra@nu (P_0 = nu I = 5.015 I) and mrls@sigma0 (P_0 = sigma(0) I = 0.0321 I), ours: the printed P_0 = 100 I makes P_1 indefinite for both (ch3.ex3.sim.no-divergence). 'Neither can diverge', in the sense of the RLS claims ch3.ex3.sim.rls-covariance-diverges and ch3.ex3.sim.rls-estimates-diverge: for all j {LOSS} within the scenario's horizon (20,000), lambda_max(P_j) <= lambda_max(P_0 printed) = 100 and relative error <= 1 (no worse than theta_0 = 0). "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((NODIV_V, std_inputs("example3", P0_printed=P0_PRINTED)),))],
+    title="Example 3, EFRA and MRLS variants after the loss of persistency.",
 )
-def check_sim_no_divergence_variants(ctx: Any) -> Any:
-    """Example 3, EFRA and MRLS variants after the loss of persistency.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 MRLS_PRINTED = ("example3", ("mrls",), ("ch3.ex3.mrls-covariance",))
@@ -378,35 +408,16 @@ ZERO = bh.seed_relation(
 )
 
 
-@claim(
-    "ch3.ex3.sim.mrls-close-to-zero",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.54)", "(3.55)"),
+claim(
+    "ch3.ex3.sim.mrls-close-to-zero", kind="example", form="behaviour", **EX3, equations=("(3.54)", "(3.55)"),
     statement="The MRLS covariance is bounded to be close to zero, causing a lag in the initial estimate convergence, but also maintaining the estimates close to the converged values, even when persistency is lost.",
     reading="Printed configuration (MRLS (3.54)-(3.55) from P_0 = 100 I); the three parts are checked for the variant by ch3.ex3.sim.mrls-close-to-zero-at-sigma0, ch3.ex3.sim.mrls-lag-at-sigma0, ch3.ex3.sim.mrls-holds-estimates-at-sigma0.",
     about=("ch3.ex3.params-3-54", "ch3.ex3.mrls-covariance"),
     checks=[
         ScenarioRuns(((ZERO, std_inputs("example3", P0_printed=P0_PRINTED, factor=Q(1, 100))),), printed=MRLS_PRINTED)
     ],
+    title="Example 3, MRLS as printed.",
 )
-def check_sim_mrls_close_to_zero(ctx: Any) -> Any:
-    """Example 3, MRLS as printed.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    The hypotheses of the printed run; simulation if they hold.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 ZERO_V = bh.seed_relation(
@@ -418,34 +429,16 @@ ZERO_V = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex3.sim.mrls-close-to-zero-at-sigma0",
     variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); 'close to zero' read as <= 10^-2 lambda_max(P_0 printed) (ours)",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.54)", "(3.55)", "(3.14)"),
+    kind="example", form="behaviour", **EX3, equations=("(3.54)", "(3.55)", "(3.14)"),
     statement="The MRLS covariance is bounded to be close to zero -- for the variant started at P_0 = sigma(0) I.",
     reading="Variant mrls@sigma0 (ours, P_0 = sigma(0) I = 0.0321 I). 'Close to zero': at least two orders of magnitude below the printed initial covariance that RLS and EFRA start from, lambda_max(P_k) <= 10^-2 lambda_max(P_0) = 1 for every k >= 1 (the ratio itself is reported); margin log10(1 / largest lambda_max). "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((ZERO_V, std_inputs("example3", P0_printed=P0_PRINTED, factor=Q(1, 100))),))],
+    title="Example 3, MRLS variant: the size of the covariance.",
 )
-def check_sim_mrls_close_to_zero_at_sigma0(ctx: Any) -> Any:
-    """Example 3, MRLS variant: the size of the covariance.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 LAG = bh.seed_relation(
@@ -457,34 +450,16 @@ LAG = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex3.sim.mrls-lag-at-sigma0",
     variant="MRLS from P_0 = sigma(0) I, EFRA from P_0 = nu I (ours); convergence criterion 5 %, hold 10 (ours)",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.54)", "(3.55)"),
+    kind="example", form="behaviour", **EX3, equations=("(3.54)", "(3.55)"),
     statement="The MRLS covariance is bounded to be close to zero, causing a lag in the initial estimate convergence -- for the variant started at P_0 = sigma(0) I.",
     reading="Variants mrls@sigma0 (P_0 = sigma(0) I) and efra@nu (P_0 = nu I), ours; RLS as printed. 'A lag in the initial estimate convergence': MRLS meets the convergence criterion (5%, hold 10) strictly later than both RLS and EFRA; margin = MRLS's steps minus the larger of theirs. (Whether the small covariance causes it is not checked: only the order of the convergence times.) "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((LAG, std_inputs("example3")),))],
+    title="Example 3, MRLS variant: the initial convergence lags.",
 )
-def check_sim_mrls_lag_at_sigma0(ctx: Any) -> Any:
-    """Example 3, MRLS variant: the initial convergence lags.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 HOLD = bh.seed_relation(
@@ -496,34 +471,16 @@ HOLD = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex3.sim.mrls-holds-estimates-at-sigma0",
     variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite); band 5 % and horizon 20,000 (ours)",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.52)", "(3.54)", "(3.55)"),
+    kind="example", form="behaviour", **EX3, equations=("(3.52)", "(3.54)", "(3.55)"),
     statement="... but also maintaining the estimates close to the converged values, even when persistency is lost -- for the variant started at P_0 = sigma(0) I, within the scenario's horizon.",
     reading=f"Variant mrls@sigma0 (ours, P_0 = sigma(0) I). Within the scenario's horizon (20,000 samples, our choice: the figure is missing; the long-horizon reading is ch3.ex3.sim.mrls-holds-estimates-long-at-sigma0): ||theta_j - theta_loss|| / ||theta^true|| <= 5% (the criterion's threshold) for every j {LOSS}, theta_loss = theta_5000. "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((HOLD, std_inputs("example3")),))],
+    title="Example 3, MRLS variant: the estimates kept near their converged values.",
 )
-def check_sim_mrls_holds_estimates_at_sigma0(ctx: Any) -> Any:
-    """Example 3, MRLS variant: the estimates kept near their converged values.
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Simulation over seeds.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 B_353 = bh.seed_relation(
@@ -536,34 +493,16 @@ B_353 = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex3.sim.bounds-3-53-at-nu",
-    variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.53)", "(3.6)", "(3.7)"),
+    variant="P_0 = nu I = 5.015 I (ours: the printed P_0 = 100 I makes P_1 indefinite)", kind="example",
+    form="behaviour", **EX3, equations=("(3.53)", "(3.6)", "(3.7)"),
     statement="Figure 3.4(b) shows the eigenvalues of the covariance matrix with EFRA covariance bounds -- the EFRA (3.53) eigenvalues inside [sigma, nu], for the variant started at P_0 = nu I.",
     reading="Variant efra@nu (ours, P_0 = nu I: the printed P_0 = 100 I makes P_1 indefinite, ch3.ex3.efra-covariance). Measured fact: every eigenvalue of every P_k, k >= 0, in [sigma, nu] by (3.6)-(3.7), up to a relative rounding allowance of 64 n u. "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((B_353, std_inputs("example3")),))],
+    title="Example 3: the EFRA covariance bounds observed (variant).",
 )
-def check_sim_bounds_3_53_at_nu(ctx: Any) -> Any:
-    """Example 3: the EFRA covariance bounds observed (variant).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Eigenvalues of the simulated P_k.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
 
 
 B_354 = bh.seed_relation(
@@ -576,31 +515,13 @@ B_354 = bh.seed_relation(
 )
 
 
-@claim(
+claim(
     "ch3.ex3.sim.bounds-3-54-at-sigma0",
-    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite)",
-    kind="example",
-    form="behaviour",
-    **EX3,
-    equations=("(3.54)", "(3.55)", "(3.14)"),
+    variant="P_0 = sigma(0) I = 0.0321 I (ours: the printed P_0 = 100 I makes P_1 indefinite)", kind="example",
+    form="behaviour", **EX3, equations=("(3.54)", "(3.55)", "(3.14)"),
     statement="Figure 3.4(b) shows the eigenvalues of the covariance matrix with ... MRLS covariance bounds -- the MRLS (3.54)-(3.55) eigenvalues inside [sigma(alpha), sigma(0)], for the variant started at P_0 = sigma(0) I.",
     reading="Variant mrls@sigma0 (ours, P_0 = sigma(0) I: the printed P_0 = 100 I makes P_1 indefinite, ch3.ex3.mrls-covariance). Measured fact: every eigenvalue of every P_k, k >= 1, in [sigma(alpha), sigma(0)] by (3.14) (0.001009 and 0.0321), up to a relative rounding allowance of 64 n u. (3.54) breaks alpha < alpha_bar (0.991 > 0.9678), so Theorem 3.1 (MRLS) does not guarantee this: an observation only. "
     + SEEDS_TEXT,
     checks=[ScenarioRuns(((B_354, std_inputs("example3")),))],
+    title="Example 3: the MRLS covariance bounds observed (variant).",
 )
-def check_sim_bounds_3_54_at_sigma0(ctx: Any) -> Any:
-    """Example 3: the MRLS covariance bounds observed (variant).
-
-    Statement
-    ---------
-    As printed (the claim's ``statement`` quotes it).
-
-    Checks
-    ------
-    Eigenvalues of the simulated P_k.
-
-    Trust
-    -----
-    float64 simulation of the scenario (estimators.run, fused kernels), seeded and re-run by replay;
-    over noise realisations a 95% Wilson interval in Arb balls; supported at best, never proved.
-    """
