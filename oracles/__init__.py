@@ -15,6 +15,7 @@
 """
 
 from oracles.conformance import agreement, cases
+from oracles.conformance.campaign import CheckReport, Failure, check, replay
 from oracles.numerics import backends, definitions, reference
 from oracles.numerics.backends import (
     ArbBackend,
@@ -28,7 +29,6 @@ from oracles.numerics.backends import (
     certify,
     parse_exact,
 )
-from oracles.conformance.campaign import CheckReport, Failure, check, replay
 
 __all__ = [
     "check",

@@ -991,7 +991,6 @@ def scenario_problems(
     data, with the configuration's ``P_0``.  Labels:
     ``"scenario:<name>"``, ``"config:<key>"``."""
     from estimators import scenarios
-
     from oracles.conformance.cases import Case
 
     pairs = [pr for pr in _scenario_configs(algorithm) if laws or not _scenario_uses_objects(pr)]

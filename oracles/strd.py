@@ -412,7 +412,6 @@ def fit(ds: Dataset, *, backend: str = "arb", target: float = 1e-20, max_prec: i
     """Fit one dataset with the reference RLS (certified Arb or exact), float64 RLS and lstsq."""
     from estimators import RLS as FastRLS
     from estimators import run as fast_run
-
     from oracles.numerics.reference import RLS, certify_run, run
 
     t0 = time.perf_counter()
@@ -526,7 +525,8 @@ def _table(fits: list[Fit]) -> str:
         f"Reference goal >= {TARGET_LRE:g}: {'met' if worst >= TARGET_LRE else 'MISSED'} "
         f"(worst {worst:.1f})."
     )
-    out.append("ref: oracles.numerics.reference.RLS (lam = 1, theta0 = 0, P0 = c I), certified in Arb to 'bits'; bias<=: bound")
+    out.append("ref: oracles.numerics.reference.RLS (lam = 1, theta0 = 0, P0 = c I), certified in Arb to 'bits';")
+    out.append("bias<=: bound")
     out.append("on the prior's relative bias; f64 RLS: estimators.RLS with the same P0 (a diverged run counts 0) and")
     out.append("with P0 = 1e6 I; f64 lstsq: numpy.linalg.lstsq; exact OLS: the normal equations in rationals, i.e. the")
     out.append("ceiling set by NIST's rounding of the certified values to 15 digits.")

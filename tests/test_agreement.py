@@ -13,9 +13,9 @@ import estimators as E
 from estimators.forgetting import SaturatedResidual, WindowedResidual
 from estimators.matrix import VDF
 from oracles.conformance import agreement as A
+from oracles.conformance.cases import Case, solve_reference
 from oracles.numerics import reference as R
 from oracles.numerics.backends import ArbBackend
-from oracles.conformance.cases import Case, solve_reference
 
 U64, U32 = 2.0**-53, 2.0**-24
 

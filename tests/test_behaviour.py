@@ -18,10 +18,12 @@ from estimators import run
 from estimators.scenarios import scenario
 from estimators.systems import ReconvergenceCriterion
 from theorems.engine import BUDGETS, Context, run_registry
-from theorems.engine.sources import Computed
-from theorems.engine.claims import Registry, claim
-from theorems.engine.witness import replay
 from theorems.engine import simulation as bh
+from theorems.engine.claims import Registry, claim
+from theorems.engine.sources import Computed
+from theorems.engine.witness import replay
+
+
 def wilson_float(s, n, z=1.959963984540054):
     p = s / n
     den = 1 + z * z / n

@@ -14,6 +14,7 @@ from theorems.engine import load_all, run_claims
 from theorems.engine.budget import Context, budget_named
 from theorems.engine.witness import replay
 from theorems.thesis.ch7 import _excitation as X
+
 REG = load_all()
 
 #: issue 11, item 6: the chapter's results, each with (at least) this claim

@@ -16,6 +16,7 @@ from oracles.numerics.backends import ArbBackend, ExactBackend
 from theorems.app import cli
 from theorems.app import cmd_simulate as simulate
 from theorems.thesis.ch8 import _sgd as G
+
 EX = ExactBackend()
 
 

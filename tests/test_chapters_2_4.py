@@ -22,6 +22,7 @@ from theorems.engine.numeric import decide
 from theorems.engine.witness import hypotheses_broken, replay
 from theorems.maths import sequences as SQ
 from theorems.thesis.common import rls_hypotheses as H
+
 REG = load_all()
 
 

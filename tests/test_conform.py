@@ -15,8 +15,8 @@ from test_agreement import Float32CRF
 
 from oracles.conformance.cases import case_from_json
 from oracles.conformance.conform import write_trace
-from oracles.files import read_json
 from oracles.conformance.trace import run_candidate
+from oracles.files import read_json
 from theorems.app.cli import main as ltf
 
 

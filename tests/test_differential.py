@@ -21,12 +21,12 @@ from hypothesis import HealthCheck, given, settings
 from mutants import CORRECT, MUTANTS
 
 import oracles
-from oracles.conformance import agreement as A
-from oracles.numerics import definitions as D
 from oracles import strategies as S
-from oracles.numerics.backends import ExactBackend
+from oracles.conformance import agreement as A
 from oracles.conformance.cases import Case, solve_reference
 from oracles.conformance.trace import evaluate, run_candidate
+from oracles.numerics import definitions as D
+from oracles.numerics.backends import ExactBackend
 
 EX = ExactBackend()
 

@@ -13,13 +13,14 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from theorems.engine import sources as checks
 from theorems.engine.claims import ClaimError, Registry, claim
 from theorems.engine.evidence import Evidence, claim_verdict
 from theorems.engine.report import render, to_json
 from theorems.engine.run import run_claims
-from theorems.engine.witness import WitnessError, read_witness, replay
 from theorems.engine.symbolic import Statement
-from theorems.engine import sources as checks
+from theorems.engine.witness import WitnessError, read_witness, replay
+
 x = sp.Symbol("x", real=True)
 H = (("x > 0", x > 0), ("x < 1", x < 1))
 FALSE = Statement("square-ge", "x^2 >= x", (x,), H, x**2 >= x)

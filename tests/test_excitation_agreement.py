@@ -10,9 +10,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 
 import estimators as E
+from oracles.conformance.trace import evaluate
 from oracles.excitation.cases import excitation_cases, rls_case
 from oracles.excitation.sequences import Family
-from oracles.conformance.trace import evaluate
 
 FACTORIES = {"rls": lambda th, P: E.RLS(th, P), "crf": lambda th, P, lam: E.CRF(th, P, lam)}
 OK = ("pass", "beyond-precision")

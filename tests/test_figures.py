@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from theorems.engine.claims import load_all
 from theorems.app.cli import main as ltf
 from theorems.app.figures import FIGURES, Figure, FigureError, claims_on, figure, register, scenario_runs
 from theorems.app.site import thesis_path
+from theorems.engine.claims import load_all
 
 REPORT = Path(__file__).parent / "fixtures" / "report-ch3-quick.json"
 REG = load_all()

@@ -50,7 +50,7 @@ def test_every_claim_documentation_is_generated_from_its_fields():
         missing = [s for s in ("Statement", "Checks", "Trust") if not heads.get(s, "").strip()]
         undescribed = [type(s).__name__ for s in c.sources if not hasattr(s, "describe")]
         if missing or undescribed or not c.title or not c.sources:
-            bad.append(f"{c.id} ({c.origin}): missing {missing}, sources without describe() {undescribed}, title {c.title!r}")
+            bad.append(f"{c.id} ({c.origin}): missing {missing}, no describe() {undescribed}, title {c.title!r}")
         if c.statement not in heads.get("Statement", ""):
             bad.append(f"{c.id}: the Statement section is not the printed statement")
         if list(heads) != [h for h in TEMPLATE_SECTIONS if h in heads]:
@@ -179,12 +179,16 @@ def test_the_readme_example_is_the_one_way_and_runs(monkeypatch):
 
 @pytest.mark.parametrize(
     "pattern",
-    [r"^\s*@claim\(", r"\)\(check\w*\)", r"\bcheck\w*\.__name__ = ", r"\bdef (declare|statement_claim|_declare|_params_claim)\("],
+    [
+        r"^\s*@claim\(",
+        r"\)\(check\w*\)",
+        r"\bcheck\w*\.__name__ = ",
+        r"\bdef (declare|statement_claim|_declare|_params_claim)\(",
+    ],
 )
 def test_no_second_way_to_declare_a_claim_remains(pattern):
     """One way to declare: a ``claim(...)`` record or a ``table(...)`` row -- no decorator, no loop
     that renames a function."""
-    hits = [
-        f"{p.relative_to(ROOT)}" for p in (ROOT / "theorems" / "thesis").rglob("*.py") if re.search(pattern, p.read_text(), flags=re.M)
-    ]
+    files = (ROOT / "theorems" / "thesis").rglob("*.py")
+    hits = [f"{p.relative_to(ROOT)}" for p in files if re.search(pattern, p.read_text(), flags=re.M)]
     assert not hits

@@ -12,6 +12,7 @@ from estimators.scenarios import SCENARIOS, scenario
 from estimators.systems import ReconvergenceCriterion, reconvergence
 from theorems.app import cli
 from theorems.app import cmd_simulate as simulate
+
 SHORT = {"example1": 300, "example2": 300, "example3": 300, "sec4.7": 200, "sec4.7-noisy": 200, "sec6.6": 1300}
 
 

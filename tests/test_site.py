@@ -18,9 +18,9 @@ from urllib.parse import unquote, urlsplit
 import pytest
 
 from theorems.app.cli import main as ltf
-from theorems.engine.evidence import VERDICTS
 from theorems.app.site import MARKER, ThesisText, build_site, load_report, thesis_path
 from theorems.app.site.graph import NODE_H, NODE_W, chapter_graph
+from theorems.engine.evidence import VERDICTS
 
 FIXTURES = Path(__file__).parent / "fixtures"
 REPORT = FIXTURES / "report-ch3-quick.json"
@@ -389,8 +389,8 @@ def test_without_a_report_ltf_verify_runs_first(tmp_path, capsys, monkeypatch):
 
 
 def test_drawn_figures_are_embedded_in_the_figures_page(tmp_path, report):
-    from theorems.engine.claims import load_all
     from theorems.app.cmd_report import figure_entries
+    from theorems.engine.claims import load_all
 
     entries = figure_entries(load_all(), draw_into=tmp_path, horizon=200, only=["3.3", "7.4"])
     assert [e.name for e in entries if e.image] == ["3.3", "7.4"]

@@ -8,8 +8,8 @@ from fractions import Fraction as F
 
 import pytest
 
-from oracles.numerics import reference as R
 from oracles import strd
+from oracles.numerics import reference as R
 
 SETS = {s.name: s for s in strd.load_all()}
 

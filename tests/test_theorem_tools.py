@@ -17,12 +17,12 @@ from theorems.engine import BUDGETS, Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
 from theorems.engine.numeric import decide
+from theorems.engine.stochastic import bonferroni, compare, mean_interval, wilson, z_value
 from theorems.maths import sequences as SQ
 from theorems.maths.covariance import propagate
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.rates import fit_geometric, fit_power, t_quantile
 from theorems.maths.spectra import eigenvalues, is_psd, lam, lam_max, lam_min, loewner_le
-from theorems.engine.stochastic import bonferroni, compare, mean_interval, wilson, z_value
 
 
 # ---- spectra --------------------------------------------------------------------------------------

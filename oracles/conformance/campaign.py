@@ -58,15 +58,23 @@ import numpy as np
 from hypothesis import HealthCheck, Phase, Verbosity, given, settings, target
 
 from estimators.errors import InputError
-
-from oracles.conformance import agreement as A
 from oracles import strategies as S
+from oracles.conformance import agreement as A
 from oracles.conformance.cases import ALGORITHMS, Case, case_from_json, case_to_json, exact_decimal
 from oracles.conformance.causes import diagnose
+from oracles.conformance.profiles import Profile
+from oracles.conformance.trace import (
+    FAILURE_KINDS,
+    FAILURE_SCHEMA,
+    STATUSES,
+    VERDICTS,
+    Outcome,
+    Trace,
+    evaluate,
+    run_candidate,
+)
 from oracles.files import read_json
 from oracles.generation import reproducible_generation
-from oracles.conformance.profiles import Profile
-from oracles.conformance.trace import FAILURE_KINDS, FAILURE_SCHEMA, STATUSES, VERDICTS, Outcome, Trace, evaluate, run_candidate
 
 __all__ = [
     "check",

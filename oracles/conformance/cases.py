@@ -45,11 +45,17 @@ import numpy as np
 from estimators import forgetting as FL
 from estimators import matrix as FM
 from estimators import sgd as FS
-
 from oracles.conformance import agreement as A
-from oracles.numerics import reference as R
-from oracles.numerics.backends import ArbBackend, ExactBackend, PrecisionNotReached, SingularError, UndecidableError, parse_exact
 from oracles.files import CaseFormatError
+from oracles.numerics import reference as R
+from oracles.numerics.backends import (
+    ArbBackend,
+    ExactBackend,
+    PrecisionNotReached,
+    SingularError,
+    UndecidableError,
+    parse_exact,
+)
 
 __all__ = [
     "Case",

@@ -24,7 +24,6 @@ import numpy as np
 
 from estimators import forgetting as FL
 from estimators import matrix as FM
-
 from oracles.conformance import agreement as A
 from oracles.conformance.cases import Case
 from oracles.conformance.trace import _judge

@@ -47,10 +47,8 @@ from typing import Any
 import numpy as np
 
 from estimators.errors import InputError
-
-from oracles.conformance import agreement as A
 from oracles import strategies as S
-from oracles.numerics.backends import parse_exact
+from oracles.conformance import agreement as A
 from oracles.conformance.campaign import check
 from oracles.conformance.cases import (
     ALGORITHMS,
@@ -62,10 +60,11 @@ from oracles.conformance.cases import (
     solve_reference,
 )
 from oracles.conformance.causes import diagnose
-from oracles.files import MAX_BYTES, MAX_NUMBER_CHARS, read_json
-from oracles.generation import reproducible_generation
 from oracles.conformance.profiles import P0_KINDS, THETA0_KINDS, Profile
 from oracles.conformance.trace import VERDICTS, Outcome, Trace, decide
+from oracles.files import MAX_BYTES, MAX_NUMBER_CHARS, read_json
+from oracles.generation import reproducible_generation
+from oracles.numerics.backends import parse_exact
 
 __all__ = [
     "add_arguments",

@@ -88,7 +88,6 @@ def pytest_collection_modifyitems(session: pytest.Session, config: pytest.Config
     if not spec:
         return
     from estimators.errors import InputError
-
     from oracles.conformance.campaign import check
     from oracles.conformance.conform import load_factory
 

@@ -20,7 +20,6 @@ import numpy as np
 
 from estimators import forgetting as FL
 from estimators import matrix as FM
-
 from oracles.conformance import agreement as A
 from oracles.conformance.cases import Case, feasible, needs_replay, solve_reference
 from oracles.conformance.formulations import formulations_for, run

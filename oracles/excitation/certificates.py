@@ -39,11 +39,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from oracles.files import MAX_BYTES, CaseFormatError, read_json
 from oracles.excitation import definitions as D
 from oracles.excitation.kernel import Certificate, Entry, Kernel, Verdict
 from oracles.excitation.prefix_evidence import verify_records
 from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix, from_json
+from oracles.files import MAX_BYTES, CaseFormatError, read_json
 
 __all__ = [
     "SCHEMA",

@@ -20,8 +20,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from oracles.files import MAX_BYTES, CaseFormatError, read_json
 from oracles.excitation import definitions as D
+from oracles.files import MAX_BYTES, CaseFormatError, read_json
 
 __all__ = ["add_arguments", "main"]
 

@@ -40,7 +40,15 @@ from oracles.excitation import definitions as D
 from oracles.excitation import grammar as G
 from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
-from oracles.excitation.kernel import SAMPLE_HORIZON, Certificate, Kernel, _bip, _dyadic_floor, bip_start_text, divergence_text
+from oracles.excitation.kernel import (
+    SAMPLE_HORIZON,
+    Certificate,
+    Kernel,
+    _bip,
+    _dyadic_floor,
+    bip_start_text,
+    divergence_text,
+)
 from oracles.excitation.sequences import Family
 
 __all__ = ["Decision", "decide", "round_up", "pe_window"]

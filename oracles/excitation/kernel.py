@@ -75,13 +75,13 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import parse_exact
 from oracles.excitation import analysis as AN
 from oracles.excitation import definitions as D
 from oracles.excitation import grammar as G
 from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
 from oracles.excitation.sequences import ExcitationFormatError, Family
+from oracles.numerics.backends import parse_exact
 
 __all__ = [
     "Certificate",

@@ -27,11 +27,11 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Any
 
-from oracles.numerics.backends import parse_exact
 from oracles.excitation.constructions import theorem12_groups
 from oracles.excitation.kernel import Entry
 from oracles.excitation.sequences import ExcitationFormatError, Family, Prefix
 from oracles.excitation.windows import cumulative, ge, greedy_windows, lam_lower, q_text, theorem11_windows, window_sum
+from oracles.numerics.backends import parse_exact
 
 __all__ = [
     "evidence",

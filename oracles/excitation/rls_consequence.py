@@ -34,11 +34,11 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import ArbBackend, ExactBackend, parse_exact
 from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
 from oracles.excitation.kernel import Certificate, Kernel, _bip, bip_windows
 from oracles.excitation.sequences import ExcitationFormatError, Family
+from oracles.numerics.backends import ArbBackend, ExactBackend, parse_exact
 
 __all__ = ["error_step", "error_trajectory", "consequence", "verify_consequence", "direction_witness"]
 

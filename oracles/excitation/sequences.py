@@ -43,10 +43,10 @@ from typing import Any
 
 import flint
 
-from oracles.files import CaseFormatError
 from oracles.excitation import grammar as G
 from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
+from oracles.files import CaseFormatError
 
 __all__ = [
     "ExcitationFormatError",

@@ -56,7 +56,6 @@ from typing import Any
 import numpy as np
 
 from estimators.errors import InputError, ShapeError, SingularMatrixError
-
 from oracles.numerics.backends import Backend, ExactBackend, is_native, resolve
 from oracles.numerics.reference._base import StepParam, as_entries, positive, spd, to_matrix, to_scalar, to_vector
 

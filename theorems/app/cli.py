@@ -23,7 +23,10 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "report": ("theorems.app.cmd_report", "the reviewer's site: static HTML pages, graphs and search from reports"),
     "reproduce": ("theorems.app.cmd_reproduce", "draw the thesis's figures and print the claims measured on them"),
     "strd": ("oracles.strd", "NIST StRD linear regression: LRE of the reference RLS and of float64"),
-    "conform": ("oracles.conformance.conform", "conformance test vectors and trace checking for implementations in any language"),
+    "conform": (
+        "oracles.conformance.conform",
+        "conformance test vectors and trace checking for implementations in any language",
+    ),
     "excitation": (
         "oracles.excitation.cli",
         "chapter 7: PE, GPE, WPE, MEOP certificates; generate and check counterexamples",

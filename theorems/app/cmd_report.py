@@ -95,10 +95,10 @@ def figure_entries(
 
 
 def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
+    from theorems.app.site import ReportError
     from theorems.engine.claims import load_all
     from theorems.engine.report import to_json
     from theorems.engine.run import run_claims
-    from theorems.app.site import ReportError
 
     reg = load_all()
     try:
@@ -123,9 +123,9 @@ def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def main(args: argparse.Namespace) -> int:
-    from theorems.engine.claims import load_all
     from theorems.app.site import ReportError, SiteError, ThesisText, build_site, load_report, thesis_path
     from theorems.app.site.build import check_target
+    from theorems.engine.claims import load_all
 
     try:
         check_target(Path(args.html))

@@ -120,10 +120,10 @@ def _draw(fig: Any, out: Path, args: argparse.Namespace, claims: list[str]) -> N
 
 
 def main(args: argparse.Namespace) -> int:
-    from theorems.engine.claims import load_all
     from theorems.app.cmd_simulate import UnavailableError
     from theorems.app.cmd_simulate import UsageError as SimulateUsage
     from theorems.app.figures import FIGURES, FigureError, claims_on, figure
+    from theorems.engine.claims import load_all
 
     try:
         if args.horizon is not None and args.horizon < 1:

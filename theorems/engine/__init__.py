@@ -26,11 +26,11 @@ from theorems.engine.claims import (
     Registry,
     Relation,
     claim,
-    module_of,
-    table,
     claim_modules,
     load_all,
+    module_of,
     relation,
+    table,
 )
 from theorems.engine.evidence import VERDICTS, Evidence, Witness
 from theorems.engine.run import ClaimResult, Report, run_claims, run_registry

@@ -39,9 +39,9 @@ from typing import Any
 import sympy as sp
 
 from theorems.engine.claims import Measure, Relation
+from theorems.engine.decision import z3_prove
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import check_given, fuzz, witness_from
-from theorems.engine.decision import z3_prove
 from theorems.engine.symbolic import Statement, prove_identity
 
 __all__ = [

@@ -9,7 +9,8 @@ radii.  ``update(phi, y)`` converts its inputs exactly and returns the step's ex
 numbers.  :func:`run` records a whole trajectory and :func:`certify_run` certifies one.
 
 Modules, one per algorithm family: :mod:`~oracles.numerics.reference.rls` (RLS, CRF, VRF),
-:mod:`~oracles.numerics.reference.efra`, :mod:`~oracles.numerics.reference.mrls`, :mod:`~oracles.numerics.reference.matrix`
+:mod:`~oracles.numerics.reference.efra`, :mod:`~oracles.numerics.reference.mrls`,
+:mod:`~oracles.numerics.reference.matrix`
 (MatrixForgetting, VDF, VRDF), :mod:`~oracles.numerics.reference.sgd`, :mod:`~oracles.numerics.reference.forgetting`
 (the forgetting laws in a backend), :mod:`~oracles.numerics.reference.trajectory` (run, certify_run).
 

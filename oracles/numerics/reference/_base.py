@@ -27,7 +27,6 @@ from estimators.errors import (
     ParameterRangeError,
     ShapeError,
 )
-
 from oracles.numerics.backends import Backend, is_native, resolve
 
 __all__ = ["Reference", "StepParam", "as_entries", "to_matrix", "to_vector", "to_scalar", "spd"]

@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from estimators import forgetting as fast_forgetting
-
 from oracles.numerics.backends import Backend
 
 __all__ = [

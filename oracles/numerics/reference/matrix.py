@@ -72,7 +72,6 @@ import mpmath
 
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError, SingularMatrixError
 from estimators.forgetting import ForgettingLaw
-
 from oracles.numerics.backends import ArbBackend, Backend, ExactBackend, MpmathBackend, SingularError, UndecidableError
 from oracles.numerics.recursions import gain_update, residual, theorem7_regularisation
 from oracles.numerics.reference._base import Reference, State, StepParam, positive, to_matrix, to_scalar

@@ -5,7 +5,6 @@ from __future__ import annotations
 from typing import Any
 
 from estimators.errors import InfeasibleParametersError
-
 from oracles.numerics.backends import Backend, resolve
 from oracles.numerics.recursions import mrls_step
 from oracles.numerics.reference._base import Reference, State, StepParam, positive, to_scalar

@@ -5,7 +5,6 @@ from __future__ import annotations
 from typing import Any
 
 from estimators.forgetting import ForgettingLaw
-
 from oracles.numerics.backends import Backend
 from oracles.numerics.recursions import crf_a_priori, gain_update, residual
 from oracles.numerics.reference._base import Reference, State, StepParam, in_interval, positive, to_scalar

@@ -8,7 +8,6 @@ import numpy as np
 
 from estimators._base import Schedule
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError
-
 from oracles.numerics.backends import Backend, UndecidableError, is_native
 from oracles.numerics.recursions import gradient_step, ls_window, residual
 from oracles.numerics.reference._base import Reference, State, StepParam, as_entries, positive, to_matrix, to_scalar

@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 
 from estimators.errors import ShapeError
-
 from oracles.numerics.backends import ArbBackend, Backend, PrecisionNotReached, certify
 from oracles.numerics.reference._base import Reference, as_entries
 

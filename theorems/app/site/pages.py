@@ -10,10 +10,10 @@ from dataclasses import dataclass, field
 from html import escape
 from typing import Any
 
-from theorems.engine.evidence import VERDICTS
 from theorems.app.site.graph import COLORS, Graph
 from theorems.app.site.model import Site, counts, is_finding
 from theorems.app.site.thesis import Passage
+from theorems.engine.evidence import VERDICTS
 
 __all__ = ["FigureEntry", "Pages", "claim_file"]
 
