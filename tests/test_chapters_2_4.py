@@ -17,7 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from theorems.engine import load_all
-from theorems.engine.budget import budget_named
+from theorems.engine.budget import Context, budget_named
 from theorems.engine.numeric import decide
 from theorems.engine.witness import hypotheses_broken, replay
 from theorems.maths import sequences as SQ
@@ -98,7 +98,7 @@ def test_trajectory_strategies_reach_fifty_steps_and_long_windows_at_the_standar
     from theorems.thesis.common.problems import scaled_problems
 
     factory = scaled_problems(n=(1, 2), p=(1, 2), ys=False, theta=True, betas="any")
-    strat = factory(budget_named("standard"))
+    strat = factory(Context(budget_named("standard")))
     longest, widest = 0, 0
 
     @settings(max_examples=60, deadline=None, database=None)

@@ -114,11 +114,11 @@ def _fl(B: flint.fmpq_mat) -> np.ndarray:
     return np.array([[fl(B[i, j]) for j in range(B.ncols())] for i in range(B.nrows())])
 
 
-def _l2_inputs(budget: Any) -> Any:
+def _l2_inputs(ctx: Any) -> Any:
     """Persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors), an exactly checked upper bound beta (up to
     10 times the float estimate) and a_i = rho_i of every forgetting kind or nondecreasing sums of increments."""
-    length = (2, budget.scaled(14, 50, 80))
-    window = (1, budget.scaled(3, 12, 24))
+    length = (2, ctx.budget.scaled(14, 50, 80))
+    window = (1, ctx.budget.scaled(3, 12, 24))
 
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
