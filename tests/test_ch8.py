@@ -16,6 +16,7 @@ from oracles.numerics.backends import ArbBackend, ExactBackend
 from theorems.app import cli
 from theorems.app import cmd_simulate as simulate
 from theorems.thesis.ch8 import _sgd as G
+from theorems.thesis.ch8 import _sgd_strategies as GS
 
 EX = ExactBackend()
 
@@ -89,7 +90,7 @@ def test_errors_the_transient_annihilates_do_not_count_against_gas():
 def test_a_barely_exciting_block_contracts_but_only_just():
     # two rank-one costs 1e-6 apart: weakly ultimately positive with lambda_min of the block sum ~ 1e-12
     eps = Fraction(1, 10**6)
-    inputs = {"As": [G.rank_one([1, 0]), G.rank_one([1, eps])], "cs": [1, 1], "L": 2}
+    inputs = {"As": [GS.rank_one([1, 0]), GS.rank_one([1, eps])], "cs": [1, 1], "L": 2}
     with ArbBackend(prec=128).scope():
         pr = G.quadratic(inputs)
         q2 = G.norm_sq(pr.block_products()[0], exact=False)

@@ -28,7 +28,8 @@ from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
 from theorems.maths.spectra import qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmax
+from theorems.thesis.ch8 import _sgd_strategies as GS
+from theorems.thesis.common.problems import Outside, fl, guarded, rmax
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 4"}
 TRUST = "exact rational arithmetic and Arb-enclosed eigenvalues"
@@ -111,7 +112,7 @@ def _bound(factor: int):
             margin=rhs - lm,
             test=">=0",
             quantities={"lambda_max(window sum)": lm, "bound": rhs, "beta": beta},
-            scale=float(G.fl(rhs)) or 1.0,
+            scale=float(fl(rhs)) or 1.0,
         )
 
     return fn
@@ -310,9 +311,9 @@ def _gas_hyps(*, nw_min: int) -> list[Hypothesis]:
 @st.composite
 def _periodic(draw: Any, Nw: tuple[int, int] = (1, 3)) -> dict[str, Any]:
     n = draw(st.integers(1, 3))
-    basis = draw(G.rational_basis(n, draw(st.booleans())))
+    basis = draw(GS.rational_basis(n, draw(st.booleans())))
     T = draw(st.integers(n, n + 2))
-    idx = draw(G.direction_slots(n, T))
+    idx = draw(GS.direction_slots(n, T))
     reps = draw(st.integers(1, 2))  # aligned runs: each direction repeated, as the window sees it
     period = [
         [[draw(st.sampled_from([Fraction(1), Fraction(1, 2), Fraction(2)])) * x for x in basis[i]]]

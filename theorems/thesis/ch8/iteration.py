@@ -23,6 +23,7 @@ from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
 from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
+from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import Outside, guarded
 
 EX = G.EXACT
@@ -119,7 +120,7 @@ def _quad_one(draw: Any) -> dict[str, Any]:
     d = [Fraction(0) if i <= k else x for i, x in enumerate(d)]
     A = [[sum((d[i] * Qr[i][a] * Qr[i][c] for i in range(n)), Fraction(0)) for c in range(n)] for a in range(n)]
     if all(x == 0 for r in A for x in r):
-        A = G.rank_one(Qr[-1])
+        A = GS.rank_one(Qr[-1])
     return {
         "A": A,
         "x_star": draw(S.row(n, scale_exp=3)),
@@ -186,7 +187,7 @@ def _family(draw: Any) -> dict[str, Any]:
     n = draw(st.integers(2, 3))
     p = draw(st.integers(n, n + 1))  # rank < min(p, n) = n: rank deficient in R^n
     K = draw(st.integers(3, 4))
-    basis = draw(G.rational_basis(n, draw(st.booleans())))
+    basis = draw(GS.rational_basis(n, draw(st.booleans())))
     coef = st.sampled_from([Fraction(1), Fraction(-1), Fraction(2), Fraction(1, 3)])
     phis = []
     for k in range(K):
@@ -262,15 +263,15 @@ def _a4_family(draw: Any) -> dict[str, Any]:
     As, bs = [], []
     xs = draw(S.row(n, scale_exp=2))
     for _ in range(K):
-        A = draw(G.psd_block(n, 2, draw(st.booleans())))[0]
+        A = draw(GS.psd_block(n, 2, draw(st.booleans())))[0]
         if all(x == 0 for r in A for x in r):
-            A = G.rank_one([Fraction(1)] * n)
+            A = GS.rank_one([Fraction(1)] * n)
         Am = qmat(A)
         # b_k in R(A_k): b_k = -A_k z_k; a common minimiser when z_k = x* + (a null vector)
         z = qvec(xs)
         if draw(st.booleans()):
             z = qvec(draw(S.row(n, scale_exp=2)))
-        bs.append([-r[0] for r in G.frac_rows(Am * z)])
+        bs.append([-r[0] for r in GS.frac_rows(Am * z)])
         As.append(A)
     return {"As": As, "bs": bs}
 
@@ -337,7 +338,7 @@ claim(
 def _outside_range(draw: Any) -> dict[str, Any]:
     n = draw(st.integers(2, 3))
     A, d, Qr = draw(S.eigen_spd(n, Fraction(1, 10), Fraction(4)))
-    A = G.rank_one(Qr[0], d[0])  # rank one: R(A) is a line
+    A = GS.rank_one(Qr[0], d[0])  # rank one: R(A) is a line
     bb = [draw(st.integers(-2, 2)) * Qr[0][i] + draw(S.positive(-3, 3)) * Qr[1][i] for i in range(n)]
     return {"A": A, "b": bb, "c": draw(S.row(1, scale_exp=2))[0]}
 
@@ -381,7 +382,7 @@ claim(
 # ---- (8.5)-(8.6): x* is an equilibrium -------------------------------------------------------------------------------
 @st.composite
 def _equilibrium(draw: Any) -> dict[str, Any]:
-    pr = draw(G.quadratic_inputs())
+    pr = draw(GS.quadratic_inputs())
     n = len(pr["As"][0])
     return {**pr, "x_star": draw(S.row(n, scale_exp=3)), "mus": [draw(S.positive(-3, 3)) for _ in pr["As"]]}
 
@@ -426,7 +427,7 @@ claim(
 # ---- 8.1: subiterations ------------------------------------------------------------------------------------------------
 @st.composite
 def _subiterations(draw: Any) -> dict[str, Any]:
-    pr = draw(G.quadratic_inputs())
+    pr = draw(GS.quadratic_inputs())
     return {**pr, "m": [draw(st.integers(1, 4)) for _ in pr["As"]]}
 
 

@@ -25,6 +25,7 @@ from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
 from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
+from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
 
 SEC = {"chapter": 8, "section": "8.4"}
@@ -319,7 +320,7 @@ R_L13 = Relation(
     _l13,
     trust=TRUST,
 )
-QUAD = G.quadratic_inputs()
+QUAD = GS.quadratic_inputs()
 
 
 claim(

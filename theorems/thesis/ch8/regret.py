@@ -19,6 +19,7 @@ from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
 from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
+from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import guarded
 
 
@@ -28,12 +29,12 @@ def _costs(draw: Any) -> dict[str, Any]:
     K = draw(st.integers(1, 4))
     As, bs = [], []
     for _ in range(K):
-        A = draw(G.psd_block(n, 2, draw(st.booleans())))[0]
+        A = draw(GS.psd_block(n, 2, draw(st.booleans())))[0]
         if all(x == 0 for r in A for x in r):
-            A = G.rank_one([Fraction(1)] * n)
+            A = GS.rank_one([Fraction(1)] * n)
         z = qvec(draw(S.row(n, scale_exp=2)))  # b_k = -A_k z_k in R(A_k), a different minimiser per cost
         As.append(A)
-        bs.append([-r[0] for r in G.frac_rows(qmat(A) * z)])
+        bs.append([-r[0] for r in GS.frac_rows(qmat(A) * z)])
     return {"As": As, "bs": bs}
 
 

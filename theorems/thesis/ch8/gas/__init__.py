@@ -24,6 +24,7 @@ from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
 from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
+from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import guarded
 
 SEC14 = {"chapter": 8, "section": "8.4", "label": "Definition 14"}
@@ -36,7 +37,7 @@ def _psd_seq(draw: Any) -> dict[str, Any]:
     n, L = draw(st.integers(1, 3)), draw(st.integers(1, 3))
     Ss = []
     for _ in range(draw(st.integers(1, 2))):
-        Ss += draw(G.psd_block(n, L, draw(st.booleans())))
+        Ss += draw(GS.psd_block(n, L, draw(st.booleans())))
     return {"Ss": Ss, "L": L}
 
 
@@ -117,7 +118,7 @@ claim(
 
 @st.composite
 def _ls_window(draw: Any) -> dict[str, Any]:
-    d = draw(G.ls_inputs(ell_max=3))
+    d = draw(GS.ls_inputs(ell_max=3))
     x_star = draw(S.row(len(d["phis"][0][0]), scale_exp=2))
     return {**d, "x_star": x_star, "k": draw(st.integers(0, 6)), "t": draw(S.positive(-3, 3))}
 
@@ -138,9 +139,9 @@ def _d15c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     k = int(Fraction(inputs["k"]))
     xs = qmat([[x] for x in inputs["x_star"]])
-    phis = [G.frac_rows(d.phi(j)) for j in range(k + 1)]
-    ys = [[r[0] for r in G.frac_rows(d.phi(j) * xs)] for j in range(k + 1)]
-    Wk = {i: G.frac_rows(W) for i, W in enumerate(d.weights(k))}
+    phis = [GS.frac_rows(d.phi(j)) for j in range(k + 1)]
+    ys = [[r[0] for r in GS.frac_rows(d.phi(j) * xs)] for j in range(k + 1)]
+    Wk = {i: GS.frac_rows(W) for i, W in enumerate(d.weights(k))}
     costs = D.sgd_costs(
         phis,
         ys,

@@ -25,13 +25,14 @@ from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, chain, prove_and_fuzz
 from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
+from theorems.thesis.ch8 import _sgd_strategies as GS
+from theorems.thesis.common.problems import Outside, fl, guarded, rmax, rmin
 
 SEC = {"chapter": 8, "section": "8.4", "label": "Theorem 13"}
 PROOF = {"chapter": 8, "section": "8.4", "label": "Theorem 13 (proof)"}
 TRUST = "exact rational arithmetic; norms from exact or Arb-enclosed eigenvalues"
 HYP = [G.H_PARTITION, G.H_A4, G.H_812, G.H_WUP]
-QUAD = G.quadratic_inputs()
+QUAD = GS.quadratic_inputs()
 STATEMENT = (
     "Under the notation and assumptions A1-A4, let (mu_k) in [0, oo) satisfy (8.12) and assume that (mu_k A_k) is "
     "weakly ultimately positive. Then x* in M_calJ is the globally asymptotic stable equilibrium of (8.5)-(8.6)."
@@ -72,7 +73,7 @@ R_STAB = Relation(
 def _traj_inputs(blocks: int) -> Any:
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
-        d = draw(G.quadratic_inputs(L=(2, 3), periods=(blocks, blocks)))
+        d = draw(GS.quadratic_inputs(L=(2, 3), periods=(blocks, blocks)))
         n = len(d["As"][0])
         return {**d, "x_star": draw(S.row(n, scale_exp=2)), "x0": draw(S.row(n, scale_exp=3))}
 
@@ -107,7 +108,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
             "prod q_j^2": bound,
             "||x_K - x*||^2 / ||x_0 - x*||^2": G.norm_sq(G.sub(x, xs), exact=True) / e0,
         },
-        scale=float(G.fl(e0)) or 1.0,
+        scale=float(fl(e0)) or 1.0,
     )
 
 
@@ -159,7 +160,7 @@ claim(
 # ---- proof: ||I - mu A|| = 1 - mu lambda_min in [0, 1] -----------------------------------------------------------
 @st.composite
 def _one(draw: Any) -> dict[str, Any]:
-    d = draw(G.quadratic_inputs(L=(1, 1), periods=(1, 1)))
+    d = draw(GS.quadratic_inputs(L=(1, 1), periods=(1, 1)))
     return {"As": d["As"][:1], "cs": d["cs"][:1], "L": 1}
 
 
@@ -387,7 +388,7 @@ def _note(draw: Any) -> dict[str, Any]:
     d = draw(QUAD)
     n = len(d["As"][0])
     x0 = qvec(draw(S.row(n, scale_exp=2)))
-    return {**d, "bs": [[-r[0] for r in G.frac_rows(qmat(A) * x0)] for A in d["As"]]}
+    return {**d, "bs": [[-r[0] for r in GS.frac_rows(qmat(A) * x0)] for A in d["As"]]}
 
 
 @hypothesis(

@@ -32,7 +32,8 @@ from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.spectra import is_psd, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmin
+from theorems.thesis.ch8 import _sgd_strategies as GS
+from theorems.thesis.common.problems import Outside, fl, guarded, rmin
 
 SEC = {"chapter": 8, "section": "8.5", "label": "Theorem 14"}
 PROOF = {"chapter": 8, "section": "8.5", "label": "Theorem 14 (proof)"}
@@ -44,8 +45,8 @@ STATEMENT = (
     "lambda_max(sum_{i=0}^{l_k} phi_{k-i}^T W_{k,i} phi_{k-i}) (8.14). Then x* is the globally asymptotically stable "
     "equilibrium of (8.5)-(8.6) with J_k given, for all k >= 0, by (8.13)."
 )
-LS = G.ls_inputs()
-LS_BELOW = G.ls_inputs(w0_below=True)
+LS = GS.ls_inputs()
+LS_BELOW = GS.ls_inputs(w0_below=True)
 
 
 # ---- periodic and long-horizon forms of GAS ------------------------------------------------------------------------
@@ -74,7 +75,7 @@ R_ATTR = Relation(
 def _traj_inputs(blocks: int) -> Any:
     @st.composite
     def build(draw: Any) -> dict[str, Any]:
-        d = draw(G.ls_inputs(L=(2, 3), blocks=(blocks, blocks)))
+        d = draw(GS.ls_inputs(L=(2, 3), blocks=(blocks, blocks)))
         n = len(d["phis"][0][0])
         return {**d, "x_star": draw(S.row(n, scale_exp=2)), "x0": draw(S.row(n, scale_exp=3))}
 
@@ -103,7 +104,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
         bound = G.lift(bound) * q if G.is_ball(q) or G.is_ball(bound) else bound * q
         items.append(bound * e0 - G.norm_sq(G.sub(x, xs), exact=True))
     return Measure(
-        margin=rmin(items), test=">=0", quantities={"steps": steps, "prod q_j^2": bound}, scale=float(G.fl(e0)) or 1.0
+        margin=rmin(items), test=">=0", quantities={"steps": steps, "prod q_j^2": bound}, scale=float(fl(e0)) or 1.0
     )
 
 
@@ -238,9 +239,9 @@ def _quad(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     k = int(Fraction(inputs["k"]))
     xs, x = qvec(inputs["x_star"]), qvec(inputs["x"])
-    phis = [G.frac_rows(d.phi(j)) for j in range(k + 1)]
-    ys = [[r[0] for r in G.frac_rows(d.phi(j) * xs)] for j in range(k + 1)]
-    Wk = {i: G.frac_rows(W) for i, W in enumerate(d.weights(k))}
+    phis = [GS.frac_rows(d.phi(j)) for j in range(k + 1)]
+    ys = [[r[0] for r in GS.frac_rows(d.phi(j) * xs)] for j in range(k + 1)]
+    Wk = {i: GS.frac_rows(W) for i, W in enumerate(d.weights(k))}
     eye_p = [[1 if a == c else 0 for c in range(d.p)] for a in range(d.p)]
     costs = D.sgd_costs(
         phis,
