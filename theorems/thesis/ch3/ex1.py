@@ -6,132 +6,85 @@ and the uses are those of :mod:`theorems.thesis.common.reconvergence`).
 
 from __future__ import annotations
 
-from typing import Any
-
-import sympy as sp
-
 from theorems.engine import simulation as bh
-from theorems.engine.claims import claim
-from theorems.engine.sources import Computed, Given, printed_relation
-from theorems.thesis.ch3._bounded import SIGMA_0, SIGMA_A, value
-from theorems.thesis.common.reconvergence import (
+from theorems.engine.claims import claim, table
+from theorems.engine.sources import Given
+from theorems.thesis.ch3._examples import (
+    BOUND_COLUMNS,
     P0_VALUE,
+    PARAMETER_COLUMNS,
     R_FIRST_M,
+    SETS,
+    bound_row,
+    parameter_row,
+)
+from theorems.thesis.common.reconvergence import (
     RHO,
     SEEDS_TEXT,
-    SETS,
     ScenarioRuns,
-    printed_hypotheses,
     rho_ratio,
     similar_to_rls,
     std_inputs,
     within_bounds,
 )
 
-
 # ---- from parameters.py -----------------------------------------------------------------------------------
-def check_params_3_45(ctx: Any) -> Any:
-    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
-    yield from printed_hypotheses(ctx, "MRLS", "3.45", "Example 1")
 
-
-claim(
-    "ch3.ex1.params-3-45", chapter=3, section="3.8", label="Example 1", equations=("(3.45)",), kind="example",
-    form="parameters",
-    statement="Let lambda = 0.999, P_0 = 100, theta_0 = 0. MRLS parameters alpha = 0.99998, gamma = 1.001, delta = 1e-7, beta = 0.001, eta = 1, eps = 0.999 (3.45).",
-    about=("ch3.mrls.covariance-bounds",),
-    checks=[Computed(check_params_3_45, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
-    title="The MRLS parameters (3.45) of Example 1 against the hypotheses of Theorem 3.1 (MRLS).",
+# the printed parameter sets of Example 1 against the hypotheses of their theorems
+table(
+    PARAMETER_COLUMNS,
+    [
+        parameter_row(
+            "ch3.ex1.params-3-45", "MRLS", "3.45", "Example 1",
+            'Let lambda = 0.999, P_0 = 100, theta_0 = 0. MRLS parameters alpha = 0.99998, gamma = 1.001, delta = 1e-7, beta = 0.001, eta = 1, eps = 0.999 (3.45).',
+        ),
+        parameter_row(
+            "ch3.ex1.params-3-46", "MRLS", "3.46", "Example 1",
+            'MRLS parameters alpha = 0.999998, gamma = 1.001, delta = 1, beta = 0.001, eta = 1, eps = 0.999 (3.46), P_0 = 100.',
+        ),
+    ],
+    chapter=3, section="3.8", label="Example 1", kind="example", form="parameters",
 )
 
 
-def check_params_3_46(ctx: Any) -> Any:
-    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
-    yield from printed_hypotheses(ctx, "MRLS", "3.46", "Example 1")
 
 
-claim(
-    "ch3.ex1.params-3-46", chapter=3, section="3.8", label="Example 1", equations=("(3.46)",), kind="example",
-    form="parameters",
-    statement="MRLS parameters alpha = 0.999998, gamma = 1.001, delta = 1, beta = 0.001, eta = 1, eps = 0.999 (3.46), P_0 = 100.",
-    about=("ch3.mrls.covariance-bounds",),
-    checks=[Computed(check_params_3_46, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
-    title="The MRLS parameters (3.46) of Example 1 against the hypotheses of Theorem 3.1 (MRLS).",
-)
 
 
-def _sigma_fn(expr: sp.Expr):
-    names = ("gamma", "beta", "delta", "alpha")
-
-    def compute(b: Any, inp: Any) -> Any:
-        return value(b, expr, {k: b.num(inp[k]) for k in names})
-
-    return compute
 
 
-R_SIGMA_ALPHA_3_45 = printed_relation(
-    "sigma(alpha)-printed", "0.001", _sigma_fn(SIGMA_A), what="sigma(alpha) for (3.45)"
-)
 
-
-claim(
-    "ch3.ex1.sigma-alpha-3-45", chapter=3, section="3.8", label="Example 1", equations=("(3.45)", "(3.14)"),
-    kind="example", form="number",
-    statement="The covariance bounds corresponding to (3.45) are sigma(alpha) = 0.001 and sigma(0) = 1.011 x 10^4: sigma(alpha) = 0.001.",
-    checks=[Given(R_SIGMA_ALPHA_3_45, SETS["3.45"], "(3.45)", instance=False)],
-    title="sigma(alpha) computed from (3.14) for (3.45), compared at the 1 significant digits printed (0.001).",
-)
-
-
-R_SIGMA0_3_45 = printed_relation("sigma(0)-printed", "1.011e4", _sigma_fn(SIGMA_0), what="sigma(0) for (3.45)")
-
-
-claim(
-    "ch3.ex1.sigma0-3-45", chapter=3, section="3.8", label="Example 1", equations=("(3.45)", "(3.14)"),
-    kind="example", form="number",
-    statement="The covariance bounds corresponding to (3.45) are sigma(alpha) = 0.001 and sigma(0) = 1.011 x 10^4: sigma(0) = 1.011 x 10^4.",
-    checks=[Given(R_SIGMA0_3_45, SETS["3.45"], "(3.45)", instance=False)],
-    title="sigma(0) computed from (3.14) for (3.45), compared at the 4 significant digits printed (1.011e4).",
-)
-
-
-R_SIGMA0_3_45_CORRECTED = printed_relation(
-    "sigma(0)-printed", "1.000e4", _sigma_fn(SIGMA_0), what="sigma(0) for (3.45)"
-)
-
-
-claim(
-    "ch3.ex1.sigma0-3-45.corrected", chapter=3, section="3.8", label="Example 1", equations=("(3.45)", "(3.14)"),
-    kind="example", form="number",
-    statement="Corrected: for (3.45), sigma(0) = 1.000 x 10^4 (10000.99..., to four significant digits).",
-    corrects="ch3.ex1.sigma0-3-45", checks=[Given(R_SIGMA0_3_45_CORRECTED, SETS["3.45"], "(3.45)", instance=False)],
-    title="sigma(0) computed from (3.14) for (3.45), compared at the 4 significant digits printed (1.000e4).",
-)
-
-
-R_SIGMA_ALPHA_3_46 = printed_relation(
-    "sigma(alpha)-printed", "0.001", _sigma_fn(SIGMA_A), what="sigma(alpha) for (3.46)"
-)
-
-
-claim(
-    "ch3.ex1.sigma-alpha-3-46", chapter=3, section="3.8", label="Example 1", equations=("(3.46)", "(3.14)"),
-    kind="example", form="number",
-    statement="The covariance bounds corresponding to (3.46) are sigma(alpha) = 0.001 and sigma(0) = 0.0321: sigma(alpha) = 0.001.",
-    checks=[Given(R_SIGMA_ALPHA_3_46, SETS["3.46"], "(3.46)", instance=False)],
-    title="sigma(alpha) computed from (3.14) for (3.46), compared at the 1 significant digits printed (0.001).",
-)
-
-
-R_SIGMA0_3_46 = printed_relation("sigma(0)-printed", "0.0321", _sigma_fn(SIGMA_0), what="sigma(0) for (3.46)")
-
-
-claim(
-    "ch3.ex1.sigma0-3-46", chapter=3, section="3.8", label="Example 1", equations=("(3.46)", "(3.14)"),
-    kind="example", form="number",
-    statement="The covariance bounds corresponding to (3.46) are sigma(alpha) = 0.001 and sigma(0) = 0.0321: sigma(0) = 0.0321.",
-    checks=[Given(R_SIGMA0_3_46, SETS["3.46"], "(3.46)", instance=False)],
-    title="sigma(0) computed from (3.14) for (3.46), compared at the 3 significant digits printed (0.0321).",
+# the covariance bounds the text prints for (3.45) and (3.46), against (3.14) at the digits printed
+table(
+    BOUND_COLUMNS,
+    [
+        bound_row(
+            "ch3.ex1.sigma-alpha-3-45", "sigma(alpha)", "3.45", "0.001",
+            "The covariance bounds corresponding to (3.45) are sigma(alpha) = 0.001 and sigma(0) = 1.011 x 10^4: "
+            "sigma(alpha) = 0.001.",
+        ),
+        bound_row(
+            "ch3.ex1.sigma0-3-45", "sigma(0)", "3.45", "1.011e4",
+            "The covariance bounds corresponding to (3.45) are sigma(alpha) = 0.001 and sigma(0) = 1.011 x 10^4: "
+            "sigma(0) = 1.011 x 10^4.",
+        ),
+        bound_row(
+            "ch3.ex1.sigma0-3-45.corrected", "sigma(0)", "3.45", "1.000e4",
+            "Corrected: for (3.45), sigma(0) = 1.000 x 10^4 (10000.99..., to four significant digits).",
+            corrects="ch3.ex1.sigma0-3-45",
+        ),
+        bound_row(
+            "ch3.ex1.sigma-alpha-3-46", "sigma(alpha)", "3.46", "0.001",
+            "The covariance bounds corresponding to (3.46) are sigma(alpha) = 0.001 and sigma(0) = 0.0321: "
+            "sigma(alpha) = 0.001.",
+        ),
+        bound_row(
+            "ch3.ex1.sigma0-3-46", "sigma(0)", "3.46", "0.0321",
+            "The covariance bounds corresponding to (3.46) are sigma(alpha) = 0.001 and sigma(0) = 0.0321: "
+            "sigma(0) = 0.0321.",
+        ),
+    ],
+    chapter=3, section="3.8", label="Example 1", kind="example", form="number",
 )
 
 

@@ -12,60 +12,57 @@ from typing import Any
 import numpy as np
 
 from theorems.engine import simulation as bh
-from theorems.engine.claims import claim
+from theorems.engine.claims import claim, table
 from theorems.engine.sources import Computed, Given
+from theorems.thesis.ch3._examples import (
+    P0_VALUE,
+    PARAMETER_COLUMNS,
+    R_FIRST_E,
+    SETS,
+    parameter_row,
+)
 from theorems.thesis.common.reconvergence import (
     CRIT,
     CRITERIA,
     CRITERIA_TEXT,
     EX2_CHANGE_PLUS_BAND,
     LAMBDA,
-    P0_VALUE,
-    R_FIRST_E,
-    SETS,
     Q,
     ScenarioRuns,
     budget_note,
     criterion_of,
     ex2_inputs,
     over_criteria,
-    printed_hypotheses,
     scenario_horizon,
     segments_of,
     steps_of,
     within_bounds,
 )
 
-
 # ---- from parameters.py -----------------------------------------------------------------------------------
-def check_params_3_49(ctx: Any) -> Any:
-    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
-    yield from printed_hypotheses(ctx, "EFRA", "3.49", "Example 2")
 
-
-claim(
-    "ch3.ex2.params-3-49", chapter=3, section="3.9", label="Example 2", equations=("(3.49)",), kind="example",
-    form="parameters",
-    statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.49), P_0 = 100.",
-    about=("ch3.efra.bounds-i",),
-    checks=[Computed(check_params_3_49, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
-    title="The EFRA parameters (3.49) of Example 2 against the hypotheses of Theorem 3.1 (EFRA).",
+# the printed parameter sets of Example 2 against the hypotheses of their theorems
+table(
+    PARAMETER_COLUMNS,
+    [
+        parameter_row(
+            "ch3.ex2.params-3-49", "EFRA", "3.49", "Example 2",
+            'EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.49), P_0 = 100.',
+        ),
+        parameter_row(
+            "ch3.ex2.params-3-50", "MRLS", "3.50", "Example 2",
+            'MRLS parameters alpha = 0.991, gamma = 1.001, delta = 0.00001, beta = 0.001, eta = 1, eps = 0.999 (3.50), P_0 = 100.',
+        ),
+    ],
+    chapter=3, section="3.9", label="Example 2", kind="example", form="parameters",
 )
 
 
-def check_params_3_50(ctx: Any) -> Any:
-    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
-    yield from printed_hypotheses(ctx, "MRLS", "3.50", "Example 2")
 
 
-claim(
-    "ch3.ex2.params-3-50", chapter=3, section="3.9", label="Example 2", equations=("(3.50)",), kind="example",
-    form="parameters",
-    statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 0.00001, beta = 0.001, eta = 1, eps = 0.999 (3.50), P_0 = 100.",
-    about=("ch3.mrls.covariance-bounds",),
-    checks=[Computed(check_params_3_50, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
-    title="The MRLS parameters (3.50) of Example 2 against the hypotheses of Theorem 3.1 (MRLS).",
-)
+
+
+
 
 
 claim(

@@ -13,23 +13,26 @@ from typing import Any
 import numpy as np
 
 from theorems.engine import simulation as bh
-from theorems.engine.claims import Measure, Relation, claim
+from theorems.engine.claims import Measure, Relation, claim, table
 from theorems.engine.fuzz import check_given
 from theorems.engine.sources import Computed, Given
+from theorems.thesis.ch3._examples import (
+    P0_VALUE,
+    PARAMETER_COLUMNS,
+    R_FIRST_E,
+    R_FIRST_M,
+    SETS,
+    parameter_row,
+)
 from theorems.thesis.common.reconvergence import (
     CRIT,
     LAMBDA,
-    P0_VALUE,
-    R_FIRST_E,
-    R_FIRST_M,
     SEEDS_TEXT,
-    SETS,
     Q,
     ScenarioRuns,
     criterion_of,
     criterion_text,
     norm_true,
-    printed_hypotheses,
     scenario_inputs,
     segments_of,
     std_inputs,
@@ -37,36 +40,30 @@ from theorems.thesis.common.reconvergence import (
     within_bounds,
 )
 
-
 # ---- from parameters.py -----------------------------------------------------------------------------------
-def check_params_3_53(ctx: Any) -> Any:
-    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
-    yield from printed_hypotheses(ctx, "EFRA", "3.53", "Example 3")
 
-
-claim(
-    "ch3.ex3.params-3-53", chapter=3, section="3.10", label="Example 3", equations=("(3.53)",), kind="example",
-    form="parameters",
-    statement="EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.53), P_0 = 100.",
-    about=("ch3.efra.bounds-i",),
-    checks=[Computed(check_params_3_53, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
-    title="The EFRA parameters (3.53) of Example 3 against the hypotheses of Theorem 3.1 (EFRA).",
+# the printed parameter sets of Example 3 against the hypotheses of their theorems
+table(
+    PARAMETER_COLUMNS,
+    [
+        parameter_row(
+            "ch3.ex3.params-3-53", "EFRA", "3.53", "Example 3",
+            'EFRA parameters alpha = 0.375, gamma = 0.001, delta = 0.05, beta = 1.2525 (3.53), P_0 = 100.',
+        ),
+        parameter_row(
+            "ch3.ex3.params-3-54", "MRLS", "3.54", "Example 3",
+            'MRLS parameters alpha = 0.991, gamma = 1.001, delta = 1 (3.54), beta = 0.001, eta = 1, eps = 0.999 (3.55), P_0 = 100.',
+        ),
+    ],
+    chapter=3, section="3.10", label="Example 3", kind="example", form="parameters",
 )
 
 
-def check_params_3_54(ctx: Any) -> Any:
-    """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
-    yield from printed_hypotheses(ctx, "MRLS", "3.54", "Example 3")
 
 
-claim(
-    "ch3.ex3.params-3-54", chapter=3, section="3.10", label="Example 3", equations=("(3.54)",), kind="example",
-    form="parameters",
-    statement="MRLS parameters alpha = 0.991, gamma = 1.001, delta = 1 (3.54), beta = 0.001, eta = 1, eps = 0.999 (3.55), P_0 = 100.",
-    about=("ch3.mrls.covariance-bounds",),
-    checks=[Computed(check_params_3_54, trust="Exact rational arithmetic, or Arb balls where a square root enters, on the printed numbers.")],
-    title="The MRLS parameters (3.54) of Example 3 against the hypotheses of Theorem 3.1 (MRLS).",
-)
+
+
+
 
 
 claim(
