@@ -127,14 +127,14 @@ def test_generation_errors_are_one_line_exit_2(tmp_path, capsys):
     assert not (tmp_path / "x.json").exists()
 
 
-def test_the_readme_example_runs():
+def test_the_documented_example_runs():
     from pathlib import Path
 
-    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    text = (Path(__file__).resolve().parents[1] / "docs" / "excitation.md").read_text()
     start = text.index("```python\nfrom oracles.excitation import generate")
     code = text[start + len("```python\n") : text.index("```", start + 10)]
     assert len([line for line in code.splitlines() if line.strip()]) <= 10
-    exec(compile(code, "README.md", "exec"), {"print": lambda *a, **k: None})
+    exec(compile(code, "docs/excitation.md", "exec"), {"print": lambda *a, **k: None})
 
 
 @pytest.mark.parametrize("n", [1, 2, 3])

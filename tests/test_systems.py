@@ -406,13 +406,13 @@ def test_bad_input_gives_clear_errors():
         simulate(ARXStructure(2, 2), np.zeros((5, 3)), np.ones(5))
 
 
-def test_the_readme_example_runs_and_prints_what_it_says(capsys):
+def test_the_documented_example_runs_and_prints_what_it_says(capsys):
     from pathlib import Path
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    block = readme.split("## Estimators", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "estimators.md").read_text()
+    block = doc.split("```python\n", 1)[1].split("```", 1)[0]
     assert len(block.strip().splitlines()) <= 10
-    exec(compile(block, "README.md", "exec"), {})  # our own README, not user input
+    exec(compile(block, "docs/estimators.md", "exec"), {})  # our own docs, not user input
     assert capsys.readouterr().out.strip().endswith("[16, 15]")
 
 

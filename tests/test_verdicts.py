@@ -109,3 +109,21 @@ def test_every_witness_of_the_standard_budget_is_inside_its_hypotheses_and_repla
             if broken or not res.stands:
                 bad.append(f"{w}: outside {broken}; {res.message}")
     assert not bad
+
+
+def test_the_committed_docs_are_a_regeneration_of_this_run(report, request):
+    """``docs/thesis/`` is generated (``ltf docs``) from the quick run at seed 0: a page edited by hand, or a
+    verdict or evidence that changed without regenerating the pages, fails here (``--update-golden`` rewrites)."""
+    from theorems.app.docs import render_docs
+    from theorems.engine.report import to_json
+
+    docs = Path(__file__).resolve().parents[1] / "docs" / "thesis"
+    pages = render_docs(to_json(report))
+    if request.config.getoption("--update-golden"):
+        docs.mkdir(parents=True, exist_ok=True)
+        for name, text in pages.items():
+            (docs / name).write_text(text)
+        pytest.skip(f"wrote {len(pages)} pages to {docs}")
+    differ = sorted(n for n, text in pages.items() if not (docs / n).is_file() or (docs / n).read_text() != text)
+    extra = sorted(p.name for p in docs.glob("*.md") if p.name not in pages)
+    assert not differ and not extra, f"regenerate with `ltf docs --out docs/thesis`: differ {differ}, extra {extra}"

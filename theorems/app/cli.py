@@ -22,6 +22,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "replay": ("theorems.app.cmd_replay", "recompute a refutation witness; exit 0 iff it stands"),
     "report": ("theorems.app.cmd_report", "the reviewer's site: static HTML pages, graphs and search from reports"),
     "reproduce": ("theorems.app.cmd_reproduce", "draw the thesis's figures and print the claims measured on them"),
+    "docs": ("theorems.app.cmd_docs", "the generated documentation of the claims: docs/thesis from a run or a report"),
     "strd": ("oracles.strd", "NIST StRD linear regression: LRE of the reference RLS and of float64"),
     "conform": (
         "oracles.conformance.conform",
