@@ -162,7 +162,7 @@ def test_the_readme_example_is_the_one_way_and_runs(monkeypatch):
     import theorems.engine.claims as claims_module
 
     readme = (ROOT / "README.md").read_text()
-    section = readme.split("### Adding claims", 1)[1].split("\n## ", 1)[0]
+    section = readme.split("## Adding claims", 1)[1].split("\n## ", 1)[0]
     code = section.split("```python\n", 1)[1].split("```", 1)[0]
     assert "claim(" in code and "@claim" not in code
     reg = Registry()
