@@ -1,6 +1,7 @@
 """High-precision and certified references, definition oracles and agreement checking.
 
 * :mod:`oracles.numerics.backends` -- number backends (mpmath, Arb balls, exact rationals), ``certify``.
+* :mod:`oracles.numerics.exact` -- the exact layer: conversions, rational matrices, definiteness, spectra.
 * :mod:`oracles.numerics.reference` -- the reference estimators, written once over a backend.
 * :mod:`oracles.numerics.definitions` -- minimisers and minimum values of the thesis's costs.
 * :mod:`oracles.strd` -- the NIST StRD tier (``ltf strd``).
@@ -27,8 +28,8 @@ from oracles.numerics.backends import (
     UndecidableError,
     backend,
     certify,
-    parse_exact,
 )
+from oracles.numerics.exact import parse_exact
 
 __all__ = [
     "check",

@@ -9,9 +9,10 @@ either end (``k`` up to 60), the ends themselves where closed, and simple ration
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Any
 
 from hypothesis import strategies as st
+
+from oracles.numerics.exact import cayley, qmat, to_fractions
 
 __all__ = ["interval", "unit", "positive", "row", "rows", "spread_spd", "eigen_spd"]
 
@@ -124,23 +125,7 @@ def eigen_spd(
 
 
 def _rotate(d: list[Fraction], skew: list[Fraction], n: int) -> tuple[list[list[Fraction]], list[list[Fraction]]]:
-    import flint
-
-    S = [[Fraction(0)] * n for _ in range(n)]
-    it = iter(skew)
-    for i in range(n):
-        for j in range(i + 1, n):
-            v = next(it)
-            S[i][j], S[j][i] = v, -v
-    I = flint.fmpq_mat([[1 if i == j else 0 for j in range(n)] for i in range(n)])
-    Sm = flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator) for x in r] for r in S])
-    Q = (I - Sm).solve(I + Sm)  # Cayley: orthogonal, rational
-    D = flint.fmpq_mat(
-        [[flint.fmpq(d[i].numerator, d[i].denominator) if i == j else 0 for j in range(n)] for i in range(n)]
-    )
-    A = Q * D * Q.transpose()
-
-    def fr(M: Any, i: int, j: int) -> Fraction:
-        return Fraction(int(M[i, j].p), int(M[i, j].q))
-
-    return [[fr(A, i, j) for j in range(n)] for i in range(n)], [[fr(Q, j, i) for j in range(n)] for i in range(n)]
+    # (I - S)^{-1} (I + S) = (I + S)(I - S)^{-1}: the Cayley transform of the skew matrix -S
+    Q = cayley([-v for v in skew], n)
+    A = Q * qmat([[d[i] if i == j else 0 for j in range(n)] for i in range(n)]) * Q.transpose()
+    return to_fractions(A), to_fractions(Q.transpose())

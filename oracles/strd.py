@@ -59,7 +59,8 @@ from typing import Any
 
 import numpy as np
 
-from oracles.numerics.backends import ArbBackend, ExactBackend, parse_exact
+from oracles.numerics.backends import ArbBackend, ExactBackend
+from oracles.numerics.exact import parse_exact
 from oracles.shared import shared_path
 
 __all__ = [

@@ -23,9 +23,9 @@ from oracles.numerics.backends import (
     UndecidableError,
     backend,
     certify,
-    parse_exact,
     resolve,
 )
+from oracles.numerics.exact import parse_exact
 
 
 def fraction_solve(A: list[list[F]], b: list[F]) -> list[F]:

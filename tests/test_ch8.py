@@ -21,7 +21,7 @@ EX = ExactBackend()
 
 
 def q(rows):
-    from theorems.maths.spectra import qmat
+    from oracles.numerics.exact import qmat
 
     return qmat(rows)
 

@@ -115,7 +115,7 @@ def test_trajectory_strategies_reach_fifty_steps_and_long_windows_at_the_standar
 @settings(max_examples=40, deadline=None, database=None)
 @given(st.integers(1, 3).flatmap(lambda p: H.noise_variances(p)))
 def test_noise_variances_are_variances_and_never_zero(V):
-    from theorems.maths.spectra import is_psd, qmat
+    from oracles.numerics.exact import is_psd, qmat
 
     M = qmat(V)
     assert M == M.transpose() and is_psd(M) and any(x != 0 for row in V for x in row)
@@ -127,7 +127,7 @@ def test_noise_variances_include_singular_nonzero_ones():
     @settings(max_examples=60, deadline=None, database=None)
     @given(H.noise_variances(2))
     def draw(V):
-        from theorems.maths.spectra import qmat
+        from oracles.numerics.exact import qmat
 
         seen.add("singular" if qmat(V).det() == 0 else "definite")
 

@@ -277,7 +277,7 @@ def test_huge_exact_rationals_are_reported_as_rounded_decimals():
     # Python refuses int -> str beyond 4300 digits; a margin of that size must still be reported.
     from fractions import Fraction
 
-    from oracles.numerics.backends import parse_exact
+    from oracles.numerics.exact import parse_exact
     from theorems.engine.numeric import to_str
 
     assert to_str(Fraction(-3, 7)) == "-3/7"

@@ -1,10 +1,19 @@
-"""The exact layer (``oracles.numerics.exact``) against the copies it replaces, on random and edge inputs.
+"""The exact layer (``oracles.numerics.exact``) on random and edge inputs, against independent oracles.
 
-Every function the layer replaces is compared with its replacement on the same inputs: exact
-results must be equal (same value, same type), ball results the same balls (midpoint and radius).
-Where an old copy disagreed with the others outside its domain (a matrix that is not symmetric),
-the new function follows the documented rule -- not symmetric is neither positive semidefinite nor
-definite -- and the test states which copy that changes.
+The layer replaced copies in ``theorems.maths.spectra``, ``oracles.excitation.linalg``,
+``theorems.engine.numeric`` (``min_eig``, ``is_psd_exact``, ``to_float``), the chapter helpers of
+chapters 3, 7 and 8 and ``thesis/common`` (``fq``, ``fl``, ``is_pd``, ``psd_exact``, ``rmax``, ...)
+and ``oracles.numerics.reference.matrix`` (``_ball_pd``).  Before they were deleted, a version of
+this file compared each copy with its replacement on these inputs (commit "oracles.numerics.exact:
+one exact layer ..."): equal values of the same type, equal balls (midpoint and radius), with these
+documented differences -- a matrix that is not symmetric is neither positive semidefinite nor
+definite (``spectra.is_psd`` raised ``ValueError``, ``linalg.is_psd``/``is_pd`` and
+``is_psd_exact`` read one triangle); the ``lambda_min`` ball of a ``1 x 1`` rational matrix is its
+entry (as ``min_eig`` gave it; ``ch8._sgd.lmin(..., exact=False)`` gave a ball); the ``fq`` copies
+read strings with ``Fraction()``, the layer with the grammar of ``parse_exact``.
+
+Here the layer is checked against what does not share its code: numpy's ``eigvalsh`` where the
+spectrum is well separated from 0, principal minors, traces and determinants, orthogonality.
 """
 
 from __future__ import annotations
@@ -17,9 +26,7 @@ import numpy as np
 import pytest
 
 from oracles.numerics import exact as X
-from oracles.numerics.backends import UndecidableError as OldUndecidable
-
-UNDECIDABLE = (X.UndecidableError, OldUndecidable)
+from oracles.numerics.backends import UndecidableError as BackendUndecidable
 
 
 # -- inputs ---------------------------------------------------------------------------------------------
@@ -79,16 +86,10 @@ def outcome(fn, *args, **kw):
     """``("ok", value)`` or ``("raises", kind)`` (the two UndecidableError classes read as one)."""
     try:
         return "ok", fn(*args, **kw)
-    except UNDECIDABLE:
+    except X.UndecidableError:
         return "raises", "UndecidableError"
     except (ValueError, TypeError, ArithmeticError) as exc:
         return "raises", type(exc).__name__
-
-
-def same_outcome(a, b) -> bool:
-    if a[0] != b[0]:
-        return False
-    return a[1] == b[1] if a[0] == "raises" else _same(a[1], b[1])
 
 
 def _same(a, b) -> bool:
@@ -116,187 +117,162 @@ def _ball_cases(prec: int) -> list[flint.arb_mat]:
 CASES = symmetric_cases()
 
 
-# -- old against new: the copies being replaced ------------------------------------------------------------
-def test_spectra_copy_agrees_exactly():
-    from theorems.maths import spectra as S
-
-    for A in CASES:
-        assert S.qmat(A) == X.qmat(A)
-        assert S.to_fractions(S.qmat(A)) == X.to_fractions(X.qmat(A))
-        assert S.is_symmetric(S.qmat(A)) == X.is_symmetric(A)
-        assert S.is_psd(A) == X.is_psd(A)
-        old, new = S.eigenvalues(A), X.eigenvalues(A)
-        assert len(old) == len(new) and all(_same(a, b) for a, b in zip(old, new))
-        assert _same(S.lam_min(A), X.lam_min(A)) and _same(S.lam_max(A), X.lam_max(A))
-        for i in range(1, len(A) + 1):
-            assert _same(S.lam(A, i), X.lam(A, i))
-        v = [r[0] for r in A]
-        assert S.qvec(v) == X.qvec(v) and S.sqnorm(v) == X.sqnorm(v)
-    for A, B in zip(CASES, CASES[1:]):
-        if len(A) == len(B):
-            assert S.loewner_le(A, B) == X.loewner_le(A, B)
+# -- definiteness ---------------------------------------------------------------------------------------
+def _minors_psd(A: list[list[Fraction]], strict: bool) -> bool:
+    """Every principal minor >= 0 (PSD), or every leading principal minor > 0 (PD, Sylvester)."""
+    n = len(A)
+    if strict:
+        return all(X.qmat([r[:k] for r in A[:k]]).det() > 0 for k in range(1, n + 1))
+    return all(
+        X.qmat([[A[i][j] for j in idx] for i in idx]).det() >= 0
+        for r in range(1, n + 1)
+        for idx in itertools.combinations(range(n), r)
+    )
 
 
-def test_excitation_linalg_copy_agrees_exactly():
-    from oracles.excitation import linalg as L
-
-    for A in CASES:
-        Q = L.qmat(A)
-        assert Q == X.qrows(A) == X.qrows(X.qmat(A))
-        assert L.is_symmetric(Q) == X.is_symmetric(Q)
-        assert L.is_psd(Q) == X.is_psd(Q) == X.is_psd(A)
-        assert L.is_pd(Q) == X.is_pd(Q)
-        for alpha in (Fraction(0), Fraction(1, 3), Fraction(-2), Q[0][0]):
-            assert L.loewner_ge(Q, alpha) == X.loewner_ge(Q, alpha)
-        assert L.lambda_min_bounds(Q) == X.lambda_min_bounds(Q)
-        for prec in (64, 128):
-            assert L.arb_ge(Q, Fraction(1, 2), prec=prec) == X.arb_ge(Q, Fraction(1, 2), prec=prec)
-        with flint.ctx.workprec(96):
-            a, b = L.to_arb(Q), X.to_arb(Q)
-            assert all(_same(a[i, j], b[i, j]) for i in range(a.nrows()) for j in range(a.ncols()))
-    for x in (0.0, 1e-300, -3.7, 2.0**60, 1 / 3):
-        assert L.short_rational_below(x) == X.short_rational_below(x)
-
-
-def test_definiteness_copies_agree_exactly():
-    from theorems.engine.numeric import is_psd_exact
-    from theorems.thesis.ch7 import _excitation as E7
-    from theorems.thesis.ch8 import _sgd
-    from theorems.thesis.common import matrix_forgetting as MF
-
+def test_definiteness_is_decided_exactly_as_principal_minors_decide_it():
     for A in CASES:
         Q = X.qmat(A)
-        assert is_psd_exact(Q) == X.is_psd(Q)
-        assert E7.psd_exact(Q) == X.is_psd(Q) and E7.pd_exact(Q) == X.is_pd(Q)
-        assert MF.is_pd(Q) == X.is_pd(Q) == _sgd.is_pd(Q)
-    for M in _ball_cases(128):
-        with flint.ctx.workprec(128):
-            try:
-                old = _sgd.is_pd(M)
-            except UNDECIDABLE:
-                old = "undecided"
-            try:
-                new = X.is_pd(M)
-            except UNDECIDABLE:
-                new = "undecided"
-            assert old == new
+        assert X.is_symmetric(A) and X.is_symmetric(Q) and X.is_symmetric(X.qrows(A))
+        assert X.is_psd(A) == X.is_psd(Q) == X.is_psd(X.qrows(A)) == _minors_psd(A, strict=False)
+        assert X.is_pd(A) == X.is_pd(Q) == _minors_psd(A, strict=True)
+        assert X.is_pd(A) == (X.is_psd(A) and Q.det() != 0)
+        for alpha in (Fraction(0), Fraction(1, 3), Fraction(-2), A[0][0]):
+            shifted = [[A[i][j] - (alpha if i == j else 0) for j in range(len(A))] for i in range(len(A))]
+            assert (
+                X.loewner_ge(A, alpha)
+                == X.is_psd(shifted)
+                == X.loewner_le(X.qmat([[alpha * (i == j) for j in range(len(A))] for i in range(len(A))]), A)
+            )
 
 
-def test_definiteness_of_a_matrix_that_is_not_symmetric():
-    """Not symmetric: neither PSD nor PD.  This is what ``MF.is_pd``, ``E7.psd_exact``/``pd_exact``
-    answered already; ``spectra.is_psd`` raised ValueError, ``linalg.is_psd``/``is_pd`` and
-    ``is_psd_exact`` read one triangle (and could answer True)."""
-    from theorems.thesis.ch7 import _excitation as E7
-    from theorems.thesis.common import matrix_forgetting as MF
-
+def test_a_matrix_that_is_not_symmetric_is_neither_psd_nor_pd():
     for A in NONSYMMETRIC:
-        Q = X.qmat(A)
         assert not X.is_symmetric(A) and not X.is_psd(A) and not X.is_pd(A)
-        assert not MF.is_pd(Q) and not E7.psd_exact(Q) and not E7.pd_exact(Q)
         with pytest.raises(ValueError):
             X.eigenvalues(A)
         with pytest.raises(ValueError):
             X.eigenvalue_balls(A)
     with flint.ctx.workprec(64):
-        far = flint.arb_mat([[1, 2], [flint.arb(2) + flint.arb(0, 0.5), 1]])  # the mirrored balls overlap
-        assert X.is_symmetric(far)
+        near = flint.arb_mat([[1, 2], [flint.arb(2) + flint.arb(0, 0.5), 1]])  # the mirrored balls overlap
+        assert X.is_symmetric(near)
         apart = flint.arb_mat([[1, 2], [3, 1]])
-        assert not X.is_symmetric(apart) and not X.is_pd(apart)
+        assert not X.is_symmetric(apart) and not X.is_pd(apart) and not X.is_psd(apart)
 
 
-def test_ball_eigenvalue_copies_agree_exactly():
-    from oracles.numerics.backends import ArbBackend
-    from theorems.engine.numeric import min_eig
-    from theorems.thesis.ch3 import _bounded
-    from theorems.thesis.ch8 import _sgd
+def test_ball_definiteness_agrees_with_the_exact_decision_or_says_undecidable():
+    for M, A in zip(_ball_cases(128), [A for A in symmetric_cases(1, 60) for _ in range(2)]):
+        with flint.ctx.workprec(128):
+            got = outcome(X.is_pd, M)
+            assert got == ("ok", X.is_pd(A)) or got == ("raises", "UndecidableError")
+            ldl = X.pd_certified(M)
+            assert ldl is None or ldl == X.is_pd(A)
 
-    for prec in (64, 128, 256):
-        b = ArbBackend(prec=prec)
-        with b.scope():
-            for M in _ball_cases(prec):
-                new_min, new_max = outcome(X.lam_min, M), outcome(X.lam_max, M)
-                assert same_outcome(outcome(min_eig, b, M), new_min)
-                assert same_outcome(outcome(_bounded.lam_min, b, M), new_min)
-                assert same_outcome(outcome(_sgd.lmin, M), new_min)
-                assert same_outcome(outcome(_sgd.lmax, M), new_max)
-                old_max = outcome(b.lambda_max, M)
-                if M.nrows() > 1 and old_max[0] == "ok" and new_max[0] == "ok":
-                    # ArbBackend.lambda_max picked the larger ball when decided, the others take the Arb max
-                    assert (
-                        old_max[1].overlaps(new_max[1])
-                        and new_max[1].contains(old_max[1])
-                        or _same(old_max[1], new_max[1])
-                    )
-                lo = outcome(_bounded.lam_max, b, M)
-                assert lo[0] == new_max[0] and (lo[0] == "raises" or lo[1].overlaps(new_max[1]))
+
+# -- spectra ----------------------------------------------------------------------------------------------
+def test_eigenvalues_are_exact_where_rational_and_match_trace_determinant_and_numpy():
+    for A in CASES:
+        Q = X.qmat(A)
+        ev = X.eigenvalues(A)
+        n = len(A)
+        assert len(ev) == n
+        mids = [flint.arb(e).mid() if isinstance(e, flint.fmpq) else e.mid() for e in ev]
+        assert all(a >= b for a, b in zip(mids, mids[1:])), "largest first"
+        with flint.ctx.workprec(200):
+            tr, det = flint.arb(0), flint.arb(1)
+            for e in ev:
+                tr, det = tr + e, det * e
+            assert tr.contains(flint.arb(sum((Q[i, i] for i in range(n)), flint.fmpq(0))))
+            assert det.contains(flint.arb(Q.det()))
+        if all(isinstance(e, flint.fmpq) for e in ev):
+            assert X.lam_min(A) == ev[-1] and X.lam_max(A) == ev[0]
+        F = np.array([[float(v) for v in r] for r in A])
+        if np.all(np.isfinite(F)) and np.max(np.abs(F)) < 1e100:
+            w = np.linalg.eigvalsh(F)
+            assert abs(X.to_float(ev[-1]) - w[0]) <= 1e-9 * max(1.0, np.max(np.abs(w)))
+        for i in range(1, n + 1):
+            assert _same(X.lam(A, i), ev[i - 1])
+        with pytest.raises(IndexError):
+            X.lam(A, n + 1)
+
+
+def test_ball_extremes_enclose_the_exact_ones():
+    for prec in (64, 128):
+        with flint.ctx.workprec(prec):
             for A in CASES:
                 Q = X.qmat(A)
-                assert same_outcome(outcome(min_eig, b, Q), outcome(X.lam_min, Q, exact=False))
-                ball_min = outcome(X.lam_min, Q, exact=False)
-                if Q.nrows() > 1:
-                    assert same_outcome(outcome(_sgd.lmin, Q, exact=False), ball_min)
-                else:  # the entry of a 1 x 1 matrix, as min_eig gave it (_sgd.lmin gave its ball)
-                    assert ball_min == ("ok", Q[0, 0]) and _sgd.lmin(Q, exact=False).contains(Q[0, 0])
-                exact_min = outcome(X.lam_min, Q)
-                if all(isinstance(e, flint.fmpq) for e in X.eigenvalues(Q)):
-                    assert same_outcome(outcome(_sgd.lmin, Q), exact_min)
+                lo, hi = X.lam_min(Q, exact=False), X.lam_max(Q, exact=False)
+                if Q.nrows() == 1:
+                    assert lo == hi == Q[0, 0], "the entry of a 1 x 1 matrix, exactly"
+                    continue
+                for ball, ex in ((lo, X.lam_min(Q)), (hi, X.lam_max(Q))):
+                    assert ball.overlaps(flint.arb(ex) if isinstance(ex, flint.fmpq) else ex)
+                    if isinstance(ex, flint.fmpq):
+                        assert ball.contains(flint.arb(ex))
+                M = X.to_arb(Q)
+                assert _same(X.lam_min(M), lo) and _same(X.lam_max(M), hi)
+                assert all(isinstance(e, flint.arb) for e in X.eigenvalue_balls(Q))
 
 
-def test_conversion_copies_agree_exactly():
-    from oracles.numerics import backends as B
-    from theorems.engine import numeric as N
-    from theorems.thesis.ch8 import _sgd
-    from theorems.thesis.common import matrix_forgetting as MF
-    from theorems.thesis.common import problems as PR
+def test_lambda_min_bounds_bracket_lambda_min():
+    for A in CASES:
+        lo, hi = X.lambda_min_bounds(A)
+        m = X.lam_min(A)
+        with flint.ctx.workprec(200):
+            mb = flint.arb(m) if isinstance(m, flint.fmpq) else m
+            assert not (mb < flint.arb(X.to_fmpq(lo))) and not (mb > flint.arb(X.to_fmpq(hi)))
+        assert isinstance(lo, Fraction) and isinstance(hi, Fraction) and lo <= hi
+        if X.is_psd(A):
+            assert lo >= 0 or X.lam_min(A) < 1  # a PSD matrix's bound is 0 at worst (or the float estimate)
+    for x in (0.0, 1e-300, -3.7, 2.0**60, 1 / 3):
+        q = X.short_rational_below(x)
+        assert q <= Fraction(x) and (x == 0 or abs(q - Fraction(x)) <= abs(Fraction(x)) * Fraction(1, 2**38))
 
-    values = [0, 1, -7, 2**200, Fraction(1, 3), Fraction(-5, 2**80), "0.1", "-1.25e-3", "3/4", "7/9", 0.1, -2.5]
+
+def test_cayley_is_orthogonal_and_rational():
+    rng = np.random.default_rng(3)
+    for n in range(1, 5):
+        for _ in range(10):
+            skew = [Fraction(int(rng.integers(-5, 6)), int(rng.integers(1, 5))) for _ in range(n * (n - 1) // 2)]
+            Q = X.cayley(skew, n)
+            eye = flint.fmpq_mat(n, n)
+            for i in range(n):
+                eye[i, i] = 1
+            assert Q.transpose() * Q == eye
+
+
+# -- conversions and comparisons -----------------------------------------------------------------------------
+def test_conversions_are_exact_and_read_every_exact_number():
+    import sympy as sp
+
+    values = [0, 1, -7, 2**200, Fraction(1, 3), Fraction(-5, 2**80), "0.1", "-1.25e-3", "3/4", " 7 / 9 ", 0.1, -2.5]
     for v in values:
-        assert B.parse_exact(v) == X.parse_exact(v)
+        f = X.parse_exact(v)
         q = X.to_fmpq(v)
-        assert q == PR.fq(v) == _sgd.fq(v) == MF.fq(v) and isinstance(q, flint.fmpq)
-    # the fq copies read strings with Fraction(): the grammar of parse_exact is the rule now (it also
-    # reads spaces around "/" and refuses bools, underscores and over-long strings)
-    assert X.to_fmpq(" 7 / 9 ") == flint.fmpq(7, 9)
-    for v in (True, "1_000"):
-        assert outcome(X.to_fmpq, v)[0] == "raises" and outcome(PR.fq, v)[0] == "ok"
-    for v in (flint.fmpq(3, 4), flint.fmpq(-(2**300), 3), flint.fmpz(12), flint.arb(5) / 4):
-        assert X.parse_exact(v) == B.parse_exact(v)
-    for bad in ("1e100000", "x", "1/0", float("nan"), True):
-        with pytest.raises(ValueError):
-            B.parse_exact(bad)
+        assert isinstance(f, Fraction) and isinstance(q, flint.fmpq) and X.parse_exact(q) == f
+        assert str(q) == str(f), "the exact text p/q is the same for both"
+    assert X.parse_exact(flint.fmpq(-(2**300), 3)) == Fraction(-(2**300), 3)
+    assert X.parse_exact(flint.fmpz(12)) == 12 and X.parse_exact(flint.arb(5) / 4) == Fraction(5, 4)
+    assert X.parse_exact(sp.Rational(-3, 7)) == Fraction(-3, 7) and X.parse_exact(sp.Integer(4)) == 4
+    for bad in ("1e100000", "x", "1/0", float("nan"), True, "1_000", flint.arb(1) / 3, sp.sqrt(2)):
         with pytest.raises(ValueError):
             X.parse_exact(bad)
-    floats = [
-        flint.fmpq(1, 3),
-        flint.fmpq(10**400, 3),
-        flint.fmpq(-(10**400), 7),
-        flint.arb(2) / 3,
-        0.25,
-        3,
-        Fraction(2, 7),
-    ]
-    for v in floats:
-        assert N.to_float(v) == X.to_float(v) == PR.fl(v)
-    assert X.to_fmpq(flint.fmpz(5)) == 5
+    assert X.to_float(flint.fmpq(1, 3)) == 1 / 3 and X.to_float(flint.arb(2) / 3) == 2 / 3
+    assert X.to_float(flint.fmpq(10**400, 3)) == float("inf") and X.to_float(flint.fmpq(-(10**400), 7)) == -float("inf")
+    assert X.to_float(Fraction(2, 7)) == 2 / 7
+    assert X.UndecidableError is BackendUndecidable, "one error class for the layer and the backends"
 
 
-def test_certified_comparisons_copies_agree_exactly():
-    from theorems.thesis.ch8 import _sgd
-    from theorems.thesis.common import problems as PR
-
+def test_certified_comparisons_decide_or_say_undecidable():
     with flint.ctx.workprec(64):
-        third = flint.arb(1) / 3
-        wide = flint.arb(0, 1)
-        vals = [flint.fmpq(1, 3), flint.fmpq(1, 2), third, Fraction(1, 4), 0, wide]
-        for x, y in itertools.product(vals, vals):
-            assert same_outcome(outcome(_sgd.below, x, y), outcome(X.less, x, y)), (x, y)
-        for vs in ([flint.fmpq(1), flint.fmpq(-2)], [third, flint.fmpq(1, 5)], [wide, third]):
-            assert _same(PR.rmax(vs), X.rmax(vs)) and _same(PR.rmin(vs), X.rmin(vs))
-
-
-def test_ldl_ball_copy_agrees_exactly():
-    from oracles.numerics.reference.matrix import _ball_pd
-
-    for M in _ball_cases(64):
-        with flint.ctx.workprec(64):
-            assert _ball_pd(M) == (X.pd_certified(M) is True)
+        third, wide = flint.arb(1) / 3, flint.arb(0, 1)
+        assert X.less(flint.fmpq(1, 3), flint.fmpq(1, 2)) and not X.less(flint.fmpq(1, 2), flint.fmpq(1, 2))
+        assert X.less(third, Fraction(1, 2)) and not X.less(Fraction(1, 2), third)
+        assert outcome(X.less, wide, 0) == ("raises", "UndecidableError")
+        assert X.rmax([flint.fmpq(1), flint.fmpq(-2)]) == 1 and X.rmin([flint.fmpq(1), flint.fmpq(-2)]) == -2
+        top = X.rmax([third, flint.fmpq(1, 5)])
+        assert top.contains(third) and not top.contains(flint.arb(1) / 5)
+        assert X.rmin([wide, third]).contains(flint.arb(-1))
+        assert X.arb_ge([[2, 0], [0, 2]], 1) is True and X.arb_ge([[2, 0], [0, 2]], 3) is False
+        assert X.arb_ge([[1, 0], [0, 1]], 1) is False, "an exact zero pivot is decided"
+        assert X.arb_ge(flint.arb_mat([[flint.arb(1, 0.5)]]), 1) is None, "a pivot straddling 0 is not"

@@ -13,6 +13,7 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from oracles.numerics.exact import eigenvalues, is_psd, lam, lam_max, lam_min, loewner_le
 from theorems.engine import BUDGETS, Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
@@ -22,7 +23,6 @@ from theorems.maths import sequences as SQ
 from theorems.maths.covariance import propagate
 from theorems.maths.limits import limit_relation, prove_limit
 from theorems.maths.rates import fit_geometric, fit_power, t_quantile
-from theorems.maths.spectra import eigenvalues, is_psd, lam, lam_max, lam_min, loewner_le
 
 
 # ---- spectra --------------------------------------------------------------------------------------
@@ -60,7 +60,7 @@ def test_eigenvalues_agreeing_to_thousands_of_bits_are_isolated_exactly():
 
 
 def test_the_sturm_fallback_encloses_the_same_roots_as_rump():
-    from theorems.maths.spectra import _factor_roots, _sturm_roots
+    from oracles.numerics.exact import _factor_roots, _sturm_roots
 
     f = flint.fmpq_mat([[2, 1, 0], [1, 3, 1], [0, 1, 5]]).charpoly()
     for a, b in zip(

@@ -38,6 +38,7 @@ import flint
 
 from oracles.excitation import linalg as L
 from oracles.excitation.constructions import theorem12_gap_witness
+from oracles.numerics import exact as X
 
 __all__ = [
     "gpe2_example_alphas",
@@ -170,16 +171,11 @@ def example1_strict() -> dict[str, Any]:
     }
 
 
-def _qm(A: L.QMat) -> flint.fmpq_mat:
-    return flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator) for x in r] for r in A])
-
-
 def _V(Pinv: flint.fmpq_mat, th: flint.fmpq_mat) -> Fraction:
     n = Pinv.nrows()
     Id = flint.fmpq_mat([[int(i == j) for j in range(n)] for i in range(n)])
     M = Pinv * (Id + Pinv * Pinv).inv() * Pinv
-    v = (th.transpose() * M * th)[0, 0]
-    return Fraction(int(v.p), int(v.q))
+    return X.parse_exact((th.transpose() * M * th)[0, 0])
 
 
 def proposition4_lyapunov() -> dict[str, Any]:
@@ -189,7 +185,7 @@ def proposition4_lyapunov() -> dict[str, Any]:
     S = ((Fraction(1), Fraction(1)), (Fraction(1), Fraction(1)))  # S_k = phi^T phi, phi = (1, 1)
     A = L.add(B, S)  # P_{k+1}^{-1}
     squares_ordered = L.is_psd(L.sub(L.matmul(A, A), L.matmul(B, B)))
-    Bm, Am = _qm(B), _qm(A)
+    Bm, Am = X.qmat(B), X.qmat(A)
     # the direction of the most negative eigenvalue of (I + B^2)^{-1} - (I + A^2)^{-1} (floats), made rational
     import numpy as np
 
@@ -200,11 +196,11 @@ def proposition4_lyapunov() -> dict[str, Any]:
     u = U[:, -1]  # largest eigenvalue of D > 0: V increases along P_k^{-1} theta = u
     # theta with P_k^{-1} theta = u  =>  theta = B^{-1} u
     uq = [Fraction(float(x)).limit_denominator(1000) for x in u]
-    th = Bm.inv() * flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator)] for x in uq])
+    th = Bm.inv() * X.qvec(uq)
     th_next = Am.inv() * Bm * th  # (7.9): theta_{k+1} = P_{k+1} P_k^{-1} theta_k
     dV = _V(Am, th_next) - _V(Bm, th)
     # the lower bound at k = 0 with P_0^{-1} = diag(1, 2), theta = e_1
-    P0inv = _qm(((Fraction(1), Fraction(0)), (Fraction(0), Fraction(2))))
+    P0inv = X.qmat(((Fraction(1), Fraction(0)), (Fraction(0), Fraction(2))))
     e1 = flint.fmpq_mat([[1], [0]])
     V0 = _V(P0inv, e1)
     norm_sq = Fraction(4)  # ||P_0^{-1}||^2
@@ -215,7 +211,7 @@ def proposition4_lyapunov() -> dict[str, Any]:
         "P_k^{-1}": L.mat_text(B),
         "S_k": L.mat_text(S),
         "P_{k+1}^{-2} >= P_k^{-2}": squares_ordered,
-        "theta_k": [str(Fraction(int(th[i, 0].p), int(th[i, 0].q))) for i in range(2)],
+        "theta_k": [str(X.parse_exact(th[i, 0])) for i in range(2)],
         "Delta V": str(dV),
         "lower bound at k = 0 (P_0^{-1} = diag(1, 2), theta = e_1)": {"V": str(V0), "claimed": str(claimed)},
         "holds": dV <= 0 and V0 >= claimed,

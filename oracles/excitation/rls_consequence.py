@@ -38,7 +38,9 @@ from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
 from oracles.excitation.kernel import Certificate, Kernel, _bip, bip_windows
 from oracles.excitation.sequences import ExcitationFormatError, Family
-from oracles.numerics.backends import ArbBackend, ExactBackend, parse_exact
+from oracles.numerics import exact as X
+from oracles.numerics.backends import ArbBackend, ExactBackend
+from oracles.numerics.exact import parse_exact
 
 __all__ = ["error_step", "error_trajectory", "consequence", "verify_consequence", "direction_witness"]
 
@@ -99,7 +101,7 @@ def _sq(b: Any, th: Any) -> Any:
     s = vals[0] * vals[0]
     for v in vals[1:]:
         s = s + v * v
-    return Fraction(int(s.p), int(s.q)) if isinstance(s, flint.fmpq) else s
+    return parse_exact(s) if isinstance(s, flint.fmpq) else s
 
 
 def reference_rls(family: Family, theta0: tuple[Fraction, ...], K: int, *, P0: L.QMat | None = None) -> list[flint.arb]:
@@ -243,8 +245,7 @@ def _marks(K: int) -> set[int]:
 
 
 def _qinv(A: L.QMat) -> L.QMat:
-    M = flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator) for x in r] for r in A]).inv()
-    return tuple(tuple(Fraction(int(M[i, j].p), int(M[i, j].q)) for j in range(M.ncols())) for i in range(M.nrows()))
+    return X.qrows(X.qmat(A).inv())
 
 
 def _ge(v: Any, q: Fraction) -> bool:

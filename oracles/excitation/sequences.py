@@ -47,6 +47,7 @@ from oracles.excitation import grammar as G
 from oracles.excitation import linalg as L
 from oracles.excitation import series as SR
 from oracles.files import CaseFormatError
+from oracles.numerics import exact as X
 
 __all__ = [
     "ExcitationFormatError",
@@ -145,8 +146,8 @@ class Pattern:
     @cached_property
     def _flint(self) -> tuple[flint.fmpq_mat, flint.fmpq_mat, list[flint.fmpq_mat]]:
         assert self.R is not None
-        R = _fq(self.R)
-        return R, _fq(self.mats[0]), [_fq(L.eye(self.n))]
+        R = X.qmat(self.R)
+        return R, X.qmat(self.mats[0]), [X.qmat(L.eye(self.n))]
 
     def _rpow(self, i: int) -> flint.fmpq_mat:
         """``R^i`` (flint): consecutive powers are cached up to 4096, a far one is a flint power."""
@@ -165,7 +166,7 @@ class Pattern:
             return self.mats[i % len(self.mats)]
         if self.kind == "rotation":
             Ri = self._rpow(i)
-            return _qm(Ri * self._flint[1] * Ri.transpose())
+            return X.qrows(Ri * self._flint[1] * Ri.transpose())
         d = [G.evaluate(e, {self.index: i}) for e in self.dirs]
         return L.outer(d)
 
@@ -239,14 +240,6 @@ class Pattern:
         return Pattern(
             "direction", dirs=tuple(G.parse(x, variables=(index,)) if isinstance(x, str) else x for x in d), index=index
         )
-
-
-def _fq(A: L.QMat) -> flint.fmpq_mat:
-    return flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator) for x in r] for r in A])
-
-
-def _qm(M: flint.fmpq_mat) -> L.QMat:
-    return tuple(tuple(Fraction(int(M[i, j].p), int(M[i, j].q)) for j in range(M.ncols())) for i in range(M.nrows()))
 
 
 # -- terms --------------------------------------------------------------------------------------------

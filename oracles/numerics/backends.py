@@ -44,7 +44,6 @@ from __future__ import annotations
 
 import contextlib
 import math
-import re
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -53,6 +52,8 @@ from typing import Any
 import flint
 import mpmath
 import numpy as np
+
+from oracles.numerics.exact import RATIONAL, UndecidableError, eigenvalue_balls, mpf_fraction, parse_exact, to_fmpq
 
 __all__ = [
     "Backend",
@@ -66,16 +67,8 @@ __all__ = [
     "PrecisionNotReached",
     "SingularError",
     "UndecidableError",
-    "parse_exact",
     "is_native",
 ]
-
-_RATIONAL = re.compile(r"^\s*([+-]?[0-9]+)\s*/\s*([0-9]+)\s*$", re.ASCII)
-_DECIMAL = re.compile(r"^\s*[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE]([+-]?[0-9]+))?\s*$", re.ASCII)
-#: Longest number string parse_exact reads (characters) and largest decimal exponent: checked before
-#: any arithmetic, so "1e100000000" is refused at once instead of building a 10^8-digit integer.
-MAX_NUMBER_STRING = 100_000
-MAX_DECIMAL_EXPONENT = 10_000
 
 
 def is_native(x: Any) -> bool:
@@ -85,10 +78,6 @@ def is_native(x: Any) -> bool:
 
 class SingularError(ArithmeticError):
     """A matrix to be inverted is singular (or, for balls, not certifiably nonsingular)."""
-
-
-class UndecidableError(ArithmeticError):
-    """A comparison of balls cannot be decided at the current precision."""
 
 
 class PrecisionNotReached(ArithmeticError):
@@ -119,74 +108,6 @@ class PrecisionNotReached(ArithmeticError):
 
 
 _MPF = mpmath.ctx_mp_python._mpf  # base class of every context's mpf
-
-
-def _mpf_fraction(x: Any) -> Fraction:
-    """Exact value of an mpmath ``mpf`` or a flint ``arf`` midpoint."""
-    if isinstance(x, _MPF):
-        sign, man, exp, _ = x._mpf_
-        man, exp = (-int(man) if sign else int(man)), int(exp)
-    else:
-        man, exp = x.man_exp()
-        man, exp = int(man), int(exp)
-    return Fraction(man * 2**exp) if exp >= 0 else Fraction(man, 2**-exp)
-
-
-def parse_exact(x: Any) -> Fraction:
-    """Exact rational value of a number or of a decimal/rational string (no ``eval``, no sympify).
-
-    Accepts ``int``, ``float`` (its exact binary value), numpy scalars, :class:`~fractions.Fraction`,
-    flint ``fmpq``/``fmpz``, mpmath ``mpf`` and exact flint ``arb`` (zero radius).
-
-    Raises
-    ------
-    ValueError
-        For strings that are neither decimal (``"-1.25e-3"``) nor rational (``"3/4"``), for
-        non-finite numbers and for balls with a nonzero radius.
-    """
-    if isinstance(x, Fraction):
-        return x
-    if isinstance(x, bool | np.bool_):
-        raise ValueError(f"not a number: {x!r}")
-    if isinstance(x, int):
-        return Fraction(x)
-    if isinstance(x, float | np.floating):
-        if not math.isfinite(float(x)):
-            raise ValueError(f"not a finite number: {x!r}")
-        return Fraction(float(x))
-    if isinstance(x, np.integer):
-        return Fraction(int(x))
-    if isinstance(x, flint.fmpq):
-        return Fraction(int(x.p), int(x.q))
-    if isinstance(x, flint.fmpz):
-        return Fraction(int(x))
-    if isinstance(x, _MPF):
-        if not mpmath.isfinite(x):
-            raise ValueError(f"not a finite number: {x!r}")
-        return _mpf_fraction(x)
-    if isinstance(x, flint.arb):
-        if not x.is_finite():
-            raise ValueError(f"not a finite number: {x!r}")
-        if not x.is_exact():
-            raise ValueError(f"a ball with nonzero radius has no exact value: {x!r}")
-        return _mpf_fraction(x.mid())
-    if isinstance(x, str):
-        if len(x) > MAX_NUMBER_STRING:
-            raise ValueError(f"number string of {len(x)} characters (the limit is {MAX_NUMBER_STRING})")
-        m = _RATIONAL.match(x)
-        if m:
-            q = int(m.group(2))
-            if q == 0:
-                raise ValueError(f"zero denominator in {x[:40]!r}")
-            return Fraction(int(m.group(1)), q)
-        m = _DECIMAL.match(x)
-        if m:
-            e = (m.group(4) or "0").lstrip("+-").lstrip("0") or "0"
-            if len(e) > 6 or int(e) > MAX_DECIMAL_EXPONENT:
-                raise ValueError(f"number {x[:40]!r}: decimal exponent beyond +-{MAX_DECIMAL_EXPONENT}")
-            return Fraction(x.strip())
-        raise ValueError(f"not a decimal or rational number: {x[:40]!r}")
-    raise ValueError(f"cannot read {type(x).__name__} {x!r} as an exact number")
 
 
 def _is_float(x: Any) -> bool:
@@ -492,7 +413,7 @@ class Backend:
         except SingularError:
             pass
         try:
-            Q = flint.fmpq_mat([[_as_fmpq(parse_exact(x)) for x in row] for row in self.rows(A)])
+            Q = flint.fmpq_mat([[to_fmpq(x) for x in row] for row in self.rows(A)])
         except ValueError:
             raise UndecidableError(f"whether a ball matrix is singular is undecidable{self._at()}") from None
         if Q.det() == 0:
@@ -543,10 +464,6 @@ class Backend:
         return f"{type(self).__name__}({p})"
 
 
-def _as_fmpq(q: Fraction) -> Any:
-    return flint.fmpq(q.numerator, q.denominator)
-
-
 def _flat(v: Any) -> list[Any]:
     if isinstance(v, np.ndarray):
         return [x for x in v.reshape(-1).tolist()]
@@ -595,7 +512,7 @@ class MpmathBackend(Backend):
         if _is_float(x) or (isinstance(x, int) and not isinstance(x, bool)):
             parse_exact(x)  # rejects inf/nan and bools
             return self._mpf(float(x) if _is_float(x) else x)  # a float converts exactly at >= 53 bits
-        if isinstance(x, str) and not _RATIONAL.match(x):
+        if isinstance(x, str) and not RATIONAL.match(x):
             parse_exact(x)  # validates the syntax
             return self._mpf(x.strip())
         q = parse_exact(x)
@@ -611,7 +528,7 @@ class MpmathBackend(Backend):
         return float(x)
 
     def to_fraction(self, x: Any) -> Fraction:
-        return _mpf_fraction(self.num(x))
+        return mpf_fraction(self.num(x))
 
     def is_positive(self, x: Any) -> bool:
         return bool(x > 0)
@@ -705,7 +622,7 @@ class ArbBackend(Backend):
             return flint.arb(float(x))  # exact: a double fits any precision
         if isinstance(x, int) and not isinstance(x, bool):
             return flint.arb(flint.fmpz(x))  # exact up to prec bits, else an enclosing ball
-        if isinstance(x, str) and not _RATIONAL.match(x):
+        if isinstance(x, str) and not RATIONAL.match(x):
             parse_exact(x)  # validates the syntax
             return flint.arb(x.strip())
         if isinstance(x, _MPF):
@@ -728,7 +645,7 @@ class ArbBackend(Backend):
         return float(x.mid())
 
     def to_fraction(self, x: Any) -> Fraction:
-        return _mpf_fraction(x.mid())
+        return mpf_fraction(x.mid())
 
     def is_positive(self, x: Any) -> bool:
         if x > 0:
@@ -778,7 +695,7 @@ class ArbBackend(Backend):
         (``arb.contains(fmpq)`` first rounds ``q`` to a ball at the working precision, which can
         fail for a ball narrower than that rounding.)
         """
-        mid, rad = _mpf_fraction(x.mid().mid()), _mpf_fraction(x.rad().mid())
+        mid, rad = mpf_fraction(x.mid().mid()), mpf_fraction(x.rad().mid())
         return abs(parse_exact(q) - mid) <= rad
 
     def rel_radius(self, x: Any) -> float:
@@ -846,14 +763,11 @@ class ArbBackend(Backend):
             raise SingularError(f"{exc} (not certifiably nonsingular at {self.prec} bits)") from None
 
     def lambda_max(self, A: Any) -> Any:
-        """Largest eigenvalue of a symmetric matrix, enclosed (Arb's eigenvalue isolation)."""
-        try:
-            E = flint.acb_mat(A).eig(multiple=True)
-        except ValueError as exc:
-            raise UndecidableError(f"eigenvalues not isolated at {self.prec} bits: {exc}") from None
-        top = E[0].real
+        """Largest eigenvalue of a symmetric matrix, enclosed (:func:`~oracles.numerics.exact.eigenvalue_balls`)."""
+        E = eigenvalue_balls(A)
+        top = E[0]
         for z in E[1:]:
-            top = self.max(top, z.real)
+            top = self.max(top, z)
         if not top.is_finite():
             raise UndecidableError(f"eigenvalues not isolated at {self.prec} bits")
         return top
@@ -882,10 +796,7 @@ class ExactBackend(Backend):
         self.digits = None
 
     def num(self, x: Any) -> Any:
-        if isinstance(x, flint.fmpq):
-            return x
-        q = parse_exact(x)
-        return flint.fmpq(q.numerator, q.denominator)
+        return to_fmpq(x)
 
     def sqrt(self, x: Any) -> Any:
         p, q = int(x.p), int(x.q)
@@ -903,10 +814,10 @@ class ExactBackend(Backend):
         raise ArithmeticError(f"{x} ** {a} is not rational in general; use the arb or mpmath backend")
 
     def to_float(self, x: Any) -> float:
-        return float(Fraction(int(x.p), int(x.q)))
+        return float(parse_exact(x))
 
     def to_fraction(self, x: Any) -> Fraction:
-        return Fraction(int(x.p), int(x.q))
+        return parse_exact(x)
 
     def is_positive(self, x: Any) -> bool:
         return bool(x > 0)
@@ -966,7 +877,7 @@ class ExactBackend(Backend):
         raise ArithmeticError("lambda_max of a rank >= 2 matrix is irrational in general; use arb or mpmath")
 
     def decimal(self, x: Any, digits: int = 40) -> str:
-        return f"{int(x.p)}/{int(x.q)}" if int(x.q) != 1 else str(int(x.p))
+        return str(parse_exact(x))
 
     def __repr__(self) -> str:
         return "ExactBackend()"

@@ -64,7 +64,9 @@ __all__ = [
     "UndecidableError",
     "MAX_NUMBER_STRING",
     "MAX_DECIMAL_EXPONENT",
+    "RATIONAL",
     "parse_exact",
+    "mpf_fraction",
     "to_fmpq",
     "to_float",
     "QMat",
@@ -73,6 +75,7 @@ __all__ = [
     "qrows",
     "to_fractions",
     "to_arb",
+    "cayley",
     "is_symmetric",
     "is_psd",
     "is_pd",
@@ -99,7 +102,8 @@ class UndecidableError(ArithmeticError):
 
 
 # -- numbers ------------------------------------------------------------------------------------------
-_RATIONAL = re.compile(r"^\s*([+-]?[0-9]+)\s*/\s*([0-9]+)\s*$", re.ASCII)
+#: A rational number string ``"p/q"`` (the backends parse it exactly; decimals go to their own parsers).
+RATIONAL = re.compile(r"^\s*([+-]?[0-9]+)\s*/\s*([0-9]+)\s*$", re.ASCII)
 _DECIMAL = re.compile(r"^\s*[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE]([+-]?[0-9]+))?\s*$", re.ASCII)
 #: Longest number string parse_exact reads (characters) and largest decimal exponent: checked before
 #: any arithmetic, so "1e100000000" is refused at once instead of building a 10^8-digit integer.
@@ -167,7 +171,7 @@ def parse_exact(x: Any) -> Fraction:
     if isinstance(x, str):
         if len(x) > MAX_NUMBER_STRING:
             raise ValueError(f"number string of {len(x)} characters (the limit is {MAX_NUMBER_STRING})")
-        m = _RATIONAL.match(x)
+        m = RATIONAL.match(x)
         if m:
             q = int(m.group(2))
             if q == 0:
@@ -251,6 +255,21 @@ def to_arb(A: Any) -> flint.arb_mat:
     if isinstance(A, flint.fmpq_mat):
         return flint.arb_mat(A)
     return flint.arb_mat([[flint.arb(to_fmpq(x)) for x in r] for r in A])
+
+
+def cayley(skew: Sequence[Any], n: int) -> flint.fmpq_mat:
+    """The rational orthogonal matrix ``(I - K)(I + K)^{-1}`` (the Cayley transform), ``K`` the skew
+    matrix with upper triangle ``skew`` (row by row, exact numbers)."""
+    K = flint.fmpq_mat(n, n)
+    it = iter(skew)
+    for i in range(n):
+        for j in range(i + 1, n):
+            v = to_fmpq(next(it))
+            K[i, j], K[j, i] = v, -v
+    Id = flint.fmpq_mat(n, n)
+    for i in range(n):
+        Id[i, i] = 1
+    return (Id - K) * (Id + K).inv()
 
 
 def _exact_matrix(A: Any) -> flint.fmpq_mat | None:
@@ -513,24 +532,24 @@ def lam_max(A: Any, *, exact: bool = True) -> Any:
     """
     if exact and _is_exact_input(A):
         return eigenvalues(A)[0]
-    return _ball_extreme(A, "max")
+    return _ball_extreme(A if isinstance(A, flint.arb_mat | flint.fmpq_mat) else _ball_matrix(A), "max")
 
 
 def lam_min(A: Any, *, exact: bool = True) -> Any:
     """``lambda_min(A)`` of a symmetric matrix (exact or a ball, as :func:`lam_max`)."""
     if exact and _is_exact_input(A):
         return eigenvalues(A)[-1]
-    return _ball_extreme(A, "min")
+    return _ball_extreme(A if isinstance(A, flint.arb_mat | flint.fmpq_mat) else _ball_matrix(A), "min")
 
 
-def _ball_extreme(A: Any, which: str) -> Any:
-    M = A if isinstance(A, flint.arb_mat | flint.fmpq_mat) else _ball_matrix(A)
+def _ball_extreme(M: flint.arb_mat | flint.fmpq_mat, which: str) -> Any:
+    """The Arb ``min`` or ``max`` of the eigenvalue balls of ``M`` (its entry when ``1 x 1``)."""
     if M.nrows() == 1 and M.ncols() == 1:
         return M[0, 0]
     ev = eigenvalue_balls(M)
     out = ev[0]
     for e in ev[1:]:
-        out = out.max(e) if which == "max" else out.min(e)
+        out = out.min(e) if which == "min" else out.max(e)
     return out
 
 

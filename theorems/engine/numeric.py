@@ -19,7 +19,8 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import ArbBackend, Backend, ExactBackend, SingularError, UndecidableError, parse_exact
+from oracles.numerics.backends import ArbBackend, Backend, ExactBackend, SingularError, UndecidableError
+from oracles.numerics.exact import parse_exact, to_float
 
 __all__ = [
     "hypothesis_status",
@@ -28,10 +29,6 @@ __all__ = [
     "exact_inputs",
     "input_strings",
     "to_str",
-    "to_float",
-    "min_eig",
-    "is_psd_exact",
-    "arb_of",
 ]
 
 
@@ -50,18 +47,6 @@ class Decision:
     outside: str | None = None
 
 
-def to_float(x: Any) -> float:
-    """Float value of a backend scalar (ball midpoint, rational rounded)."""
-    try:
-        if isinstance(x, flint.arb):
-            return float(x.mid())
-        if isinstance(x, flint.fmpq):
-            return float(Fraction(int(x.p), int(x.q)))
-        return float(x)
-    except OverflowError:  # a huge exact value: its sign, at infinite size
-        return -math.inf if x < 0 else math.inf
-
-
 #: Exact rationals whose numerator or denominator exceeds this many bits (about 3000 digits; Python
 #: refuses int -> str beyond 4300 digits) are reported as a correctly rounded decimal instead.
 EXACT_STR_BITS = 10_000
@@ -78,12 +63,9 @@ def to_str(x: Any, digits: int = 30) -> str:
     """Decimal (or exact rational) string of a backend scalar, matrix or list for reports."""
     if isinstance(x, flint.arb):
         return x.mid().str(digits, radius=False)
-    if isinstance(x, flint.fmpq):
-        return _rational_str(int(x.p), int(x.q), digits)
-    if isinstance(x, flint.fmpz):
-        return _rational_str(int(x), 1, digits)
-    if isinstance(x, Fraction):
-        return _rational_str(x.numerator, x.denominator, digits)
+    if isinstance(x, flint.fmpq | flint.fmpz | Fraction):
+        q = parse_exact(x)
+        return _rational_str(q.numerator, q.denominator, digits)
     if isinstance(x, bool):
         return str(x)
     if isinstance(x, int):
@@ -117,49 +99,6 @@ def input_strings(inputs: Mapping[str, Any]) -> dict[str, Any]:
         return to_str(parse_exact(v))
 
     return {str(k): conv(v) for k, v in inputs.items()}
-
-
-def arb_of(b: Backend, x: Any) -> flint.arb:
-    """An Arb ball enclosing a backend scalar (exact rationals convert with an enclosure)."""
-    if isinstance(x, flint.arb):
-        return x
-    if isinstance(x, flint.fmpq):
-        return flint.arb(x)
-    return flint.arb(parse_exact(x).numerator) / parse_exact(x).denominator
-
-
-def min_eig(b: Backend, A: Any) -> Any:
-    """A ball enclosing the smallest eigenvalue of a symmetric backend matrix (rigorous)."""
-    n = b.shape(A)[0]
-    if n == 1:
-        return b.entry(A, 0, 0)
-    if isinstance(A, flint.fmpq_mat):
-        M = flint.arb_mat(A)
-    elif isinstance(A, flint.arb_mat):
-        M = A
-    else:
-        M = flint.arb_mat([[arb_of(b, b.entry(A, i, j)) for j in range(n)] for i in range(n)])
-    try:
-        ev = flint.acb_mat(M).eig(multiple=True)
-    except ValueError as exc:
-        raise UndecidableError(f"eigenvalues not isolated: {exc}") from None
-    lo = ev[0].real
-    for e in ev[1:]:
-        lo = lo.min(e.real)
-    return lo
-
-
-def is_psd_exact(A: flint.fmpq_mat) -> bool:
-    """Exact positive semidefiniteness of a rational symmetric matrix: every principal minor >= 0."""
-    n = A.nrows()
-    from itertools import combinations
-
-    for r in range(1, n + 1):
-        for idx in combinations(range(n), r):
-            sub = flint.fmpq_mat([[A[i, j] for j in idx] for i in idx])
-            if sub.det() < 0:
-                return False
-    return True
 
 
 def _sign_test(m: Any, test: str, exact: bool) -> str:

@@ -16,11 +16,11 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any
 
 import sympy as sp
 
+from oracles.numerics.exact import parse_exact, to_float
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.evidence import Evidence
 
@@ -53,7 +53,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
         name = expr.name
         return lambda b, env: env[name]
     if isinstance(expr, sp.Integer | sp.Rational):
-        q = Fraction(int(expr.p), int(expr.q))
+        q = parse_exact(expr)
         return lambda b, env: b.num(q)
     if isinstance(expr, sp.Add):
         parts = [compile_expr(a) for a in expr.args]
@@ -200,8 +200,6 @@ class Statement:
 
 
 def _flt(x: Any) -> float:
-    from theorems.engine.numeric import to_float
-
     try:
         return to_float(x)
     except (TypeError, ValueError, OverflowError):

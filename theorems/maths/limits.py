@@ -24,6 +24,7 @@ from typing import Any
 import flint
 import sympy as sp
 
+from oracles.numerics import exact
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.evidence import Evidence
 
@@ -34,15 +35,12 @@ def to_fmpq(x: sp.Expr) -> flint.fmpq:
     """An exact rational sympy number as ``fmpq`` (``TypeError`` for irrational or infinite values)."""
     if not (x.is_Rational or x.is_Integer):
         raise TypeError(f"not a rational number: {x}")
-    q = sp.Rational(x)
-    return flint.fmpq(int(q.p), int(q.q))
+    return exact.to_fmpq(x)
 
 
 def exact_value(x: Any) -> sp.Expr:
-    """A sympy Rational from an exact input (Fraction, int, fmpq)."""
-    if isinstance(x, flint.fmpq):
-        return sp.Rational(int(x.p), int(x.q))
-    f = Fraction(x)
+    """A sympy Rational from an exact input (Fraction, int, fmpq, decimal/rational string)."""
+    f = exact.parse_exact(x)
     return sp.Rational(f.numerator, f.denominator)
 
 

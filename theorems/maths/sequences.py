@@ -40,6 +40,7 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles import strategies as OS
+from oracles.numerics.exact import cayley, to_fractions
 
 __all__ = [
     "REGRESSOR_KINDS",
@@ -67,18 +68,7 @@ def _F(x: Any) -> Fraction:
 def rational_orthogonal(skew: list[int], n: int) -> list[list[Fraction]]:
     """A rational orthogonal ``n x n`` matrix: the Cayley transform ``(I - K)(I + K)^{-1}`` of the
     skew matrix with upper-triangle entries ``skew``."""
-    import flint
-
-    K = [[Fraction(0)] * n for _ in range(n)]
-    it = iter(skew)
-    for i in range(n):
-        for j in range(i + 1, n):
-            v = Fraction(next(it))
-            K[i][j], K[j][i] = v, -v
-    Id = flint.fmpq_mat([[1 if i == j else 0 for j in range(n)] for i in range(n)])
-    Km = flint.fmpq_mat([[flint.fmpq(x.numerator, x.denominator) for x in r] for r in K])
-    Q = (Id - Km) * (Id + Km).inv()
-    return [[Fraction(int(Q[i, j].p), int(Q[i, j].q)) for j in range(n)] for i in range(n)]
+    return to_fractions(cayley(skew, n))
 
 
 def window_sums(phis: list[list[list[Fraction]]], N: int) -> list[np.ndarray]:
@@ -100,7 +90,7 @@ def float_alpha(phis: list[list[list[Fraction]]], N: int) -> float:
 
 def pe_lower_bound_holds(phis: list[list[list[Fraction]]], N: int, alpha: Fraction) -> bool:
     """Exactly: ``alpha I <= sum_{i=0}^N phi_{i+j}^T phi_{i+j}`` for every complete window ``j``."""
-    from theorems.maths.spectra import is_psd, qmat
+    from oracles.numerics.exact import is_psd, qmat
 
     K = len(phis)
     if K < N + 1:
@@ -119,7 +109,7 @@ def pe_lower_bound_holds(phis: list[list[list[Fraction]]], N: int, alpha: Fracti
 
 def pe_upper_bound_holds(phis: list[list[list[Fraction]]], N: int, beta: Fraction) -> bool:
     """Exactly: ``sum_{i=0}^N phi_{i+j}^T phi_{i+j} <= beta I`` for every complete window ``j`` (4.17)."""
-    from theorems.maths.spectra import is_psd, qmat
+    from oracles.numerics.exact import is_psd, qmat
 
     K = len(phis)
     Ss = [qmat(ph).transpose() * qmat(ph) for ph in phis]

@@ -73,6 +73,7 @@ import mpmath
 from estimators.errors import InputError, NotPositiveDefiniteError, ParameterRangeError, ShapeError, SingularMatrixError
 from estimators.forgetting import ForgettingLaw
 from oracles.numerics.backends import ArbBackend, Backend, ExactBackend, MpmathBackend, SingularError, UndecidableError
+from oracles.numerics.exact import pd_certified, qmat
 from oracles.numerics.recursions import gain_update, residual, theorem7_regularisation
 from oracles.numerics.reference._base import Reference, State, StepParam, positive, to_matrix, to_scalar
 from oracles.numerics.reference.forgetting import ReferenceLaw, as_reference_law
@@ -108,13 +109,9 @@ def _exact_matrix(b: Backend, A: Any) -> flint.fmpq_mat | None:
         rows = b.rows(A)
         if isinstance(b, ArbBackend) and any(not x.is_exact() for r in rows for x in r):
             return None
-        return flint.fmpq_mat([[flint.fmpq(*_fq(b.to_fraction(x))) for x in r] for r in rows])
+        return qmat([[b.to_fraction(x) for x in r] for r in rows])
     except (ValueError, TypeError, AttributeError):
         return None
-
-
-def _fq(f: Any) -> tuple[int, int]:
-    return int(f.numerator), int(f.denominator)
 
 
 @dataclass(frozen=True)
@@ -230,21 +227,6 @@ def certified_clusters(P: flint.arb_mat, digits: int) -> list[Cluster]:
         Pr = flint.arb_mat([[Pr[i, j] + flint.arb(0, w.mid() if w != 0 else 0) for j in range(n)] for i in range(n)])
         out.append(Cluster(tuple(sorted(g)), a, bb, delta, eta, Pr, Xc))
     return out
-
-
-def _ball_pd(G: flint.arb_mat) -> bool:
-    """Whether a small symmetric ball matrix is certifiably positive definite (LDL^T pivots > 0)."""
-    M = [[G[i, j] for j in range(G.ncols())] for i in range(G.nrows())]
-    n = len(M)
-    for j in range(n):
-        d = M[j][j]
-        if not d > 0:
-            return False
-        for i in range(j + 1, n):
-            f = M[i][j] / d
-            for c in range(j + 1, n):
-                M[i][c] = M[i][c] - f * M[j][c]
-    return True
 
 
 def _rayleigh_extremes(G: flint.arb_mat) -> tuple[flint.arb, flint.arb]:
@@ -374,10 +356,10 @@ def direction_rule_matrix(
             t = (ea + slack) / shrink
             s = ea - slack
             I_d = flint.arb_mat([[1 if i == j else 0 for j in range(d)] for i in range(d)])
-            if _ball_pd(G - I_d * (t * t)):
+            if pd_certified(G - I_d * (t * t)) is True:
                 factors.append(True)
                 margins.append(float(((_rayleigh_extremes(G)[1].sqrt() - t) / ea).mid()))
-            elif s > 0 and _ball_pd(I_d * (s * s) - G):
+            elif s > 0 and pd_certified(I_d * (s * s) - G) is True:
                 factors.append(False)
                 margins.append(float(((s - _rayleigh_extremes(G)[0].sqrt()) / ea).mid()))
             else:

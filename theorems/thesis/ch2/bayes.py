@@ -17,12 +17,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import exact_value
-from theorems.maths.spectra import qvec
 from theorems.thesis.common.problems import Q, guarded, outer, problem, problems, quad, stationarity
 
 SEC = {"chapter": 2, "section": "2.2.2"}

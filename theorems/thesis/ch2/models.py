@@ -13,9 +13,9 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
+from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.costs import fro2
 from theorems.thesis.common.problems import (
     eye,

@@ -27,11 +27,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, lam_max, lam_min, qmat
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths.limits import limit_relation, prove_limit
-from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat
 from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors, tail_evidence
 from theorems.thesis.common.costs import fro2
 from theorems.thesis.common.gaussian import lemma4_evidence

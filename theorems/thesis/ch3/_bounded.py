@@ -15,6 +15,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_max, lam_min
 
 R = sp.Rational
 alpha, gamma, beta, delta = sp.symbols("alpha gamma beta delta", real=True)
@@ -128,16 +129,6 @@ def mat(b: Any, rows: Any) -> Any:
     return b.matrix([[b.num(v) for v in r] for r in rows])
 
 
-def lam_min(b: Any, A: Any) -> Any:
-    from theorems.engine.numeric import min_eig
-
-    return min_eig(b, A)
-
-
-def lam_max(b: Any, A: Any) -> Any:
-    return -lam_min(b, b.scale(-1, A))
-
-
 def hyp_failure(b: Any, hyps: Any, env: dict[str, Any]) -> str | None:
     """Name of the first hypothesis that does not certainly hold at ``env`` (backend numbers)."""
     from theorems.engine.numeric import hypothesis_status
@@ -154,8 +145,8 @@ def within(b: Any, lo: Any, hi: Any, A: Any) -> bool:
     """lo I <= A <= hi I decided rigorously (undecidable balls raise, so precision is raised)."""
     from theorems.engine.numeric import hypothesis_status
 
-    ok_lo = True if lo is None else hypothesis_status(lam_min(b, A) - lo, ">=0")
-    ok_hi = True if hi is None else hypothesis_status(hi - lam_max(b, A), ">=0")
+    ok_lo = True if lo is None else hypothesis_status(lam_min(A, exact=False) - lo, ">=0")
+    ok_hi = True if hi is None else hypothesis_status(hi - lam_max(A, exact=False), ">=0")
     return ok_lo and ok_hi
 
 
@@ -227,9 +218,9 @@ def band_hypothesis(
         A = mat(b, inputs[key])
         ms = []
         if lo is not None or hi is None:
-            ms.append(lam_min(b, A) - (value(b, lo, env) if lo is not None else 0))
+            ms.append(lam_min(A, exact=False) - (value(b, lo, env) if lo is not None else 0))
         if hi is not None:
-            ms.append(value(b, hi, env) - lam_max(b, A))
+            ms.append(value(b, hi, env) - lam_max(A, exact=False))
         return all(hypothesis_status(m, ">=0") for m in ms)  # an undecided ball raises: precision goes up
 
     return Hypothesis(name, text, fn, tuple(relations))
@@ -253,6 +244,6 @@ def pd_hypothesis(name: str, key: str, *, relations: Any = ()) -> Any:
     from theorems.engine.numeric import hypothesis_status
 
     def fn(b: Any, inputs: Any) -> bool:
-        return hypothesis_status(lam_min(b, mat(b, inputs[key])), ">0")
+        return hypothesis_status(lam_min(mat(b, inputs[key]), exact=False), ">0")
 
     return Hypothesis(name, f"{key} positive definite", fn, tuple(relations))

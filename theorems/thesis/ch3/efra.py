@@ -20,6 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_max, lam_min
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
@@ -41,8 +42,6 @@ from theorems.thesis.ch3._bounded import (
     gamma,
     hyp_failure,
     lam,
-    lam_max,
-    lam_min,
     mat,
     value,
     within,
@@ -127,7 +126,7 @@ def _bounds_rel(scalar: bool, which: str):
         worst, q = None, {"sigma": sg, "nu": nu, "K": len(inp["phis"])}
         for k, ph in enumerate(inp["phis"], start=1):
             Pm = efra_P(b, Pm, mat(b, ph), env, scalar)
-            lo, hi = lam_min(b, Pm), lam_max(b, Pm)
+            lo, hi = lam_min(Pm, exact=False), lam_max(Pm, exact=False)
             if which == "i":
                 m = (lo - sg).min(nu - hi)
             else:  # (ii): beta I + gamma P_k - delta P_k^2 >= 0
@@ -136,7 +135,7 @@ def _bounds_rel(scalar: bool, which: str):
                     b.add(b.scale(env["beta"], b.eye(n)), b.scale(env["gamma"], Pm)),
                     b.scale(env["delta"], b.mul(Pm, Pm)),
                 )
-                m = lam_min(b, Q)
+                m = lam_min(Q, exact=False)
             if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints
                 worst = m
                 q.update({"k": k, "lambda_min(P_k)": lo, "lambda_max(P_k)": hi})
@@ -425,7 +424,7 @@ def _iii_rel(b: Any, inp: Any) -> Measure:
         return Measure(outside="(3.8) sigma I <= P_0 <= nu I")
     for ph in inp["phis"]:  # k < k0: the regressors; from k0 on phi(k) = 0
         Pm = efra_P(b, Pm, mat(b, ph), env, False)
-    lo = lam_min(b, Pm)
+    lo = lam_min(Pm, exact=False)
     # necessary for P_k -> nu I under P <- (1+gamma)P + beta I - delta P^2: every eigenvalue above the
     # negative fixed point p_- (below it the scalar map decreases for ever: lemma iii-escape)
     m = lo - pm

@@ -21,6 +21,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_max, lam_min
 from oracles.numerics.recursions import gain_term, mrls_covariance
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
@@ -42,8 +43,6 @@ from theorems.thesis.ch3._bounded import (
     delta,
     gamma,
     hyp_failure,
-    lam_max,
-    lam_min,
     mat,
     mrls_params,
     mu,
@@ -745,25 +744,25 @@ def _env(b: Any, inp: Any) -> dict[str, Any]:
 # ---- (3.25)-(3.28) -------------------------------------------------------------------------------
 def _schur(b: Any, inp: Any) -> Measure:
     Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
-    if not lam_min(b, Pm) >= 0:
+    if not lam_min(Pm, exact=False) >= 0:
         return Measure(outside="P_k positive semidefinite")
     Gm = gain_term(b, Pm, ph, eps=e)
-    m = lam_min(b, b.sub(Pm, Gm))
+    m = lam_min(b.sub(Pm, Gm), exact=False)
     return Measure(
         margin=m,
         test=">=0",
-        quantities={"lambda_min(P - G)": m, "lambda_max(P)": lam_max(b, Pm)},
-        scale=abs(float(lam_max(b, Pm).mid())) or 1.0,
+        quantities={"lambda_min(P - G)": m, "lambda_max(P)": lam_max(Pm, exact=False)},
+        scale=abs(float(lam_max(Pm, exact=False).mid())) or 1.0,
     )
 
 
 def _gain_psd(b: Any, inp: Any) -> Measure:
     Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
-    if not lam_min(b, Pm) >= 0:
+    if not lam_min(Pm, exact=False) >= 0:
         return Measure(outside="P_k positive semidefinite")
     Gm = gain_term(b, Pm, ph, eps=e)
-    m = lam_min(b, Gm)
-    return Measure(margin=m, test=">=0", quantities={"lambda_min(G)": m}, scale=abs(float(lam_max(b, Pm).mid())) or 1.0)
+    m = lam_min(Gm, exact=False)
+    return Measure(margin=m, test=">=0", quantities={"lambda_min(G)": m}, scale=abs(float(lam_max(Pm, exact=False).mid())) or 1.0)
 
 
 R328 = Relation("3.28", "P phi^T [eps I + phi P phi^T]^{-1} phi P <= P  (3.28)", _schur, trust=TRUST_M)
@@ -817,20 +816,20 @@ def _upper(require_psd: bool):
         Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
         if not within(b, None, s0, Pm):
             return Measure(outside="P_{k-1} <= sigma(0) I")
-        if require_psd and not lam_min(b, Pm) >= 0:
+        if require_psd and not lam_min(Pm, exact=False) >= 0:
             return Measure(outside="P_{k-1} >= 0")
         p = b.shape(ph)[0]
         S_ = b.add(b.scale(e, b.eye(p)), b.mul(b.mul(ph, Pm), b.T(ph)))
-        if not abs(lam_min(b, S_)) > 0 and p == 1:
+        if not abs(lam_min(S_, exact=False)) > 0 and p == 1:
             return Measure(outside="eps I + phi P phi^T invertible")
         Pn = mrls_covariance(
             b, Pm, ph, eps=e, alpha=env["alpha"], gamma=env["gamma"], beta=env["beta"], delta=env["delta"]
         )
-        m = s0 - lam_max(b, Pn)
+        m = s0 - lam_max(Pn, exact=False)
         return Measure(
             margin=m,
             test=">=0",
-            quantities={"sigma(0)": s0, "lambda_max(P_k)": lam_max(b, Pn), "lambda_min(P_{k-1})": lam_min(b, Pm)},
+            quantities={"sigma(0)": s0, "lambda_max(P_k)": lam_max(Pn, exact=False), "lambda_min(P_{k-1})": lam_min(Pm, exact=False)},
             scale=abs(float(s0.mid())) if hasattr(s0, "mid") else 1.0,
         )
 
@@ -947,7 +946,7 @@ def _band_case_rel(kind: str):
         Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
         sa, s0 = value(b, SIGMA_A, env), value(b, SIGMA_0, env)
         if kind == "3.34":
-            if not lam_min(b, Pm) > 0:
+            if not lam_min(Pm, exact=False) > 0:
                 return Measure(outside="P_{k-1} positive definite")
         elif not within(b, sa, s0, Pm):
             return Measure(outside="sigma(alpha) I <= P_{k-1} <= sigma(0) I")
@@ -956,16 +955,16 @@ def _band_case_rel(kind: str):
         )
         fP = _f_of(b, env, Pm)
         if kind == "3.34":
-            m = lam_min(b, b.sub(Pn, fP))
+            m = lam_min(b.sub(Pn, fP), exact=False)
             q = {"lambda_min(P_k - f(P_{k-1}))": m}
         elif kind == "3.35a":
-            m = lam_min(b, Pn) - lam_min(b, fP)
-            q = {"lambda_min(P_k)": lam_min(b, Pn), "min f on spec(P_{k-1})": lam_min(b, fP)}
+            m = lam_min(Pn, exact=False) - lam_min(fP, exact=False)
+            q = {"lambda_min(P_k)": lam_min(Pn, exact=False), "min f on spec(P_{k-1})": lam_min(fP, exact=False)}
         else:
             fa = (env["gamma"] - env["alpha"]) * sa + env["beta"] - env["delta"] * sa * sa
             f0 = (env["gamma"] - env["alpha"]) * s0 + env["beta"] - env["delta"] * s0 * s0
-            m = lam_min(b, fP) - fa.min(f0)
-            q = {"min f on spec(P_{k-1})": lam_min(b, fP), "f(sigma(alpha))": fa, "f(sigma(0))": f0}
+            m = lam_min(fP, exact=False) - fa.min(f0)
+            q = {"min f on spec(P_{k-1})": lam_min(fP, exact=False), "f(sigma(alpha))": fa, "f(sigma(0))": f0}
         return Measure(margin=m, test=">=0", quantities=q, scale=abs(float(s0.mid())) or 1.0)
 
     return fn
@@ -1066,7 +1065,7 @@ def _bounds(b: Any, inp: Any) -> Measure:
             beta=env["beta"],
             delta=env["delta"],
         )
-        lo, hi = lam_min(b, Pm), lam_max(b, Pm)
+        lo, hi = lam_min(Pm, exact=False), lam_max(Pm, exact=False)
         m = (lo - sa).min(s0 - hi)
         if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints
             worst = m

@@ -8,10 +8,11 @@ from typing import Any
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_min
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import check_given, fuzz
 from theorems.engine.sources import Computed
-from theorems.thesis.ch3._bounded import declared, lam, lam_min, mat, pd_hypothesis
+from theorems.thesis.ch3._bounded import declared, lam, mat, pd_hypothesis
 
 REF = {"chapter": 3, "section": "3.3", "label": "Theorem 3.1 (RLS)"}
 
@@ -120,7 +121,7 @@ def _monotone(b: Any, inp: Any) -> Measure:
             for idx in combinations(range(n), r)
         )
         return Measure(margin=m, test=">=0", quantities={"smallest principal minor of P_{k-1} - P_k": m})
-    m = lam_min(b, D)
+    m = lam_min(D, exact=False)
     return Measure(margin=m, test=">=0", quantities={"lambda_min(P_{k-1} - P_k)": m})
 
 

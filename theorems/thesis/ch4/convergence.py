@@ -18,12 +18,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_max, lam_min
 from oracles.shared import THESIS, shared_path
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths.limits import limit_relation, prove_limit
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.common.problems import (
     SHORT,
     M_sum,

@@ -15,9 +15,9 @@ from typing import Any
 
 import flint
 
+from oracles.numerics.exact import qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Computed, Fuzzed
-from theorems.maths.spectra import qvec
 from theorems.thesis.common.costs import J41, LAM, residual_sq
 from theorems.thesis.common.problems import (
     Q,

@@ -18,15 +18,16 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, lam, lam_max, lam_min, qmat, rmax, rmin
+from oracles.numerics.exact import to_float as fl
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, reduction
 from theorems.engine.stochastic import bonferroni, wilson, z_value
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import limit_relation, prove_limit
-from theorems.maths.spectra import is_psd, lam, lam_max, lam_min, qmat
 from theorems.thesis.common.gaussian import MC_CONF, R_L4L, R_L4M, R_L4S, fl_matrix, lemma4_evidence, psd_matrices
-from theorems.thesis.common.problems import eye, fl, guarded, rmax, rmin, worst
+from theorems.thesis.common.problems import eye, guarded, worst
 from theorems.thesis.common.rls_hypotheses import on
 
 SEC = {"chapter": 4, "section": "4.8"}

@@ -23,9 +23,10 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
+from oracles.numerics.exact import qmat, qvec
+from oracles.numerics.exact import to_fmpq as _fq
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.sym import gauss_tail, quad_real_line, sympy_zero
 
 SEC = {"chapter": 5, "section": "5.1"}
@@ -863,10 +864,6 @@ def _gauss_problem(inputs: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
-def _fq(v: Fraction) -> flint.fmpq:
-    return flint.fmpq(v.numerator, v.denominator)
-
-
 def _sumsq(g: dict[str, Any], t: Any) -> flint.fmpq:
     """sum_j sigma_j^{-2} ||y_j - phi_j theta||^2."""
     s = flint.fmpq(0)
@@ -918,7 +915,7 @@ MAP = _map_cases()
     "sigma_{k,j}^2 > 0, 1/sigma_{k,0}^2 > 0, P_0 positive definite",
 )
 def h_map(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.thesis.common.matrix_forgetting import is_pd
+    from oracles.numerics.exact import is_pd
 
     return all(Fraction(v) > 0 for v in inputs["s2"]) and Fraction(inputs["w"]) > 0 and is_pd(qmat(inputs["P0"]))
 

@@ -18,11 +18,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
+from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given, Proved, rel
 from theorems.engine.symbolic import Statement
 from theorems.maths.limits import limit_relation, prove_limit
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.costs import residual_sq
 from theorems.thesis.common.problems import Q, fq, guarded, problem, problems, quad, rho_seq, stationarity, vrf_step
 
@@ -37,7 +37,7 @@ def h_beta(b: Any, inputs: Mapping[str, Any]) -> bool:
 
 @hypothesis("P_0 positive definite", "(5.18) and Theorem 3: P_0 positive definite")
 def h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.thesis.common.matrix_forgetting import is_pd
+    from oracles.numerics.exact import is_pd
 
     return is_pd(qmat(inputs["P0"]))
 

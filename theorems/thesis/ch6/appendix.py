@@ -19,11 +19,11 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from oracles.numerics import recursions as RC
+from oracles.numerics.exact import is_pd, qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths import sequences as SQ
-from theorems.maths.spectra import qmat, qvec
-from theorems.thesis.common.matrix_forgetting import EX, EXACT, fro2, is_pd, quad
+from theorems.thesis.common.matrix_forgetting import EX, EXACT, fro2, quad
 from theorems.thesis.common.sym import sympy_zero
 
 SEC = {"chapter": 6, "section": "6 (appendix)"}

@@ -14,9 +14,9 @@ from typing import Any
 
 import flint
 
+from oracles.numerics.exact import qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import qvec
 from theorems.thesis.common.costs import LAM, residual_sq
 from theorems.thesis.common.problems import Q, crf_step, fq, guarded, outer, problem, problems, quad, stationarity
 
@@ -32,7 +32,7 @@ def h_lam(b: Any, inputs: Mapping[str, Any]) -> bool:
 
 @hypothesis("P_0 positive definite", "Corollary 1: P_0 in R^{n x n} is positive definite")
 def h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.thesis.common.matrix_forgetting import is_pd
+    from oracles.numerics.exact import is_pd
 
     return is_pd(flint.fmpq_mat([[fq(x) for x in r] for r in inputs["P0"]]))
 

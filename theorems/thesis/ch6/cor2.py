@@ -18,9 +18,9 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from oracles.numerics import recursions as RC
+from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, thm7_cases, thm7_minima
 from theorems.thesis.common.problems import crf_step, problems
 

@@ -11,15 +11,14 @@ included); the hypothesis ``A_k`` positive definite is decided exactly on every 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from fractions import Fraction
 from typing import Any
 
 from hypothesis import strategies as st
 
 from oracles.numerics import recursions as RC
+from oracles.numerics.exact import is_psd, parse_exact, qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.common.matrix_forgetting import (
     EX,
     H_PROP2,
@@ -203,7 +202,7 @@ def _with_r(kind: str) -> Any:
         d["R"] = symmetric(_rng(draw), n, draw(st.sampled_from(kinds)))
         if draw(st.booleans()):
             al = qvec(d["alpha"])
-            d["ys"] = [[Fraction(int(v.p), int(v.q)) for v in (qmat(ph) * al).entries()] for ph in d["phis"]]
+            d["ys"] = [[parse_exact(v) for v in (qmat(ph) * al).entries()] for ph in d["phis"]]
         return d
 
     return build()

@@ -16,9 +16,9 @@ from typing import Any
 import flint
 
 from oracles.numerics import recursions as RC
+from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.matrix_forgetting import EX, H_PROP3, few, fro2, prop3_cases
 
 SEC = {"chapter": 6, "section": "6.3", "label": "Proposition 3"}

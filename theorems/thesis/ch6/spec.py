@@ -20,11 +20,12 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from oracles.numerics import recursions as RC
+from oracles.numerics.exact import is_pd, is_psd, qmat, qvec, to_fractions
+from oracles.numerics.exact import to_fmpq as _fq
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
 from theorems.maths import sequences as SQ
-from theorems.maths.spectra import is_psd, qmat, qvec
-from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, is_pd, thm7_cases, thm7_minima
+from theorems.thesis.common.matrix_forgetting import EX, H_THM7, eye, fro2, thm7_cases, thm7_minima
 from theorems.thesis.common.problems import Q, guarded, problem, problems, rho_seq, stationarity, vrf_step
 
 SEC = {"chapter": 6, "section": "6.5"}
@@ -35,11 +36,6 @@ def _scalar_B(n: int, c: Any) -> list[list[Fraction]]:
     """``c I_n`` as nested Fractions (an exact input of the definition oracle)."""
     f = Fraction(c)
     return [[f if i == j else Fraction(0) for j in range(n)] for i in range(n)]
-
-
-def _fq(x: Any) -> flint.fmpq:
-    f = Fraction(x)
-    return flint.fmpq(f.numerator, f.denominator)
 
 
 # ---- VRF -------------------------------------------------------------------------------------------------------------
@@ -300,7 +296,7 @@ def rule_cases(draw: Any, *, repeated: bool | None = None) -> dict[str, Any]:
         G = qmat([[(-1 if (i == j == 0) else int(i == j)) for j in range(n)] for i in range(n)])
     D = qmat([[d[i] if i == j else 0 for j in range(n)] for i in range(n)])
     U2 = U * G
-    fr = lambda A: [[Fraction(int(A[i, j].p), int(A[i, j].q)) for j in range(A.ncols())] for i in range(A.nrows())]  # noqa: E731
+    fr = to_fractions
     eps = [Fraction(1, 10**6), Fraction(1, 2), Fraction(int(rng.integers(1, 301)), 100)][int(rng.integers(0, 3))]
     c = [Fraction(10, 9), Fraction(1000), Fraction(int(rng.integers(9, 33)), 8)][int(rng.integers(0, 3))]
     return {

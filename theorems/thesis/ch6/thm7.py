@@ -20,9 +20,9 @@ from typing import Any
 
 import flint
 
+from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, table
 from theorems.engine.sources import Computed, Fuzzed, Given
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.common.matrix_forgetting import (
     H_THM7,
     cost61,

@@ -7,7 +7,7 @@ Exact data
 Inputs of the relations are nested lists of exact rationals: ``S`` (a list of ``n x n`` symmetric
 matrices, the prefix ``S_0, ..., S_{K-1}``), ``P0`` (``n x n``), ``theta`` (``n``), integers ``k0``,
 ``N``, ``m`` and rationals ``alpha``.  Everything is computed in flint ``fmpq_mat`` (exact
-rationals); eigenvalues come from :mod:`theorems.maths.spectra` (exact when rational, else Arb balls
+rationals); eigenvalues come from :mod:`oracles.numerics.exact` (exact when rational, else Arb balls
 from the exact characteristic polynomial), the Loewner order is decided exactly.
 
 Strategies
@@ -54,10 +54,13 @@ from oracles.excitation.definitions import TITLES
 from oracles.excitation.kernel import _bip, bip_windows
 from oracles.excitation.rls_consequence import error_step
 from oracles.numerics.backends import ExactBackend, UndecidableError
+from oracles.numerics.exact import is_pd as pd_exact
+from oracles.numerics.exact import is_psd, lam_min, parse_exact, qmat
+from oracles.numerics.exact import is_psd as psd_exact
+from oracles.numerics.exact import to_float as fl
 from theorems.engine.claims import Hypothesis, Measure, Relation
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz, witness_from
-from theorems.maths.spectra import is_psd, lam_min, qmat
 
 __all__ = [
     "Q",
@@ -119,15 +122,6 @@ KERNEL_TRUST = {
 }
 
 
-def fl(x: Any) -> float:
-    """A float of an exact or ball value (for slack normalisation and messages only)."""
-    if isinstance(x, flint.arb):
-        return float(x.mid())
-    if isinstance(x, flint.fmpq):
-        return int(x.p) / int(x.q)
-    return float(x)
-
-
 # ---- exact matrices ---------------------------------------------------------------------------------
 def mat(rows: Any) -> flint.fmpq_mat:
     """An ``fmpq_mat`` from nested rows (a scalar ``s`` is the 1 x 1 matrix ``[[s]]``)."""
@@ -174,14 +168,6 @@ def partial(S: Sequence[flint.fmpq_mat]) -> list[flint.fmpq_mat]:
         acc = acc + M
         out.append(acc)
     return out
-
-
-def psd_exact(A: flint.fmpq_mat) -> bool:
-    return A == A.transpose() and is_psd(A)
-
-
-def pd_exact(A: flint.fmpq_mat) -> bool:
-    return psd_exact(A) and A.det() != 0
 
 
 def Pinv_at(P0inv: flint.fmpq_mat, S: Sequence[flint.fmpq_mat], k: int) -> flint.fmpq_mat:
@@ -451,7 +437,7 @@ def pe_cases(draw: Any, n: tuple[int, int] = (1, 3), length: tuple[int, int] = (
     Sm = [mat(M) for M in S]
     low = min(_det_lower(window(Sm, j, j + N)) for j in range(K - N))
     f = draw(st.sampled_from([Fraction(1), Fraction(1), Fraction(1, 2), Fraction(1, 1000)]))
-    alpha = Fraction(int(low.p), int(low.q)) * f
+    alpha = parse_exact(low) * f
     if alpha <= 0:
         alpha = Fraction(1, 2**60)
     return {"S": S, "N": N, "alpha": alpha}
@@ -471,7 +457,7 @@ def bip_cases(draw: Any, n: tuple[int, int] = (1, 3), windows: tuple[int, int] =
     for Lm in lengths:
         low = _det_lower(window(Sm, a, a + Lm - 1))
         f = draw(st.sampled_from([Fraction(1), Fraction(1, 2), Fraction(0)]))
-        alphas.append(Fraction(int(low.p), int(low.q)) * f)
+        alphas.append(parse_exact(low) * f)
         a += Lm
     return {"S": S, "L": lengths, "alpha": alphas}
 
@@ -626,8 +612,6 @@ def _acc(total: Any, q: Any, w: int) -> Any:
 
 def _lmin_window(fam: Family, a: int, b: int) -> Any:
     """``lambda_min(sum_{i=a}^{b} S_i)``: exact/Arb from the exact prefix (Arb matrices: a ball)."""
-    from theorems.engine.numeric import min_eig
-
     pre = fam.prefix(b + 1)
     W: Any = XL.zeros(fam.n)
     arb = False
@@ -638,9 +622,7 @@ def _lmin_window(fam: Family, a: int, b: int) -> Any:
             arb = True
         else:
             W = XL.add(W, M)
-    if arb:
-        return min_eig(None, W) if fam.n > 1 else W[0, 0]
-    return lam_min(qmat([list(r) for r in W]))
+    return lam_min(W if arb else qmat([list(r) for r in W]))
 
 
 def _num(x: Any) -> Any:

@@ -18,9 +18,9 @@ from hypothesis import strategies as st
 from oracles.excitation import constructions as XC
 from oracles.excitation import sequences as XS
 from oracles.excitation.findings import is_bip_prefix
+from oracles.numerics.exact import lam_min, parse_exact, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
@@ -39,7 +39,6 @@ from theorems.thesis.ch7._excitation import (
     verified,
     window,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.6"}
 
@@ -293,7 +292,7 @@ def _h_uniform(b: Any, inputs: Mapping[str, Any]) -> bool:
     L = int(Fraction(inputs["L"]))
     g = Fraction(inputs["g"])
     n = S[0].nrows()
-    from theorems.maths.spectra import is_psd
+    from oracles.numerics.exact import is_psd
 
     return (
         L >= 1
@@ -354,7 +353,7 @@ def _uniform_cases(draw: Any) -> dict[str, Any]:
 
     lows = [_det_lower(window(Sm, m * L, m * L + L - 1)) for m in range(len(S) // L)]
     lo = min(lows)
-    g = Fraction(int(lo.p), int(lo.q)) if lo > 0 else Fraction(1, 2**40)
+    g = parse_exact(lo) if lo > 0 else Fraction(1, 2**40)
     del n
     return {"S": S, "L": L, "g": g}
 

@@ -17,9 +17,9 @@ import flint
 
 from oracles.excitation import linalg as XL
 from oracles.excitation.rls_consequence import direction_witness, error_trajectory
+from oracles.numerics.exact import lam_max, lam_min, rmin
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
@@ -40,7 +40,6 @@ from theorems.thesis.ch7._excitation import (
     sqn,
     verified,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.5", "label": "Theorem 10"}
 CASES = rls_cases(n=(1, 3), length=(1, 10), start=False)

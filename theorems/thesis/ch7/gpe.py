@@ -20,11 +20,11 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
-from theorems.maths.spectra import is_psd, lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_PSD,
@@ -37,7 +37,6 @@ from theorems.thesis.ch7._excitation import (
     sequences,
     window,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.5"}
 INV_SQ = scalar_spec("inv-square", "S_k = 1/(k+1)^2 (the thesis's (1/k^2))", p=2)

@@ -18,10 +18,10 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
+from oracles.numerics.exact import lam_min
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given, Proved, rel
 from theorems.engine.symbolic import Statement
-from theorems.maths.spectra import lam_min
 from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,

@@ -17,11 +17,11 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
+from oracles.numerics.exact import lam_max, lam_min, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths.limits import prove_limit
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
@@ -44,7 +44,6 @@ from theorems.thesis.ch7._excitation import (
     uniform_relation,
     window,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.4.2"}
 HARMONIC = scalar_spec("harmonic", "S_k = 1/(k+1)", p=1)

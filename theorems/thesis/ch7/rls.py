@@ -25,9 +25,9 @@ from hypothesis import strategies as st
 from oracles.excitation import findings as XF
 from oracles.numerics import recursions as RR
 from oracles.numerics.backends import ExactBackend
+from oracles.numerics.exact import lam_max, lam_min, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
@@ -44,7 +44,7 @@ from theorems.thesis.ch7._excitation import (
     sqn,
     uniform_relation,
 )
-from theorems.thesis.common.problems import guarded, problem, problems, rmin, stationarity
+from theorems.thesis.common.problems import guarded, problem, problems, stationarity
 
 SEC = {"chapter": 7, "section": "7.4.1"}
 PROP4 = {**SEC, "label": "Proposition 4"}

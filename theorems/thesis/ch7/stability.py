@@ -21,10 +21,10 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.excitation import linalg as XL
+from oracles.numerics.exact import is_psd, parse_exact, to_fmpq, to_fractions
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Proved, rel
 from theorems.engine.symbolic import Statement
-from theorems.maths.spectra import is_psd
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     H_P0,
@@ -221,7 +221,7 @@ def lyapunov_systems(draw: Any, steps: int = 6) -> dict[str, Any]:
         skew = [draw(st.sampled_from([0, 1, 2, -1, Fraction(1, 3)])) for _ in range(n * (n - 1) // 2)]
         R = mat([list(r) for r in XL.cayley(skew, n)]) if n > 1 else mat([[draw(st.sampled_from([1, -1]))]])
         rho = draw(st.sampled_from([Fraction(1), Fraction(1), Fraction(99, 100), Fraction(1, 2)]))
-        rq = flint.fmpq(rho.numerator, rho.denominator)
+        rq = to_fmpq(rho)
         As.append(rq * Mq[k + 1].inv() * R * Mq[k])
     # exact bounds: a <= lambda_min(Q_k) via det / tr^(n-1), b >= lambda_max(Q_k) via the trace
     los, his = [], []
@@ -234,14 +234,11 @@ def lyapunov_systems(draw: Any, steps: int = 6) -> dict[str, Any]:
     if not any(x):
         x[0] = Fraction(1)
 
-    def rows(M: flint.fmpq_mat) -> list[list[Fraction]]:
-        return [[Fraction(int(M[i, j].p), int(M[i, j].q)) for j in range(n)] for i in range(n)]
-
     return {
-        "Q": [rows(Q) for Q in Qs],
-        "A": [rows(A) for A in As],
-        "a": Fraction(int(lo.p), int(lo.q)),
-        "b": Fraction(int(hi.p), int(hi.q)),
+        "Q": [to_fractions(Q) for Q in Qs],
+        "A": [to_fractions(A) for A in As],
+        "a": parse_exact(lo),
+        "b": parse_exact(hi),
         "x": x,
         "k0": draw(st.integers(0, K - 1)),
     }

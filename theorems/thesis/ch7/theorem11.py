@@ -21,9 +21,9 @@ from hypothesis import strategies as st
 
 from oracles.excitation import linalg as XL
 from oracles.excitation.kernel import _bip, bip_windows
+from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import is_psd, lam_max, lam_min
 from theorems.thesis.ch7._excitation import (
     FUZZ_TRUST,
     GENERATED_MORE,
@@ -42,7 +42,6 @@ from theorems.thesis.ch7._excitation import (
     verified,
     window,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.5", "label": "Theorem 11"}
 

@@ -19,9 +19,9 @@ import flint
 from hypothesis import strategies as st
 
 from oracles.excitation import constructions as XC
+from oracles.numerics.exact import is_psd, lam_min, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import is_psd, lam_min
 from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
@@ -38,7 +38,6 @@ from theorems.thesis.ch7._excitation import (
     verified,
     window,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.6", "label": "Theorem 12"}
 POS_REACH = (

@@ -16,9 +16,9 @@ import flint
 from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
+from oracles.numerics.exact import is_psd, lam_min, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import is_psd, lam_min
 from theorems.thesis.ch7._excitation import (
     BIP_REACH,
     FUZZ_TRUST,
@@ -40,7 +40,6 @@ from theorems.thesis.ch7._excitation import (
     verified,
     window,
 )
-from theorems.thesis.common.problems import rmin
 
 SEC = {"chapter": 7, "section": "7.5"}
 PULSES = pulse_spec("pulses", "1, 0, 1, 0, 0, 1, 0, 0, 0, 1, ... (the n-th 1 followed by n 0's)", "1")

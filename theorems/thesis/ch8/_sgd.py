@@ -41,9 +41,13 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics import recursions as R
 from oracles.numerics.backends import ArbBackend, ExactBackend, UndecidableError
+from oracles.numerics.exact import eigenvalue_balls, eigenvalues, is_pd, is_psd, qmat, rmax, rmin
+from oracles.numerics.exact import less as below
+from oracles.numerics.exact import to_float as fl
+from oracles.numerics.exact import to_fmpq as fq
+from oracles.numerics.exact import to_fractions as frac_rows
 from theorems.engine.claims import Hypothesis, Measure, hypothesis
-from theorems.maths.spectra import eigenvalues, is_psd, qmat
-from theorems.thesis.common.problems import Outside, fl, rmax, rmin
+from theorems.thesis.common.problems import Outside
 
 __all__ = [
     "EXACT",
@@ -98,14 +102,6 @@ Qn = flint.fmpq
 Mq = flint.fmpq_mat
 
 
-def fq(x: Any) -> flint.fmpq:
-    """An exact ``fmpq`` from a Fraction, int, fmpq or decimal/rational string."""
-    if isinstance(x, flint.fmpq):
-        return x
-    f = Fraction(x)
-    return Qn(f.numerator, f.denominator)
-
-
 def eye(n: int) -> flint.fmpq_mat:
     return EXACT.eye(n)
 
@@ -113,19 +109,6 @@ def eye(n: int) -> flint.fmpq_mat:
 def exact_of(b: Any) -> bool:
     """Whether a relation runs in the exact backend (then exact spectra decide ties)."""
     return bool(getattr(b, "exact", False))
-
-
-def below(x: Any, y: Any) -> bool:
-    """``x < y`` decided: exact numbers compare; balls must be certainly below or certainly not
-    (:class:`UndecidableError` otherwise, so that the engine raises the precision)."""
-    if not (is_ball(x) or is_ball(y)):
-        return bool(x < y)
-    d = lift(x if is_ball(x) else fq(x)) - lift(y if is_ball(y) else fq(y))
-    if d < 0:
-        return True
-    if d >= 0:
-        return False
-    raise UndecidableError(f"{x} < {y} undecided")
 
 
 def is_ball(x: Any) -> bool:
@@ -171,18 +154,14 @@ def sym_eigs(Sm: Any, *, exact: bool = True) -> list[Any]:
     """Eigenvalues of a symmetric matrix.
 
     A rational matrix with ``exact=True``: exact rationals and certified balls
-    (:func:`theorems.maths.spectra.eigenvalues`, which isolates even eigenvalues equal to thousands
+    (:func:`oracles.numerics.exact.eigenvalues`, which isolates even eigenvalues equal to thousands
     of bits, at a cost).  Otherwise (a ball matrix, or ``exact=False``): Arb balls from
     ``acb_mat.eig`` at the working precision, clusters allowed -- fast, and the engine raises the
     precision when a ball cannot decide; relations pass ``exact=b.exact`` so that an exact tie
     (a norm equal to 1) is decided in the exact backend."""
     if isinstance(Sm, flint.fmpq_mat) and exact:
         return eigenvalues(Sm)
-    try:
-        ev = flint.acb_mat(lift(Sm)).eig(multiple=True)
-    except ValueError as exc:
-        raise UndecidableError(f"eigenvalues not isolated: {exc}") from None
-    return [e.real for e in ev]
+    return eigenvalue_balls(lift(Sm))
 
 
 def lmax(Sm: Any, *, exact: bool = True) -> Any:
@@ -282,19 +261,6 @@ def _unit(n: int, j: int) -> flint.fmpq_mat:
     v = Mq(n, 1)
     v[j, 0] = 1
     return v
-
-
-def is_pd(Sm: Any) -> bool:
-    """Positive definiteness of a symmetric matrix: exactly (rational) or decided with balls
-    (:class:`UndecidableError` when the ball of ``lambda_min`` contains 0)."""
-    if isinstance(Sm, flint.fmpq_mat):
-        return is_psd(Sm) and Sm.det() != 0
-    m = lmin(Sm)
-    if m > 0:
-        return True
-    if m <= 0:
-        return False
-    raise UndecidableError(f"lambda_min {m} undecided")
 
 
 def nullity(A: flint.fmpq_mat) -> int:
@@ -680,11 +646,6 @@ def H_T14(*, printed: bool = False, relations: Iterable[str] = ()) -> list[Hypot
 
 
 # ---- strategies (exact data at the edges of the hypotheses) ---------------------------------------------------------
-def frac_rows(M: Any) -> list[list[Fraction]]:
-    """Nested Fractions of an fmpq_mat."""
-    return [[Fraction(int(M[i, j].p), int(M[i, j].q)) for j in range(M.ncols())] for i in range(M.nrows())]
-
-
 def rank_one(v: Sequence[Fraction], s: Fraction = Fraction(1)) -> list[list[Fraction]]:
     """``s v v^T`` (rank one, ``lambda_max = s ||v||^2`` rational)."""
     return [[s * a * c for c in v] for a in v]

@@ -19,11 +19,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, parse_exact, qmat
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
 from theorems.maths.limits import prove_limit
-from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.common.problems import guarded
 
@@ -251,7 +251,7 @@ def _diverge(b: Any, inputs: Mapping[str, Any]) -> Measure:
     c = min(G.sq(y1), G.sq(y2))
     ok = all(G.sq(x) >= al ** (2 * k) * c for k, x in enumerate(xs))  # x* = 0: ||x_k - x*||^2 = alpha^(2k) ||y||^2
     L = sp.limit(
-        GROWTH.subs({aa: sp.Rational(int((al - 1).p), int((al - 1).q)), cc: sp.Rational(int(c.p), int(c.q))}), kk, sp.oo
+        GROWTH.subs({aa: sp.Rational(parse_exact(al - 1)), cc: sp.Rational(parse_exact(c))}), kk, sp.oo
     )
     return Measure(
         margin=flint.fmpq(1 if (ok and L == sp.oo) else -1),

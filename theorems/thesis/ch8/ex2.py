@@ -20,10 +20,10 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, qmat
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Computed, Fuzzed, Given, prove_and_fuzz
 from theorems.engine.symbolic import Statement
-from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 2"}

@@ -24,11 +24,11 @@ import flint
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat, rmax
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmax
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 4"}
 TRUST = "exact rational arithmetic and Arb-enclosed eigenvalues"

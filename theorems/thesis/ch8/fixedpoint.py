@@ -23,12 +23,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, reduction
 from theorems.maths.limits import prove_limit
 from theorems.maths.sequences import rational_orthogonal
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.common.problems import Outside, guarded
 

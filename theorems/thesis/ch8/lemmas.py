@@ -21,11 +21,11 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles.numerics.backends import UndecidableError
+from oracles.numerics.exact import is_psd, qmat, rmax, rmin
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.4"}
 TRUST = "exact rational arithmetic; norms from exact or Arb-enclosed eigenvalues"

@@ -13,13 +13,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import reduction
 from theorems.engine.stochastic import wilson
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import limit_relation, prove_limit
-from theorems.maths.spectra import qmat
 from theorems.thesis.common.problems import guarded
 
 __all__ = ["fl_matrix", "psd_matrices", "MC_CONF", "R_L4S", "R_L4M", "R_L4L", "ERF_EXPR", "lemma4_evidence"]

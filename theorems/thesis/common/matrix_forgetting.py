@@ -23,9 +23,10 @@ from hypothesis import strategies as st
 
 from oracles.numerics import recursions as RC
 from oracles.numerics.backends import ExactBackend
+from oracles.numerics.exact import is_pd, is_psd, qmat, qvec, to_fractions
+from oracles.numerics.exact import to_fmpq as fq
 from theorems.engine.claims import hypothesis
 from theorems.maths import sequences as SQ
-from theorems.maths.spectra import is_psd, qmat, qvec
 
 __all__ = [
     "EX",
@@ -35,7 +36,6 @@ __all__ = [
     "zeros",
     "fro2",
     "quad",
-    "is_pd",
     "rational",
     "vector",
     "spd",
@@ -69,13 +69,6 @@ def few(ctx: Any) -> int:
     return ctx.budget.scaled(20, 400, 4000)
 
 
-def fq(x: Any) -> flint.fmpq:
-    if isinstance(x, flint.fmpq):
-        return x
-    f = Fraction(x)
-    return Q(f.numerator, f.denominator)
-
-
 def eye(n: int) -> flint.fmpq_mat:
     return M([[1 if i == j else 0 for j in range(n)] for i in range(n)])
 
@@ -94,19 +87,6 @@ def fro2(A: flint.fmpq_mat) -> flint.fmpq:
 
 def quad(v: flint.fmpq_mat, A: flint.fmpq_mat) -> flint.fmpq:
     return (v.transpose() * A * v)[0, 0]
-
-
-def is_pd(A: flint.fmpq_mat) -> bool:
-    """Exact: symmetric and positive definite."""
-    return A == A.transpose() and is_psd(A) and A.det() != 0
-
-
-def _fr(x: flint.fmpq) -> Fraction:
-    return Fraction(int(x.p), int(x.q))
-
-
-def _lists(A: flint.fmpq_mat) -> list[list[Fraction]]:
-    return [[_fr(A[i, j]) for j in range(A.ncols())] for i in range(A.nrows())]
 
 
 # ---- exact strategies -------------------------------------------------------------------------------
@@ -235,7 +215,7 @@ def prop2_cases(draw: Any, *, n: tuple[int, int] = (1, 3), p: tuple[int, int] = 
         A = qmat(spd(rng, nn))
         for ph, Qi in zip(phis, Qs):
             A = A - qmat(ph).transpose() * qmat(Qi) * qmat(ph)
-        R = _lists(A)
+        R = to_fractions(A)
     else:
         R = symmetric(rng, nn, how)
     return {"phis": phis, "ys": ys, "Qs": Qs, "R": R, "alpha": vector(rng, nn), "theta": vector(rng, nn)}
@@ -266,7 +246,7 @@ def prop3_cases(draw: Any, *, n: tuple[int, int] = (1, 3), p: tuple[int, int] = 
     D = M(nn, nn)
     for k in range(KK):
         D = D + qmat(phis[k]).transpose() * qmat(Qs[k]) * qmat(phis[k])
-        Rs.append(_lists(qmat(spd(rng, nn)) - D) if kinds[k] == "from-A" else symmetric(rng, nn, kinds[k]))
+        Rs.append(to_fractions(qmat(spd(rng, nn)) - D) if kinds[k] == "from-A" else symmetric(rng, nn, kinds[k]))
         alphas.append(vector(rng, nn))
     return {"phis": phis, "ys": ys, "Qs": Qs, "theta0": theta0, "Rs": Rs, "alphas": alphas}
 

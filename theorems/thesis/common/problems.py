@@ -12,7 +12,7 @@ rates), ``N`` (window), ``alpha`` (lower bound of (4.16)), ``lam``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -21,8 +21,10 @@ import flint
 
 from oracles.numerics import recursions as R
 from oracles.numerics.backends import ExactBackend
+from oracles.numerics.exact import is_psd, parse_exact, qmat, qvec, sqnorm
+from oracles.numerics.exact import to_float as fl
+from oracles.numerics.exact import to_fmpq as fq
 from theorems.engine.claims import Measure
-from theorems.maths.spectra import is_psd, qmat, qvec, sqnorm
 
 __all__ = [
     "Problem",
@@ -53,24 +55,6 @@ __all__ = [
 
 Q = flint.fmpq
 M = flint.fmpq_mat
-
-
-def fq(x: Any) -> flint.fmpq:
-    f = Fraction(x)
-    return Q(f.numerator, f.denominator)
-
-
-def fl(x: Any) -> float:
-    """Float of an fmpq / arb / Fraction (for slack normalisation only)."""
-    try:
-        if isinstance(x, flint.arb):
-            return float(x.mid())
-        if isinstance(x, flint.fmpq):
-            return int(x.p) / int(x.q)
-        return float(x)
-    except OverflowError:
-        neg = (x < 0) if not isinstance(x, flint.arb) else (x.mid() < 0)
-        return -float("inf") if neg else float("inf")
 
 
 def eye(n: int) -> flint.fmpq_mat:
@@ -151,7 +135,7 @@ def problem(
 
         if alpha is None or N is None or alpha <= 0:
             raise Outside("(4.16) persistent: alpha > 0")
-        if not pe_lower_bound_cached(inputs["phis"], N, Fraction(int(alpha.p), int(alpha.q))):
+        if not pe_lower_bound_cached(inputs["phis"], N, parse_exact(alpha)):
             raise Outside("(4.16) persistent: alpha I <= sum_{i=0}^N phi_{i+j}^T phi_{i+j} on every window")
     return Problem(n, p, len(phis), P0, theta0, theta, phis, ys, betas, N, alpha, inputs)
 
@@ -263,25 +247,6 @@ def stationarity(J: Callable[[flint.fmpq_mat], flint.fmpq], theta: flint.fmpq_ma
         d = J(theta + e) - J(theta - e)
         tot += d * d
     return tot
-
-
-def rmax(values: Iterable[Any]) -> Any:
-    """The maximum of exact numbers and balls, rigorously: exact when every value is an ``fmpq``,
-    else the Arb ``max`` of all (a ball holding the true maximum).  Never ``max(..., key=float)``:
-    values that round to the same float (``0`` and ``1e-450``) would tie and the smaller might win."""
-    vals = list(values)
-    if all(isinstance(v, flint.fmpq) for v in vals):
-        return max(vals)
-    out = None
-    for v in vals:
-        a = v if isinstance(v, flint.arb) else flint.arb(v)
-        out = a if out is None else out.max(a)
-    return out
-
-
-def rmin(values: Iterable[Any]) -> Any:
-    """The minimum, rigorously, as :func:`rmax`."""
-    return -rmax(-v for v in values)
 
 
 def worst(items: Sequence[tuple[Any, Any, Any, Mapping[str, Any]]], test: str = ">=0") -> Measure:

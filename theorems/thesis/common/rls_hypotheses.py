@@ -88,7 +88,7 @@ def _is_int(x: Any) -> bool:
 # ---- P_0, lambda -------------------------------------------------------------------------------------------
 @hypothesis("P_0 in P^n", "P_0 symmetric positive definite ((2.12); Theorem 3: P_0 in P^n)")
 def P0_PD(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.maths.spectra import is_psd, qmat
+    from oracles.numerics.exact import is_psd, qmat
 
     P = qmat(inputs["P0"])
     return P == P.transpose() and is_psd(P) and P.det() != 0
@@ -161,7 +161,7 @@ def BETA_GE_1(b: Any, inputs: Mapping[str, Any]) -> bool:
 
 # ---- the noise -----------------------------------------------------------------------------------------------------
 def _V(inputs: Mapping[str, Any]) -> Any:
-    from theorems.maths.spectra import qmat
+    from oracles.numerics.exact import qmat
 
     return qmat(inputs["V"])
 
@@ -177,7 +177,7 @@ def _p_matches(inputs: Mapping[str, Any], V: Any) -> bool:
     "(no noise) is excluded so that no refutation rests on a degenerate 'noise'; singular V != 0 is allowed",
 )
 def NOISE_V(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.maths.spectra import is_psd
+    from oracles.numerics.exact import is_psd
 
     V = _V(inputs)
     nonzero = any(V[i, j] != 0 for i in range(V.nrows()) for j in range(V.ncols()))
@@ -186,7 +186,7 @@ def NOISE_V(b: Any, inputs: Mapping[str, Any]) -> bool:
 
 @hypothesis("V in P^p", "the corrected forms: the noise variance V positive definite (lambda_min(V) > 0)")
 def NOISE_V_PD(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.maths.spectra import is_psd
+    from oracles.numerics.exact import is_psd
 
     V = _V(inputs)
     return V == V.transpose() and is_psd(V) and V.det() != 0 and _p_matches(inputs, V)

@@ -20,11 +20,11 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, lam_max, lam_min, parse_exact, qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.engine.stochastic import bonferroni, mean_interval, montecarlo_evidence
 from theorems.maths import sequences as SQ
-from theorems.maths.spectra import is_psd, lam_max, lam_min, qmat, qvec
 from theorems.thesis.common.consistency import error_moments, float_problem, mc_errors
 from theorems.thesis.common.problems import (
     M_sum,
@@ -122,7 +122,7 @@ def _setup(inputs: Mapping[str, Any]) -> tuple[Any, Any, Any, Any]:
     if not is_psd(V):
         raise Outside("V positive semidefinite")
     bu = fq(inputs["beta_up"])
-    if not pe_upper_bound_holds(inputs["phis"], pr.N, Fraction(int(bu.p), int(bu.q))):
+    if not pe_upper_bound_holds(inputs["phis"], pr.N, parse_exact(bu)):
         raise Outside("(4.17) beta < oo an upper bound of the window sums")
     return pr, V, bu, rho_seq(pr.betas)
 

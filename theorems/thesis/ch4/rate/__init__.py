@@ -19,12 +19,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_max
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, prove_and_fuzz, reduction, rel
 from theorems.engine.symbolic import Statement
 from theorems.maths.limits import limit_relation
 from theorems.maths.rates import fit_geometric, fit_power, rate_evidence
-from theorems.maths.spectra import lam_max
 from theorems.thesis.common.problems import (
     Q,
     fq,

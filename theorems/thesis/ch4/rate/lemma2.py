@@ -17,10 +17,10 @@ import numpy as np
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, parse_exact
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, instance
 from theorems.maths import sequences as SQ
-from theorems.maths.spectra import is_psd
 from theorems.thesis.common.problems import (
     PERSISTENT_KINDS,
     Q,
@@ -56,7 +56,7 @@ def _lemma2_inputs(pr: Any, inputs: Mapping[str, Any]) -> tuple[list[Any], list[
     if any(x < 0 for x in a) or any(a[i + 1] < a[i] for i in range(len(a) - 1)):
         raise _Out("(a_i) nondecreasing and nonnegative")
     bu = fq(inputs["beta_up"])
-    if not pe_upper_bound_holds(inputs["phis"], pr.N, Fraction(int(bu.p), int(bu.q))):
+    if not pe_upper_bound_holds(inputs["phis"], pr.N, parse_exact(bu)):
         raise _Out("(4.17) beta is an upper bound of the window sums")
     Ss = [outer(ph) for ph in pr.phis]
     kmax = pr.K - 1 - pr.N  # every window the bound touches lies inside the data

@@ -11,9 +11,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from oracles.numerics.exact import lam_max, lam_min
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import lam_max, lam_min
 from theorems.thesis.common.problems import (
     M_sum,
     Q,

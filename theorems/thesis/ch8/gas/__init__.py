@@ -20,9 +20,9 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
+from oracles.numerics.exact import is_psd, qmat
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.common.problems import guarded
 

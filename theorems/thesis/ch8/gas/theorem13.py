@@ -20,12 +20,12 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat, qvec, rmax, rmin
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, chain, prove_and_fuzz
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmax, rmin
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.4", "label": "Theorem 13"}
 PROOF = {"chapter": 8, "section": "8.4", "label": "Theorem 13 (proof)"}

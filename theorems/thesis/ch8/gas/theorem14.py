@@ -27,12 +27,12 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
+from oracles.numerics.exact import is_psd, qvec, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
-from theorems.maths.spectra import is_psd, qvec
 from theorems.thesis.ch8 import _sgd as G
-from theorems.thesis.common.problems import Outside, guarded, rmin
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.5", "label": "Theorem 14"}
 PROOF = {"chapter": 8, "section": "8.5", "label": "Theorem 14 (proof)"}
