@@ -32,6 +32,7 @@ import flint
 import mpmath
 import numpy as np
 
+from oracles.numerics.exact import to_fmpq
 from theorems.engine.evidence import Evidence
 
 __all__ = [
@@ -98,7 +99,7 @@ def wilson_balls(successes: int, n: int, confidence: Any = 0.95, *, prec: int = 
     if not 0 < c < 1:
         raise ValueError(f"confidence {confidence} outside (0, 1)")
     with flint.ctx.workprec(prec):
-        z = flint.arb(2).sqrt() * flint.arb(flint.fmpq(c.numerator, c.denominator)).erfinv()
+        z = flint.arb(2).sqrt() * flint.arb(to_fmpq(c)).erfinv()
         N = flint.arb(n)
         p = flint.arb(successes) / N
         z2 = z * z

@@ -15,7 +15,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.exact import lam_max, lam_min
+from oracles.numerics.exact import lam_max, lam_min, to_fmpq
 
 R = sp.Rational
 alpha, gamma, beta, delta = sp.symbols("alpha gamma beta delta", real=True)
@@ -62,9 +62,9 @@ def arb_lower(xb: flint.arb) -> Fraction:
 def alpha_bar_lower(g: Fraction, b: Fraction, d: Fraction) -> Fraction:
     """A rational lower bound of (3.13) (Arb at 256 bits), for drawing alpha below alpha_bar."""
     with flint.ctx.workprec(256):
-        G_ = flint.arb(flint.fmpq(g.numerator, g.denominator))
+        G_ = flint.arb(to_fmpq(g))
         rad = (g - 1) ** 2 + 4 * b * d  # exact, so a tiny positive radicand stays positive
-        f = flint.arb(flint.fmpq(rad.numerator, rad.denominator)).sqrt()
+        f = flint.arb(to_fmpq(rad)).sqrt()
         ab = 2 * (1 - f) / (3 - G_ - f)  # (3.13) simplified: numerator 2(b + f)(1 - f), denominator (b + f)(2 - b - f)
         return max(Fraction(0), arb_lower(ab))
 
@@ -166,7 +166,7 @@ def sigma_bounds_rational(g: Fraction, be: Fraction, d: Fraction, a: Fraction) -
     with flint.ctx.workprec(256):
 
         def q(v: Fraction) -> flint.arb:
-            return flint.arb(flint.fmpq(v.numerator, v.denominator))
+            return flint.arb(to_fmpq(v))
 
         def sig(aa: Fraction) -> flint.arb:
             r = (g - 1 - aa) ** 2 + 4 * be * d

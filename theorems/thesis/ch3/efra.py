@@ -20,7 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.exact import lam_max, lam_min
+from oracles.numerics.exact import lam_max, lam_min, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
@@ -155,7 +155,7 @@ def efra_run(draw: Any, max_n: int = 4, max_K: int = 4, min_n: int = 1) -> dict[
     import flint
 
     with flint.ctx.workprec(256):
-        q = {k: flint.arb(flint.fmpq(v.numerator, v.denominator)) for k, v in prm.items()}
+        q = {k: flint.arb(to_fmpq(v)) for k, v in prm.items()}
         a, g, be, d = q["alpha"], q["gamma"], q["beta"], q["delta"]
         sg = ((a - g) ** 2 + 4 * be * d).sqrt() - (a - g)
         sg = sg / (2 * d)
@@ -399,7 +399,7 @@ def _between(d: dict[str, Fraction]) -> Fraction:
     import flint
 
     with flint.ctx.workprec(256):
-        q = {k: flint.arb(flint.fmpq(d[k].numerator, d[k].denominator)) for k in NAMES}
+        q = {k: flint.arb(to_fmpq(d[k])) for k in NAMES}
         a, g, be, de = q["alpha"], q["gamma"], q["beta"], q["delta"]
         sg = (((a - g) ** 2 + 4 * be * de).sqrt() - (a - g)) / (2 * de)
         nu = (g + (g * g + 4 * be * de).sqrt()) / (2 * de)

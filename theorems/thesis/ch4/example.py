@@ -19,6 +19,7 @@ from typing import Any
 import flint
 import numpy as np
 
+from oracles.numerics.exact import to_fmpq
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Computed, Given, given, printed_relation
 
@@ -32,7 +33,7 @@ def zoh(inputs: Mapping[str, Any], per_unit_mass: bool) -> dict[str, flint.arb]:
 
     def a(v: Any) -> flint.arb:
         f = Fraction(v)
-        return flint.arb(flint.fmpq(f.numerator, f.denominator))
+        return flint.arb(to_fmpq(f))
 
     m, k, bb, T = a(inputs["m"]), a(inputs["k"]), a(inputs["b"]), a(inputs["T"])
     A = flint.arb_mat([[0, 1], [-k / m, -bb / m]])

@@ -61,7 +61,7 @@ def _arb(v: Any) -> flint.arb:
     if isinstance(v, flint.fmpq):
         return flint.arb(v)
     f = Fraction(v)
-    return flint.arb(flint.fmpq(f.numerator, f.denominator))
+    return flint.arb(_fq(f))
 
 
 VAR = st.one_of(interval(Fraction(1, 100), 100), st.sampled_from([Fraction(1), Fraction(2), Fraction(1, 2)]))

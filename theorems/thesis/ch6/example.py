@@ -42,6 +42,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
+from oracles.numerics.exact import to_fmpq
 from theorems.engine import simulation as bh
 from theorems.engine.claims import Measure, Relation, claim, hypothesis, table
 from theorems.engine.sources import Computed, Fuzzed, Given, printed_relation
@@ -162,7 +163,7 @@ W = sp.Rational(1, 100)
 
 
 def _sin(k: int, w: Fraction) -> flint.arb:
-    return (flint.arb(flint.fmpq(w.numerator, w.denominator)) * k).sin()
+    return (flint.arb(to_fmpq(w)) * k).sin()
 
 
 def _u(k: int) -> flint.arb:
@@ -324,9 +325,9 @@ def _rel_636(b: Any, inputs: Mapping[str, Any]) -> Measure:
     be = _beta636(E, eta, gamma)
     m = min(be - 1, 1 + eta * gamma - be)
     return Measure(
-        margin=flint.fmpq(m.numerator, m.denominator),
+        margin=to_fmpq(m),
         test=">=0",
-        quantities={"beta_k": flint.fmpq(be.numerator, be.denominator)},
+        quantities={"beta_k": to_fmpq(be)},
     )
 
 
@@ -377,10 +378,10 @@ def _rel_637(corrected: bool):
         E2 = Fraction(terms) * r * r / tau  # every residual of the window of size r
         d = E2 - r * r
         return Measure(
-            margin=flint.fmpq(d.numerator, d.denominator),
+            margin=to_fmpq(d),
             test="==0",
             quantities={
-                "E_tau^2": flint.fmpq(E2.numerator, E2.denominator),
+                "E_tau^2": to_fmpq(E2),
                 "mean square residual": flint.fmpq((r * r).numerator, (r * r).denominator),
             },
         )

@@ -12,13 +12,12 @@ from collections.abc import Mapping
 from fractions import Fraction
 from typing import Any
 
-import flint
 from hypothesis import strategies as st
 
 from oracles.excitation import constructions as XC
 from oracles.excitation import sequences as XS
 from oracles.excitation.findings import is_bip_prefix
-from oracles.numerics.exact import lam_min, parse_exact, rmin
+from oracles.numerics.exact import lam_min, parse_exact, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.ch7._excitation import (
@@ -255,7 +254,7 @@ claim(
 def _pe_meop(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
-    a = flint.fmpq(alpha.numerator, alpha.denominator)
+    a = to_fmpq(alpha)
     items = [lam_min(window(S, m * (N + 1), m * (N + 1) + N)) - a for m in range(len(S) // (N + 1))]
     if not items:
         return Measure(outside="no whole window in the prefix")
@@ -299,7 +298,7 @@ def _h_uniform(b: Any, inputs: Mapping[str, Any]) -> bool:
         and g > 0
         and len(S) >= 2 * L + 1
         and all(
-            is_psd(window(S, m * L, m * L + L - 1) - flint.fmpq(g.numerator, g.denominator) * eye(n))
+            is_psd(window(S, m * L, m * L + L - 1) - to_fmpq(g) * eye(n))
             for m in range(len(S) // L)
         )
     )
@@ -323,11 +322,11 @@ def _meop_pe(b: Any, inputs: Mapping[str, Any]) -> Measure:
         k = -(-j // L)  # the first U_k starting at or after j: U_k subset (j, ..., j + N)
         contained = k * L + L - 1 <= j + N
         items.append(Fraction(0 if contained else -1))
-        items.append(lam_min(window(S, j, j + N) - flint.fmpq(g.numerator, g.denominator) * eye(n)))
+        items.append(lam_min(window(S, j, j + N) - to_fmpq(g) * eye(n)))
     if not items:
         return Measure(outside="no window of N + 1 steps")
     return Measure(
-        margin=rmin(flint.fmpq(x.numerator, x.denominator) if isinstance(x, Fraction) else x for x in items),
+        margin=rmin(to_fmpq(x) if isinstance(x, Fraction) else x for x in items),
         test=">=0",
         quantities={"N": N},
     )

@@ -20,7 +20,7 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin
+from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz
@@ -54,7 +54,7 @@ def _predicate(inputs: Mapping[str, Any], printed9: bool) -> Measure:
     S = as_mats(inputs)
     k, N = int(Fraction(inputs["k"])), int(Fraction(inputs["N"]))
     alpha = Fraction(inputs["alpha"])
-    a = flint.fmpq(alpha.numerator, alpha.denominator)
+    a = to_fmpq(alpha)
     n = S[0].nrows()
     if not (0 <= k and 0 <= N and k + N < len(S)) or alpha <= 0:
         return Measure(outside="k, N_k in N_0 with the window inside the prefix, alpha_k > 0")
@@ -142,7 +142,7 @@ def _def9c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     vals = []
     for _ in range(2):  # evaluated twice from the same data: determined
         ok = all(
-            k + N < len(S) and is_psd(window(S, k, k + N) - flint.fmpq(a.numerator, a.denominator) * eye(n))
+            k + N < len(S) and is_psd(window(S, k, k + N) - to_fmpq(a) * eye(n))
             for k, (N, a) in enumerate(zip(Ns, alphas))
         )
         vals.append(ok)
@@ -302,7 +302,7 @@ def _alpha_lower(b: Any, inputs: Mapping[str, Any]) -> Measure:
     a = _alpha_nk(k, 1)
     lo = Fraction(1, k + 1)
     return Measure(
-        margin=flint.fmpq(a.numerator, a.denominator) - flint.fmpq(1, k + 1),
+        margin=to_fmpq(a) - flint.fmpq(1, k + 1),
         test=">=0",
         quantities={"alpha_k": a, "1/(k+1)": lo},
     )
@@ -374,7 +374,7 @@ def _display(shift: int, what: str) -> Relation:
         a = _alpha_nk(k, shift)
         d = _DISPLAY[k]
         return Measure(
-            margin=flint.fmpq(a.numerator, a.denominator) - flint.fmpq(d.numerator, d.denominator),
+            margin=to_fmpq(a) - to_fmpq(d),
             test="==0",
             quantities={f"alpha_k with N_k = k{'+' + str(shift) if shift else ''}": a, "displayed": d},
         )
@@ -392,7 +392,7 @@ def _termwise(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     d = _DISPLAY[k]
     lo = Fraction(k + 1, (k + 1) ** 2)
-    return Measure(margin=flint.fmpq(d.numerator, d.denominator) - flint.fmpq(lo.numerator, lo.denominator), test=">=0")
+    return Measure(margin=to_fmpq(d) - to_fmpq(lo), test=">=0")
 
 
 R_TERMWISE = Relation(
@@ -439,7 +439,7 @@ def _fig73(b: Any, inputs: Mapping[str, Any]) -> Measure:
     w = sum((s_gpe2(i) for i in range(k, 2 * k + 2)), Fraction(0))  # Figure 7.3's window k .. k + N_k, N_k = k + 1
     d = _DISPLAY[k]
     return Measure(
-        margin=flint.fmpq(w.numerator, w.denominator) - flint.fmpq(d.numerator, d.denominator),
+        margin=to_fmpq(w) - to_fmpq(d),
         test="==0",
         quantities={"window sum": w, "displayed": d},
     )

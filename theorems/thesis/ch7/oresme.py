@@ -18,7 +18,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
-from oracles.numerics.exact import lam_min
+from oracles.numerics.exact import lam_min, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given, Proved, rel
 from theorems.engine.symbolic import Statement
@@ -57,7 +57,7 @@ def _group(b: Any, inputs: Mapping[str, Any]) -> Measure:
         return Measure(outside="j in 1..14")
     g = sum((Fraction(1, i) for i in range(2 ** (j - 1) + 1, 2**j + 1)), Fraction(0))
     return Measure(
-        margin=flint.fmpq(g.numerator, g.denominator) - flint.fmpq(1, 2), test=">=0", quantities={"group sum": g}
+        margin=to_fmpq(g) - flint.fmpq(1, 2), test=">=0", quantities={"group sum": g}
     )
 
 
@@ -247,7 +247,7 @@ def _lemma10(b: Any, inputs: Mapping[str, Any]) -> Measure:
             tot += a[n_]
             if n_ > p and tot >= a0:
                 return Measure(
-                    margin=flint.fmpq(tot.numerator, tot.denominator) - flint.fmpq(a0.numerator, a0.denominator),
+                    margin=to_fmpq(tot) - to_fmpq(a0),
                     test=">=0",
                     quantities={"n": n_, "a_0": a0},
                 )
@@ -305,7 +305,7 @@ def _l10proof(b: Any, inputs: Mapping[str, Any]) -> Measure:
     if not items:
         return Measure(outside="no n > l in the prefix")
     m = min(items)
-    return Measure(margin=flint.fmpq(m.numerator, m.denominator), test=">=0")
+    return Measure(margin=to_fmpq(m), test=">=0")
 
 
 R_L10P = Relation(

@@ -17,7 +17,7 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles.numerics.exact import lam_max, lam_min, rmin
+from oracles.numerics.exact import lam_max, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
@@ -71,7 +71,7 @@ def _def7(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     n = S[0].nrows()
-    a = flint.fmpq(alpha.numerator, alpha.denominator)
+    a = to_fmpq(alpha)
     items = [lam_min(window(S, j, j + N + 1) - a * eye(n)) for j in range(len(S) - N - 1)]
     if not items:
         return Measure(outside="no window of N + 2 steps in the prefix")
@@ -101,7 +101,7 @@ claim(
 def _prop5(b: Any, inputs: Mapping[str, Any], link: int = 0) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
-    a = flint.fmpq(alpha.numerator, alpha.denominator)
+    a = to_fmpq(alpha)
     n = S[0].nrows()
     P = partial(S)
     items = []
@@ -160,7 +160,7 @@ claim(
 def _thm9(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
-    a = flint.fmpq(alpha.numerator, alpha.denominator)
+    a = to_fmpq(alpha)
     P0inv = mat(inputs["P0"]).inv()
     th0 = col(inputs["theta"])
     ths, Ps = rls_path(P0inv, S, th0, 0)
@@ -447,7 +447,7 @@ def _hb(b: Any, inputs: Mapping[str, Any]) -> Measure:
     H = sum((Fraction(1, p) for p in range(1, k + 2)), Fraction(0))  # H_{k+1} = sum_{i<=k} 1/(i+1)
     with flint.ctx.workprec(128):
         rhs = flint.arb(k + 1).log() + 1
-        hq = flint.arb(flint.fmpq(H.numerator, H.denominator))
+        hq = flint.arb(to_fmpq(H))
         return Measure(margin=rhs - hq, test=">0", quantities={"H_{k+1}": hq, "log(k+1) + 1": rhs}, scale=fl(rhs))
 
 
@@ -530,7 +530,7 @@ def _contra_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     with flint.ctx.workprec(128):
         k = 1
         for _ in range(200):  # the first k = 2^i - 1 where the linear lower bound passes log(k+1) + 1
-            lhs = flint.arb(flint.fmpq(alpha.numerator, alpha.denominator)) * (flint.arb(k + 1) / (N + 1) - 1)
+            lhs = flint.arb(to_fmpq(alpha)) * (flint.arb(k + 1) / (N + 1) - 1)
             rhs = flint.arb(k + 1).log() + 1
             if lhs > rhs:
                 break

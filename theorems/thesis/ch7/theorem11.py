@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from oracles.excitation import linalg as XL
 from oracles.excitation.kernel import _bip, bip_windows
-from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin
+from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
 from theorems.thesis.ch7._excitation import (
@@ -84,7 +84,7 @@ def construction(S: list[flint.fmpq_mat], eps: flint.fmpq) -> list[tuple[int, in
 
 def _h_eps(inputs: Mapping[str, Any]) -> flint.fmpq:
     e = Fraction(inputs["eps"])
-    return flint.fmpq(e.numerator, e.denominator)
+    return to_fmpq(e)
 
 
 def _716(b: Any, inputs: Mapping[str, Any]) -> Measure:
@@ -106,7 +106,7 @@ def _716(b: Any, inputs: Mapping[str, Any]) -> Measure:
             items.append(h_m - lmx - eps)  # link 2: h_{m_{k+1}} >= lambda_max(sum over the union) + eps
         items.append(Fraction(0 if is_psd(window(S, a, c) - eps * eye(n)) else -1))  # sum_{U~_{k+1}} S >= eps I
     return Measure(
-        margin=rmin(flint.fmpq(x.numerator, x.denominator) if isinstance(x, Fraction) else x for x in items),
+        margin=rmin(to_fmpq(x) if isinstance(x, Fraction) else x for x in items),
         test=">=0",
         quantities={"windows": str([(a, c) for a, c, _, _ in wins])},
     )

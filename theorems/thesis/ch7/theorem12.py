@@ -19,7 +19,7 @@ import flint
 from hypothesis import strategies as st
 
 from oracles.excitation import constructions as XC
-from oracles.numerics.exact import is_psd, lam_min, rmin
+from oracles.numerics.exact import is_psd, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.ch7._excitation import (
@@ -184,7 +184,7 @@ H_S0C = Hypothesis(
 
 def _gap(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s0, c = Fraction(inputs["s0"]), Fraction(inputs["c"])
-    lams = [flint.fmpq(s0.numerator, s0.denominator)] + [flint.fmpq(c.numerator, c.denominator)] * 11
+    lams = [to_fmpq(s0)] + [to_fmpq(c)] * 11
     groups, thr = grouping(lams, printed=True)
     return Measure(margin=thr, test=">0", quantities={"groups": str(groups), "inf g = lambda_0": thr})
 

@@ -16,7 +16,7 @@ import flint
 from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
-from oracles.numerics.exact import is_psd, lam_min, rmin
+from oracles.numerics.exact import is_psd, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.ch7._excitation import (
@@ -116,7 +116,7 @@ def _def10(b: Any, inputs: Mapping[str, Any]) -> Measure:
     n = S[0].nrows()
     alphas = [Fraction(a) for a in inputs["alpha"]]
     ok = [
-        is_psd(window(S, a, c) - flint.fmpq(al.numerator, al.denominator) * eye(n))
+        is_psd(window(S, a, c) - to_fmpq(al) * eye(n))
         for (a, c), al in zip(_wins(inputs), alphas)
     ]
     return Measure(margin=Fraction(0 if all(ok) else -1), test=">=0", quantities={"windows": len(ok)})
@@ -157,7 +157,7 @@ def _suff(b: Any, inputs: Mapping[str, Any], link: int) -> Measure:
     for n in range(len(S)):
         Kn = max((m for m, (_, c) in enumerate(wins) if c <= n), default=-1)  # max of the empty set: the empty sum
         s_lam = sum(lams[: Kn + 1], flint.fmpq(0))
-        s_al = sum((flint.fmpq(a.numerator, a.denominator) for a in alphas[: Kn + 1]), flint.fmpq(0))
+        s_al = sum((to_fmpq(a) for a in alphas[: Kn + 1]), flint.fmpq(0))
         if link == 1 and Kn == 0 and wins[0][1] == n:
             continue  # sum_{k<=n} S_k is the window W_0 itself: an equality
         items.append(lam_min(P[n]) - s_lam if link == 1 else s_lam - s_al)
@@ -200,7 +200,7 @@ claim(
 def _pe_windows(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
-    a = flint.fmpq(alpha.numerator, alpha.denominator)
+    a = to_fmpq(alpha)
     n = S[0].nrows()
     items = [lam_min(window(S, m * (N + 1), m * (N + 1) + N) - a * eye(n)) for m in range(len(S) // (N + 1))]
     if not items:
@@ -372,7 +372,7 @@ def _row(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     alpha = Fraction(inputs["alpha"])
     n = S[0].nrows()
-    win = is_psd(S[0] - flint.fmpq(alpha.numerator, alpha.denominator) * eye(n))
+    win = is_psd(S[0] - to_fmpq(alpha) * eye(n))
     vals = [win and divergent for divergent in (True, False)]
     return Measure(
         margin=Fraction(0 if vals[0] == vals[1] else -1),
@@ -449,7 +449,7 @@ def _ineq(b: Any, inputs: Mapping[str, Any], printed: bool) -> Measure:
     items = []
     for (a, c), al in zip(_wins(inputs), alphas):
         lm = lam_min(window(S, a, c))
-        q = flint.fmpq(al.numerator, al.denominator)
+        q = to_fmpq(al)
         items.append(q - lm if printed else lm - q)
     return Measure(margin=rmin(items), test=">=0", quantities={"windows": len(items)})
 
@@ -510,7 +510,7 @@ def _positivity(b: Any, inputs: Mapping[str, Any]) -> Measure:
     lams = [s0] + [c] * 7  # lambda_min over the singleton windows W_0, W_1, ...
     m = min(lams)
     return Measure(
-        margin=flint.fmpq(m.numerator, m.denominator),
+        margin=to_fmpq(m),
         test=">0",
         quantities={"lambda_min(S_0)": s0, "lambda_min(S_k), k >= 1": c},
     )

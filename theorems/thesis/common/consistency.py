@@ -20,6 +20,7 @@ from typing import Any
 import flint
 import numpy as np
 
+from oracles.numerics.exact import to_float
 from theorems.engine.stochastic import Interval, bonferroni, mean_interval, montecarlo_evidence, wilson
 from theorems.maths.covariance import Moments, propagate
 from theorems.thesis.common.problems import Problem, eye, outer, vrf_step
@@ -51,14 +52,14 @@ def error_moments(pr: Problem, V: flint.fmpq_mat, *, random_theta0: bool, K: int
 
 def float_problem(pr: Problem) -> dict[str, np.ndarray]:
     def f(A: flint.fmpq_mat) -> np.ndarray:
-        return np.array([[int(A[i, j].p) / int(A[i, j].q) for j in range(A.ncols())] for i in range(A.nrows())])
+        return np.array([[to_float(A[i, j]) for j in range(A.ncols())] for i in range(A.nrows())])
 
     return {
         "P0": f(pr.P0),
         "theta0": f(pr.theta0)[:, 0],
         "theta": f(pr.theta)[:, 0],
         "phis": np.array([f(ph) for ph in pr.phis]),
-        "betas": np.array([int(b.p) / int(b.q) for b in pr.betas]) if pr.betas else np.ones(pr.K),
+        "betas": np.array([to_float(b) for b in pr.betas]) if pr.betas else np.ones(pr.K),
     }
 
 

@@ -13,7 +13,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.exact import qmat
+from oracles.numerics.exact import qmat, to_float
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import reduction
@@ -31,7 +31,7 @@ def fl_matrix(A: Any) -> np.ndarray:
     if isinstance(A, list | tuple) and A and not isinstance(A[0], list | tuple):
         return np.array([float(Fraction(v)) for v in A])
     M = qmat(A)
-    return np.array([[int(M[i, j].p) / int(M[i, j].q) for j in range(M.ncols())] for i in range(M.nrows())])
+    return np.array([[to_float(M[i, j]) for j in range(M.ncols())] for i in range(M.nrows())])
 
 
 @st.composite
