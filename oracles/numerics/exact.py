@@ -65,6 +65,7 @@ __all__ = [
     "MAX_NUMBER_STRING",
     "MAX_DECIMAL_EXPONENT",
     "RATIONAL",
+    "MPF",
     "parse_exact",
     "mpf_fraction",
     "to_fmpq",
@@ -110,12 +111,13 @@ _DECIMAL = re.compile(r"^\s*[+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE]([+-]?[0-9]+))
 MAX_NUMBER_STRING = 100_000
 MAX_DECIMAL_EXPONENT = 10_000
 
-_MPF = mpmath.ctx_mp_python._mpf  # base class of every context's mpf
+#: The base class of every mpmath context's ``mpf``.
+MPF = mpmath.ctx_mp_python._mpf
 
 
 def mpf_fraction(x: Any) -> Fraction:
     """Exact value of an mpmath ``mpf`` or a flint ``arf`` midpoint."""
-    if isinstance(x, _MPF):
+    if isinstance(x, MPF):
         sign, man, exp, _ = x._mpf_
         man, exp = (-int(man) if sign else int(man)), int(exp)
     else:
@@ -158,7 +160,7 @@ def parse_exact(x: Any) -> Fraction:
         return Fraction(int(x))
     if isinstance(x, flint.fmpz):
         return Fraction(int(x))
-    if isinstance(x, _MPF):
+    if isinstance(x, MPF):
         if not mpmath.isfinite(x):
             raise ValueError(f"not a finite number: {x!r}")
         return mpf_fraction(x)
