@@ -10,14 +10,14 @@ This package depends on numpy alone.
 """
 
 from . import efra, errors, forgetting, matrix, mrls, scenarios, sgd, systems
-from ._base import Estimator, Schedule
+from ._base import Estimator, Schedule, run
 from .efra import EFRA
 from .matrix import MatrixForgetting
 from .mrls import MRLS
 from .rls import CRF, RLS
 from .scenarios import scenario
 from .sgd import SGD
-from .trajectory import Trajectory, run
+from .trajectory import Trajectory
 from .vrf import VRF
 
 __all__ = [

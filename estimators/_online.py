@@ -1,21 +1,26 @@
 """The online update of CRF and VRF for one output (p = 1), checked without a factorisation.
 
 ``update(phi, y)`` of :class:`~estimators.CRF` (3.3)-(3.4) and :class:`~estimators.VRF`
-(4.11)-(4.13) with p = 1 runs here.  Both are the rank-one downdate
+(4.11)-(4.13) with p = 1 runs here.  Both are the rank-one update of :mod:`estimators._rank_one`
 
     s = phi P phi^T,  d = c + g s,  e = y - phi theta
     P_{k+1} = a P_k - (b / d) u u^T,  u = P_k phi^T
     theta_{k+1} = theta_k + (h / d) e u
 
-with ``(a, b, c, g, h) = (1/lam, 1/lam, lam, 1, 1)`` for CRF and ``(beta, beta^2, 1, beta, beta)``
-for VRF (``L_k = beta_k P_k``), in which ``S_k = d`` is a scalar: no matrix is factorised or
-inverted.  ``[P; theta^T]`` is kept as one ``(n+1, n)`` array, so that one matrix-vector product
-gives ``u`` and ``phi theta``, and one outer product updates both; the correction is the product
-``u_i u_j`` scaled afterwards, so ``P`` stays exactly symmetric.
+with the coefficients :class:`~estimators._rank_one.RankOne` (``(1/lam, 1/lam, lam, 1, 1)`` for
+CRF, ``(beta, beta^2, 1, beta, beta)`` for VRF, ``L_k = beta_k P_k``), in which ``S_k = d`` is a
+scalar: no matrix is factorised or inverted.  ``[P; theta^T]`` is kept as one ``(n+1, n)`` array
+and updated by :func:`~estimators._rank_one.downdate` with ``w = [u; -e h / b]`` and ``F = b / d``.
+
+The estimator hands each step its state, its step index and two callables -- the coefficients of
+the step (``coefficients(state, k, residual) -> (RankOne or None, beta extra, law state)``) and,
+for a batch, the checked update's arithmetic and test on some entries (``checked(idx, theta, P,
+phi, y, coef) -> state or None``) -- and commits the state a step returns; nothing here reads or
+writes the estimator.
 
 What is checked, and how
 ------------------------
-The checked update (``Estimator._update_checked``, what ``update`` ran before this module) tests
+The checked update (what ``update`` ran before this module) tests
 every new state for finite ``theta`` and ``P``, a successful Cholesky factorisation of ``P`` and a
 normal smallest eigenvalue; for n = 4 these tests cost more than the update itself.  Here every
 step is instead *certified* in O(n) scalar operations from a lower bound ``ell <= lambda_min(P_k)``
@@ -85,9 +90,9 @@ A batch of ``B`` trajectories is certified entry by entry with the same bounds, 
 the batch, in the layout ``(n+1, n, B)`` (batch last: every operation on contiguous length-B
 vectors) exposed as ``(B, n, n)`` and ``(B, n)`` views; ``tau`` is recomputed from the diagonal
 every step.  The entries a step does not certify are computed by the checked update's own
-arithmetic (``_substep``, on contiguous copies: ``gain_update`` and ``residual`` make their
-operands contiguous, so that their roundings depend on the values alone and not on the strided
-views of this layout) and tested by its own test (``_diverged``); if one fails (or more than half
+arithmetic and tested by its own test (the estimator's ``checked``, on contiguous copies:
+``gain_update`` and ``residual`` make their operands contiguous, so that their roundings depend on
+the values alone and not on the strided views of this layout); if one fails (or more than half
 are not certified) the whole step goes to the checked update, which raises its error with the
 indices of every diverged trajectory.  For a forgetting law, ``beta_k`` is the law's value on
 the residual computed here (it may differ from the checked update's in the last bits).
@@ -96,14 +101,22 @@ the residual computed here (it may differ from the checked update's in the last 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from operator import index, mul
 from typing import Any
 
 import numpy as np
 
+from ._rank_one import RankOne, downdate
 from ._validation import U64
 
-__all__ = ["OnlineSingle", "OnlineBatch", "FLOOR", "RESEED"]
+__all__ = ["OnlineSingle", "OnlineBatch", "FLOOR", "RESEED", "NO_LAW", "Coefficients", "Checked"]
+
+State = dict[str, Any]
+#: ``coefficients(state, k, residual) -> (coefficients or None to hand over, beta extra, law state)``.
+Coefficients = Callable[[State, int, np.ndarray], tuple[RankOne | None, Any, Any]]
+#: ``checked(idx, theta, P, phi, y, coef) -> state (with "residual") or None`` if an entry diverged.
+Checked = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, RankOne], State | None]
 
 U = U64
 #: Smallest certified ``lambda_min(P)``: ``2^-1000``, far enough above the smallest normal number
@@ -146,7 +159,8 @@ def _inner(n: int) -> Any:
     return _INNER[n]
 
 
-_NO_LAW = object()
+#: The law state of a step that has none (the estimator keeps its state's law entry as it is).
+NO_LAW = object()
 _hypot = math.hypot
 
 
@@ -291,8 +305,11 @@ class OnlineSingle:
             self.bounds = None
 
     # -- one step --------------------------------------------------------------------------
-    def step(self, est: Any, phi: Any, y: Any) -> dict[str, Any] | None:
-        """Run the k-th update of ``est``; return its extras, or ``None`` to hand it over."""
+    def step(
+        self, state: State, k: int, phi: Any, y: Any, coefficients: Coefficients, checked: Checked | None = None
+    ) -> tuple[State, dict[str, Any]] | None:
+        """Run the k-th update from ``state``: the new state and the step's extras, or ``None`` to
+        hand the step to the checked update (``checked`` is not used for one trajectory)."""
         if type(phi) is np.ndarray and phi.dtype is _F64 and phi.shape == self.shape and type(y) in _FLOATS:
             pv, yf = phi, float(y)
         else:
@@ -304,7 +321,7 @@ class OnlineSingle:
         nphi = _hypot(*pl)
         if not (nphi < BIG and -BIG < yf < BIG):  # NaN or infinity in phi or y: the checked update decides
             return None
-        st = est._state
+        st = state
         if st is not self.seen or self.bounds is None:
             if self.wait > 0:  # not certifiable lately: hand over without trying
                 self.wait -= 1
@@ -326,14 +343,10 @@ class OnlineSingle:
         i = self.count
         r = self.rpool[i : i + 1]  # this step's residual: a slot handed out once, never written again
         r[0] = e
-        coef = est._oc
+        coef, beta_extra, law_state = coefficients(st, k, r)
         if coef is None:
-            coef, beta_extra, law_state = est._online_coef(st, est._k, r)
-            if coef is None:
-                return None
-        else:
-            beta_extra, law_state = est._oc_beta, _NO_LAW
-        a, b, c, g, h, kappa = coef
+            return None
+        a, b, c, g, h, kappa, _, _ = coef
         s = self.sdot(pl, wl)
         d = c + g * s
         if not d > 0.0:  # (a, b, kappa > 0 hold: _crf_coef and _vrf_coef return None otherwise)
@@ -363,14 +376,10 @@ class OnlineSingle:
             self.S_a = a
         bt0[()] = bt
         w_col.dot(u_row, out=O)  # O_ij = w_i u_j: one rounded product each, so P stays symmetric
-        O *= bt0
-        H = A * S
-        H -= O
+        H = downdate(A, S, O, bt0)
         new = {"theta": H[-1], "P": H[:-1]}
-        if law_state is not _NO_LAW:
+        if law_state is not NO_LAW:
             new["law"] = law_state
-        est._state = new
-        est._k += 1
         self.A = H
         self.seen = new
         amp = self.amp * a
@@ -383,8 +392,8 @@ class OnlineSingle:
         if i + 1 >= RESEED:
             self.reseed()
         if beta_extra is None:
-            return {"residual": r}
-        return {"residual": r, "beta": beta_extra}
+            return new, {"residual": r}
+        return new, {"residual": r, "beta": beta_extra}
 
     def hand_over(self) -> None:
         """A step the certificate does not cover: the checked update runs it (and re-seeds next)."""
@@ -461,13 +470,17 @@ class OnlineBatch:
             for full, part in zip(self.bounds, (ell, tau, Theta, valid)):
                 full[idx] = part
 
-    def step(self, est: Any, phi: Any, y: Any) -> dict[str, Any] | None:
+    def step(
+        self, state: State, k: int, phi: Any, y: Any, coefficients: Coefficients, checked: Checked | None = None
+    ) -> tuple[State, dict[str, Any]] | None:
+        """Run the k-th update of the batch from ``state``: the new state and the step's extras, or
+        ``None`` to hand the step to the checked update."""
         n, B = self.n, self.B
         if not (type(phi) is np.ndarray and type(y) is np.ndarray):
             return None
         if phi.dtype is not _F64 or y.dtype is not _F64 or phi.shape != (B, 1, n) or y.shape != (B, 1):
             return None
-        st = est._state
+        st = state
         if st is not self.seen:
             if self.hold > 0:  # most entries not certifiable lately: hand over without trying
                 self.hold -= 1
@@ -483,14 +496,10 @@ class OnlineBatch:
             if not np.isfinite(e.sum()):  # NaN or infinity in phi or y (or overflow): checked update
                 return None
             r = e.reshape(B, 1)  # this step's residuals (a fresh array)
-            coef = est._oc
+            coef, beta_extra, law_state = coefficients(st, k, r)
             if coef is None:
-                coef, beta_extra, law_state = est._online_coef(st, est._k, r)
-                if coef is None:
-                    return None
-            else:
-                beta_extra, law_state = est._oc_beta, _NO_LAW
-            a, b, c, g, h, kappa = coef
+                return None
+            a, b, c, g, h, kappa, _, _ = coef
             s = np.einsum("ib,ib->b", phiT, u)
             d = g * s
             d += c
@@ -540,12 +549,10 @@ class OnlineBatch:
             # the candidate state
             w[n] = wn
             O = np.multiply(w[:, None, :], u[None, :, :], out=self.O)  # O_ijb = w_ib u_jb: symmetric
-            O *= bt
             if a is not self.S_src:
                 self.S[:n] = np.reshape(a, (1, 1, -1)) if np.ndim(a) else a
                 self.S_src = a
-            H1 = H * self.S
-            H1 -= O
+            H1 = downdate(H, self.S, O, bt)
             # tau from the new diagonal (an upper bound of the trace where P_{k+1} is certified)
             tau1 = np.einsum("iib->b", H1[:n])
             tau1 *= self.trace_up
@@ -564,19 +571,16 @@ class OnlineBatch:
                     self.hold = self.hold_backoff
                     self.hold_backoff = min(2 * self.hold_backoff, RESEED)
                     return None
-                sub = est._substep(st["theta"][idx], st["P"][idx], phi[idx], y[idx], coef, idx)
-                reason, _ = est._diverged(sub)
-                if reason is not None:  # the checked update raises its error for the whole batch
+                sub = None if checked is None else checked(idx, st["theta"][idx], st["P"][idx], phi[idx], y[idx], coef)
+                if sub is None:  # an entry diverged: the checked update raises its error for the whole batch
                     self.handed_over += 1
                     return None
                 H1[:n][:, :, idx] = sub["P"].transpose(1, 2, 0)
                 H1[n][:, idx] = sub["theta"].T
                 r[idx] = sub["residual"]
         new = {"theta": H1[n].T, "P": H1[:n].transpose(2, 0, 1)}
-        if law_state is not _NO_LAW:
+        if law_state is not NO_LAW:
             new["law"] = law_state
-        est._state = new
-        est._k += 1
         self.H = H1
         self.seen = new
         self.bounds = (ell1, tau1, Theta1, ok)
@@ -598,8 +602,5 @@ class OnlineBatch:
                     self.wait = self.backoff
                     self.backoff = min(2 * self.backoff, RESEED)
         if beta_extra is None:
-            return {"residual": r}
-        return {"residual": r, "beta": beta_extra}
-
-
-NO_LAW = _NO_LAW
+            return new, {"residual": r}
+        return new, {"residual": r, "beta": beta_extra}

@@ -20,6 +20,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from . import _rank_one as rank_one
 from ._base import Estimator, State, batch_scalar, residual, sym
 from ._exact import exact
 from ._hypotheses import Violation, for_each_entry, matrix_between, raise_first, scalar_parameter
@@ -230,9 +231,9 @@ class EFRA(Estimator):
         Pn = (1.0 + g) * P - a * G + b * np.eye(self._n) - d * P2
         return {"theta": theta + dtheta, "P": Pn}, {"residual": e}
 
-    def _fast_coef(self) -> tuple[Any, ...] | None:
-        """Coefficients of the fused kernel (:func:`estimators._fast.run_single_bounded`) for
-        ``form="outer"``; the printed reading runs the checked update."""
+    def _fused_coefficients(self) -> rank_one.RankOne | None:
+        """:func:`estimators._rank_one.efra` for ``form="outer"``; the printed reading runs the
+        checked update."""
         if self.form != "outer":
             return None
-        return (1.0, 1.0, 1.0 + self.gamma, self.alpha, self.alpha, self.beta, self.delta)
+        return rank_one.efra(alpha=self.alpha, gamma=self.gamma, beta=self.beta, delta=self.delta)

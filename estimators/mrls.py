@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _rank_one as rank_one
 from ._base import Estimator, Parameter, State, batch_scalar, residual, sym
 from ._exact import exact, sign_sqrt_affine
 from ._gain import correction_fraction, svd_update, weighted_sum
@@ -291,14 +292,20 @@ class MRLS(Estimator):
         extras = {"residual": e, "eps": np.broadcast_to(eps_k, shape), "eta": np.broadcast_to(eta_k, shape)}
         return {"theta": theta + eta_v * dtheta, "P": Pn}, extras
 
-    def _fast_coef(self) -> tuple[Any, ...] | None:
-        """Coefficients of the fused p = 1 kernel (:func:`estimators._fast.run_single_bounded`)
-        when ``eps`` and ``eta`` are constant, else ``None``."""
+    def _fused_coefficients(self) -> rank_one.RankOne | None:
+        """:func:`estimators._rank_one.mrls` when ``eps`` and ``eta`` are constant, else ``None``."""
         if not (self.eps.is_constant and self.eta.is_constant):
             return None
-        return (self.eps.constant, 1.0, self.gamma, self.alpha, self.eta.constant, self.beta, self.delta)
+        return rank_one.mrls(
+            eps=self.eps.constant,
+            eta=self.eta.constant,
+            alpha=self.alpha,
+            gamma=self.gamma,
+            beta=self.beta,
+            delta=self.delta,
+        )
 
-    def _fast_extras(self, steps: int) -> dict[str, np.ndarray]:
+    def _fused_extras(self, steps: int) -> dict[str, np.ndarray]:
         shape = (steps,) if self._batch is None else (steps, self._batch)
         return {
             "eps": np.broadcast_to(np.asarray(self.eps.constant, dtype=float), shape).copy(),

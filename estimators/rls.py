@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from . import _online
+from . import _rank_one as rank_one
 from ._base import Estimator, State, batch_scalar, gain_update, online_eligible, residual
 from ._validation import as_float_array, check_in_interval
 from .errors import ShapeError
@@ -82,53 +82,36 @@ class CRF(Estimator):
         a = np.array(value, dtype=float)
         a.flags.writeable = False
         self._lam = a
-        self._oc = None  # the online path's coefficients, recomputed from the new value
+        self._coefficients: tuple[rank_one.RankOne | None, Any, Any] | None = None  # recomputed from the new value
 
     def _step(self, state: State, phi: np.ndarray, y: np.ndarray, k: int) -> tuple[State, dict[str, np.ndarray]]:
-        theta, P = state["theta"], state["P"]
-        lam = batch_scalar(self.lam, self._batch)
-        e = residual(phi, y, theta)
-        dtheta, Pn = gain_update(P, phi, e, lam)
-        return {"theta": theta + dtheta, "P": Pn / lam}, {"residual": e}
+        theta, P, e = _crf_update(state["theta"], state["P"], phi, y, batch_scalar(self.lam, self._batch))
+        return {"theta": theta, "P": P}, {"residual": e}
 
-    def _substep(self, theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, coef: Any, idx: Any) -> State:
-        """:meth:`_step`'s arithmetic for the batch entries ``idx`` (the online path's fallback)."""
-        lam = coef[2]
+    def _step_entries(
+        self, idx: np.ndarray, theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, coef: rank_one.RankOne
+    ) -> State:
+        lam = coef.c
         lam = np.reshape(lam[idx], (-1, 1, 1)) if np.ndim(lam) else lam
-        e = residual(phi, y, theta)
-        dtheta, Pn = gain_update(P, phi, e, lam)
-        return {"theta": theta + dtheta, "P": Pn / lam, "residual": e}
+        theta, P, e = _crf_update(theta, P, phi, y, lam)
+        return {"theta": theta, "P": P, "residual": e}
 
-    def _online_coef(self, state: State, k: int, e: np.ndarray) -> tuple[Any, Any, Any]:
-        """``((a, b, c, g, h, kappa), None, NO_LAW)`` of the online path (:mod:`estimators._online`).
+    def _online_coefficients(self, state: State, k: int, e: np.ndarray) -> tuple[rank_one.RankOne | None, Any, Any]:
+        """:func:`estimators._rank_one.crf` of ``lam``, kept until ``lam`` is reassigned; no beta
+        extra, no law."""
+        if self._coefficients is None:
+            self._coefficients = (rank_one.crf(self.lam, self._batch), None, _online.NO_LAW)
+        return self._coefficients
 
-        ``(1/lam, 1/lam, lam, 1, 1, lam)``, kept until ``lam`` is reassigned; ``None`` (the checked
-        update runs) for a ``lam`` the online path does not handle.
-        """
-        self._oc = _crf_coef(self.lam, self._batch)
-        return self._oc, None, _online.NO_LAW
-
-    def _fast_coef(self) -> tuple[Any, ...] | None:
-        """Coefficients of the fused p = 1 kernel (see :mod:`estimators._fast`)."""
-        lam = self.lam
-        return (lam, 1.0, 1.0 / lam, 1.0 / lam, 1.0)
+    def _fused_coefficients(self) -> rank_one.RankOne | None:
+        return rank_one.crf(self.lam, self._batch)
 
 
-def _crf_coef(lam: Any, batch: int | None) -> tuple[Any, ...] | None:
-    la = np.asarray(lam, dtype=float)
-    if batch is None:
-        if la.ndim != 0:
-            return None
-        lv = float(la)
-        if not 0.0 < lv < math.inf:
-            return None
-        a = 1.0 / lv
-        return (a, a, lv, 1.0, 1.0, lv)
-    if la.shape not in ((), (batch,)) or not np.all((la > 0.0) & (la < math.inf)):
-        return None
-    with np.errstate(all="ignore"):
-        a = 1.0 / la
-    return (a, a, la, 1.0, 1.0, la)
+def _crf_update(theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, lam: Any) -> tuple[Any, Any, Any]:
+    """(3.3)-(3.4) in covariance form: ``(theta_{k+1}, P_{k+1}, e_k)``, the checked update's arithmetic."""
+    e = residual(phi, y, theta)
+    dtheta, Pn = gain_update(P, phi, e, lam)
+    return theta + dtheta, Pn / lam, e
 
 
 class RLS(CRF):

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from . import _online
+from . import _rank_one as rank_one
 from ._base import Estimator, Parameter, State, batch_scalar, gain_update, online_eligible, residual
 from ._validation import check_finite, check_in_interval
 from .forgetting import ForgettingLaw
@@ -71,11 +71,14 @@ class VRF(Estimator):
             self._state["law"] = beta.start(self._batch)
         else:
             self._beta = Parameter(beta, "beta", self._batch, check=_positive)
-        if self._beta is not None and self._beta.is_constant:  # the online path's coefficients, once
+        #: the online path's coefficients, beta extra and law state for a constant beta, computed once
+        self._coefficients: tuple[rank_one.RankOne, Any, Any] | None = None
+        if self._beta is not None and self._beta.is_constant:
             const = self._beta.constant
-            self._oc = _vrf_coef(const, self._batch)
-            shape = () if self._batch is None else (self._batch,)
-            self._oc_beta = np.broadcast_to(np.asarray(const, dtype=float), shape) if self._oc is not None else None
+            coef = rank_one.vrf(const, self._batch)
+            if coef is not None:
+                shape = () if self._batch is None else (self._batch,)
+                self._coefficients = (coef, np.broadcast_to(np.asarray(const, dtype=float), shape), _online.NO_LAW)
         if online_eligible(type(self), VRF._step) and getattr(type(self), "_beta_k", None) is VRF._beta_k:
             n = self._n
             self._online = _online.OnlineSingle(n) if self._batch is None else _online.OnlineBatch(n, self._batch)
@@ -99,27 +102,28 @@ class VRF(Estimator):
         theta, P = state["theta"], state["P"]
         e = residual(phi, y, theta)
         b, law_state = self._beta_k(state, k, e)
-        L = batch_scalar(b, self._batch) * P
-        dtheta, Pn = gain_update(L, phi, e, 1.0)
-        new: State = {"theta": theta + dtheta, "P": Pn}
+        theta1, Pn = _vrf_update(theta, P, phi, e, batch_scalar(b, self._batch))
+        new: State = {"theta": theta1, "P": Pn}
         if self._law is not None:
             new["law"] = law_state
         return new, {"residual": e, "beta": np.broadcast_to(b, () if self._batch is None else (self._batch,))}
 
-    def _substep(self, theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, coef: Any, idx: Any) -> State:
-        """:meth:`_step`'s arithmetic for the batch entries ``idx`` (the online path's fallback)."""
-        b = coef[0]
+    def _step_entries(
+        self, idx: np.ndarray, theta: np.ndarray, P: np.ndarray, phi: np.ndarray, y: np.ndarray, coef: rank_one.RankOne
+    ) -> State:
+        b = coef.a
         b = np.reshape(b[idx], (-1, 1, 1)) if np.ndim(b) else b
         e = residual(phi, y, theta)
-        dtheta, Pn = gain_update(b * P, phi, e, 1.0)
-        return {"theta": theta + dtheta, "P": Pn, "residual": e}
+        theta1, Pn = _vrf_update(theta, P, phi, e, b)
+        return {"theta": theta1, "P": Pn, "residual": e}
 
-    def _online_coef(self, state: State, k: int, e: np.ndarray) -> tuple[Any, Any, Any]:
-        """``((a, b, c, g, h, kappa), beta extra, law state)`` of the online path.
+    def _online_coefficients(self, state: State, k: int, e: np.ndarray) -> tuple[rank_one.RankOne | None, Any, Any]:
+        """:func:`estimators._rank_one.vrf` of ``beta_k``, the step's ``beta`` extra and law state.
 
-        ``(beta, beta^2, 1, beta, beta, 1/beta)`` with ``beta = beta_k`` (:mod:`estimators._online`);
-        a law is evaluated on the residual ``e`` as in the checked update (and raises its errors).
+        A law is evaluated on the residual ``e`` as in the checked update (and raises its errors).
         """
+        if self._coefficients is not None:
+            return self._coefficients
         shape = () if self._batch is None else (self._batch,)
         if self._law is None:
             prm = self._beta
@@ -129,31 +133,22 @@ class VRF(Estimator):
         else:
             with np.errstate(all="ignore"):
                 b, law_state = self._beta_k(state, k, e)
-        return _vrf_coef(b, self._batch), np.broadcast_to(b, shape), law_state
+        return rank_one.vrf(b, self._batch), np.broadcast_to(b, shape), law_state
 
-    def _fast_coef(self) -> tuple[Any, ...] | None:
-        """Coefficients of the fused p = 1 kernel when ``beta`` is constant, else ``None``."""
+    def _fused_coefficients(self) -> rank_one.RankOne | None:
+        """:func:`estimators._rank_one.vrf` when ``beta`` is constant, else ``None``."""
         if self._beta is None or not self._beta.is_constant:
             return None
-        b = self._beta.constant
-        return (1.0, b, b, b * b, b)
+        return rank_one.vrf(self._beta.constant, self._batch)
 
-    def _fast_extras(self, steps: int) -> dict[str, np.ndarray]:
+    def _fused_extras(self, steps: int) -> dict[str, np.ndarray]:
         assert self._beta is not None
         shape = (steps,) if self._batch is None else (steps, self._batch)
         return {"beta": np.broadcast_to(np.asarray(self._beta.constant, dtype=float), shape).copy()}
 
 
-def _vrf_coef(beta: Any, batch: int | None) -> tuple[Any, ...] | None:
-    b = np.asarray(beta, dtype=float)
-    if batch is None:
-        if b.ndim != 0:
-            return None
-        bv = float(b)
-        if not 0.0 < bv * bv < math.inf:  # beta^2 neither underflows to 0 nor overflows
-            return None
-        return (bv, bv * bv, 1.0, bv, bv, 1.0 / bv)
-    with np.errstate(all="ignore"):
-        if b.shape not in ((), (batch,)) or not np.all((b * b > 0.0) & (b * b < math.inf)):
-            return None
-        return (b, b * b, 1.0, b, b, 1.0 / b)
+def _vrf_update(theta: np.ndarray, P: np.ndarray, phi: np.ndarray, e: np.ndarray, beta: Any) -> tuple[Any, Any]:
+    """(4.11)-(4.13) from the residual ``e``: ``(theta_{k+1}, P_{k+1})`` with ``L_k = beta_k P_k``,
+    the checked update's arithmetic."""
+    dtheta, Pn = gain_update(beta * P, phi, e, 1.0)
+    return theta + dtheta, Pn

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from estimators import EFRA, MRLS, Schedule, run
-from estimators import trajectory as T
+from estimators import _base as T
 from estimators.scenarios import scenario
 
 
@@ -101,10 +101,10 @@ def test_printed_P0_diverges_at_the_first_update_either_way(kind):
 
 
 def test_kernel_only_where_it_applies():
-    assert make("mrls", 0.0321)._fast_coef() is not None
-    assert make("mrls", 0.0321, eps=Schedule(np.full(10, 0.999)))._fast_coef() is None
-    assert make("efra", 5.015)._fast_coef() is not None
-    assert make("efra", 5.015, form="printed")._fast_coef() is None
+    assert make("mrls", 0.0321)._fused_coefficients() is not None
+    assert make("mrls", 0.0321, eps=Schedule(np.full(10, 0.999)))._fused_coefficients() is None
+    assert make("efra", 5.015)._fused_coefficients() is not None
+    assert make("efra", 5.015, form="printed")._fused_coefficients() is None
     phis, ys = data(K=10)
     est = make("mrls", 0.0321, eta=Schedule(np.linspace(0.5, 1.0, 10)))
     tr = run(est, phis, ys)
