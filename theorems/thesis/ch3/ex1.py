@@ -14,14 +14,11 @@ from theorems.engine import simulation as bh
 from theorems.engine.claims import claim
 from theorems.engine.sources import Computed, Given, printed_relation
 from theorems.thesis.ch3._bounded import SIGMA_0, SIGMA_A, value
+from theorems.thesis.ch3._examples import P0_VALUE, R_FIRST_M, SETS, printed_hypotheses
 from theorems.thesis.common.reconvergence import (
-    P0_VALUE,
-    R_FIRST_M,
     RHO,
     SEEDS_TEXT,
-    SETS,
     ScenarioRuns,
-    printed_hypotheses,
     rho_ratio,
     similar_to_rls,
     std_inputs,

@@ -14,22 +14,19 @@ import numpy as np
 from theorems.engine import simulation as bh
 from theorems.engine.claims import claim
 from theorems.engine.sources import Computed, Given
+from theorems.thesis.ch3._examples import P0_VALUE, R_FIRST_E, SETS, printed_hypotheses
 from theorems.thesis.common.reconvergence import (
     CRIT,
     CRITERIA,
     CRITERIA_TEXT,
     EX2_CHANGE_PLUS_BAND,
     LAMBDA,
-    P0_VALUE,
-    R_FIRST_E,
-    SETS,
     Q,
     ScenarioRuns,
     budget_note,
     criterion_of,
     ex2_inputs,
     over_criteria,
-    printed_hypotheses,
     scenario_horizon,
     segments_of,
     steps_of,

@@ -16,20 +16,16 @@ from theorems.engine import simulation as bh
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import check_given
 from theorems.engine.sources import Computed, Given
+from theorems.thesis.ch3._examples import P0_VALUE, R_FIRST_E, R_FIRST_M, SETS, printed_hypotheses
 from theorems.thesis.common.reconvergence import (
     CRIT,
     LAMBDA,
-    P0_VALUE,
-    R_FIRST_E,
-    R_FIRST_M,
     SEEDS_TEXT,
-    SETS,
     Q,
     ScenarioRuns,
     criterion_of,
     criterion_text,
     norm_true,
-    printed_hypotheses,
     scenario_inputs,
     segments_of,
     std_inputs,
