@@ -580,6 +580,7 @@ def _run_fused(est: Estimator, P_data: np.ndarray, Y: np.ndarray, coef: RankOne,
     K = P_data.shape[0]
     k0 = est.k
     if est.batch_size is None:
+        Ps: np.ndarray | None
         th, Ps = run_single(st["theta"], st["P"], P_data[:, 0, :], Y[:, 0], coef)
         if th.shape[0] != K + 1:
             return None

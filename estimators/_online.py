@@ -250,7 +250,7 @@ class OnlineSingle:
         bt0 = np.zeros(())  # b / d as a 0-d array: numpy multiplies by it faster than by a float
         self.buffers = (w, w.reshape(n + 1, 1), w[:n].reshape(1, n), O, S, bt0)
         self.S_a = 1.0
-        self.A: np.ndarray | None = None
+        self.A = np.empty((n + 1, n))  # [P; theta^T], set by seed() before the first step
         self.seen: Any = None
         self.bounds: tuple[float, float, float, float, float] | None = None
         self.count = 0  # steps since the last exact re-seed
@@ -286,7 +286,6 @@ class OnlineSingle:
         """Exact bounds from the current state (``eigvalsh``, trace, ``max |theta|``)."""
         n = self.n
         A = self.A
-        assert A is not None
         self.done += self.count
         self.count = 0
         self.rpool = np.empty(RESEED)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -205,7 +206,7 @@ def definiteness(P: np.ndarray) -> tuple[np.ndarray | bool, np.ndarray | bool]:
 
 
 def check_in_interval(
-    value: np.ndarray,
+    value: Any,
     name: str,
     low: float,
     high: float,

@@ -12,6 +12,8 @@ asked :func:`estimators.run` to flag it instead.
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = [
     "InputError",
     "ShapeError",
@@ -115,6 +117,6 @@ class DivergenceError(ArithmeticError):
         self.step = step
         self.reason = reason
         self.batch_index = batch_index
-        self.trajectory = None
+        self.trajectory: Any = None  # the run's Trajectory up to the divergence, set by estimators.run
         where = "" if batch_index is None else f" in trajectories {list(batch_index)[:10]}"
         super().__init__(f"update at step k={step} diverged: {reason}{where}; state left at step {step}")

@@ -256,7 +256,7 @@ def _example3_input(k: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 def _gaussian(k: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """Section 4.7: ``u_k ~ N(0, 1)``."""
-    return rng.standard_normal(k.shape[0])
+    return rng.standard_normal(int(k.shape[0]))
 
 
 def _input_634(k: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -587,7 +587,8 @@ def _document_scenarios() -> str:
         "-------------------------------------------------",
         "",
     ]
-    for sc in [*SCENARIOS.values(), *SGD_SCENARIOS.values()]:
+    every: list[Scenario | SGDScenario] = [*SCENARIOS.values(), *SGD_SCENARIOS.values()]
+    for sc in every:
         text += ["::", ""] + ["    " + line for line in sc.describe().splitlines()] + [""]
     return "\n".join(text)
 

@@ -23,6 +23,7 @@ from mutants import CORRECT, MUTANTS
 import oracles
 from oracles import strategies as S
 from oracles.conformance import agreement as A
+from oracles.conformance import case_strategies as CS
 from oracles.conformance.cases import Case, solve_reference
 from oracles.conformance.trace import evaluate, run_candidate
 from oracles.numerics import definitions as D
@@ -77,7 +78,7 @@ def test_fast_estimators_agree_with_the_minimisers_of_their_costs(algorithm):
 
     @settings(max_examples=16, deadline=None, database=None, suppress_health_check=list(HealthCheck))
     @given(
-        S.cases(algorithm, n=(1, 3), p=(1, 2), length=(1, 8), long_horizon=0, laws=False, rules=False, scenarios=False)
+        CS.cases(algorithm, n=(1, 3), p=(1, 2), length=(1, 8), long_horizon=0, laws=False, rules=False, scenarios=False)
     )
     def run(case):
         out = evaluate(CORRECT[algorithm], case)

@@ -4,7 +4,8 @@
 * every claim's check has a docstring in the template's layout (summary; Statement, Reading?,
   Checks, Trust, Notes? in that order);
 * a claim module imports no other claim module (shared code lives in ``theorems.thesis.common``);
-* no import cycle among the project's modules, deferred (function-level) imports included;
+* the import contracts of ``pyproject.toml`` hold (import-linter: layers, and no import circle among
+  the modules and subpackages of any package, deferred function-level imports included);
 * no module is shadowed by a same-named attribute of its package;
 * the README's "Adding claims" example is the one way the code declares a claim, and it runs.
 """
@@ -12,7 +13,9 @@
 from __future__ import annotations
 
 import ast
+import contextlib
 import importlib
+import io
 import pkgutil
 import re
 from pathlib import Path
@@ -97,41 +100,18 @@ def _imports(name: str, path: Path) -> set[str]:
     return found
 
 
-def test_no_import_cycles():
-    graph = {m: _imports(m, p) for m, p in MODULES.items()}
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    stack: list[str] = []
-    on: set[str] = set()
-    cycles: list[list[str]] = []
-    counter = [0]
+def test_the_architecture_contracts_hold():
+    """The import contracts of ``pyproject.toml`` ([tool.importlinter]), checked by import-linter on
+    the code's import graph (function-level imports included): the layers estimators < oracles <
+    theorems.engine < theorems.maths < theorems.thesis < theorems.app, oracles.numerics below the
+    conformance oracle and the excitation toolkit, and no import circle among the modules and
+    subpackages of any package."""
+    from importlinter.cli import lint_imports
 
-    def visit(v: str) -> None:  # Tarjan's strongly connected components
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on.add(v)
-        for w in graph[v]:
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                cycles.append(sorted(comp))
-
-    for v in graph:
-        if v not in index:
-            visit(v)
-    assert not cycles
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        status = lint_imports(config_filename=str(ROOT / "pyproject.toml"), no_cache=True, no_logo=True)
+    assert status == 0, out.getvalue()
 
 
 def test_claim_modules_import_no_other_claim_module():

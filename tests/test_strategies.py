@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from oracles import strategies as S
+from oracles.conformance import case_strategies as CS
 
 
 @given(S.pd_matrices(4, max_cond=1e12))
@@ -132,10 +133,10 @@ def test_step_sizes_within_and_beyond_8_14(mk):
 
 @pytest.mark.parametrize("algorithm", ["rls", "crf", "vrf", "efra", "mrls", "matrix", "sgd"])
 def test_every_kind_of_case_is_drawn_and_consistent(algorithm):
-    for mode in S.case_modes(algorithm):
+    for mode in CS.case_modes(algorithm):
 
         @settings(max_examples=5, deadline=None)
-        @given(S.cases(algorithm, mode=mode, long_horizon=0, length=(1, 12)))
+        @given(CS.cases(algorithm, mode=mode, long_horizon=0, length=(1, 12)))
         def run(case):
             K, p, n = case.phis.shape
             assert case.algorithm == algorithm and case.ys.shape == (K, p) and case.theta0.shape == (n,)
@@ -152,7 +153,7 @@ def test_scenario_problems_run_the_thesis_configurations():
     seen = set()
 
     @settings(max_examples=15, deadline=None)
-    @given(S.scenario_problems(horizon=(5, 30)))
+    @given(CS.scenario_problems(horizon=(5, 30)))
     def run(case):
         seen.add(case.algorithm)
         assert any(lab.startswith("scenario:") for lab in case.labels)

@@ -15,7 +15,7 @@ against the schedule, or replayed into the reference and checked against the for
 ``"B"`` (matrix forgetting with VDF/VRDF: replayed and checked against the rule), ``"rank_R"`` /
 ``"Pi"`` (Theorem 7: the candidate's rank decision, which the checker holds it to), ``"mu"``.
 
-Each case (drawn by :func:`oracles.strategies.cases`, seeded, steered by ``hypothesis.target``
+Each case (drawn by :func:`oracles.conformance.case_strategies.cases`, seeded, steered by ``hypothesis.target``
 toward the largest error/tolerance ratio) runs the candidate and the certified reference on the
 same float64 inputs and compares them with the tolerance predicted by :mod:`oracles.conformance.agreement`
 for the candidate's working precision.  A case ends in one of these statuses:
@@ -58,8 +58,8 @@ import numpy as np
 from hypothesis import HealthCheck, Phase, Verbosity, given, settings, target
 
 from estimators.errors import InputError
-from oracles import strategies as S
 from oracles.conformance import agreement as A
+from oracles.conformance import case_strategies as S
 from oracles.conformance.cases import ALGORITHMS, Case, case_from_json, case_to_json, exact_decimal
 from oracles.conformance.causes import diagnose
 from oracles.conformance.profiles import Profile
@@ -564,8 +564,8 @@ def check(
         Also pass forgetting-law objects (VRF, VRDF) and rule objects (VDF/VRDF, InverseLambdaMax)
         to the factory.  Set ``False`` for implementations that take only numbers and arrays.
     length, long_horizon, long_every, max_cond, scenarios
-        The reach of the cases (:func:`oracles.strategies.cases`).  The budget is split over the
-        kinds of case of :func:`oracles.strategies.case_modes` in proportion to their weights (at
+        The reach of the cases (:func:`oracles.conformance.case_strategies.cases`).  The budget is split over the
+        kinds of case of :func:`oracles.conformance.case_strategies.case_modes` in proportion to their weights (at
         least 4 each), each searched and steered by ``hypothesis.target`` on its own; every kind
         is searched, whatever fails.
     shrink : bool

@@ -47,8 +47,8 @@ from typing import Any
 import numpy as np
 
 from estimators.errors import InputError
-from oracles import strategies as S
 from oracles.conformance import agreement as A
+from oracles.conformance import case_strategies as S
 from oracles.conformance.campaign import check
 from oracles.conformance.cases import (
     ALGORITHMS,
@@ -111,7 +111,7 @@ def write_vectors(
     profile: Profile | None = None,
     log: Any = None,
 ) -> list[Path]:
-    """Draw ``count`` distinct cases with :func:`oracles.strategies.cases` (seeded, inside
+    """Draw ``count`` distinct cases with :func:`oracles.conformance.case_strategies.cases` (seeded, inside
     ``profile``), compute their certified reference and tolerances for ``precision``, and write
     ``<out>/<algorithm>-NNNN.json`` and ``<out>/index.json``.  Cases whose reference is
     undecidable are skipped (and reported)."""

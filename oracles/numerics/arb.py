@@ -68,6 +68,7 @@ class ArbBackend(Backend):
 
     name = "arb"
     rigorous = True
+    prec: int
 
     def __init__(self, digits: int | None = 50, *, prec: int | None = None):
         if prec is None:

@@ -572,7 +572,7 @@ def short_rational_below(x: float, bits: int = 40) -> Fraction:
     q = Fraction(x)
     m, e = np.frexp(x)
     den = Fraction(2) ** (bits - int(e))
-    return Fraction(int(np.floor(q * den)), 1) / den
+    return Fraction(math.floor(q * den), 1) / den
 
 
 def lambda_min_bounds(A: Any) -> tuple[Fraction, Fraction]:

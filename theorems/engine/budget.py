@@ -138,7 +138,8 @@ class Context:
     def guarded(self, rel: Any) -> Any:
         """The claim's own version of ``rel``: preceded by the claim's hypotheses (an input outside them
         is outside, never a counterexample).  A relation the claim did not declare is returned as is."""
-        return self.relations.get(getattr(rel, "name", None), rel)
+        name = getattr(rel, "name", None)
+        return self.relations.get(name, rel) if isinstance(name, str) else rel
 
     def seed_for(self, key: str) -> int:
         """A 32-bit seed derived from the run's seed and ``key`` (stable across runs and machines)."""

@@ -97,7 +97,11 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, Protocol, runtime_checkable
 
+#: The sign test of a :class:`Measure`'s margin.
+Test = Literal[">0", ">=0", "==0"]
+
 __all__ = [
+    "Test",
     "KINDS",
     "FORMS",
     "TEMPLATE_SECTIONS",
@@ -176,7 +180,7 @@ class Measure:
     """
 
     margin: Any = None
-    test: Literal[">0", ">=0", "==0"] = ">0"
+    test: Test = ">0"
     quantities: Mapping[str, Any] = field(default_factory=dict)
     scale: float = 1.0
     outside: str | None = None
@@ -430,8 +434,9 @@ class Registry:
                     continue
                 seen.add(i)
                 stack.extend(self._claims[i].uses)
-                if self._claims[i].corrects:
-                    stack.append(self._claims[i].corrects)
+                corrected = self._claims[i].corrects
+                if corrected:
+                    stack.append(corrected)
             chosen = [c.id for c in self if c.id in seen]
         return [self._claims[i] for i in chosen]
 

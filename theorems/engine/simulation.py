@@ -48,7 +48,7 @@ from typing import Any
 import flint
 import numpy as np
 
-from theorems.engine.claims import Measure, Relation
+from theorems.engine.claims import Measure, Relation, Test
 from theorems.engine.evidence import Evidence, Witness
 from theorems.engine.numeric import decide, input_strings, to_str
 from theorems.engine.stochastic import wilson_balls as wilson
@@ -240,6 +240,7 @@ def simulate(name: str, key: str, seeds: Sequence[int], horizon: int) -> SimRun:
         th = np.full((e - a, B, n), np.nan)
         P = np.full((e - a, B, n, n), np.nan)
         steps = tr.theta.shape[0] - 1  # a single run that diverges stops early
+        assert tr.P is not None  # run records P by default
         th[:steps] = tr.theta[1:].reshape(steps, B, n)
         P[:steps] = tr.P[1:].reshape(steps, B, n, n)
         if single:
@@ -340,7 +341,7 @@ class SeedRelation:
     scenario: str
     keys: tuple[str, ...]
     per_seed: PerSeed
-    test: str = ">0"  # the per-seed test
+    test: Test = ">0"  # the per-seed test
     #: the most seeds the claim's largest budget uses (default: the deep budget's ``seeds``)
     max_seeds: int | None = None
     relation: Relation = field(init=False)
@@ -426,7 +427,7 @@ def seed_relation(
     keys: Sequence[str],
     per_seed: PerSeed,
     *,
-    test: str = ">0",
+    test: Test = ">0",
     max_seeds: int | None = None,
 ) -> SeedRelation:
     """Declare a :class:`SeedRelation` (use its ``.relation`` in ``@claim(relations=...)``);
@@ -646,6 +647,7 @@ def reference_errors(name: str, key: str, seed: int, horizon: int, *, digits: in
     from estimators.scenarios import scenario
     from estimators.systems import relative_error
     from oracles.numerics import reference
+
     sc = scenario(name)
     cfg = config(name, key)
     d = sc.generate(seed=int(seed), horizon=int(horizon))

@@ -290,6 +290,11 @@ class Given:
     instance: bool = True
     role: str = "statement"
 
+    @staticmethod
+    def each(items: Iterable[tuple[Any, ...]], *, instance: bool = True) -> list[Given]:
+        """One :class:`Given` per ``(relation, inputs)`` or ``(relation, inputs, what)``."""
+        return [Given(item[0], item[1], item[2] if len(item) > 2 else "", instance=instance) for item in items]
+
     @property
     def relations(self) -> tuple[Relation, ...]:
         return (self.relation,)
@@ -337,6 +342,11 @@ class Fuzzed:
     options: Mapping[str, Any] = field(default_factory=dict)
     role: str = "statement"
 
+    @staticmethod
+    def each(items: Iterable[tuple[Any, ...]]) -> list[Fuzzed]:
+        """One :class:`Fuzzed` per ``(relation, strategy)`` or ``(relation, strategy, options)``."""
+        return [Fuzzed(item[0], item[1], **(dict(item[2]) if len(item) > 2 else {})) for item in items]
+
     def __init__(self, relation: Relation, strategy: Any, *, role: str = "statement", **options: Any):
         object.__setattr__(self, "relation", relation)
         object.__setattr__(self, "strategy", strategy)
@@ -349,8 +359,10 @@ class Fuzzed:
 
     def describe(self) -> tuple[str, str]:
         role = " (the argument given for it)" if self.role == "justification" else ""
-        return (f"{self.relation.text}{role}: searched for a counterexample over generated cases",
-                f"hypothesis cases (seeded, steered to small slack); {self.relation.trust}")
+        return (
+            f"{self.relation.text}{role}: searched for a counterexample over generated cases",
+            f"hypothesis cases (seeded, steered to small slack); {self.relation.trust}",
+        )
 
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         opts = dict(self.options)
@@ -378,8 +390,10 @@ class Proved:
 
     def describe(self) -> tuple[str, str]:
         how = "proved (sympy for an identity, z3 otherwise) and quick-checked" if self.prove else "quick-checked"
-        return (f"{self.statement.text}: {how} over generated cases",
-                ("sympy or z3 (QF_NRA); " if self.prove else "") + "hypothesis cases decided with Arb balls")
+        return (
+            f"{self.statement.text}: {how} over generated cases",
+            ("sympy or z3 (QF_NRA); " if self.prove else "") + "hypothesis cases decided with Arb balls",
+        )
 
     def evidence(self, ctx: Any) -> Iterator[Evidence]:
         yield from prove_and_fuzz(ctx, self.statement, self.strategy, prove=self.prove, try_exact=self.try_exact)
@@ -405,15 +419,3 @@ class Computed:
         out = self.fn(ctx)
         if out is not None:
             yield from out
-
-
-def _each_given(items: Iterable[tuple[Any, ...]], *, instance: bool = True) -> list[Given]:
-    return [Given(*item, instance=instance) for item in items]
-
-
-def _each_fuzzed(items: Iterable[tuple[Any, ...]]) -> list[Fuzzed]:
-    return [Fuzzed(item[0], item[1], **(dict(item[2]) if len(item) > 2 else {})) for item in items]
-
-
-Given.each = staticmethod(_each_given)  # type: ignore[attr-defined]
-Fuzzed.each = staticmethod(_each_fuzzed)  # type: ignore[attr-defined]

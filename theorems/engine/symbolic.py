@@ -21,7 +21,7 @@ from typing import Any
 import sympy as sp
 
 from oracles.numerics.exact import parse_exact, to_float
-from theorems.engine.claims import Measure, Relation
+from theorems.engine.claims import Measure, Relation, Test
 from theorems.engine.evidence import Evidence
 
 __all__ = ["Statement", "compile_expr", "prove_identity", "sqrt_atoms", "margin_of"]
@@ -53,8 +53,8 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
         name = expr.name
         return lambda b, env: env[name]
     if isinstance(expr, sp.Integer | sp.Rational):
-        q = parse_exact(expr)
-        return lambda b, env: b.num(q)
+        value = parse_exact(expr)
+        return lambda b, env: b.num(value)
     if isinstance(expr, sp.Add):
         parts = [compile_expr(a) for a in expr.args]
 
@@ -114,7 +114,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
     raise TypeError(f"cannot compile {type(expr).__name__}: {expr}")
 
 
-def margin_of(rel: sp.Basic) -> tuple[sp.Expr, str, sp.Expr, sp.Expr]:
+def margin_of(rel: sp.Basic) -> tuple[sp.Expr, Test, sp.Expr, sp.Expr]:
     """``(margin, test, lhs, rhs)`` of a relational: the relation holds iff margin passes test."""
     op = _REL.get(type(rel))
     if op is None:
