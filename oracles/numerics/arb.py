@@ -22,7 +22,7 @@ import flint
 import numpy as np
 
 from oracles.numerics.exact import MPF, RATIONAL, UndecidableError, eigenvalue_balls, mpf_fraction, parse_exact
-from oracles.numerics.interface import Backend, SingularError, as_rows, is_float
+from oracles.numerics.interface import FlintBackend, SingularError, is_float
 
 __all__ = ["ArbBackend", "certify", "Certified", "PrecisionNotReached"]
 
@@ -57,7 +57,7 @@ class PrecisionNotReached(ArithmeticError):
 _ARB_ZERO = flint.arb(0)
 
 
-class ArbBackend(Backend):
+class ArbBackend(FlintBackend):
     """Arb balls at ``prec`` bits (or ``digits`` decimal digits) via python-flint.
 
     Every arithmetic result encloses the exact result of the same operations on the exact inputs.
@@ -69,6 +69,7 @@ class ArbBackend(Backend):
     name = "arb"
     rigorous = True
     prec: int
+    mat_type = flint.arb_mat
 
     def __init__(self, digits: int | None = 50, *, prec: int | None = None):
         if prec is None:
@@ -188,48 +189,11 @@ class ArbBackend(Backend):
     def decimal(self, x: Any, digits: int = 40) -> str:
         return x.mid().str(digits, radius=False)
 
-    def matrix(self, rows: Any) -> Any:
-        r = as_rows(rows)
-        if not r:
-            return flint.arb_mat(0, 0)
-        return flint.arb_mat([[self.num(x) for x in row] for row in r])
-
     def from_floats(self, rows: list[list[float]]) -> Any:
         return flint.arb_mat(rows)  # each float converts exactly
 
-    def eye(self, n: int) -> Any:
-        M = flint.arb_mat(n, n)
-        for i in range(n):
-            M[i, i] = 1
-        return M
-
-    def zeros(self, r: int, c: int) -> Any:
-        return flint.arb_mat(r, c)
-
-    def shape(self, A: Any) -> tuple[int, int]:
-        return (A.nrows(), A.ncols())
-
-    def entry(self, A: Any, i: int, j: int) -> Any:
-        return A[i, j]
-
-    def scale(self, c: Any, A: Any) -> Any:
-        return self.num(c) * A
-
-    def T(self, A: Any) -> Any:
-        return A.transpose()
-
-    def solve(self, A: Any, B: Any) -> Any:
-        try:
-            X = A.solve(B)
-        except ZeroDivisionError as exc:
-            raise SingularError(f"{exc} (not certifiably nonsingular at {self.prec} bits)") from None
-        return X
-
-    def inv(self, A: Any) -> Any:
-        try:
-            return A.inv()
-        except ZeroDivisionError as exc:
-            raise SingularError(f"{exc} (not certifiably nonsingular at {self.prec} bits)") from None
+    def singular(self, exc: ZeroDivisionError) -> str:
+        return f"{exc} (not certifiably nonsingular at {self.prec} bits)"
 
     def lambda_max(self, A: Any) -> Any:
         """Largest eigenvalue of a symmetric matrix, enclosed (:func:`~oracles.numerics.exact.eigenvalue_balls`)."""
@@ -246,9 +210,6 @@ class ArbBackend(Backend):
 
     def rad_numpy(self, A: Any) -> np.ndarray:
         return np.array([[float(x.rad()) for x in row] for row in A.tolist()], dtype=float)
-
-    def rows(self, A: Any) -> list[list[Any]]:
-        return [list(r) for r in A.tolist()]
 
     def __repr__(self) -> str:
         return f"ArbBackend(prec={self.prec})"

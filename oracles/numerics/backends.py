@@ -27,7 +27,15 @@ import mpmath
 
 from oracles.numerics.arb import ArbBackend, Certified, PrecisionNotReached, certify
 from oracles.numerics.exact import RATIONAL, mpf_fraction, parse_exact, to_fmpq
-from oracles.numerics.interface import Backend, SingularError, UndecidableError, as_rows, is_float, is_native
+from oracles.numerics.interface import (
+    Backend,
+    FlintBackend,
+    SingularError,
+    UndecidableError,
+    as_rows,
+    is_float,
+    is_native,
+)
 
 __all__ = [
     "Backend",
@@ -142,12 +150,13 @@ class MpmathBackend(Backend):
         return f"MpmathBackend(digits={self.digits})"
 
 
-class ExactBackend(Backend):
+class ExactBackend(FlintBackend):
     """Exact rational arithmetic (flint ``fmpq``).  ``sqrt`` is available only for perfect squares."""
 
     name = "exact"
     rigorous = True
     exact = True
+    mat_type = flint.fmpq_mat
 
     def __init__(self, digits: int | None = None):
         self.digits = None
@@ -181,48 +190,6 @@ class ExactBackend(Backend):
 
     def is_zero(self, x: Any) -> bool:
         return bool(x == 0)
-
-    def matrix(self, rows: Any) -> Any:
-        r = as_rows(rows)
-        if not r:
-            return flint.fmpq_mat(0, 0)
-        return flint.fmpq_mat([[self.num(x) for x in row] for row in r])
-
-    def eye(self, n: int) -> Any:
-        M = flint.fmpq_mat(n, n)
-        for i in range(n):
-            M[i, i] = 1
-        return M
-
-    def zeros(self, r: int, c: int) -> Any:
-        return flint.fmpq_mat(r, c)
-
-    def shape(self, A: Any) -> tuple[int, int]:
-        return (A.nrows(), A.ncols())
-
-    def entry(self, A: Any, i: int, j: int) -> Any:
-        return A[i, j]
-
-    def scale(self, c: Any, A: Any) -> Any:
-        return self.num(c) * A
-
-    def T(self, A: Any) -> Any:
-        return A.transpose()
-
-    def solve(self, A: Any, B: Any) -> Any:
-        try:
-            return A.solve(B)
-        except ZeroDivisionError as exc:
-            raise SingularError(str(exc)) from None
-
-    def inv(self, A: Any) -> Any:
-        try:
-            return A.inv()
-        except ZeroDivisionError as exc:
-            raise SingularError(str(exc)) from None
-
-    def rows(self, A: Any) -> list[list[Any]]:
-        return [list(r) for r in A.tolist()]
 
     def lambda_max(self, A: Any) -> Any:
         """Largest eigenvalue of a symmetric positive-semidefinite matrix of rank <= 1 (its trace).

@@ -42,7 +42,7 @@ import numpy as np
 
 from oracles.numerics.exact import UndecidableError, to_fmpq
 
-__all__ = ["Backend", "SingularError", "UndecidableError", "is_native", "is_float", "flat", "as_rows"]
+__all__ = ["Backend", "FlintBackend", "SingularError", "UndecidableError", "is_native", "is_float", "flat", "as_rows"]
 
 
 def is_native(x: Any) -> bool:
@@ -407,6 +407,59 @@ class Backend:
     def __repr__(self) -> str:
         p = "" if self.prec is None else f"prec={self.prec}"
         return f"{type(self).__name__}({p})"
+
+
+class FlintBackend(Backend):
+    """The matrix methods of the backends whose matrices are flint's (``arb_mat``, ``fmpq_mat``)."""
+
+    #: flint's matrix type of the backend
+    mat_type: Any = None
+
+    def singular(self, exc: ZeroDivisionError) -> str:
+        """The message of the :class:`SingularError` for flint's failure ``exc`` to solve or invert."""
+        return str(exc)
+
+    def matrix(self, rows: Any) -> Any:
+        r = as_rows(rows)
+        if not r:
+            return self.mat_type(0, 0)
+        return self.mat_type([[self.num(x) for x in row] for row in r])
+
+    def eye(self, n: int) -> Any:
+        M = self.mat_type(n, n)
+        for i in range(n):
+            M[i, i] = 1
+        return M
+
+    def zeros(self, r: int, c: int) -> Any:
+        return self.mat_type(r, c)
+
+    def shape(self, A: Any) -> tuple[int, int]:
+        return (A.nrows(), A.ncols())
+
+    def entry(self, A: Any, i: int, j: int) -> Any:
+        return A[i, j]
+
+    def scale(self, c: Any, A: Any) -> Any:
+        return self.num(c) * A
+
+    def T(self, A: Any) -> Any:
+        return A.transpose()
+
+    def solve(self, A: Any, B: Any) -> Any:
+        try:
+            return A.solve(B)
+        except ZeroDivisionError as exc:
+            raise SingularError(self.singular(exc)) from None
+
+    def inv(self, A: Any) -> Any:
+        try:
+            return A.inv()
+        except ZeroDivisionError as exc:
+            raise SingularError(self.singular(exc)) from None
+
+    def rows(self, A: Any) -> list[list[Any]]:
+        return [list(r) for r in A.tolist()]
 
 
 def flat(v: Any) -> list[Any]:
