@@ -97,6 +97,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, Protocol, runtime_checkable
 
+from oracles.numerics.backends import Backend
+from theorems.engine.budget import Context
+
 #: The sign test of a :class:`Measure`'s margin.
 Test = Literal[">0", ">=0", "==0"]
 
@@ -201,7 +204,7 @@ class Relation:
     #: horizon and seeds within the claim's largest budget), checked by replay before any work
     limits: Callable[[Mapping[str, Any]], str | None] | None = None
 
-    def __call__(self, b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def __call__(self, b: Backend, inputs: Mapping[str, Any]) -> Measure:
         return self.fn(b, inputs)
 
 
@@ -244,7 +247,7 @@ def hypothesis(name: str, text: str, *, relations: Iterable[str] = ()) -> Callab
     return wrap
 
 
-def hypothesis_holds(h: Hypothesis, b: Any, inputs: Mapping[str, Any]) -> bool:
+def hypothesis_holds(h: Hypothesis, b: Backend, inputs: Mapping[str, Any]) -> bool:
     """Whether ``h`` certainly holds on ``inputs`` in backend ``b`` (raises
     :class:`~oracles.numerics.backends.UndecidableError` when a ball cannot decide, so precision is raised)."""
     from theorems.engine.numeric import hypothesis_status
@@ -264,7 +267,7 @@ def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
         return rel
     inner = rel.fn
 
-    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         for h in hs:
             try:
                 ok = hypothesis_holds(h, b, inputs)
@@ -285,7 +288,7 @@ class EvidenceSource(Protocol):
 
     relations: tuple[Relation, ...]
 
-    def evidence(self, ctx: Any) -> Iterable[Any]: ...
+    def evidence(self, ctx: Context) -> Iterable[Any]: ...
 
 
 _ROOT = Path(__file__).resolve().parents[2]
@@ -358,7 +361,7 @@ class Claim:
         section("Notes", self.notes)
         return "\n".join(parts).rstrip() + "\n"
 
-    def evidence(self, ctx: Any) -> Iterator[Any]:
+    def evidence(self, ctx: Context) -> Iterator[Any]:
         """Run the check: every evidence source in order."""
         for src in self.sources:
             yield from src.evidence(ctx)

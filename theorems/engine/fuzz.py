@@ -25,6 +25,7 @@ from hypothesis import strategies as st
 from hypothesis.errors import Flaky
 
 from oracles.generation import reproducible_generation
+from theorems.engine.budget import Context
 from theorems.engine.claims import Relation
 from theorems.engine.evidence import Evidence, Witness
 from theorems.engine.numeric import decide, input_strings
@@ -190,7 +191,7 @@ def shrink(
 
 
 def fuzz(
-    ctx: Any,
+    ctx: Context,
     rel: Relation,
     strategy: st.SearchStrategy[Mapping[str, Any]],
     *,
@@ -331,7 +332,7 @@ def fuzz(
 
 
 def check_given(
-    ctx: Any,
+    ctx: Context,
     rel: Relation,
     inputs: Mapping[str, Any],
     *,

@@ -48,6 +48,8 @@ from typing import Any
 import flint
 import numpy as np
 
+from oracles.numerics.backends import Backend, ExactBackend
+from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, Test
 from theorems.engine.evidence import Evidence, Witness
 from theorems.engine.numeric import decide, input_strings, to_str
@@ -300,7 +302,7 @@ def deterministic(name: str) -> bool:
     return _DETERMINISTIC[name]
 
 
-def seeds_for(ctx: Any, name: str) -> tuple[int, ...]:
+def seeds_for(ctx: Context, name: str) -> tuple[int, ...]:
     """Seeds of a scenario's runs under the context's budget: 8 (quick), 32 (standard), 64 (deep).
 
     They start at a base derived from the run's ``--seed`` and the scenario name (not the claim),
@@ -389,7 +391,7 @@ class SeedRelation:
         ok = m > 0 if self.test == ">0" else m >= 0  # NaN (a diverged run) satisfies nothing
         return m, ok, q
 
-    def _measure(self, b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def _measure(self, b: Backend, inputs: Mapping[str, Any]) -> Measure:
         m, ok, q = self.margins(inputs)
         quantities: dict[str, Any] = {"scenario": self.scenario, "configurations": ", ".join(self.keys)}
         quantities.update(q)
@@ -463,7 +465,7 @@ class ScenarioRuns:
         trusts = "; ".join(dict.fromkeys(sr.relation.trust for sr, _ in self.runs))
         return what, trusts
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         if self.printed is not None:
             evs = list(printed_configuration(ctx, self.printed[0], self.printed[1], refer=self.printed[2]))
             if evs:
@@ -493,7 +495,7 @@ def _trusts(sr: SeedRelation, seeds: tuple[int, ...], horizon: int, conf: Any) -
 
 
 def evidence(
-    ctx: Any,
+    ctx: Context,
     sr: SeedRelation,
     inputs: Mapping[str, Any],
     *,
@@ -512,7 +514,8 @@ def evidence(
     m, ok, _ = sr.margins(full)
     quantities = dict(d.quantities)
     if not quantities:  # an inconclusive decision carries none: take them from the measure itself
-        quantities = {str(k): to_str(v) for k, v in sr.relation(None, full).quantities.items()}
+        # the measure of runs ignores the backend: any one will do
+        quantities = {str(k): to_str(v) for k, v in sr.relation(ExactBackend(), full).quantities.items()}
     trusts = _trusts(sr, seeds, horizon, conf)
     info: dict[str, Any] = {
         "seeds": [int(s) for s in seeds],
@@ -597,7 +600,7 @@ def _f(x: Any) -> str:
 
 
 def printed_configuration(
-    ctx: Any, name: str, keys: Sequence[str], *, refer: Sequence[str] = (), horizon: int = 20
+    ctx: Context, name: str, keys: Sequence[str], *, refer: Sequence[str] = (), horizon: int = 20
 ) -> Iterator[Evidence]:
     """For each configuration of the thesis as printed whose parameters and ``P_0`` break the
     hypotheses of its theorem: ``inapplicable`` evidence naming them (computed by the estimator's

@@ -38,6 +38,8 @@ from typing import Any
 
 import sympy as sp
 
+from oracles.numerics.backends import Backend
+from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.decision import z3_prove
 from theorems.engine.evidence import Evidence
@@ -99,7 +101,7 @@ def chain(
 
 
 def hypotheses_on(
-    ctx: Any, hypotheses: Any, variables: Any, values: Mapping[str, Any], *, what: str
+    ctx: Context, hypotheses: Any, variables: Any, values: Mapping[str, Any], *, what: str
 ) -> Iterator[Evidence]:
     """Each named hypothesis decided on given numbers: certified when it holds, ``inapplicable``
     (naming it, with its margin) when the numbers break it."""
@@ -145,7 +147,7 @@ def statement_relations(*stmts: Statement) -> dict[str, Relation]:
 
 
 def prove_and_fuzz(
-    ctx: Any,
+    ctx: Context,
     stmt: Statement,
     strategy: Any,
     *,
@@ -186,13 +188,13 @@ def prove_and_fuzz(
             )
 
 
-def search(ctx: Any, stmt: Statement, strategy: Any, **kw: Any) -> Iterator[Evidence]:
+def search(ctx: Context, stmt: Statement, strategy: Any, **kw: Any) -> Iterator[Evidence]:
     """Only search (fuzz) a statement -- for relations that involve recursions or matrices."""
     yield fuzz(ctx, stmt.relation(), strategy, statement=stmt.name, **kw)
 
 
 def given(
-    ctx: Any, rel: Relation | Statement, inputs: Mapping[str, Any], *, what: str = "", statement: str | None = None
+    ctx: Context, rel: Relation | Statement, inputs: Mapping[str, Any], *, what: str = "", statement: str | None = None
 ) -> Evidence:
     """Decide a relation on given numbers (the thesis's): certified, exact, or inapplicable."""
     r = rel.relation() if isinstance(rel, Statement) else rel
@@ -243,7 +245,7 @@ def printed_relation(
     """
     p = Printed.parse(printed)
 
-    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         v = compute(b, inputs)
         if isinstance(v, Measure):  # the computation found the inputs outside its hypotheses
             return v
@@ -304,7 +306,7 @@ class Given:
         kind = "one instance of the universal claim" if self.instance else "the claim's own numbers"
         return (f"{self.relation.text}: decided on given numbers{on}, {kind}", self.relation.trust)
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         ev = given(ctx, self.relation, self.inputs, what=self.what)
         ev = instance(ev) if self.instance else ev
         yield replace(ev, role=self.role) if self.role != ev.role else ev
@@ -313,7 +315,7 @@ class Given:
 _STRATEGIES: dict[tuple[int, int], Any] = {}
 
 
-def strategy_for(strategy: Any, ctx: Any) -> Any:
+def strategy_for(strategy: Any, ctx: Context) -> Any:
     """``strategy`` itself, or the strategy ``strategy(ctx)`` builds for the budget's tier (built once)."""
     if not callable(strategy):
         return strategy
@@ -364,7 +366,7 @@ class Fuzzed:
             f"hypothesis cases (seeded, steered to small slack); {self.relation.trust}",
         )
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         opts = dict(self.options)
         if callable(opts.get("examples")):
             opts["examples"] = opts["examples"](ctx)
@@ -395,7 +397,7 @@ class Proved:
             ("sympy or z3 (QF_NRA); " if self.prove else "") + "hypothesis cases decided with Arb balls",
         )
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         yield from prove_and_fuzz(ctx, self.statement, self.strategy, prove=self.prove, try_exact=self.try_exact)
 
 
@@ -415,7 +417,7 @@ class Computed:
         doc = inspect.cleandoc(self.fn.__doc__ or "").split("\n\n", 1)[0]
         return (" ".join(doc.split()) or self.fn.__name__, self.trust)
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         out = self.fn(ctx)
         if out is not None:
             yield from out

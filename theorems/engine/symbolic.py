@@ -20,6 +20,7 @@ from typing import Any
 
 import sympy as sp
 
+from oracles.numerics.backends import Backend
 from oracles.numerics.exact import parse_exact, to_float
 from theorems.engine.claims import Measure, Relation, Test
 from theorems.engine.evidence import Evidence
@@ -58,7 +59,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
     if isinstance(expr, sp.Add):
         parts = [compile_expr(a) for a in expr.args]
 
-        def add(b: Any, env: Mapping[str, Any]) -> Any:
+        def add(b: Backend, env: Mapping[str, Any]) -> Any:
             s = parts[0](b, env)
             for p in parts[1:]:
                 s = s + p(b, env)
@@ -68,7 +69,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
     if isinstance(expr, sp.Mul):
         parts = [compile_expr(a) for a in expr.args]
 
-        def mul(b: Any, env: Mapping[str, Any]) -> Any:
+        def mul(b: Backend, env: Mapping[str, Any]) -> Any:
             s = parts[0](b, env)
             for p in parts[1:]:
                 s = s * p(b, env)
@@ -82,7 +83,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
             raise TypeError(f"unsupported exponent {e} in {expr}")
         p, q = int(e.p), int(e.q)
 
-        def power(b: Any, env: Mapping[str, Any]) -> Any:
+        def power(b: Backend, env: Mapping[str, Any]) -> Any:
             x = base(b, env)
             if q == 2:
                 x = b.sqrt(x)
@@ -100,7 +101,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
         parts = [compile_expr(a) for a in expr.args]
         is_min = isinstance(expr, sp.Min)
 
-        def minmax(b: Any, env: Mapping[str, Any]) -> Any:
+        def minmax(b: Backend, env: Mapping[str, Any]) -> Any:
             vals = [p(b, env) for p in parts]
             r = vals[0]
             for v in vals[1:]:
@@ -179,7 +180,7 @@ class Statement:
         quants = {k: compile_expr(v) for k, v in self.quantities.items()}
         names = [v.name for v in self.variables]
 
-        def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
             env = {k: b.num(inputs[k]) for k in names}
             from theorems.engine.numeric import hypothesis_status
 

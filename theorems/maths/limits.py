@@ -25,6 +25,7 @@ import flint
 import sympy as sp
 
 from oracles.numerics import exact
+from oracles.numerics.backends import Backend
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.evidence import Evidence
 
@@ -120,7 +121,7 @@ def limit_relation(
     ``outside(inputs)`` may name a hypothesis the parameters break.
     """
 
-    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         if outside is not None:
             o = outside({k: Fraction(v) for k, v in inputs.items() if not isinstance(v, list)})
             if o:
