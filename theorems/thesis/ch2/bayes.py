@@ -17,9 +17,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
@@ -51,7 +49,7 @@ def _logprior(pr: Any, th: flint.fmpq_mat, cov: flint.fmpq_mat) -> flint.fmpq:
 
 def _posterior(printed_prior: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs)
         ta, tb = qvec(inputs["theta_a"]), qvec(inputs["theta_b"])
         cov = pr.P0inv if printed_prior else pr.P0  # N(theta_0, P_0^{-1}) as printed / N(theta_0, P_0)
@@ -132,7 +130,7 @@ claim(
 
 def _map(printed_prior: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs)
         W = pr.P0 if printed_prior else pr.P0inv  # inverse covariance of the prior
         A, bb = W, W * pr.theta0
@@ -242,7 +240,7 @@ def _bayes_log_ratio(vals: Mapping[str, sp.Expr] | None = None) -> sp.Expr:
     return sp.simplify(sp.expand_log(sp.log(lik * prior) - sp.log(evidence) - sp.log(post), force=True))
 
 
-def _bayes_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _bayes_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     vals = {k: exact_value(v) for k, v in inputs.items()}
     if vals["phi"] * vals["y"] + vals["theta0"] / vals["s"] == 0:
         return Measure(outside="B = phi y + theta_0/s != 0 (sympy's closed form of the integral divides by B)")
@@ -267,7 +265,7 @@ B_IN = st.fixed_dictionaries(
 )
 
 
-def check_2_20(ctx: Context) -> Any:
+def check_2_20(ctx: Any) -> Any:
     """The scalar Gaussian case: sympy computes the evidence integral and shows the ratio is the conjugate posterior density (symbolic in theta, y, phi, theta_0, s), quick-checked on rational instances."""
     import time
 
@@ -300,7 +298,7 @@ claim(
 Z = sp.integrate(sp.exp(-((y - ph * th) ** 2) / 2), (y, -sp.oo, sp.oo))
 
 
-def _norm_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _norm_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     vals = {k: exact_value(v) for k, v in inputs.items()}
     z = sp.integrate(sp.exp(-((y - vals["phi"] * vals["theta"]) ** 2) / 2), (y, -sp.oo, sp.oo))
     ok = sp.simplify(z - sp.sqrt(2 * sp.pi)) == 0
@@ -315,7 +313,7 @@ R221 = Relation(
 )
 
 
-def check_2_21(ctx: Context) -> Any:
+def check_2_21(ctx: Any) -> Any:
     """sympy: the integral of the exponential over y is sqrt(2 pi) whatever phi theta is; quick-checked on rational instances."""
     yield fuzz(
         ctx,

@@ -13,7 +13,6 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -40,7 +39,7 @@ def _vec_rows(A: flint.fmpq_mat) -> flint.fmpq_mat:
 
 def _mimo_with(vec: Any):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         A = qmat(inputs["A"])
         x = qvec(inputs["x"])
         p = A.nrows()
@@ -53,7 +52,7 @@ def _mimo_with(vec: Any):
 
 
 @guarded
-def _mimo_corrected(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _mimo_corrected(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A = qmat(inputs["A"])
     x = qvec(inputs["x"])
     p = A.nrows()

@@ -27,9 +27,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam_max, lam_min, qmat
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
@@ -88,7 +86,7 @@ def _theta_213(pr: Any, k: int) -> flint.fmpq_mat:
 
 # ---- (2.13) ------------------------------------------------------------------------------------------
 @guarded
-def _normal_equations(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _normal_equations(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     tot, worst_k = Q(0), 0
     for k in range(pr.K):
@@ -124,14 +122,14 @@ claim(
 
 # ---- P_k^{-1} as set in the text, and (2.14) ----------------------------------------------------------------
 @guarded
-def _defn_at_0(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _defn_at_0(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     D0 = pr.P0inv + outer(pr.phis[0])  # the text's P_0^{-1} := P_0^{-1} + sum_{i=0}^0 phi_i^T phi_i
     return Measure(margin=fro2(D0 - pr.P0inv), test="==0", quantities={"phi_0^T phi_0": outer(pr.phis[0])})
 
 
 @guarded
-def _defn_recursion(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _defn_recursion(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     if pr.K < 2:
         return Measure(outside="K >= 2 (two consecutive P_k)", test="==0")
@@ -172,7 +170,7 @@ claim(
 
 
 @guarded
-def _defn_corrected(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _defn_corrected(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     tot = Q(0)
     D = pr.P0inv  # P_0^{-1} + empty sum
@@ -203,7 +201,7 @@ claim(
 
 # ---- (2.15) / (2.18): I_n versus I_p -----------------------------------------------------------------------------
 @guarded
-def _shapes_215(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _shapes_215(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, need_pd=False)
     # I_n + phi_k P_k phi_k^T: phi P phi^T is p x p, I_n is n x n; the sum exists iff n = p
     return Measure(
@@ -235,7 +233,7 @@ claim(
 
 
 @guarded
-def _inversion_lemma(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _inversion_lemma(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     tot = Q(0)
     P = pr.P0
@@ -267,7 +265,7 @@ claim(
 
 # ---- (2.16) and the algorithm (2.17)-(2.18) --------------------------------------------------------------------------
 @guarded
-def _recursion_216(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _recursion_216(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     tot = Q(0)
     for k in range(pr.K):
@@ -301,7 +299,7 @@ claim(
 
 
 @guarded
-def _algorithm(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _algorithm(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     tot = Q(0)
     th, P = pr.theta0, pr.P0
@@ -394,7 +392,7 @@ def _rls_errors(pr: Any) -> tuple[list[Any], list[Any]]:
 
 # ---- Theorem 1: the finite-k inequality ------------------------------------------------------------------------------
 @guarded
-def _thm1_bound(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _thm1_bound(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, noise_free=True, persistent=True)
     errs, _ = _rls_errors(pr)
     c = sqn(pr.P0inv * errs[0])
@@ -424,7 +422,7 @@ R_T1_LIM = limit_relation(
 LIM_PARAMS = st.fixed_dictionaries({"a": S.positive(-6, 6), "alpha": S.positive(-6, 6), "c": S.positive(-6, 6)})
 
 
-def check_thm1(ctx: Context) -> Any:
+def check_thm1(ctx: Any) -> Any:
     """(a) the finite-k inequality, fuzzed (persistency decided exactly on each drawn sequence); (b) the same on a given persistent sequence over 60 steps, exactly; (c) sympy: the bound tends to 0 as xi(k, N) -> oo, quick-checked on numeric instances.  Reach: windows N = 1 up to 3/12/24 and horizons up to 8/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, alpha up to the tight lower bound."""
     yield reduction(
         prove_limit(
@@ -466,7 +464,7 @@ claim(
 # ---- proof: the error recursion -------------------------------------------------------------------------------------
 def _err_links(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True)
         errs, Ps = _rls_errors(pr)
         tot = Q(0)
@@ -533,7 +531,7 @@ claim(
 
 # ---- proof: the divergent sum ---------------------------------------------------------------------------------------
 @guarded
-def _termwise(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _termwise(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, persistent=True)
     # the largest alpha with sum_{i=0}^k phi_i^T phi_i >= (k+1) alpha I for all k on the data
     items = []
@@ -555,7 +553,7 @@ R_DIV = Relation(
 
 
 @guarded
-def _prop5(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _prop5(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, persistent=True)
     items = []
     Ssum = flint.fmpq_mat(pr.n, pr.n)
@@ -581,7 +579,7 @@ R_P5 = Relation(
 )
 
 
-def check_thm1_proof_divergent_sum(ctx: Context) -> Any:
+def check_thm1_proof_divergent_sum(ctx: Any) -> Any:
     """Statement: the window count persistency gives, sum_{i<=k} phi_i^T phi_i >= floor((k+1)/(N+1)) alpha I (exact Loewner order) and the bound on lambda_max(P_{k+1}) (Arb eigenvalues), fuzzed, with the sympy limit 0 of the bound.  Justification: the largest alpha the termwise comparison allows on the data, decided with Arb eigenvalues of the exact partial sums; persistency of each drawn sequence decided exactly.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors."""
     yield reduction(
         prove_limit(
@@ -631,7 +629,7 @@ claim(
 # ---- Theorem 2: consistency -----------------------------------------------------------------------------------------
 def _mse_bound(random_theta0: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True, persistent=True)
         V = qmat(inputs["V"])
         if not is_psd(V):
@@ -695,7 +693,7 @@ def _mc_setup(K: int) -> dict[str, Any]:
     return {"pr": pr, **float_problem(pr)}
 
 
-def check_thm2(ctx: Context) -> Any:
+def check_thm2(ctx: Any) -> Any:
     """(a) the finite-k mean-square-error bound, with the exact moments of theta_k from covariance propagation of theta~_{k+1} = (I - P_{k+1} phi_k^T phi_k) theta~_k + P_{k+1} phi_k^T nu_k, fuzzed; reach: persistent data (1.3) with windows N = 1 up to 3/12/24 and horizons up to 8/50/80 steps, V positive definite over twelve decades, tiny and huge, and singular but nonzero (p = 2); (b) Monte Carlo: tail probabilities P(||theta_k - theta|| >= 0.1) at two horizons of a long run, with Wilson intervals at 95%, and the sampled mean-square error against the exact one."""
     K = ctx.budget.scaled(600, 1500, 6000)
     B = ctx.budget.scaled(400, 2000, 20000)
@@ -762,7 +760,7 @@ claim(
 
 # ---- the remark: Gaussian estimates are consistent iff P_k -> 0 --------------------------------------------------------
 @guarded
-def _var_is_P(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _var_is_P(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, noise_free=True)
     mom = error_moments(pr, eye(pr.p), random_theta0=True)
     _, Ps = _rls_errors(pr)
@@ -781,7 +779,7 @@ R_VP = Relation(
 )
 
 
-def check_gaussian_consistency(ctx: Context) -> Any:
+def check_gaussian_consistency(ctx: Any) -> Any:
     """(a) the premise is met by RLS itself when theta_0 ~ N(theta, P_0) and nu_k ~ N(0, I): var(theta_k) = P_k exactly (covariance propagation vs (2.18)); (b) the two finite forms behind the equivalence, as in Lemma 4."""
     yield from lemma4_evidence(ctx)
 

@@ -15,7 +15,6 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min, to_fmpq
 
 R = sp.Rational
@@ -120,17 +119,17 @@ def efra_params(draw: Any) -> dict[str, Fraction]:
     return {"alpha": a, "gamma": g, "beta": t * dq / (4 * d), "delta": d}
 
 
-def num(b: Backend, v: Any) -> Any:
+def num(b: Any, v: Any) -> Any:
     return b.num(v)
 
 
 # ---- matrices over a number backend (the recursions themselves are in oracles.numerics.recursions) ----------
-def mat(b: Backend, rows: Any) -> Any:
+def mat(b: Any, rows: Any) -> Any:
     """Backend matrix from nested lists of exact numbers."""
     return b.matrix([[b.num(v) for v in r] for r in rows])
 
 
-def hyp_failure(b: Backend, hyps: Any, env: dict[str, Any]) -> str | None:
+def hyp_failure(b: Any, hyps: Any, env: dict[str, Any]) -> str | None:
     """Name of the first hypothesis that does not certainly hold at ``env`` (backend numbers)."""
     from theorems.engine.numeric import hypothesis_status
     from theorems.engine.symbolic import compile_expr, margin_of
@@ -142,7 +141,7 @@ def hyp_failure(b: Backend, hyps: Any, env: dict[str, Any]) -> str | None:
     return None
 
 
-def within(b: Backend, lo: Any, hi: Any, A: Any) -> bool:
+def within(b: Any, lo: Any, hi: Any, A: Any) -> bool:
     """lo I <= A <= hi I decided rigorously (undecidable balls raise, so precision is raised)."""
     from theorems.engine.numeric import hypothesis_status
 
@@ -151,7 +150,7 @@ def within(b: Backend, lo: Any, hi: Any, A: Any) -> bool:
     return ok_lo and ok_hi
 
 
-def value(b: Backend, expr: sp.Expr, env: dict[str, Any]) -> Any:
+def value(b: Any, expr: sp.Expr, env: dict[str, Any]) -> Any:
     from theorems.engine.symbolic import compile_expr
 
     return compile_expr(expr)(b, env)
@@ -191,7 +190,7 @@ def declared(pairs: Any, *, relations: Any = ()) -> tuple[Any, ...]:
         f = compile_expr(m)
         keys = sorted(s.name for s in h.free_symbols)
 
-        def fn(b: Backend, inputs: Any, f: Any = f, t: str = t, keys: list[str] = keys) -> Any:
+        def fn(b: Any, inputs: Any, f: Any = f, t: str = t, keys: list[str] = keys) -> Any:
             return Measure(margin=f(b, {k: b.num(inputs[k]) for k in keys}), test=t)
 
         out.append(Hypothesis(name, sp.sstr(h), fn, tuple(relations)))
@@ -214,7 +213,7 @@ def band_hypothesis(
     from theorems.engine.claims import Hypothesis
     from theorems.engine.numeric import hypothesis_status
 
-    def fn(b: Backend, inputs: Any) -> bool:
+    def fn(b: Any, inputs: Any) -> bool:
         env = {k: b.num(inputs[k]) for k in params if k in inputs}
         A = mat(b, inputs[key])
         ms = []
@@ -231,7 +230,7 @@ def positive_entries(name: str, key: str, *, relations: Any = ()) -> Any:
     """A hypothesis: every number of the list ``inputs[key]`` is positive (eps_k > 0)."""
     from theorems.engine.claims import Hypothesis
 
-    def fn(b: Backend, inputs: Any) -> bool:
+    def fn(b: Any, inputs: Any) -> bool:
         v = inputs[key]
         return all(Fraction(x) > 0 for x in (v if isinstance(v, list | tuple) else [v]))
 
@@ -244,7 +243,7 @@ def pd_hypothesis(name: str, key: str, *, relations: Any = ()) -> Any:
     from theorems.engine.claims import Hypothesis
     from theorems.engine.numeric import hypothesis_status
 
-    def fn(b: Backend, inputs: Any) -> bool:
+    def fn(b: Any, inputs: Any) -> bool:
         return hypothesis_status(lam_min(mat(b, inputs[key]), exact=False), ">0")
 
     return Hypothesis(name, f"{key} positive definite", fn, tuple(relations))

@@ -11,8 +11,6 @@ from typing import Any
 
 import sympy as sp
 
-from oracles.numerics.backends import Backend
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.sources import hypotheses_on
 from theorems.thesis.ch3._bounded import EFRA_H, EFRA_V, MRLS_HA, MRLS_VA, NU, SIGMA_0, SIGMA_A, SIGMA_E
@@ -37,7 +35,7 @@ SETS = {
 }
 
 
-def printed_hypotheses(ctx: Context, algo: str, eq: str, label: str) -> Any:
+def printed_hypotheses(ctx: Any, algo: str, eq: str, label: str) -> Any:
     """Each hypothesis of the theorem the ``algo`` parameters (``eq``) invoke, on the printed numbers."""
     hyps, variables = (MRLS_EX, (*MRLS_VA, P0)) if algo == "MRLS" else (EFRA_EX, (*EFRA_V, P0))
     yield from hypotheses_on(ctx, hyps, variables, {**SETS[eq], "P0": P0_VALUE}, what=f"({eq}) with P_0 = 100")
@@ -49,7 +47,7 @@ def first_step_relation(algo: str):
     product P phi^T phi P) and of (3.18) vanish: an upper bound of lambda_min(P_1), so a negative value shows that
     P_1 is not a covariance (not positive semidefinite), whatever the data."""
 
-    def fn(b: Backend, inp: Any) -> Measure:
+    def fn(b: Any, inp: Any) -> Measure:
         g, be, d, p0 = (b.num(inp[k]) for k in ("gamma", "beta", "delta", "P0"))
         v = (g * p0 if algo == "MRLS" else (1 + g) * p0) + be - d * p0 * p0
         return Measure(

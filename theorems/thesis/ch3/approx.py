@@ -7,13 +7,13 @@ from __future__ import annotations
 
 import time
 from fractions import Fraction
+from typing import Any
 
 import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from theorems.engine import simulation as bh
-from theorems.engine.budget import Context
 from theorems.engine.claims import claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
@@ -59,7 +59,7 @@ def _limit_evidence(expr: sp.Expr, what: str) -> Evidence:
 t_ = sp.Symbol("t", positive=True)
 
 
-def check_3_36(ctx: Context):
+def check_3_36(ctx: Any):
     """sympy limit of (3.13) with gamma = 1 + t, t > 0; the printed middle expression simplified; the finite form
     0 < 1 - alpha_bar < 2 sqrt(beta delta) proved by z3 and fuzzed (it gives the limit, uniformly in gamma).
     """
@@ -82,7 +82,7 @@ claim(
 )
 
 
-def check_3_37(ctx: Context):
+def check_3_37(ctx: Any):
     """sympy limit of the inner limit; the finite form (uniform in gamma in [1, 3/2)) proved by z3 and fuzzed."""
     inner = sp.limit(ALPHA_BAR.subs(gamma, 1 + t_), beta, 0, "+")
     yield _limit_evidence(sp.limit(inner, t_, 0, "+"), "lim_{t -> 0+} lim_{beta -> 0+} alpha_bar")

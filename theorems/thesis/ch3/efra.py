@@ -20,9 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min, to_fmpq
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
@@ -55,7 +53,7 @@ NAMES = ("alpha", "gamma", "beta", "delta")
 
 
 # ---- (3.10) as printed ---------------------------------------------------------------------------
-def _conformable(b: Backend, inp: Any) -> Measure:
+def _conformable(b: Any, inp: Any) -> Measure:
     n = int(inp["n"])
     if n < 1:
         return Measure(outside="n >= 1")
@@ -71,7 +69,7 @@ R_WF = Relation(
 )
 
 
-def check_update_well_formed(ctx: Context):
+def check_update_well_formed(ctx: Any):
     """The shapes of the product P_k phi(k) phi(k)^T P_k, for every n searched."""
     yield fuzz(
         ctx,
@@ -94,7 +92,7 @@ claim(
 )
 
 
-def efra_P(b: Backend, Pm: Any, ph: Any, env: dict[str, Any], scalar: bool) -> Any:
+def efra_P(b: Any, Pm: Any, ph: Any, env: dict[str, Any], scalar: bool) -> Any:
     """(3.10) with the outer product ``P phi^T phi P`` (``scalar=False``; for n = 1 this is (3.10) as
     printed) or the scalar reading ``||phi||^2 P^2`` of the labelled variant (``scalar=True``)."""
     n = b.shape(Pm)[0]
@@ -111,12 +109,12 @@ def efra_P(b: Backend, Pm: Any, ph: Any, env: dict[str, Any], scalar: bool) -> A
     return b.sub(out, b.scale(env["delta"], b.mul(Pm, Pm)))
 
 
-def _env(b: Backend, inp: Any) -> dict[str, Any]:
+def _env(b: Any, inp: Any) -> dict[str, Any]:
     return {k: b.num(inp[k]) for k in NAMES}
 
 
 def _bounds_rel(scalar: bool, which: str):
-    def fn(b: Backend, inp: Any) -> Measure:
+    def fn(b: Any, inp: Any) -> Measure:
         env = _env(b, inp)
         bad = hyp_failure(b, EFRA_H, env)
         if bad:
@@ -205,7 +203,7 @@ def n_is_1(*relations: str) -> Hypothesis:
     )
 
 
-def _horizon(ctx: Context) -> int:
+def _horizon(ctx: Any) -> int:
     """Longest regressor sequence drawn: 6 (quick), 60 (standard), 120 (deep)."""
     return ctx.budget.scaled(6, 60, 120)
 
@@ -273,7 +271,7 @@ def _core_strategy():
     return st.tuples(efra_params(), S.unit(closed=True)).map(lambda t: {**t[0], "t": t[1]})
 
 
-def check_bounds_i(ctx: Context):
+def check_bounds_i(ctx: Any):
     """Fuzz of the printed recursion with n = 1 (where phi P phi^T phi P = phi^2 P^2 and the printed term is defined),
     parameters at the edges of (3.5), P_0 at both ends of (3.8), regressors zero, tiny or huge, horizons up to 6 / 60 /
     120 steps.
@@ -299,7 +297,7 @@ claim(
 )
 
 
-def check_bounds_i_corrected(ctx: Context):
+def check_bounds_i_corrected(ctx: Any):
     """Fuzz of the recursion (reach: parameters at the edges of (3.5), P_0 anywhere in [sigma, nu] with eigenvalues at both
     ends, n = 1..4, regressors zero, sparse, tiny, huge or along one eigendirection of P_0, horizons up to 6 / 60 / 120
     steps); z3 proofs of the scalar cores: (3.5) gives (1 - alpha) nu >= sigma (lower bound: the concave map
@@ -325,7 +323,7 @@ claim(
 )
 
 
-def check_bounds_scalar_reading(ctx: Context):
+def check_bounds_scalar_reading(ctx: Any):
     """Fuzz of the scalar-reading recursion, n = 2..4, with the strategies of the corrected claim."""
     yield fuzz(
         ctx,
@@ -357,7 +355,7 @@ claim(
 )
 
 
-def check_bounds_ii(ctx: Context):
+def check_bounds_ii(ctx: Any):
     """Fuzz of the printed recursion, n = 1, horizons up to 6 / 60 / 120 steps."""
     yield fuzz(
         ctx, R_II, efra_run(max_n=1, max_K=_horizon(ctx)), statement="ii", max_prec=2048, note="n = 1; reach: " + REACH
@@ -376,7 +374,7 @@ claim(
 )
 
 
-def check_bounds_ii_corrected(ctx: Context):
+def check_bounds_ii_corrected(ctx: Any):
     """Fuzz (the reach of ch3.efra.bounds-i.corrected); z3 proof of the scalar core: sigma <= p <= nu gives
     beta + gamma p - delta p^2 >= 0.
     """
@@ -415,7 +413,7 @@ P_MINUS = (
 )  # negative root of beta + gamma p - delta p^2
 
 
-def _iii_rel(b: Backend, inp: Any) -> Measure:
+def _iii_rel(b: Any, inp: Any) -> Measure:
     env = _env(b, inp)
     bad = hyp_failure(b, EFRA_H, env)
     if bad:
@@ -471,7 +469,7 @@ FACTOR = Statement(
 RATE = Statement("iii-rate", "r = 1 - delta (sigma - p_-) < 1", EFRA_V, EFRA_H, rel(r_, "<", 1))
 
 
-def check_bounds_iii(ctx: Context):
+def check_bounds_iii(ctx: Any):
     """Fuzz of the printed recursion (n = 1) up to k_0 <= 6 / 60 / 120; z3 proof of the escape lemma (an eigenvalue at or
     below p_- never rises again, so the limit cannot be nu > 0).
     """
@@ -501,7 +499,7 @@ claim(
 )
 
 
-def check_bounds_iii_corrected(ctx: Context):
+def check_bounds_iii_corrected(ctx: Any):
     """z3 proofs of the contraction and of r < 1, each fuzzed (parameters at the edges of (3.5), p at both ends of
     [sigma, nu]).
     """
@@ -589,7 +587,7 @@ claim(
 SOLVE_VARS = sp.symbols("a g be d L", real=True)
 
 
-def check_coincidence_corrected(ctx: Context):
+def check_coincidence_corrected(ctx: Any):
     """sympy: the numerators of the differences of gains and of covariance updates, as polynomials in P and phi, have
     coefficients whose common zeros with lambda > 0 are exactly that point; plus the identity at that point, fuzzed.
     """

@@ -10,9 +10,7 @@ from typing import Any
 
 import sympy as sp
 
-from oracles.numerics.backends import Backend
 from theorems.engine import simulation as bh
-from theorems.engine.budget import Context
 from theorems.engine.claims import claim
 from theorems.engine.sources import Computed, Given, printed_relation
 from theorems.thesis.ch3._bounded import SIGMA_0, SIGMA_A, value
@@ -29,7 +27,7 @@ from theorems.thesis.common.reconvergence import (
 
 
 # ---- from parameters.py -----------------------------------------------------------------------------------
-def check_params_3_45(ctx: Context) -> Any:
+def check_params_3_45(ctx: Any) -> Any:
     """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
     yield from printed_hypotheses(ctx, "MRLS", "3.45", "Example 1")
 
@@ -44,7 +42,7 @@ claim(
 )
 
 
-def check_params_3_46(ctx: Context) -> Any:
+def check_params_3_46(ctx: Any) -> Any:
     """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
     yield from printed_hypotheses(ctx, "MRLS", "3.46", "Example 1")
 
@@ -62,7 +60,7 @@ claim(
 def _sigma_fn(expr: sp.Expr):
     names = ("gamma", "beta", "delta", "alpha")
 
-    def compute(b: Backend, inp: Any) -> Any:
+    def compute(b: Any, inp: Any) -> Any:
         return value(b, expr, {k: b.num(inp[k]) for k in names})
 
     return compute

@@ -12,7 +12,6 @@ from typing import Any
 import numpy as np
 
 from theorems.engine import simulation as bh
-from theorems.engine.budget import Context
 from theorems.engine.claims import claim
 from theorems.engine.sources import Computed, Given
 from theorems.thesis.ch3._examples import P0_VALUE, R_FIRST_E, SETS, printed_hypotheses
@@ -36,7 +35,7 @@ from theorems.thesis.common.reconvergence import (
 
 
 # ---- from parameters.py -----------------------------------------------------------------------------------
-def check_params_3_49(ctx: Context) -> Any:
+def check_params_3_49(ctx: Any) -> Any:
     """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
     yield from printed_hypotheses(ctx, "EFRA", "3.49", "Example 2")
 
@@ -51,7 +50,7 @@ claim(
 )
 
 
-def check_params_3_50(ctx: Context) -> Any:
+def check_params_3_50(ctx: Any) -> Any:
     """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
     yield from printed_hypotheses(ctx, "MRLS", "3.50", "Example 2")
 
@@ -208,7 +207,7 @@ BAND_5 = bh.seed_relation(
 )
 
 
-def _sensitivity(ctx: Context) -> dict[str, Any]:
+def _sensitivity(ctx: Any) -> dict[str, Any]:
     from estimators.systems import ReconvergenceCriterion
 
     K = scenario_horizon(ctx, "example2", quick=EX2_CHANGE_PLUS_BAND)
@@ -224,7 +223,7 @@ def _sensitivity(ctx: Context) -> dict[str, Any]:
     return out
 
 
-def check_sim_reconvergence_20000(ctx: Context):
+def check_sim_reconvergence_20000(ctx: Any):
     """One deterministic simulation; the steps to reconverge under each criterion of the family, their distance to the
     band of one significant digit.  In the deep budget, the float64 step counts at thresholds 1-10 % are cross-checked
     against the same runs in mpmath at 30 digits (:func:`theorems.engine.simulation.cross_check_steps`).
@@ -262,7 +261,7 @@ claim(
 )
 
 
-def check_sim_reconvergence_20000_at_5pct(ctx: Context):
+def check_sim_reconvergence_20000_at_5pct(ctx: Any):
     """One deterministic simulation; the steps to reconverge under the default criterion, their distance to the band of
     one significant digit, and their sensitivity to the threshold.
     """

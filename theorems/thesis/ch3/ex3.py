@@ -12,9 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from oracles.numerics.backends import Backend
 from theorems.engine import simulation as bh
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import check_given
 from theorems.engine.sources import Computed, Given
@@ -37,7 +35,7 @@ from theorems.thesis.common.reconvergence import (
 
 
 # ---- from parameters.py -----------------------------------------------------------------------------------
-def check_params_3_53(ctx: Context) -> Any:
+def check_params_3_53(ctx: Any) -> Any:
     """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
     yield from printed_hypotheses(ctx, "EFRA", "3.53", "Example 3")
 
@@ -52,7 +50,7 @@ claim(
 )
 
 
-def check_params_3_54(ctx: Context) -> Any:
+def check_params_3_54(ctx: Any) -> Any:
     """Each hypothesis decided on the printed numbers (exact rationals or Arb)."""
     yield from printed_hypotheses(ctx, "MRLS", "3.54", "Example 3")
 
@@ -104,7 +102,7 @@ claim(
 )
 
 
-def _switch(b: Backend, inp: Any) -> Measure:
+def _switch(b: Any, inp: Any) -> Measure:
     # (3.52): u(k) = nu(k) for k <= 5000 and sin(k/10) for k > 5000: the deterministic branch starts at
     k = 1
     while k <= int(inp["horizon"]) and not k > 5000:
@@ -127,7 +125,7 @@ R_SWITCH = Relation(
 )
 
 
-def check_loss_step(ctx: Context):
+def check_loss_step(ctx: Any):
     """The switch step of the input (3.52), computed from its definition."""
     yield check_given(ctx, R_SWITCH, {"horizon": Fraction(20000), "caption_step": Fraction(10000)}, what="(3.52)")
 
@@ -268,7 +266,7 @@ EX3 = {"chapter": 3, "section": "3.10", "label": "Example 3"}
 LOSS = "after the loss of persistency (data index j >= 5000, thesis k > 5000 by (3.52))"
 
 
-def _ex3_long(ctx: Context) -> dict[str, Any]:
+def _ex3_long(ctx: Any) -> dict[str, Any]:
     K = EX3_LONG_QUICK if ctx.budget.short_horizons else EX3_LONG
     return scenario_inputs(ctx, "example3", K, **CRIT)
 
@@ -282,7 +280,7 @@ HOLD_LONG = bh.seed_relation(
 )
 
 
-def check_sim_mrls_holds_estimates_long_at_sigma0(ctx: Context):
+def check_sim_mrls_holds_estimates_long_at_sigma0(ctx: Any):
     """Simulation over seeds to 100,000 samples (60,000 in the quick budget)."""
     inputs = _ex3_long(ctx)
     details = {"criterion": criterion_text()}

@@ -21,10 +21,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min
 from oracles.numerics.recursions import gain_term, mrls_covariance
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Proved, chain, prove_and_fuzz, rel
@@ -739,12 +737,12 @@ TRUST_M = "Arb balls from exact inputs; eigenvalues by rigorous enclosure (acb_m
 
 
 
-def _env(b: Backend, inp: Any) -> dict[str, Any]:
+def _env(b: Any, inp: Any) -> dict[str, Any]:
     return {k: b.num(inp[k]) for k in NAMES if k in inp}
 
 
 # ---- (3.25)-(3.28) -------------------------------------------------------------------------------
-def _schur(b: Backend, inp: Any) -> Measure:
+def _schur(b: Any, inp: Any) -> Measure:
     Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
     if not lam_min(Pm, exact=False) >= 0:
         return Measure(outside="P_k positive semidefinite")
@@ -758,7 +756,7 @@ def _schur(b: Backend, inp: Any) -> Measure:
     )
 
 
-def _gain_psd(b: Backend, inp: Any) -> Measure:
+def _gain_psd(b: Any, inp: Any) -> Measure:
     Pm, ph, e = mat(b, inp["P"]), mat(b, inp["phi"]), b.num(inp["eps"])
     if not lam_min(Pm, exact=False) >= 0:
         return Measure(outside="P_k positive semidefinite")
@@ -780,7 +778,7 @@ def psd_case(draw: Any) -> dict[str, Any]:
     return {"P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
 
 
-def check_3_28(ctx: Context):
+def check_3_28(ctx: Any):
     """Fuzz over n in 1..4, p in 1..2, singular P, rank-deficient / zero / huge regressors, eps tiny and huge."""
     reach = (
         "reach: P singular (eigenvalue 0) to 1e6, n <= 4, p <= 2, regressors zero / rank-deficient (repeated rows) / "
@@ -809,7 +807,7 @@ claim(
 
 # ---- the upper-bound induction -----------------------------------------------------------------
 def _upper(require_psd: bool):
-    def fn(b: Backend, inp: Any) -> Measure:
+    def fn(b: Any, inp: Any) -> Measure:
         env = _env(b, inp)
         bad = hyp_failure(b, MRLS_HA, env)
         if bad:
@@ -868,7 +866,7 @@ UPPER_CORE = Statement(
 )
 
 
-def check_upper_induction(ctx: Context):
+def check_upper_induction(ctx: Any):
     """Fuzz of the matrix step over P_{k-1} with spectrum in [0, sigma(0)] (singular, both ends), n <= 4, p <= 2,
     regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9 to 1e9, alpha near alpha_bar, gamma = 1; z3 proof
     of its scalar core: with X = P_{k-1} - sigma(0) I <= 0 and G >= 0, each eigen-direction of a X - delta X^2 is
@@ -932,7 +930,7 @@ claim(
 
 
 # ---- (3.33)-(3.35) -------------------------------------------------------------------------------
-def _f_of(b: Backend, env: dict[str, Any], Pm: Any) -> Any:
+def _f_of(b: Any, env: dict[str, Any], Pm: Any) -> Any:
     n = b.shape(Pm)[0]
     out = b.scale(env["gamma"] - env["alpha"], Pm)
     out = b.add(out, b.scale(env["beta"], b.eye(n)))
@@ -940,7 +938,7 @@ def _f_of(b: Backend, env: dict[str, Any], Pm: Any) -> Any:
 
 
 def _band_case_rel(kind: str):
-    def fn(b: Backend, inp: Any) -> Measure:
+    def fn(b: Any, inp: Any) -> Measure:
         env = _env(b, inp)
         bad = hyp_failure(b, MRLS_HA, env)
         if bad:
@@ -1002,7 +1000,7 @@ def band_case(draw: Any, band: bool = True) -> dict[str, Any]:
     return {**prm, "P": Pm, "phi": draw(S.rows(p, n)), "eps": draw(S.positive(-9, 9))}
 
 
-def check_3_33_3_35(ctx: Context):
+def check_3_33_3_35(ctx: Any):
     """Fuzz: (3.34) for any positive-definite P_{k-1}; (3.35) for P_{k-1} in the band (3.16); n <= 4, p <= 2, regressors
     zero / rank-deficient / tiny / huge, eps_k 1e-9..1e9, gamma = 1 and near 3/2, alpha near alpha_bar.
     """
@@ -1045,7 +1043,7 @@ claim(
 
 
 # ---- (3.19) --------------------------------------------------------------------------------------
-def _bounds(b: Backend, inp: Any) -> Measure:
+def _bounds(b: Any, inp: Any) -> Measure:
     env = _env(b, inp)
     bad = hyp_failure(b, MRLS_HA, env)
     if bad:
@@ -1102,7 +1100,7 @@ def run_case(draw: Any, max_K: int = 4) -> dict[str, Any]:
     }
 
 
-def check_covariance_bounds(ctx: Context):
+def check_covariance_bounds(ctx: Any):
     """Fuzz of (3.18) from P_0 anywhere in the band (3.16) (both ends reached), horizons up to 6 (quick), 60
     (standard), 120 (deep) steps, n <= 4, p <= 2, regressors zero / rank-deficient / tiny / huge, eps_k from 1e-9
     to 1e9, gamma = 1 and near 3/2, beta delta near 0 and near its bound (3.12), alpha near alpha_bar;

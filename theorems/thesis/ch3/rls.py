@@ -8,9 +8,7 @@ from typing import Any
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_min
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import check_given, fuzz
 from theorems.engine.sources import Computed
@@ -19,7 +17,7 @@ from theorems.thesis.ch3._bounded import declared, lam, mat, pd_hypothesis
 REF = {"chapter": 3, "section": "3.3", "label": "Theorem 3.1 (RLS)"}
 
 
-def _minimiser_rel(b: Backend, inp: Any) -> Measure:
+def _minimiser_rel(b: Any, inp: Any) -> Measure:
     la = b.num(inp["lam"])
     P = mat(b, inp["P0"])
     th = b.column([b.num(v) for v in inp["theta0"]])
@@ -73,7 +71,7 @@ def rls_case(draw: Any, max_K: int = 4) -> dict[str, Any]:
     }
 
 
-def check_minimiser(ctx: Context):
+def check_minimiser(ctx: Any):
     """Fuzz with every case decided in exact rationals: (3.3)-(3.4) from theta_0, P_0 against the normal equations of
     (3.1) at each k up to 6 (quick), 50 (standard), 100 (deep) steps, n <= 3, p <= 2, lambda from 1/100 to 1
     (rank-deficient, repeated and zero regressors).
@@ -103,7 +101,7 @@ claim(
 )
 
 
-def _monotone(b: Backend, inp: Any) -> Measure:
+def _monotone(b: Any, inp: Any) -> Measure:
     la = b.num(inp["lam"])
     P = mat(b, inp["P0"])
     ph = mat(b, inp["phi"])
@@ -130,7 +128,7 @@ def _monotone(b: Backend, inp: Any) -> Measure:
 R_MONO = Relation("nonincreasing", "P_k <= P_{k-1} (3.4)", _monotone, trust="Arb balls, eigenvalue enclosures")
 
 
-def check_monotone(ctx: Context):
+def check_monotone(ctx: Any):
     """lambda = 1: fuzz of P_{k-1} - P_k >= 0, decided in exact rationals (principal minors: rank-deficient regressors
     give exact zero eigenvalues that a ball cannot decide), n <= 3, p <= 2.  lambda < 1: the instance phi = 0, lambda = 1/2, where P_1 = 2 P_0 (exact)
     is decided as a failure of monotonicity, which is what "not necessarily nonincreasing" asserts (negated relation).

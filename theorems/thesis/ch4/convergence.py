@@ -18,10 +18,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min
 from oracles.shared import THESIS, shared_path
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
@@ -62,7 +60,7 @@ REACH = (
 
 # ---- shapes of Definition 3 / Theorem 4 -----------------------------------------------------------------------------
 @guarded
-def _shape(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _shape(b: Any, inputs: Mapping[str, Any]) -> Measure:
     from fractions import Fraction
 
     n, m = int(Fraction(inputs["n"])), int(Fraction(inputs["m"]))
@@ -100,7 +98,7 @@ claim(
 
 # ---- Theorem 4: finite-k form ---------------------------------------------------------------------------------------
 @guarded
-def _thm4(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _thm4(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
     rho = rho_seq(pr.betas)
     errs, _ = vrf_errors(pr)
@@ -139,7 +137,7 @@ THM4_STATEMENT = (
 )
 
 
-def _limit_evidence(ctx: Context) -> Any:
+def _limit_evidence(ctx: Any) -> Any:
     from theorems.engine.fuzz import fuzz
 
     yield fuzz(ctx, R_T4_LIM, LIM_IN, statement=R_T4_LIM.name, examples=6)
@@ -149,7 +147,7 @@ def _limit_evidence(ctx: Context) -> Any:
     )
 
 
-def check_thm4(ctx: Context) -> Any:
+def check_thm4(ctx: Any) -> Any:
     """(a) the finite-k bound on fuzzed persistent square regressors (p = n = 1, 2; persistency decided exactly), beta_k >= 1 of every kind; (b) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep)."""
     yield from _limit_evidence(ctx)
 
@@ -175,7 +173,7 @@ claim(
 )
 
 
-def check_thm4_corrected(ctx: Context) -> Any:
+def check_thm4_corrected(ctx: Any) -> Any:
     """(a) the finite-k bound on fuzzed persistent data (persistency decided exactly), beta_k >= 1 of every kind; (b) the same on a given sequence over 60 steps with beta_k = 2 and 1 + 1/(k+1), exactly; (c) the bound tends to 0 (sympy).  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps (quick/standard/deep), rank-one regressors (p < n), window eigenvalues over six decades, beta_k from exactly 1 to 1000 with convergent and divergent products."""
     yield from _limit_evidence(ctx)
 
@@ -204,7 +202,7 @@ claim(
 # ---- the proof: error recursion -------------------------------------------------------------------------------------
 def _err(link: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True, beta_positive=True)
         rho = rho_seq(pr.betas)
         errs, Ps = vrf_errors(pr)
@@ -252,7 +250,7 @@ claim(
 # ---- the proof: the limsup chain, termwise ----------------------------------------------------------------------------
 def _chain(link: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
         rho = rho_seq(pr.betas)
         errs, Ps = vrf_errors(pr)
@@ -295,7 +293,7 @@ def _chain(link: str):
 
 
 @guarded
-def _c2(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _c2(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """P_k / rho_{k-1} = (P_0^{-1} + M_{k-1})^{-1} exactly, hence lambda_max(P_k^2)/rho_{k-1}^2 = 1/lambda_min^2(...)."""
     pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
     rho = rho_seq(pr.betas)
@@ -350,7 +348,7 @@ z_ = sp.Symbol("z", positive=True)
 EXPR_END = c_ / (a_ + sp.floor(z_ / 2) * al_) ** 2
 
 
-def check_thm4_proof_chain(ctx: Context) -> Any:
+def check_thm4_proof_chain(ctx: Any) -> Any:
     """Statement: every member of the chain is bounded by C / (lambda_min(P_0^{-1}) + alpha s_{l,xi(k,N)})^2, fuzzed on Theorem 4's data, and that bound tends to 0 (sympy), so each limsup is 0.  Justification: each link termwise on fuzzed persistent data (beta_k >= 1 of every kind, horizons up to 10/20/40 steps), Arb eigenvalues of exact matrices; link 3 also with xi(k, N); two given witnesses.  Reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors, beta_k from exactly 1 to 1000."""
     yield reduction(
         prove_limit("thm4-bound-limit", R_T4_LIM.text, EXPR, x_, sp.Integer(0), assumptions="a, alpha > 0"),
@@ -429,7 +427,7 @@ def thesis_text() -> tuple[str, str]:
     return raw.decode("utf-8"), hashlib.sha256(raw).hexdigest()[:16]
 
 
-def check_thm4_hypothesis_a(ctx: Context) -> Any:
+def check_thm4_hypothesis_a(ctx: Any) -> Any:
     """Scan the formulas of Theorem 4 and its proof in the thesis text for the symbol a; the finite-k form of the conclusion (ch4.convergence.thm4) involves no a."""
     try:
         text, sha = thesis_text()

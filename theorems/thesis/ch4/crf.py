@@ -15,9 +15,7 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Computed, Fuzzed
 from theorems.thesis.common.costs import J41, LAM, residual_sq
@@ -50,7 +48,7 @@ CRF_DATA = problems(n=(1, 3), p=(1, 2), length=(1, 6), extra={"lam": LAM})
 
 def _prop1(printed: bool, reg_power_shift: int = 1):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs)
         lam = fq(inputs["lam"])
         if not (0 < lam <= 1):
@@ -82,7 +80,7 @@ R_P1C = Relation(
 _P1K = _prop1(False, 0)
 
 
-def _p1k_not(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _p1k_not(b: Any, inputs: Mapping[str, Any]) -> Measure:
     m = _P1K(b, inputs)
     return m if m.outside else Measure(margin=m.margin, test=">0", quantities=m.quantities)
 
@@ -122,7 +120,7 @@ claim(
 )
 
 
-def _reindex(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _reindex(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """(4.1) read with e_i, at k, equals (3.1) at k + 1 with phi(i) = phi_{i-1}, y(i) = y_{i-1}."""
     try:
         pr = problem(inputs)
@@ -151,7 +149,7 @@ R_RE = Relation(
 )
 
 
-def check_cost_weight(ctx: Context) -> Any:
+def check_cost_weight(ctx: Any) -> Any:
     """(a) (4.1) at k equals (3.1) at k + 1 with the data re-indexed, exactly; (b) with lambda^{k+1}, (4.2)-(4.3) minimise it; (c) one exact instance where the weight lambda^k would not be minimised by (4.2)-(4.3)."""
     from theorems.engine.sources import given, instance
 

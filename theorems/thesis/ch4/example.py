@@ -19,9 +19,7 @@ from typing import Any
 import flint
 import numpy as np
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import to_fmpq
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Computed, Given, given, printed_relation
 
@@ -226,7 +224,7 @@ def _family_relation(scen: str, key: str, statement: str, text: str) -> Any:
             best = max(self.outcomes(inputs), key=lambda o: int(o[2].sum()))
             return best[1], best[2], {"reading": _reading_label(best[0])}
 
-        def _measure(self, b: Backend, inputs: Mapping[str, Any]) -> Measure:
+        def _measure(self, b: Any, inputs: Mapping[str, Any]) -> Measure:
             conf = inputs.get("confidence", CONFIDENCE)
             half = flint.arb(1) / 2
             rows, los, his = {}, [], []
@@ -272,7 +270,7 @@ def _sensitivity(scen: str, key: str, seg: int, seeds: tuple[int, ...], horizon:
     )
 
 
-def seeds(ctx: Context, scen: str) -> tuple[int, ...]:
+def seeds(ctx: Any, scen: str) -> tuple[int, ...]:
     """60 (quick), 300 (standard) or 1000 (deep) seeds: enough for a Wilson interval to separate a
     fraction of a third from 1/2 (theorems.engine.simulation's 8/32/64 are for fractions near 0 or 1)."""
     n = ctx.budget.scaled(60, 300, SEEDS_DEEP)
@@ -284,7 +282,7 @@ def _behaviour(sr: Any, what: str, seg: int | None, *, criterion: Mapping[str, A
     """Evidence for ``sr`` under the scenarios' criterion (the labelled variants): the criterion and band are numbers
     in the witness."""
 
-    def check(ctx: Context):
+    def check(ctx: Any):
         from theorems.engine.simulation import evidence
 
         sd = seeds(ctx, sr.scenario)
@@ -300,7 +298,7 @@ def _behaviour(sr: Any, what: str, seg: int | None, *, criterion: Mapping[str, A
 def _family(fr: Any, what: str, bands: list[tuple[int, int]]):
     """Evidence for a printed behaviour over the family of readings (thresholds x holds x bands)."""
 
-    def check(ctx: Context):
+    def check(ctx: Any):
         from theorems.engine.simulation import evidence
 
         sd = seeds(ctx, fr.scenario)
@@ -379,7 +377,7 @@ FR = {
 
 
 def _chain_checks(*checks: Any):
-    def run_all(ctx: Context):
+    def run_all(ctx: Any):
         for c in checks:
             yield from c(ctx)
 
@@ -401,7 +399,7 @@ NOISY_CHOICES = (
 )
 
 
-def check_vrf_4_28(ctx: Context) -> Any:
+def check_vrf_4_28(ctx: Any) -> Any:
     """Scenario sec4.7 over seeded inputs u_k ~ N(0, 1), 60/300/1000 seeds; per reading (threshold 1-20 %, hold 1-10) the fraction of seeds that converge before k = 100 and reconverge in 5..15 samples, Wilson 95%; the evidence lists every reading's count."""
     yield from _family(FR["vrf-428"], "VRF (4.28): converges, then reconverges in about 10 samples", BANDS_10)(ctx)
 
@@ -420,7 +418,7 @@ claim(
 )
 
 
-def check_vrf_4_28_criterion_5pc(ctx: Context) -> Any:
+def check_vrf_4_28_criterion_5pc(ctx: Any) -> Any:
     """Scenario sec4.7 over seeded inputs u_k ~ N(0, 1); fraction of seeds meeting each part, Wilson 95%; the distribution of (re)convergence steps is reported."""
     yield from (
         _chain_checks(
@@ -447,7 +445,7 @@ claim(
 )
 
 
-def check_crf_noise_free(ctx: Context) -> Any:
+def check_crf_noise_free(ctx: Any) -> Any:
     """As for VRF: per reading of the family, the fraction of seeds that converge before k = 100 and have not reconverged at k = 200."""
     yield from _family(FR["crf"], "CRF converges, and has not reconverged at 200 samples", [(0, 0)])(ctx)
 
@@ -465,7 +463,7 @@ claim(
 )
 
 
-def check_vrf_4_29(ctx: Context) -> Any:
+def check_vrf_4_29(ctx: Any) -> Any:
     """As above, scenario sec4.7-noisy."""
     yield from _family(FR["vrf-429"], "VRF (4.29): converges, then reconverges in roughly 30 samples", BANDS_30)(ctx)
 
@@ -486,7 +484,7 @@ claim(
 )
 
 
-def check_vrf_4_29_criterion_5pc(ctx: Context) -> Any:
+def check_vrf_4_29_criterion_5pc(ctx: Any) -> Any:
     """Scenario sec4.7-noisy; fraction of seeds meeting each part, Wilson 95%."""
     yield from (
         _chain_checks(
@@ -512,7 +510,7 @@ claim(
 )
 
 
-def check_crf_noisy(ctx: Context) -> Any:
+def check_crf_noisy(ctx: Any) -> Any:
     """As above: per reading of the family, the fraction of seeds that converge before k = 100 and have not reconverged at k = 200."""
     yield from _family(FR["crf-noisy"], "CRF (noisy) converges, and has not reconverged at 200 samples", [(0, 0)])(ctx)
 
@@ -528,7 +526,7 @@ claim(
 )
 
 
-def check_crf_noisy_criterion_5pc(ctx: Context) -> Any:
+def check_crf_noisy_criterion_5pc(ctx: Any) -> Any:
     """Scenario sec4.7-noisy; fraction of seeds meeting each part, Wilson 95%."""
     yield from (
         _chain_checks(

@@ -18,10 +18,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam, lam_max, lam_min, qmat, rmax, rmin
 from oracles.numerics.exact import to_float as fl
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, reduction
@@ -41,48 +39,48 @@ def _psd(M: Any, definite: bool = False) -> bool:
 
 
 @hypothesis("P in N^n", "Lemma 3: X ~ N(mu, P), P a covariance (positive semidefinite)")
-def H_P_COV(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_P_COV(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _psd(inputs["P"])
 
 
 @hypothesis("eps > 0", "Lemma 4 / (4.21): for all eps > 0")
-def H_EPS(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_EPS(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["eps"]) > 0
 
 
 @hypothesis("Sigma_k in N^n", "Lemma 4: X_k ~ N(theta, Sigma_k), Sigma_k a covariance (s2 > 0 for n = 1)")
-def H_SIGMA(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_SIGMA(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _psd(inputs["Sigma"]) if "Sigma" in inputs else Fraction(inputs["s2"]) > 0
 
 
 @hypothesis("A_k, B_k in N^n", "Lemma 5: (A_k), (B_k) in N^n")
-def H_L5(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_L5(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(_psd(M) for M in (*inputs["As"], *inputs["Bs"]))
 
 
 @hypothesis("A in N^n", "Lemma 6: A in N^n (positive semidefinite)")
-def H_A_N(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_A_N(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _psd(inputs["A"])
 
 
 @hypothesis("A in P^n", "Lemma 6, second part: now assume A in P^n")
-def H_A_P(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_A_P(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _psd(inputs["A"], definite=True)
 
 
 @hypothesis("B in P^n", "Lemma 6: B in P^n (positive definite)")
-def H_B_P(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_B_P(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _psd(inputs["B"], definite=True) and qmat(inputs["B"]).nrows() == qmat(inputs["A"]).nrows()
 
 
 @hypothesis("i in {1, ..., n}", "Lemma 6: for all i = 1, ..., n")
-def H_INDEX(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_INDEX(b: Any, inputs: Mapping[str, Any]) -> bool:
     i = Fraction(inputs["i"])
     return i.denominator == 1 and 1 <= i <= qmat(inputs["A"]).nrows()
 
 
 @hypothesis("a >= 0, p >= 0", "Lemma 7: a in [0, oo), p >= 0")
-def H_L7_AP(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_L7_AP(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["a"]) >= 0 and Fraction(inputs["p"]) >= 0
 
 
@@ -91,13 +89,13 @@ def H_L7_AP(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "Lemma 7: (b_k), (c_k) in [0, oo) and lim b_k = oo (the family b_k = B k^s with B, s > 0; c_k = C_{k mod 2} k^r, "
     "C_0, C_1 >= 0)",
 )
-def H_L7_SEQ(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_L7_SEQ(b: Any, inputs: Mapping[str, Any]) -> bool:
     q = {k: Fraction(inputs[k]) for k in ("B", "s", "C0", "C1")}
     return q["B"] > 0 and q["s"] > 0 and q["C0"] >= 0 and q["C1"] >= 0
 
 
 # ---- Lemma 3 -------------------------------------------------------------------------------------------------------
-def _lemma3(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma3(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, bb, mu, P = (fl_matrix(inputs[k]) for k in ("A", "b", "mu", "P"))
     bb, mu = bb[:, 0] if bb.ndim == 2 else bb, mu[:, 0] if mu.ndim == 2 else mu
     n = A.shape[0]
@@ -161,7 +159,7 @@ def _l3_inputs(samples: int) -> Any:
     return build()
 
 
-def check_lemma3(ctx: Context) -> Any:
+def check_lemma3(ctx: Any) -> Any:
     """Seeded Monte Carlo on fuzzed (A, b, mu, P): mean, variance and one-sigma coverage along test directions, each compared with the claimed Gaussian at family-wise 99.9% confidence; a failure would be a replayable float witness (seed and sample size in the inputs)."""
     B = ctx.budget.scaled(4000, 20000, 100000)
     yield fuzz(ctx, R_L3, _l3_inputs(B), statement=R_L3.name, examples=ctx.budget.scaled(8, 40, 200))
@@ -177,7 +175,7 @@ claim(
 )
 
 
-def check_lemma4(ctx: Context) -> Any:
+def check_lemma4(ctx: Any) -> Any:
     """n = 1: the exact tail erfc against Chebyshev, with Arb; n = 2..4: sampled probabilities against both bounds (Wilson, 99.9%); sympy: erf(eps/sqrt(2s)) -> 1 as s -> 0+."""
     yield from lemma4_evidence(ctx)
 
@@ -197,7 +195,7 @@ claim(
 
 # ---- Lemma 5 -------------------------------------------------------------------------------------------------------
 @guarded
-def _lemma5(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma5(b: Any, inputs: Mapping[str, Any]) -> Measure:
     As = [qmat(A) for A in inputs["As"]]
     Bs = [qmat(B) for B in inputs["Bs"]]
     T = min(len(As), len(Bs))
@@ -253,7 +251,7 @@ claim(
 # ---- Lemma 6 -------------------------------------------------------------------------------------------------------
 def _lemma6(side: str, corrected: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         A, B = qmat(inputs["A"]), qmat(inputs["B"])
         n = A.nrows()
         if not is_psd(A):
@@ -310,7 +308,7 @@ for _side in ("lower", "upper"):
 
 
 def _l6_check(corrected: bool):
-    def check(ctx: Context):
+    def check(ctx: Any):
         for side in ("lower", "upper"):
             for which in ("first", "middle", "last", "any"):
                 yield fuzz(
@@ -326,7 +324,7 @@ def _l6_check(corrected: bool):
     return check
 
 
-def check_lemma6(ctx: Context) -> Any:
+def check_lemma6(ctx: Any) -> Any:
     """Each side for i = 1, i = n, the middle index (n odd) and any i, on A semidefinite (singular included) and B with eigenvalues over six decades; Arb eigenvalues from exact characteristic polynomials."""
     yield from (_l6_check(False))(ctx)
 
@@ -343,7 +341,7 @@ claim(
 )
 
 
-def check_lemma6_corrected(ctx: Context) -> Any:
+def check_lemma6_corrected(ctx: Any) -> Any:
     """As for the printed form."""
     yield from (_l6_check(True))(ctx)
 
@@ -362,7 +360,7 @@ claim(
 
 
 @guarded
-def _lemma6_bounds(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma6_bounds(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, B = qmat(inputs["A"]), qmat(inputs["B"])
     n = A.nrows()
     if not is_psd(A) or A.det() == 0:
@@ -469,7 +467,7 @@ def _liminf_two(expr0: sp.Expr, expr1: sp.Expr) -> sp.Expr:
     return sp.Min(sp.limit(expr0, kk, sp.oo), sp.limit(expr1, kk, sp.oo))
 
 
-def _lemma7(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma7(b: Any, inputs: Mapping[str, Any]) -> Measure:
     from theorems.maths.limits import exact_value, to_fmpq
 
     q = {k: exact_value(v) for k, v in inputs.items()}
@@ -507,7 +505,7 @@ L7_IN = st.fixed_dictionaries(
 )
 
 
-def check_lemma7(ctx: Context) -> Any:
+def check_lemma7(ctx: Any) -> Any:
     """(a) sympy: (b/(a+b))^p -> 1, the factor relating the two sides; (b) exact liminfs on a family with oscillating c_k (two phases), polynomial growth, a = 0 and p = 0 included."""
     yield fuzz(
         ctx,

@@ -14,7 +14,6 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
@@ -80,7 +79,7 @@ VRF_DATA = problems(n=(1, 3), p=(1, 2), length=(1, 6), betas="any", allow_below_
 # ---- (4.5) and (4.6)-(4.9) ------------------------------------------------------------------------------------------
 def _quadform(printed: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         rho = rho_seq(pr.betas)
         th = qvec(inputs["theta"])
@@ -153,7 +152,7 @@ def _A(pr: Any, k: int, rho: list[Any]) -> flint.fmpq_mat:
 
 def _lemma1(part: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         rho = rho_seq(pr.betas)
         tot = Q(0)
@@ -232,7 +231,7 @@ claim(
 # ---- Theorem 3 -------------------------------------------------------------------------------------------------------
 def _thm3(printed: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         ths, _ = _vrf_run(pr)
         tot = Q(0)
@@ -289,7 +288,7 @@ claim(
 
 
 @guarded
-def _proof412(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _proof412(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, beta_positive=True)
     tot = Q(0)
     P = pr.P0
@@ -321,7 +320,7 @@ claim(
 
 def _proof411(link: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         rho = rho_seq(pr.betas)
         tot = Q(0)
@@ -386,7 +385,7 @@ claim(
 
 # ---- beta_k = 1/lambda: Theorem 3 includes Proposition 1 ----------------------------------------------------------
 @guarded
-def _special(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _special(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     lam = fq(inputs["lam"])
     if not (0 < lam <= 1):

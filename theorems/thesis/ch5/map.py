@@ -23,10 +23,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
 from oracles.numerics.exact import to_fmpq as _fq
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.thesis.common.sym import gauss_tail, quad_real_line, sympy_zero
@@ -71,12 +69,12 @@ REAL = st.one_of(interval(-4, 4), st.just(Fraction(0)))
 
 
 @hypothesis("sigma_{k,j}^2 > 0", "the variances sigma_{k,j}^2 are positive")
-def h_var(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_var(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["s2"]) > 0
 
 
 # ---- (5.1) -----------------------------------------------------------------------------------------------------
-def _rel_51(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_51(b: Any, inputs: Mapping[str, Any]) -> Measure:
     e = qvec(inputs["e"])
     eta, al = _arb(inputs["eta"]), _arb(inputs["alpha"])
     r2 = (e.transpose() * e)[0, 0]
@@ -88,7 +86,7 @@ def _rel_51(b: Backend, inputs: Mapping[str, Any]) -> Measure:
 
 
 @hypothesis("eta >= 0, alpha > 0", "(5.1): eta >= 0 and alpha > 0 (not stated; the VRF examples use eta, gamma > 0)")
-def h_51(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_51(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["eta"]) >= 0 and Fraction(inputs["alpha"]) > 0
 
 
@@ -125,7 +123,7 @@ claim(
 
 
 # ---- (5.2): the model, one per step k --------------------------------------------------------------------------
-def _rel_52(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_52(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """The model of (5.2) at step k with the variances (5.8) gives: f_{y_j|theta} integrates to 1 over y_j."""
     s, mu = _arb(inputs["s2"]), _arb(inputs["mean"])
     one = flint.acb(1)
@@ -163,7 +161,7 @@ claim(
 
 
 # ---- (5.3): the normaliser of the Gaussian prior ------------------------------------------------------------------
-def _rel_53(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_53(b: Any, inputs: Mapping[str, Any]) -> Measure:
     v = _arb(inputs["s2"]) * _arb(inputs["P0"])  # S(theta) = (theta - theta0)^2 / (s2 P0)  (5.18)'s S, n = 1
     t0 = _arb(inputs["theta0"])
     one = flint.acb(1)
@@ -204,7 +202,7 @@ claim(
 
 
 # ---- (5.4)-(5.5): Bayes' theorem, scalar Gaussian case -----------------------------------------------------------
-def _rel_bayes(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_bayes(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s, p0, t0, ph, yy = (_arb(inputs[k]) for k in ("s2", "P0", "theta0", "phi", "y"))
     one = flint.acb(1)
 
@@ -265,7 +263,7 @@ def _q(v: Any) -> sp.Rational:
     return sp.Rational(f.numerator, f.denominator)
 
 
-def _rel_56(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_56(b: Any, inputs: Mapping[str, Any]) -> Measure:
     av, nv = _q(inputs["a"]), _q(inputs["nu"])
     got = sp.integrate(sp.DiracDelta(y - av - nv) * sp.exp(-(y**2) / 2), (y, -sp.oo, sp.oo))
     return Measure(
@@ -273,7 +271,7 @@ def _rel_56(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     )
 
 
-def _rel_57(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_57(b: Any, inputs: Mapping[str, Any]) -> Measure:
     av, yv, sv = _q(inputs["a"]), _q(inputs["y"]), _q(inputs["s2"])
     got = sp.integrate(sp.DiracDelta(yv - av - nu) * sp.exp(-(nu**2) / (2 * sv)), (nu, -sp.oo, sp.oo))
     return Measure(
@@ -283,7 +281,7 @@ def _rel_57(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     )
 
 
-def _rel_58(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_58(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s = _arb(inputs["s2"])
     one = flint.acb(1)
     val = (
@@ -309,7 +307,7 @@ R_58 = Relation("5.8", "int M exp(-nu^2/(2 s2)) dnu = 1 with M = (2 pi s2)^{-1/2
 FEW_SYM = {"examples": lambda c: c.budget.scaled(3, 12, 60)}
 
 
-def check_5_6(ctx: Context) -> Any:
+def check_5_6(ctx: Any) -> Any:
     """sympy: int delta(y - a - nu) g(y) dy = g(a + nu) for a Gaussian test function g, symbolic a = phi theta, nu (one output; the product over j factors)."""
     got = _sym("delta-y")
     yield sympy_zero(
@@ -330,7 +328,7 @@ claim(
 )
 
 
-def check_5_7(ctx: Context) -> Any:
+def check_5_7(ctx: Any) -> Any:
     """sympy: int delta(y - a - nu) f_nu(nu) dnu = f_nu(y - a) for a Gaussian noise density, symbolic a, y, s2: the density of y given theta (one factor)."""
     got = _sym("delta-nu")
     yield sympy_zero(
@@ -350,7 +348,7 @@ claim(
 )
 
 
-def check_5_8(ctx: Context) -> Any:
+def check_5_8(ctx: Any) -> Any:
     """sympy: int exp(-nu^2/(2 s2)) dnu = sqrt(2 pi s2), so M_j = (2 pi s2)^{-1/2} makes a density (p = 1)."""
     yield sympy_zero(
         R_58.name,
@@ -372,7 +370,7 @@ claim(
 
 
 # ---- (5.9): the Fourier representation of delta ------------------------------------------------------------------
-def _fourier_pair(b: Backend, inputs: Mapping[str, Any]) -> flint.arb:
+def _fourier_pair(b: Any, inputs: Mapping[str, Any]) -> flint.arb:
     """<int dz e^{i z .}, g> = int dz int dx e^{i z x} g(x) for g(x) = exp(-x^2 / (2 s)): the inner integral in closed
     form (sqrt(2 pi s) exp(-s z^2 / 2), sympy above), the outer by certified quadrature."""
     s = _arb(inputs["s"])
@@ -382,7 +380,7 @@ def _fourier_pair(b: Backend, inputs: Mapping[str, Any]) -> flint.arb:
 
 
 def _rel_59(corrected: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         v = _fourier_pair(b, inputs)
         if corrected:
             v = v / (2 * flint.arb.pi())
@@ -396,7 +394,7 @@ def _rel_59(corrected: bool):
 
 
 @hypothesis("test function width s > 0", "g(x) = exp(-x^2 / (2 s)) with s > 0")
-def h_s(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_s(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["s"]) > 0
 
 
@@ -432,7 +430,7 @@ claim(
 )
 
 
-def check_5_9_corrected(ctx: Context) -> Any:
+def check_5_9_corrected(ctx: Any) -> Any:
     """Pairings with Gaussian test functions of fuzzed widths, certified quadrature (consistent with 1); sympy for symbolic width (a reduction)."""
     sw = sp.Symbol("s", positive=True)
     val = sp.integrate(sp.sqrt(2 * sp.pi * sw) * sp.exp(-sw * z**2 / 2), (z, -sp.oo, sp.oo))
@@ -468,7 +466,7 @@ def _rhs_510(inputs: Mapping[str, Any]) -> tuple[flint.arb, flint.arb]:
     return val, M * (-(xx * xx) / (2 * s)).exp()
 
 
-def _rel_510(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_510(b: Any, inputs: Mapping[str, Any]) -> Measure:
     val, f = _rhs_510(inputs)
     return Measure(
         margin=val - f, test="==0", quantities={"right side of (5.10)": val, "f_{y|theta}": f, "ratio": val / f}
@@ -503,7 +501,7 @@ claim(
 )
 
 
-def _rel_511(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_511(b: Any, inputs: Mapping[str, Any]) -> Measure:
     zz, w, n_, s = (_arb(inputs[k]) for k in ("z", "w", "nu", "s2"))
     I = flint.acb(0, 1)
     lhs = (I * zz * (w - n_)).exp() * (-(n_ * n_) / (2 * s)).exp()
@@ -519,7 +517,7 @@ R_511 = Relation(
 )
 
 
-def check_5_11(ctx: Context) -> Any:
+def check_5_11(ctx: Any) -> Any:
     """sympy: e^{i z (y - phi theta - nu)} exp(-nu^2/(2 s2)) = exp[i z (y - phi theta - nu) - nu^2/(2 s2)] identically."""
     w = sp.Symbol("w", real=True)
     yield sympy_zero(
@@ -542,7 +540,7 @@ claim(
 )
 
 
-def _rel_fubini(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_fubini(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """Iterated integrals of (u - v)/(u + v)^3 over [c, oo)^2 in both orders (sympy, exact): the function is
     continuous in each variable alone (the premise of the printed argument), yet the two orders give opposite
     values (1/2 and -1/2 at c = 1)."""
@@ -568,7 +566,7 @@ R_FUBINI = Relation(
 )
 
 
-def _rel_512(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_512(b: Any, inputs: Mapping[str, Any]) -> Measure:
     # (5.12)'s order: the nu-integral in closed form, then z by quadrature; (5.11)'s order: the z-integral is 2 pi
     # delta(x - nu) (the distributional reading (5.9) intends, with its 2 pi), the nu-integral then exact
     val, f = _rhs_510(inputs)
@@ -613,7 +611,7 @@ claim(
 
 # ---- (5.13): the Gaussian integral ---------------------------------------------------------------------------------
 def _rel_513(corrected: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         aa, bb = _arb(inputs["A"]), _arb(inputs["b"])
         one = flint.acb(1)
         val = quad_real_line(lambda t: (bb * t - aa * t * t / 2).exp() * one, aa, bb).real
@@ -625,7 +623,7 @@ def _rel_513(corrected: bool):
 
 
 @hypothesis("A positive definite", "(5.13): A positive definite (n = 1: A > 0)")
-def h_a(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_a(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["A"]) > 0
 
 
@@ -659,7 +657,7 @@ claim(
 )
 
 
-def check_5_13_corrected(ctx: Context) -> Any:
+def check_5_13_corrected(ctx: Any) -> Any:
     """Certified quadrature n = 1 (consistent with the formula); sympy for symbolic A > 0 and real b (a reduction), and for complex b = -i z (the use in (5.14)); at the standard budget and above a 2-D certified quadrature (nested acb.integral) at one positive-definite A."""
     g = _sym("gauss")
     yield sympy_zero(
@@ -689,7 +687,7 @@ claim(
 )
 
 
-def _two_d(ctx: Context) -> Any:
+def _two_d(ctx: Any) -> Any:
     """(5.13) corrected at n = 2, A = [[2, 1], [1, 3]], b = (1, 1): nested certified quadrature (slow: standard and deep only)."""
     import time
 
@@ -734,7 +732,7 @@ def _two_d(ctx: Context) -> Any:
 
 
 # ---- (5.14)-(5.15) -------------------------------------------------------------------------------------------------
-def _rel_514(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_514(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s, zz = _arb(inputs["s2"]), _arb(inputs["z"])
     I = flint.acb(0, 1)
     val = quad_real_line(lambda t: (-I * zz * t - t * t / (2 * s)).exp(), 1 / s, flint.arb(0))
@@ -753,7 +751,7 @@ R_514 = Relation(
 )
 
 
-def check_5_14(ctx: Context) -> Any:
+def check_5_14(ctx: Any) -> Any:
     """Certified quadrature of the complex nu-integral at fuzzed z, sigma^2; sympy for symbolic z, s2 (a reduction)."""
     yield sympy_zero(
         R_514.name,
@@ -777,7 +775,7 @@ claim(
 
 
 def _rel_515(which: str):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         s = _arb(inputs["s2"])
         I = flint.acb(0, 1)
 
@@ -795,7 +793,7 @@ def _rel_515(which: str):
 
 
 @hypothesis("x != 0", "a second point x != 0 to compare the x-dependence")
-def h_x(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_x(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["x"]) != 0
 
 
@@ -832,7 +830,7 @@ claim(
 )
 
 
-def check_5_15_corrected(ctx: Context) -> Any:
+def check_5_15_corrected(ctx: Any) -> Any:
     """Certified quadrature (ratios consistent); sympy for symbolic x, s2 (a reduction)."""
     yield sympy_zero(
         R_515C.name,
@@ -916,14 +914,14 @@ MAP = _map_cases()
     "variances and prior weight positive, P_0 positive definite",
     "sigma_{k,j}^2 > 0, 1/sigma_{k,0}^2 > 0, P_0 positive definite",
 )
-def h_map(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_map(b: Any, inputs: Mapping[str, Any]) -> bool:
     from oracles.numerics.exact import is_pd
 
     return all(Fraction(v) > 0 for v in inputs["s2"]) and Fraction(inputs["w"]) > 0 and is_pd(qmat(inputs["P0"]))
 
 
 def _rel_516(coef_S: Fraction):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         g = _gauss_problem(inputs)
         ta, tb = qvec(inputs["theta_a"]), qvec(inputs["theta_b"])
         # the log posterior of (5.4) with the likelihood (5.15) and the prior N exp(-S) of (5.3): constants cancel
@@ -981,7 +979,7 @@ claim(
 
 
 def _rel_517(kind: str):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         g = _gauss_problem(inputs)
         printed = _argmin(g, Fraction(1), Fraction(1, 2))  # (5.17): sum sigma^{-2} ||.||^2 + (1/2) S
         ref = {
@@ -1012,7 +1010,7 @@ R_517P = Relation(
 )
 
 
-def _rel_517c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_517c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     g = _gauss_problem(inputs)
     d = _argmin(g, Fraction(1, 2), Fraction(1)) - _argmin(g, Fraction(1), Fraction(2))
     return Measure(margin=(d.transpose() * d)[0, 0], test="==0")
@@ -1055,7 +1053,7 @@ claim(
 
 
 def _rel_518(corrected: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         g = _gauss_problem(inputs)
         m518 = _argmin(g, Fraction(1, 2), Fraction(1, 2))  # (5.18) = (1/2) sum + (1/2) S with S = w q
         # printed: the MAP cost (5.17) with that S; corrected: the MAP for the Gaussian prior N(theta0, P0 / w),
@@ -1085,7 +1083,7 @@ R_518C = Relation(
 )
 
 
-def check_5_18(ctx: Context) -> Any:
+def check_5_18(ctx: Any) -> Any:
     """The minimiser of (5.18) against that of (5.17) with the same S, exactly."""
     yield from ()
 

@@ -18,9 +18,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given, Proved, rel
 from theorems.engine.symbolic import Statement
@@ -33,12 +31,12 @@ DATA = problems(n=(1, 3), p=(1, 2), length=(1, 6), betas="any", allow_below_one=
 
 
 @hypothesis("beta_k > 0", "VRF (Theorem 3): beta_k in (0, oo)")
-def h_beta(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_beta(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(Fraction(v) > 0 for v in inputs["betas"])
 
 
 @hypothesis("P_0 positive definite", "(5.18) and Theorem 3: P_0 positive definite")
-def h_p0(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
     from oracles.numerics.exact import is_pd
 
     return is_pd(qmat(inputs["P0"]))
@@ -60,7 +58,7 @@ def _cost518(pr: Any, k: int, rho: list[Any], prior_index: int) -> Any:
 
 def _rel_519(prior_index: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         rho = rho_seq(pr.betas)
         th, P = pr.theta0, pr.P0
@@ -122,7 +120,7 @@ claim(
 
 
 @guarded
-def _rel_product(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_product(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, beta_positive=True)
     rho = rho_seq(pr.betas)
     tot = Q(0)
@@ -155,7 +153,7 @@ claim(
 # ---- (5.20) ----------------------------------------------------------------------------------------------------
 def _rel_520(prior: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         rho = rho_seq(pr.betas)
         k = pr.K - 1
@@ -226,7 +224,7 @@ TABLE = {
 }
 
 
-def _rel_table(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_table(b: Any, inputs: Mapping[str, Any]) -> Measure:
     L = sp.Rational(Fraction(inputs["lam"]).numerator, Fraction(inputs["lam"]).denominator)
     worst = Q(0)
     for mm, printed in TABLE.items():
@@ -246,14 +244,14 @@ R_TABLE = Relation(
 
 
 @hypothesis("lambda in (0, 1]", "CRF: lambda in (0, 1]")
-def h_lam(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_lam(b: Any, inputs: Mapping[str, Any]) -> bool:
     return 0 < Fraction(inputs["lam"]) <= 1
 
 
 LAM_IN = st.fixed_dictionaries({"lam": st.one_of(interval(0, 1, hi_closed=True), st.just(Fraction(99, 100)))})
 
 
-def check_crf_table(ctx: Context) -> Any:
+def check_crf_table(ctx: Any) -> Any:
     """sympy: (1/lambda)^{m/2} = lambda^{-m/2} for symbolic lambda > 0 (a proof), and the six printed entries squared against sigma^2 exactly on fuzzed lambda."""
     from theorems.thesis.common.sym import sympy_zero
 
@@ -287,11 +285,11 @@ W_LIMIT = limit_relation(
 
 
 @hypothesis("lambda in (0, 1)", "CRF with forgetting: lambda in (0, 1)")
-def h_lam_open(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_lam_open(b: Any, inputs: Mapping[str, Any]) -> bool:
     return 0 < Fraction(inputs["lam"]) < 1
 
 
-def check_crf_limit(ctx: Context) -> Any:
+def check_crf_limit(ctx: Any) -> Any:
     """sympy limits on fuzzed rational lambda, j; and symbolically, lim lambda^{k-j} = 0 for 0 < lambda < 1 (lambda = 1/(1+t), t > 0)."""
     t = sp.Symbol("t", positive=True)
     k = sp.Symbol("k", positive=True)
@@ -346,7 +344,7 @@ claim(
 )
 
 
-def _rel_6_15_12(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_6_15_12(b: Any, inputs: Mapping[str, Any]) -> Measure:
     betas = [fq(v) for v in inputs["betas"]]  # beta_0..beta_15
     rho = rho_seq(betas)
     s15, s12 = rho[15] / rho[6], rho[12] / rho[6]

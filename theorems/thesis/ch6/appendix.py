@@ -19,9 +19,7 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from oracles.numerics import recursions as RC
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_pd, qmat, qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.maths import sequences as SQ
@@ -45,12 +43,12 @@ def _mil(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("A, C, A + UCV nonsingular", "Lemma 8: A, C and A + UCV are nonsingular")
-def h_mil(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_mil(b: Any, inputs: Mapping[str, Any]) -> bool:
     A, U, C, V = (qmat(inputs[k]) for k in "AUCV")
     return A.det() != 0 and C.det() != 0 and (A + U * C * V).det() != 0
 
 
-def _rel_mil(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_mil(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, U, C, V = (qmat(inputs[k]) for k in "AUCV")
     Ai = A.inv()
     inner = C.inv() + V * Ai * U
@@ -66,7 +64,7 @@ R_MIL = Relation(
 )
 
 
-def check_lemma8(ctx: Context) -> Any:
+def check_lemma8(ctx: Any) -> Any:
     """Exact fuzz (nonsymmetric A and C, n <= 4, p <= 3, tiny and huge entries); sympy for generic 2 x 2 A with p = 1 (a reduction)."""
     a, bb, c, d, u1, u2, cc, v1, v2 = sp.symbols("a b c d u1 u2 C v1 v2")
     A = sp.Matrix([[a, bb], [c, d]])
@@ -107,7 +105,7 @@ def _quad(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("A positive definite", "Lemma 9: A in R^{n x n} is positive definite (symmetric, as P^n of section 4.2)")
-def h_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return is_pd(qmat(inputs["A"]))
 
 
@@ -122,7 +120,7 @@ def _parts(inputs: Mapping[str, Any]) -> tuple[Any, ...]:
     return A, bv, c, x_opt, f_opt, x, f
 
 
-def _rel_l9(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_l9(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, bv, c, x_opt, f_opt, x, f = _parts(inputs)
     if fro2(x - x_opt) == 0:
         return Measure(outside="x = x_opt", test=">0")
@@ -130,7 +128,7 @@ def _rel_l9(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=gap, test=">0", quantities={"f(x) - f(x_opt)": gap})
 
 
-def _rel_l9_value(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_l9_value(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, bv, c, x_opt, f_opt, x, f = _parts(inputs)
     # f(x) = (x - x_opt)^T A (x - x_opt) + f_opt, the completed square that proves both statements
     return Measure(
@@ -154,7 +152,7 @@ R_L9V = Relation(
 )
 
 
-def check_lemma9(ctx: Context) -> Any:
+def check_lemma9(ctx: Any) -> Any:
     """Exact fuzz (n <= 4, eigenvalues of A over 12 decades); sympy: the completed square for generic symmetric 2 x 2 A (a reduction)."""
     a, bb, d, b1, b2, c, x1, x2 = sp.symbols("a b d b1 b2 c x1 x2")
     A = sp.Matrix([[a, bb], [bb, d]])
@@ -200,7 +198,7 @@ def _quad_ns(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("x^T A x > 0 for x != 0", "variant: A positive definite as a quadratic form, not necessarily symmetric")
-def h_form_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_form_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     A = qmat(inputs["A"])
     return is_pd(qmat([[(A[i, j] + A[j, i]) / 2 for j in range(A.ncols())] for i in range(A.nrows())]))
 

@@ -14,7 +14,6 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
@@ -26,13 +25,13 @@ DATA = problems(n=(1, 3), p=(1, 2), length=(1, 6), theta=True, extra={"lam": LAM
 
 
 @hypothesis("lambda in (0, 1]", "Corollary 1: lambda in (0, 1]")
-def h_lam(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_lam(b: Any, inputs: Mapping[str, Any]) -> bool:
     lam = fq(inputs["lam"])
     return 0 < lam <= 1
 
 
 @hypothesis("P_0 positive definite", "Corollary 1: P_0 in R^{n x n} is positive definite")
-def h_p0(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
     from oracles.numerics.exact import is_pd
 
     return is_pd(flint.fmpq_mat([[fq(x) for x in r] for r in inputs["P0"]]))
@@ -58,7 +57,7 @@ def J610(pr: Any, k: int, lam: flint.fmpq, reg_power: int | None = None):
 
 def _rel(mode: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs)
         lam = fq(inputs["lam"])
         th, P = pr.theta0, pr.P0 * (lam if mode == "start-lam-P0" else 1)
@@ -127,7 +126,7 @@ claim(
 
 
 @guarded
-def _rel_convex(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_convex(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     lam = fq(inputs["lam"])
     th = qvec(inputs["theta"])
@@ -168,7 +167,7 @@ claim(
 
 
 @guarded
-def _rel_constant_r(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_constant_r(b: Any, inputs: Mapping[str, Any]) -> Measure:
     from theorems.thesis.common.matrix_forgetting import cost61
 
     pr = problem(inputs)

@@ -18,7 +18,6 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from oracles.numerics import recursions as RC
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
@@ -47,7 +46,7 @@ def _steps(inputs: Mapping[str, Any], singular: bool) -> tuple[flint.fmpq, int]:
 
 
 def _rel(singular: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         tot, used = _steps(inputs, singular)
         if not used:
             return Measure(outside="no step with R_k " + ("singular" if singular else "nonsingular"), test="==0")
@@ -92,7 +91,7 @@ claim(
 )
 
 
-def _rel_pi(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_pi(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = thm7_minima(inputs)
     n = len(inputs["theta0"])
     tot, used = flint.fmpq(0), 0
@@ -119,7 +118,7 @@ claim(
 
 
 # ---- B_k = lambda^{-1/2} I: RLS-CRF ------------------------------------------------------------------------------
-def _rel_crf(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_crf(b: Any, inputs: Mapping[str, Any]) -> Measure:
     c = flint.fmpq(Fraction(inputs["c"]).numerator, Fraction(inputs["c"]).denominator)
     lam = 1 / (c * c)
     th = th_c = qvec(inputs["theta0"])
@@ -135,7 +134,7 @@ def _rel_crf(b: Backend, inputs: Mapping[str, Any]) -> Measure:
 
 
 @hypothesis("lambda in (0, 1]", "lambda = 1/c^2 in (0, 1] (B_k = lambda^{-1/2} I_n with c = lambda^{-1/2} >= 1)")
-def h_c(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_c(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["c"]) >= 1
 
 

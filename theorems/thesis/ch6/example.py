@@ -42,10 +42,8 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import to_fmpq
 from theorems.engine import simulation as bh
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis, table
 from theorems.engine.sources import Computed, Fuzzed, Given, printed_relation
 from theorems.thesis.ch6._msd import zoh
@@ -121,7 +119,7 @@ claim(
 )
 
 
-def _rel_switch(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_switch(b: Any, inputs: Mapping[str, Any]) -> Measure:
     t1, f1 = int(inputs["text_first"]), int(inputs["formula_first"])
     t2, f2 = int(inputs["text_second"]), int(inputs["formula_second"])
     return Measure(
@@ -176,7 +174,7 @@ def _u(k: int) -> flint.arb:
     return s + _sin(k, Fraction(1, 10)) + _sin(k, Fraction(1)) + _sin(k, Fraction(10))
 
 
-def _rel_recurrence(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_recurrence(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(inputs["k"])
     c = (flint.arb(flint.fmpq(1, 100))).cos()
     r = _u(k) - 2 * c * _u(k - 1) + _u(k - 2)
@@ -193,11 +191,11 @@ R_REC = Relation(
 
 
 @hypothesis("102 <= k <= 1000", "the interval where (6.34) is sin(0.01 k) for k, k - 1, k - 2")
-def h_k(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_k(b: Any, inputs: Mapping[str, Any]) -> bool:
     return 102 <= int(inputs["k"]) <= 1000
 
 
-def check_input_not_pe(ctx: Context) -> Any:
+def check_input_not_pe(ctx: Any) -> Any:
     """sympy: sin(w k) - 2 cos(w) sin(w (k - 1)) + sin(w (k - 2)) = 0 identically (a proof); Arb on fuzzed k (consistent)."""
     kk, w = sp.symbols("k w", real=True)
     yield sympy_zero(
@@ -225,7 +223,7 @@ claim(
 )
 
 
-def _rel_pe(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_pe(b: Any, inputs: Mapping[str, Any]) -> Measure:
     j, N = int(inputs["j"]), int(inputs["N"])
     lags = 4
     G = flint.arb_mat(lags, lags)
@@ -259,7 +257,7 @@ R_PE = Relation(
 
 
 @hypothesis("window outside the loss of persistency", "the window j-4..j+N lies in k < 100 or k > 1000")
-def h_window(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_window(b: Any, inputs: Mapping[str, Any]) -> bool:
     j, N = int(inputs["j"]), int(inputs["N"])
     return (j - 4 >= 0 and j + N < 100) or j - 4 > 1000
 
@@ -290,7 +288,7 @@ claim(
 
 
 # ---- the parameter sets ----------------------------------------------------------------------------------------------
-def _rel_lambda(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_lambda(b: Any, inputs: Mapping[str, Any]) -> Measure:
     lam = flint.arb(flint.fmpq(Fraction(inputs["lam"]).numerator, Fraction(inputs["lam"]).denominator))
     f = 1 / lam.sqrt()  # the eigenvalue of B_k along forgotten directions: lambda^{-1/2} (6.29)-(6.30), CRF's B_k
     margin = lam.min(1 - lam).min(f)  # lambda in (0, 1) and B_k's eigenvalues {1, lambda^{-1/2}} > 0 (nonsingular)
@@ -322,7 +320,7 @@ def _beta636(E: Fraction, eta: Fraction, gamma: Fraction) -> Fraction:
     return 1 + eta * min(max(E, -gamma), gamma) if E > 1 else Fraction(1)
 
 
-def _rel_636(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_636(b: Any, inputs: Mapping[str, Any]) -> Measure:
     E, eta, gamma = (Fraction(inputs[k]) for k in ("E", "eta", "gamma"))
     be = _beta636(E, eta, gamma)
     m = min(be - 1, 1 + eta * gamma - be)
@@ -343,7 +341,7 @@ R_636 = Relation(
 
 
 @hypothesis("eta, gamma > 0, E_tau >= 0", "(6.36): eta and gamma positive; E_tau (6.37) is a root of a sum of squares")
-def h_636(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_636(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["eta"]) > 0 and Fraction(inputs["gamma"]) > 0 and Fraction(inputs["E"]) >= 0
 
 
@@ -374,7 +372,7 @@ claim(
 
 
 def _rel_637(corrected: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         tau, r = int(inputs["tau"]), Fraction(inputs["r"])
         terms = tau if corrected else tau + 1  # i = k - tau + 1..k, or k - tau..k as printed
         E2 = Fraction(terms) * r * r / tau  # every residual of the window of size r
@@ -407,7 +405,7 @@ R_637C = Relation(
 
 
 @hypothesis("tau positive integer, r != 0", "(6.36): tau a positive integer; a nonzero residual")
-def h_tau(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_tau(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["tau"]) >= 1 and Fraction(inputs["tau"]).denominator == 1 and Fraction(inputs["r"]) != 0
 
 

@@ -16,7 +16,6 @@ from typing import Any
 from hypothesis import strategies as st
 
 from oracles.numerics import recursions as RC
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, parse_exact, qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
@@ -54,7 +53,7 @@ def _J(inputs: Mapping[str, Any], theta: Any) -> Any:
     return cost61(inputs["phis"], inputs["ys"], inputs["Qs"], inputs["R"], inputs["alpha"], theta)
 
 
-def _rel_quadratic(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_quadratic(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, bv, c = prop2_parts(inputs)
     tot = 0
     for th in (qvec(inputs["theta"]), qvec(inputs["alpha"])):
@@ -63,7 +62,7 @@ def _rel_quadratic(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=tot, test="==0", quantities={"J_k(theta)": _J(inputs, qvec(inputs["theta"]))})
 
 
-def _rel_minimiser(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_minimiser(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, _, _, x, _ = _opt(inputs)
     n = x.nrows()
     tot = 0
@@ -73,13 +72,13 @@ def _rel_minimiser(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=tot, test="==0", quantities={"theta_{k+1}": [x[i, 0] for i in range(n)]})
 
 
-def _rel_minimum(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_minimum(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, _, _, x, v = _opt(inputs)
     Jx = _J(inputs, x)
     return Measure(margin=Jx - v, test="==0", quantities={"J_k(theta_{k+1})": Jx, "c_k - b_k^T A_k^{-1} b_k": v})
 
 
-def _rel_convex(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_convex(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, _, _, x, _ = _opt(inputs)
     th = qvec(inputs["theta"])
     if fro2(th - x) == 0:
@@ -151,7 +150,7 @@ claim(
 
 
 # ---- the codomain [0, oo) and the remark on the sign of (6.5) ------------------------------------------------------
-def _rel_nonneg(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_nonneg(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, _, _, x, v = _opt(inputs)
     return Measure(margin=v, test=">=0", quantities={"min J_k = J_k(theta_{k+1})": v, "R_k": inputs["R"]})
 
@@ -210,21 +209,21 @@ def _with_r(kind: str) -> Any:
 
 
 @hypothesis("R_k positive semidefinite", "the note's case: R_k positive semidefinite")
-def h_r_psd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_r_psd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return is_psd(qmat(inputs["R"]))
 
 
 @hypothesis("R_k positive definite", "the note's case: R_k positive definite")
-def h_r_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_r_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return is_pd(qmat(inputs["R"]))
 
 
-def _rel_pos(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_pos(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, _, _, x, v = _opt(inputs)
     return Measure(margin=v, test=">0", quantities={"min J_k": v})
 
 
-def _rel_pos_corrected(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_pos_corrected(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, _, _, x, v = _opt(inputs)
     al = qvec(inputs["alpha"])
     fit = all(
@@ -286,7 +285,7 @@ claim(
 )
 
 
-def _rel_negative(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_negative(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, _, _, x, v = _opt(inputs)
     return Measure(margin=-v, test=">0", quantities={"min J_k": v, "R_k": inputs["R"]})
 

@@ -16,7 +16,6 @@ from typing import Any
 import flint
 
 from oracles.numerics import recursions as RC
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
@@ -43,7 +42,7 @@ def _seq(inputs: Mapping[str, Any]) -> dict[str, list[Any]]:
     return {"A": A, "b": b, "theta": th, "R": Rs, "alpha": al, "phi": phis, "y": ys, "Q": Qs}
 
 
-def _rel_prop3(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_prop3(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s = _seq(inputs)
     tot = flint.fmpq(0)
     for k in range(len(s["y"])):
@@ -139,7 +138,7 @@ def _links(inputs: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def _rel_links(which: str):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         L = _links(inputs)[which]
         rows = L if (L and isinstance(L[0], list)) else [L]
         if not rows or not rows[0]:

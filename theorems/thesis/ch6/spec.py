@@ -20,7 +20,6 @@ from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
 from oracles.numerics import recursions as RC
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_pd, is_psd, qmat, qvec, to_fractions
 from oracles.numerics.exact import to_fmpq as _fq
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
@@ -41,16 +40,16 @@ def _scalar_B(n: int, c: Any) -> list[list[Fraction]]:
 
 # ---- VRF -------------------------------------------------------------------------------------------------------------
 @hypothesis("beta_k in (0, oo)", "VRF: for all k, beta_k in (0, oo)")
-def h_beta(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_beta(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(Fraction(x) > 0 for x in inputs["betas"])
 
 
 @hypothesis("P_k positive definite", "P_k = A_{k-1}^{-1} is positive definite (Theorem 7)")
-def h_p(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_p(b: Any, inputs: Mapping[str, Any]) -> bool:
     return is_pd(qmat(inputs["P0"]))
 
 
-def _rel_625(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_625(b: Any, inputs: Mapping[str, Any]) -> Measure:
     P = qmat(inputs["P0"])
     n = P.nrows()
     tot = flint.fmpq(0)
@@ -120,13 +119,13 @@ def _vrf_run(inputs: Mapping[str, Any], printed_625: bool) -> tuple[flint.fmpq, 
 
 
 @hypothesis("R_k nonsingular", "Corollary 2 (the specialisations of section 6.5): R_k nonsingular at every step")
-def h_r_ns(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_r_ns(b: Any, inputs: Mapping[str, Any]) -> bool:
     n = len(inputs["theta0"])
     d = thm7_minima({**inputs, "Bs": [_scalar_B(n, c) for c in inputs["cs"]], "Qs": None})
     return all(m.extras["rank_R"] == n for m in d.minima)
 
 
-def _rel_vrf_c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_vrf_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     tot, _ = _vrf_run(inputs, False)
     return Measure(margin=tot, test="==0", quantities={"K": len(inputs["ys"])})
 
@@ -162,7 +161,7 @@ claim(
 )
 
 
-def _rel_vrf_ch4(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_vrf_ch4(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs)
     th, P = pr.theta0, pr.P0
     tv, Pv = pr.theta0, pr.P0
@@ -198,7 +197,7 @@ claim(
 )
 
 
-def _rel_two_costs(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_two_costs(b: Any, inputs: Mapping[str, Any]) -> Measure:
     from theorems.thesis.common.costs import residual_sq
 
     pr = problem(inputs)
@@ -319,13 +318,13 @@ def _orth_eig(U: flint.fmpq_mat, P: flint.fmpq_mat) -> bool:
 
 
 @hypothesis("U_k orthonormal eigenbases of P_k", "(6.28): P_k = U_k Sigma_k U_k^T with U_k orthonormal (both bases)")
-def h_u(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_u(b: Any, inputs: Mapping[str, Any]) -> bool:
     P = qmat(inputs["P"])
     return is_pd(P) and all(_orth_eig(qmat(inputs[k]), P) for k in ("U1", "U2"))
 
 
 @hypothesis("eps > 0, lambda in (0, 1)", "(6.29): eps > 0 and lambda = 1/c^2 in (0, 1)")
-def h_eps(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_eps(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["eps"]) > 0 and Fraction(inputs["c"]) > 1
 
 
@@ -338,7 +337,7 @@ def _B(inputs: Mapping[str, Any], key: str, factor: flint.fmpq) -> tuple[Any, li
     return RC.direction_matrix(EX, qmat(inputs[key]), qmat(inputs["phi"]), _fq(inputs["eps"]), factor)
 
 
-def _rel_basis(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_basis(b: Any, inputs: Mapping[str, Any]) -> Measure:
     c = _fq(inputs["c"])
     B1, e1 = _B(inputs, "U1", c)
     B2, e2 = _B(inputs, "U2", c)
@@ -406,7 +405,7 @@ def _uniform(inputs: Mapping[str, Any]) -> bool:
     "eigenspaces of P_k uniformly excited",
     "each eigenspace of P_k excited as a whole (||phi_k u|| > eps for every unit u in it) or not at all",
 )
-def h_uniform(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_uniform(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _uniform(inputs)
 
 
@@ -430,7 +429,7 @@ claim(
 )
 
 
-def _rel_vdf_unity(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_vdf_unity(b: Any, inputs: Mapping[str, Any]) -> Measure:
     c = _fq(inputs["c"])
     U = qmat(inputs["U1"])
     B, ex = _B(inputs, "U1", c)
@@ -473,7 +472,7 @@ claim(
 )
 
 
-def _rel_vrdf_index(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_vrdf_index(b: Any, inputs: Mapping[str, Any]) -> Measure:
     n, p = int(inputs["n"]), int(inputs["p"])
     return Measure(
         margin=Fraction(n - p),
@@ -519,7 +518,7 @@ claim(
 )
 
 
-def _rel_combines(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_combines(b: Any, inputs: Mapping[str, Any]) -> Measure:
     c = _fq(inputs["c"])  # sqrt(beta_k) = c; lambda = 1/beta_k = 1/c^2
     n = len(inputs["U1"])
     Bvrdf, ex = _B(inputs, "U1", c)  # (6.31)-(6.32): Dbar_k(i, i) = sqrt(beta_k) = c

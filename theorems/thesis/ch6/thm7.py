@@ -20,9 +20,7 @@ from typing import Any
 
 import flint
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, table
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.thesis.common.matrix_forgetting import (
@@ -75,7 +73,7 @@ def _both(inputs: Mapping[str, Any]) -> tuple[Any, list[Any]]:
     return thm7_minima(inputs), thm7_run(inputs)
 
 
-def _rel_a_pd(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_a_pd(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = thm7_minima(inputs)
     piv = [_min_pivot(m.A) for m in d.minima]
     k = min(range(len(piv)), key=lambda i: piv[i])
@@ -86,13 +84,13 @@ def _rel_a_pd(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     )
 
 
-def _rel_617(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_617(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d, run = _both(inputs)
     tot = sum((fro2(st.P - m.A.inv()) for m, st in zip(d.minima, run)), flint.fmpq(0))
     return Measure(margin=tot, test="==0", quantities={"K": len(run)})
 
 
-def _rel_618(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_618(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d, run = _both(inputs)
     tot = sum((fro2(st.theta - m.theta) for m, st in zip(d.minima, run)), flint.fmpq(0))
     ranks = [m.extras["rank_R"] for m in d.minima]
@@ -182,7 +180,7 @@ def _pinv(R: flint.fmpq_mat) -> flint.fmpq_mat:
 
 
 def _proof(which: str):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         d = thm7_minima(inputs)
         n = len(inputs["theta0"])
         links: list[flint.fmpq] = []
@@ -297,7 +295,7 @@ table(
 
 
 # ---- the codomain of J_k and the negative minimum ---------------------------------------------------------------
-def _rel_min_nonneg(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_min_nonneg(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = thm7_minima(inputs)
     vals = [m.value for m in d.minima]
     k = min(range(len(vals)), key=lambda i: vals[i])
@@ -306,7 +304,7 @@ def _rel_min_nonneg(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     )
 
 
-def _rel_negative(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rel_negative(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d, run = _both(inputs)
     vals = [m.value for m in d.minima]
     k = min(range(len(vals)), key=lambda i: vals[i])
@@ -349,7 +347,7 @@ CRF_QUARTER = {  # RLS-CRF (B_k = lambda^{-1/2} I, lambda = 1/4) on noise-free d
 CRF_NOTE = "RLS-CRF with lambda = 1/4 (B_k = 2), n = p = 1, P_0 = 1, theta_0 = 0, phi_0 = phi_1 = 1, y = phi theta with theta = 1"
 
 
-def check_codomain(ctx: Context) -> Any:
+def check_codomain(ctx: Any) -> Any:
     """The minima (6.5) of the costs (6.1), (6.14)-(6.16), exactly: fuzzed, on RLS-CRF with noise-free data, and on the first 9 samples of section 6.6's example (scenario sec6.6, seed 0) with the B_k its RLS-VDF run used (exact binary values of the floats)."""
     from theorems.engine.sources import given
 

@@ -53,12 +53,11 @@ from oracles.excitation import series as SR
 from oracles.excitation.definitions import TITLES
 from oracles.excitation.kernel import _bip, bip_windows
 from oracles.excitation.rls_consequence import error_step
-from oracles.numerics.backends import Backend, ExactBackend, UndecidableError
+from oracles.numerics.backends import ExactBackend, UndecidableError
 from oracles.numerics.exact import is_pd as pd_exact
 from oracles.numerics.exact import is_psd, lam_min, parse_exact, qmat
 from oracles.numerics.exact import is_psd as psd_exact
 from oracles.numerics.exact import to_float as fl
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz, witness_from
@@ -237,7 +236,7 @@ def uniform_relation(name: str, text: str) -> Relation:
     """``margin = C - (growth of the first stage of X exceeding C)``: fails for every ``C`` (the stages' growth
     ``~ 4^j / 2`` is unbounded); inputs ``{"C"}``."""
 
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         C = Fraction(inputs["C"])
         S, stages = x_stages(C)
         k0, k, r2 = stages[-1]
@@ -259,14 +258,14 @@ def uniform_relation(name: str, text: str) -> Relation:
 
 
 # ---- hypotheses -------------------------------------------------------------------------------------
-def _h_psd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_psd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(psd_exact(M) for M in as_mats(inputs))
 
 
 H_PSD = Hypothesis("(S_k) subset N^n", "every S_k is symmetric positive semidefinite (S_k = phi_k^T phi_k)", _h_psd)
 
 
-def _h_p0(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_p0(b: Any, inputs: Mapping[str, Any]) -> bool:
     return pd_exact(mat(inputs["P0"]))
 
 
@@ -282,7 +281,7 @@ def pe_window_ok(S: Sequence[flint.fmpq_mat], N: int, alpha: flint.fmpq) -> bool
     return True
 
 
-def _h_pe(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_pe(b: Any, inputs: Mapping[str, Any]) -> bool:
     N, alpha = int(Fraction(inputs["N"])), _num(inputs["alpha"])
     S = as_mats(inputs)
     return N >= 0 and alpha > 0 and len(S) > N and pe_window_ok(S, N, alpha)
@@ -295,7 +294,7 @@ H_PE = Hypothesis(
 )
 
 
-def _h_bip(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_bip(b: Any, inputs: Mapping[str, Any]) -> bool:
     """Definition 10's data on a prefix: windows of the given lengths from 0 (a BIP prefix),
     ``alpha_m >= 0`` and ``sum_{W_m} S >= alpha_m I``."""
     S = as_mats(inputs)
@@ -564,7 +563,7 @@ def class_relation(spec: Spec, cls: str, printed: bool, *, name: str | None = No
     ``printed``) for the family named by the inputs, ``-1`` when it establishes the opposite."""
     word = "has" if printed else "lacks"
 
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         fam, cert, v = _verified(spec, inputs, cls)
         ok = cert.holds == printed
         return Measure(
@@ -638,7 +637,7 @@ def quick_relation(spec: Spec, cls: str, *, name: str | None = None, horizon: in
     """The certificate's own data checked at one index of the exact prefix (the quick-check of a
     kernel proof): inputs ``{"i"}`` (a window, a step) or ``{"N", "alpha"}`` (a PE refutation)."""
 
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         fam, cert, _ = _verified(spec, spec.params, cls)
         d = cert.data
         m = cert.method
@@ -795,7 +794,7 @@ class Certified:
             out += (quick_relation(self.spec, self.cls, name=self.key + "-data", horizon=self.horizon),)
         return out
 
-    def evidence(self, ctx: Context) -> Iterator[Evidence]:
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
         rel, *rest = self.relations
         try:
             fam, cert, v = _verified(self.spec, self.spec.params, self.cls)
@@ -899,7 +898,7 @@ Check = Callable[[Family, Any, Any], tuple[bool | None, str, frozenset[str]]]
 
 
 def _instance_relation(spec: Spec, check: Check, name: str, what: str) -> Relation:
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         fam = spec.family(inputs)
         d = _decision(fam)
         kern = Kernel(fam, {(c.cls, c.holds): c for c in d.certificates.values()})
@@ -938,7 +937,7 @@ class Instances:
             "the excitation kernel's certificates of each family (exact rationals, certified bounds); instances only",
         )
 
-    def evidence(self, ctx: Context) -> Iterator[Evidence]:
+    def evidence(self, ctx: Any) -> Iterator[Evidence]:
         specs = self.specs + (self.more if ctx.budget.scaled(0, 1, 1) else ())
         tags: set[str] = set()
         notes, failed = [], None
@@ -996,7 +995,7 @@ def verified(kern: Any, d: Any, cls: str) -> tuple[Any, frozenset[str]] | None:
     return (c, frozenset(v.trust)) if v.ok else None
 
 
-def horizon(ctx: Context) -> int:
+def horizon(ctx: Any) -> int:
     """Trajectory horizon of the budget: 10 steps (quick), 60 (standard), 120 (deep)."""
     return ctx.budget.scaled(10, 60, 120)
 

@@ -17,7 +17,6 @@ from hypothesis import strategies as st
 from oracles.excitation import constructions as XC
 from oracles.excitation import sequences as XS
 from oracles.excitation.findings import is_bip_prefix
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_min, parse_exact, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -64,7 +63,7 @@ GEO = Spec(
 HARMONIC_PULSES = pulse_spec("harmonic-pulses", "1, 0, 1/2, 0, 0, 1/3, 0, 0, 0, ... (the values 1/(m+1))", "1/(m+1)")
 
 
-def _h_geo(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_geo(b: Any, inputs: Mapping[str, Any]) -> bool:
     v = [Fraction(inputs[k]) for k in ("v0", "v1", "v2")]
     return v[0] > 0 and v[1] > 0 and v[1] * v[1] == v[0] * v[2]
 
@@ -121,7 +120,7 @@ claim(
 _PRINTED_BIP = [[1, 2], [3, 5], [5, 8]]
 
 
-def _bip_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _bip_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     wins = [(int(Fraction(a)), int(Fraction(c))) for a, c in inputs["W"]]
     ok, why = is_bip_prefix(wins)
     overlaps = [(w, x) for w, x in zip(wins, wins[1:]) if x[0] <= w[1]]
@@ -151,7 +150,7 @@ claim(
 )
 
 
-def _aligned(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _aligned(b: Any, inputs: Mapping[str, Any]) -> Measure:
     M = int(Fraction(inputs["M"]))
     wins = [(m * (m + 3) // 2, (m + 1) * (m + 4) // 2 - 1) for m in range(M)]
     ok, _ = is_bip_prefix(wins)
@@ -252,7 +251,7 @@ claim(
 
 
 # ---- Proposition 7 ---------------------------------------------------------------------------------------------------
-def _pe_meop(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _pe_meop(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     a = to_fmpq(alpha)
@@ -287,7 +286,7 @@ claim(
 )
 
 
-def _h_uniform(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_uniform(b: Any, inputs: Mapping[str, Any]) -> bool:
     S = as_mats(inputs)
     L = int(Fraction(inputs["L"]))
     g = Fraction(inputs["g"])
@@ -312,7 +311,7 @@ H_UNIFORM = Hypothesis(
 )
 
 
-def _meop_pe(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _meop_pe(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     L = int(Fraction(inputs["L"]))
     g = Fraction(inputs["g"])

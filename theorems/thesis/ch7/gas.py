@@ -17,7 +17,6 @@ import flint
 
 from oracles.excitation import linalg as XL
 from oracles.excitation.rls_consequence import direction_witness, error_trajectory
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min, rmin
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
@@ -50,7 +49,7 @@ REACH = (
 )
 
 
-def _suff(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _suff(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
     th0 = col(inputs["theta"])
@@ -74,7 +73,7 @@ R_SUFF = Relation(
 )
 
 
-def _nec(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _nec(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0 = mat(inputs["P0"])
     P0inv = P0.inv()
@@ -174,7 +173,7 @@ claim(
 )
 
 
-def _weyl(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _weyl(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
     P = partial(S)
@@ -205,7 +204,7 @@ claim(
 )
 
 
-def _limits(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _limits(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0 = mat(inputs["P0"])
     P0inv = P0.inv()

@@ -20,9 +20,7 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin, to_fmpq
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.evidence import Evidence
 from theorems.engine.fuzz import fuzz
@@ -135,7 +133,7 @@ claim(
 )
 
 
-def _def9c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _def9c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """The corrected reading: data are whole sequences; on a prefix, the window inequalities for every k of it."""
     S = as_mats(inputs)
     Ns = [int(Fraction(x)) for x in inputs["Ns"]]
@@ -179,7 +177,7 @@ claim(
 
 
 # ---- the example (1/k^2) -----------------------------------------------------------------------------------
-def _h_k(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_k(b: Any, inputs: Mapping[str, Any]) -> bool:
     k = Fraction(inputs["k"])
     return k.denominator == 1 and k >= 0
 
@@ -187,7 +185,7 @@ def _h_k(b: Backend, inputs: Mapping[str, Any]) -> bool:
 H_K = Hypothesis("k in N_0", "sequences are indexed by N_0 (section 7.3)", _h_k)
 
 
-def _ksq(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _ksq(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = Fraction(inputs["k"])
     return Measure(margin=k * k, test=">0", quantities={"k^2": k * k})
 
@@ -251,7 +249,7 @@ claim(
 
 
 # ---- necessity of GPE-1 / GPE-2 (Table 7.1's "N") ---------------------------------------------------------------
-def _tail(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _tail(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P = partial(S)
     items = []
@@ -297,7 +295,7 @@ def _alpha_nk(k: int, shift: int) -> Fraction:
     return sum((s_gpe2(i + k) for i in range(k + shift + 1)), Fraction(0))
 
 
-def _alpha_lower(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _alpha_lower(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     if not 0 <= k <= 4000:
         return Measure(outside="k in 0..4000")
@@ -320,7 +318,7 @@ R_ALPHA = Relation(
 _kk = sp.Symbol("k", integer=True, nonnegative=True)
 
 
-def check_gpe2_example(ctx: Context) -> Any:
+def check_gpe2_example(ctx: Any) -> Any:
     """With the printed N_k = k + 1: alpha_k >= 1/(k+1) exactly (fuzzed k up to 600) and sympy: sum_k 1/(k+1) = inf, under
     one statement; the window inequality is an equality by the choice of alpha_k.  The kernel also verifies the deciders'
     GPE-2 certificate (N_k = k, alpha_k = 1/(k+1)).
@@ -362,7 +360,7 @@ _DISPLAY = [
 ]
 
 
-def _h_term(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_term(b: Any, inputs: Mapping[str, Any]) -> bool:
     k = Fraction(inputs["k"])
     return k.denominator == 1 and 0 <= k <= 3
 
@@ -371,7 +369,7 @@ H_TERM = Hypothesis("k in 0..3", "the four terms the display prints", _h_term)
 
 
 def _display(shift: int, what: str) -> Relation:
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         k = int(Fraction(inputs["k"]))
         a = _alpha_nk(k, shift)
         d = _DISPLAY[k]
@@ -390,7 +388,7 @@ R_DISP = _display(
 R_DISP_C = _display(0, "the k-th displayed term of sum_k alpha_k equals alpha_k = sum_{i=0}^{N_k} s_{i+k} with N_k = k")
 
 
-def _termwise(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _termwise(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     d = _DISPLAY[k]
     lo = Fraction(k + 1, (k + 1) ** 2)
@@ -436,7 +434,7 @@ claim(
 )
 
 
-def _fig73(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _fig73(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     w = sum((s_gpe2(i) for i in range(k, 2 * k + 2)), Fraction(0))  # Figure 7.3's window k .. k + N_k, N_k = k + 1
     d = _DISPLAY[k]

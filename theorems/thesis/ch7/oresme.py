@@ -18,7 +18,6 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_min, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given, Proved, rel
@@ -52,7 +51,7 @@ TERMWISE = Statement(
 )
 
 
-def _group(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _group(b: Any, inputs: Mapping[str, Any]) -> Measure:
     j = int(Fraction(inputs["j"]))
     if not 1 <= j <= 14:
         return Measure(outside="j in 1..14")
@@ -86,7 +85,7 @@ claim(
 )
 
 
-def _obip(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _obip(b: Any, inputs: Mapping[str, Any]) -> Measure:
     K = int(Fraction(inputs["K"]))
     if not 2 <= K <= 14:
         return Measure(outside="K in 2..14")
@@ -134,7 +133,7 @@ claim(
 
 
 # ---- Definitions 11-12, Proposition 6 ------------------------------------------------------------------------
-def _g_range(b: Backend, inputs: Mapping[str, Any], scalar: bool) -> Measure:
+def _g_range(b: Any, inputs: Mapping[str, Any], scalar: bool) -> Measure:
     S = as_mats(inputs)
     out, a = [], 0
     for x in inputs["L"]:
@@ -182,7 +181,7 @@ claim(
 )
 
 
-def _prop6(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _prop6(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     g, a, items = [], 0, []
     for x in inputs["L"]:
@@ -220,7 +219,7 @@ DIVERGENT = (
 )
 
 
-def _h_div(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_div(b: Any, inputs: Mapping[str, Any]) -> bool:
     f = int(Fraction(inputs["f"]))
     if not 0 <= f < len(DIVERGENT):
         return False
@@ -235,7 +234,7 @@ H_DIV = Hypothesis(
 )
 
 
-def _lemma10(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma10(b: Any, inputs: Mapping[str, Any]) -> Measure:
     f, p = int(Fraction(inputs["f"])), int(Fraction(inputs["p"]))
     if p < 0:
         return Measure(outside="p in N_0")
@@ -284,7 +283,7 @@ claim(
 )
 
 
-def _h_contra(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_contra(b: Any, inputs: Mapping[str, Any]) -> bool:
     a = [Fraction(x) for x in inputs["a"]]
     ell = int(Fraction(inputs["l"]))
     if any(x < 0 for x in a) or not 0 <= ell < len(a):
@@ -299,7 +298,7 @@ H_CONTRA = Hypothesis(
 )
 
 
-def _l10proof(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _l10proof(b: Any, inputs: Mapping[str, Any]) -> Measure:
     a = [Fraction(x) for x in inputs["a"]]
     ell = int(Fraction(inputs["l"]))
     items = [sum(a[:ell], Fraction(0)) + a[0] - sum(a[: n_ + 1], Fraction(0)) for n_ in range(ell + 1, len(a))]

@@ -17,9 +17,7 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min, rmin, to_fmpq
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
@@ -69,7 +67,7 @@ REACH = (
 
 
 # ---- Definition 7 -----------------------------------------------------------------------------------------
-def _def7(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _def7(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     n = S[0].nrows()
@@ -100,7 +98,7 @@ claim(
 
 
 # ---- Proposition 5 -----------------------------------------------------------------------------------------
-def _prop5(b: Backend, inputs: Mapping[str, Any], link: int = 0) -> Measure:
+def _prop5(b: Any, inputs: Mapping[str, Any], link: int = 0) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     a = to_fmpq(alpha)
@@ -159,7 +157,7 @@ claim(
 
 
 # ---- Theorem 9 ---------------------------------------------------------------------------------------------
-def _thm9(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _thm9(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     a = to_fmpq(alpha)
@@ -209,7 +207,7 @@ R_T9_STAB = uniform_relation(
 )
 
 
-def _h_C(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_C(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["C"]) > 0
 
 
@@ -233,7 +231,7 @@ claim(
 )
 
 
-def _stable_pe(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _stable_pe(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0 = mat(inputs["P0"])
     k0 = int(Fraction(inputs["k0"]))
@@ -279,7 +277,7 @@ claim(
 )
 
 
-def _attr_identity(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _attr_identity(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
     k0 = int(Fraction(inputs["k0"]))
@@ -303,7 +301,7 @@ R_ATTR = Relation(
 )
 
 
-def _printed_implication(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _printed_implication(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """S_k = v v^T for every k, P_0 = I (a solution of (7.9)-(7.10)): closed-form limits (exact)."""
     v = col(inputs["v"])
     th0 = col(inputs["theta0"])
@@ -318,7 +316,7 @@ def _printed_implication(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=margin, test=">=0", quantities={"lim |theta~_k|^2": lim_theta, "lim |P_k|_F^2": lim_P})
 
 
-def _h_v(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_v(b: Any, inputs: Mapping[str, Any]) -> bool:
     return sqn(col(inputs["v"])) != 0 and len(inputs["v"]) == len(inputs["theta0"]) >= 1
 
 
@@ -384,7 +382,7 @@ claim(
 
 
 # ---- Example 1 -------------------------------------------------------------------------------------------------
-def _harm_P(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _harm_P(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     p0 = Fraction(inputs["P0"])
     if k < 0 or k > 5000 or p0 <= 0:
@@ -403,7 +401,7 @@ R_HARM_P = Relation(
 _h = sp.Symbol("x", positive=True)
 
 
-def check_example1(ctx: Context) -> Any:
+def check_example1(ctx: Any) -> Any:
     """P_k = (P_0^{-1} + H_k)^{-1} from (7.12), fuzzed exactly (k up to 5000, any P_0 > 0); sympy: lim 1/(c + H_k) = 0
     (harmonic numbers diverge), the same statement; GAS then by (7.11) (theta~_k = P_k P_0^{-1} theta~_0) and Lyapunov
     stability (uniform for n = 1).
@@ -442,7 +440,7 @@ claim(
 )
 
 
-def _hb(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _hb(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     if k < 0 or k > 20000:
         return Measure(outside="k in 0..20000")
@@ -453,7 +451,7 @@ def _hb(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         return Measure(margin=rhs - hq, test=">0", quantities={"H_{k+1}": hq, "log(k+1) + 1": rhs}, scale=fl(rhs))
 
 
-def _hb_c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _hb_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     m = _hb(b, inputs)
     if m.outside:
         return m
@@ -492,7 +490,7 @@ claim(
 )
 
 
-def _h_N(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_N(b: Any, inputs: Mapping[str, Any]) -> bool:
     N = Fraction(inputs["N"])
     return N.denominator == 1 and N >= 0
 
@@ -500,7 +498,7 @@ def _h_N(b: Backend, inputs: Mapping[str, Any]) -> bool:
 H_N = Hypothesis("N in N_0", "Definition 7's window parameter, N in N_0 (N = 0 allowed)", _h_N)
 
 
-def _den(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _den(b: Any, inputs: Mapping[str, Any]) -> Measure:
     N = Fraction(inputs["N"])
     return Measure(margin=2 * N, test=">0", quantities={"2N": 2 * N})
 
@@ -525,7 +523,7 @@ claim(
 )
 
 
-def _contra_c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _contra_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     if N < 0 or alpha <= 0:
         return Measure(outside="alpha > 0, N in N_0")

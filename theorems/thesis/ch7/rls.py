@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 
 from oracles.excitation import findings as XF
 from oracles.numerics import recursions as RR
-from oracles.numerics.backends import Backend, ExactBackend
+from oracles.numerics.backends import ExactBackend
 from oracles.numerics.exact import lam_max, lam_min, rmin
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -88,7 +88,7 @@ def _J(pr: Any, k: int):  # (7.6)
 
 
 @guarded
-def _min76(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _min76(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, noise_free=True)
     ths, _ = _rls_run(pr)
     tot = sum((stationarity(_J(pr, k), ths[k + 1]) for k in range(pr.K)), flint.fmpq(0))
@@ -121,7 +121,7 @@ claim(
 
 
 @guarded
-def _err79(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _err79(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, noise_free=True)
     ths, Ps = _rls_run(pr)
     tot = flint.fmpq(0)
@@ -152,7 +152,7 @@ claim(
 )
 
 
-def _sol(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _sol(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
     th0 = col(inputs["theta"])
@@ -188,7 +188,7 @@ claim(
 
 
 # ---- nonzero equilibria (section 7.4.1) ---------------------------------------------------------------------
-def _h_common_null(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_common_null(b: Any, inputs: Mapping[str, Any]) -> bool:
     p = col(inputs["p"])
     return sqn(p) != 0 and all(sqn(M * p) == 0 for M in as_mats(inputs))
 
@@ -196,7 +196,7 @@ def _h_common_null(b: Backend, inputs: Mapping[str, Any]) -> bool:
 H_NULL = Hypothesis("p in N(S_k) minus {0} for all k", "p != 0 and S_k p = 0 for every k", _h_common_null)
 
 
-def _equilibrium(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _equilibrium(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
     p = col(inputs["p"])
@@ -259,7 +259,7 @@ claim(
 
 
 # ---- Proposition 4 -------------------------------------------------------------------------------------------
-def _h_C(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_C(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["C"]) > 0
 
 
@@ -301,7 +301,7 @@ claim(
 )
 
 
-def _stable(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _stable(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0 = mat(inputs["P0"])
     P0inv = P0.inv()
@@ -378,7 +378,7 @@ def _frob(D: flint.fmpq_mat) -> flint.fmpq:
     return sum((D[i, j] ** 2 for i in range(D.nrows()) for j in range(D.ncols())), flint.fmpq(0))
 
 
-def _upper(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _upper(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, X, _, th = _state(inputs)
     n = X.nrows()
     Bm = (eye(n) + X * X).inv()
@@ -412,7 +412,7 @@ claim(
 )
 
 
-def _lower_links(b: Backend, inputs: Mapping[str, Any], link: int) -> Measure:
+def _lower_links(b: Any, inputs: Mapping[str, Any], link: int) -> Measure:
     P0inv, X, _, th = _state(inputs)
     n = X.nrows()
     Bm = (eye(n) + X * X).inv()
@@ -480,7 +480,7 @@ claim(
 )
 
 
-def _lower_corr(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lower_corr(b: Any, inputs: Mapping[str, Any]) -> Measure:
     P0inv, X, _, th = _state(inputs)
     l0 = lam_min(P0inv)
     v = _V(X, th)
@@ -505,7 +505,7 @@ claim(
 )
 
 
-def _dv714(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _dv714(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, X, Y, th = _state(inputs)
     n = X.nrows()
     th1 = Y.inv() * X * th  # (7.9)
@@ -532,7 +532,7 @@ claim(
 )
 
 
-def _monotone(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _monotone(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, X, Y, _ = _state(inputs)
     n = X.nrows()
     D = (eye(n) + X * X).inv() - (eye(n) + Y * Y).inv()
@@ -580,7 +580,7 @@ claim(
 )
 
 
-def _decrease(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _decrease(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, X, Y, th = _state(inputs)
     th1 = Y.inv() * X * th
     dv = _V(Y, th1) - _V(X, th)
@@ -611,7 +611,7 @@ claim(
 )
 
 
-def _decrease_c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _decrease_c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     _, X, Y, th = _state(inputs)
     th1 = Y.inv() * X * th
     v0 = (th.transpose() * X * th)[0, 0]
@@ -638,7 +638,7 @@ claim(
 )
 
 
-def _conclusion(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _conclusion(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
     k0 = int(Fraction(inputs["k0"]))

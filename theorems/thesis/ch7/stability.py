@@ -21,7 +21,6 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.excitation import linalg as XL
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, parse_exact, to_fmpq, to_fractions
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Proved, rel
@@ -42,7 +41,7 @@ SEC = {"chapter": 7, "section": "7.3"}
 
 
 # ---- Definition 5 ---------------------------------------------------------------------------------------
-def _def5(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _def5(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """(7.9)-(7.10) as a system (7.4)-(7.5): f_k maps R^n to R^n and fixes 0, from every start k_0."""
     S = as_mats(inputs)
     P0inv = mat(inputs["P0"]).inv()
@@ -148,7 +147,7 @@ def _qq(x: Any) -> tuple[int, int]:
     return f.numerator, f.denominator
 
 
-def _h_t8(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_t8(b: Any, inputs: Mapping[str, Any]) -> bool:
     Qs, As, lo, hi = _lyap_data(inputs)
     n = Qs[0].nrows()
     Id = flint.fmpq_mat([[int(i == j) for j in range(n)] for i in range(n)])
@@ -171,7 +170,7 @@ H_T8 = Hypothesis(
 )
 
 
-def _thm8(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _thm8(b: Any, inputs: Mapping[str, Any]) -> Measure:
     Qs, As, lo, hi = _lyap_data(inputs)
     k0 = int(Fraction(inputs["k0"]))
     if not (0 <= k0 <= len(As)):

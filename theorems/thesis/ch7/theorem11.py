@@ -21,7 +21,6 @@ from hypothesis import strategies as st
 
 from oracles.excitation import linalg as XL
 from oracles.excitation.kernel import _bip, bip_windows
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam_max, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed
@@ -88,7 +87,7 @@ def _h_eps(inputs: Mapping[str, Any]) -> flint.fmpq:
     return to_fmpq(e)
 
 
-def _716(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _716(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     eps = _h_eps(inputs)
     if eps <= 0:
@@ -142,7 +141,7 @@ claim(
 )
 
 
-def _hseq(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _hseq(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     P = partial(S)
     h = [lam_min(M) for M in P]
@@ -172,7 +171,7 @@ claim(
 )
 
 
-def _merge(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _merge(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     eps = _h_eps(inputs)
     wins = construction(S, eps)

@@ -19,7 +19,6 @@ import flint
 from hypothesis import strategies as st
 
 from oracles.excitation import constructions as XC
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -95,7 +94,7 @@ def grouping(lams: list[Any], *, printed: bool) -> tuple[list[tuple[int, int]], 
     return groups, thr
 
 
-def _h_pos(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_pos(b: Any, inputs: Mapping[str, Any]) -> bool:
     lams, _, _ = _lams(inputs)
     return all(_certain_ge(v, 0) and not _certain_ge(0, v) for v in lams)
 
@@ -107,7 +106,7 @@ H_POS = Hypothesis(
 )
 
 
-def _grouping_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _grouping_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     lams, wins, S = _lams(inputs)
     groups, thr = grouping(lams, printed=True)
     if len(groups) < 2:
@@ -171,7 +170,7 @@ claim(
 )
 
 
-def _h_s0c(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_s0c(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["s0"]) >= 0 and Fraction(inputs["c"]) > 0
 
 
@@ -183,7 +182,7 @@ H_S0C = Hypothesis(
 )
 
 
-def _gap(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _gap(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s0, c = Fraction(inputs["s0"]), Fraction(inputs["c"])
     lams = [to_fmpq(s0)] + [to_fmpq(c)] * 11
     groups, thr = grouping(lams, printed=True)
@@ -198,7 +197,7 @@ R_GAP = Relation(
 )
 
 
-def _merge_runs(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _merge_runs(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """Merge every run of windows with lambda_min = 0 into the next window with a positive bound."""
     lams, wins, S = _lams(inputs)
     merged, start = [], 0
@@ -251,7 +250,7 @@ claim(
 )
 
 
-def _corrected(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _corrected(b: Any, inputs: Mapping[str, Any]) -> Measure:
     lams, wins, S = _lams(inputs)
     groups, thr = grouping(lams, printed=False)
     if not groups:
@@ -288,7 +287,7 @@ claim(
 )
 
 
-def _suff(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _suff(b: Any, inputs: Mapping[str, Any]) -> Measure:
     lams, _, _ = _lams(inputs)
     lo = rmin(lams)
     acc: Any = flint.fmpq(0)

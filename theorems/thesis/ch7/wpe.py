@@ -16,7 +16,6 @@ import flint
 from hypothesis import strategies as st
 
 from oracles.excitation.findings import is_bip_prefix
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam_min, rmin, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -56,7 +55,7 @@ def _wins(inputs: Mapping[str, Any]) -> list[tuple[int, int]]:
 
 
 # ---- BIPs ---------------------------------------------------------------------------------------------------
-def _bip_equiv(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _bip_equiv(b: Any, inputs: Mapping[str, Any]) -> Measure:
     wins = [(int(Fraction(a)), int(Fraction(c))) for a, c in inputs["W"]]
     wins.sort(key=lambda w: w[0])  # order inherited from the minimal elements
     top = max((c for _, c in wins), default=-1)
@@ -112,7 +111,7 @@ claim(
 
 
 # ---- Definition 10 ------------------------------------------------------------------------------------------------
-def _def10(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _def10(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     n = S[0].nrows()
     alphas = [Fraction(a) for a in inputs["alpha"]]
@@ -148,7 +147,7 @@ claim(
 
 
 # ---- first observation: WPE is sufficient for (7.1) -----------------------------------------------------------------
-def _suff(b: Backend, inputs: Mapping[str, Any], link: int) -> Measure:
+def _suff(b: Any, inputs: Mapping[str, Any], link: int) -> Measure:
     S = as_mats(inputs)
     P = partial(S)
     wins = _wins(inputs)
@@ -198,7 +197,7 @@ claim(
 
 
 # ---- second observation: every PE sequence is WPE ----------------------------------------------------------------------
-def _pe_windows(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _pe_windows(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     N, alpha = int(Fraction(inputs["N"])), Fraction(inputs["alpha"])
     a = to_fmpq(alpha)
@@ -218,12 +217,12 @@ R_PE_WIN = Relation(
 )
 
 
-def _h_nat(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_nat(b: Any, inputs: Mapping[str, Any]) -> bool:
     N = Fraction(inputs["N"])
     return N.denominator == 1 and N >= 0
 
 
-def _printed_bip(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _printed_bip(b: Any, inputs: Mapping[str, Any]) -> Measure:
     N = int(Fraction(inputs["N"]))
     formula = [(k * N + k + 1, (k + 1) * N + k + 2) for k in range(4)]
     listed = [(0, N + 1), (N + 2, 2 * N + 3), (2 * N + 3, 3 * N + 4)]
@@ -247,7 +246,7 @@ H_NAT = Hypothesis("N in N_0", "Definition 7's window", _h_nat, relations=("prin
 H_NAT_C = Hypothesis("N in N_0", "Definition 7's window", _h_nat, relations=("corrected-pe-bip",))
 
 
-def _corrected_bip(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _corrected_bip(b: Any, inputs: Mapping[str, Any]) -> Measure:
     N = int(Fraction(inputs["N"]))
     ok, why = is_bip_prefix([(k * (N + 1), k * (N + 1) + N) for k in range(8)])
     return Measure(margin=Fraction(0 if ok else -1), test=">=0", quantities={"corrected": why or "a BIP prefix"})
@@ -299,7 +298,7 @@ claim(
 _PRINTED_LIST = [1, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0]
 
 
-def _listed(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _listed(b: Any, inputs: Mapping[str, Any]) -> Measure:
     vals = [Fraction(v) for v in inputs["values"]]
     pre = PULSES.family().prefix(len(vals))
     fam_vals = [M[0][0] for M in pre.mats]
@@ -367,7 +366,7 @@ claim(
 
 
 # ---- Table 7.1 ------------------------------------------------------------------------------------------------------------
-def _row(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _row(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """Table 7.1's GPE-2 / WPE rows: [... >= alpha_k I_n and sum_{k=0}^inf alpha_k = inf] inside 'for all k exists
     alpha_k > 0': the value at k, with the unbound alpha_j (j != k) completed two ways."""
     S = as_mats(inputs)
@@ -444,7 +443,7 @@ claim(
 
 
 # ---- the remark after Table 7.1 -----------------------------------------------------------------------------------------
-def _ineq(b: Backend, inputs: Mapping[str, Any], printed: bool) -> Measure:
+def _ineq(b: Any, inputs: Mapping[str, Any], printed: bool) -> Measure:
     S = as_mats(inputs)
     alphas = [Fraction(a) for a in inputs["alpha"]]
     items = []
@@ -493,7 +492,7 @@ claim(
 )
 
 
-def _h_s0c(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_s0c(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["s0"]) >= 0 and Fraction(inputs["c"]) > 0
 
 
@@ -506,7 +505,7 @@ H_S0C = Hypothesis(
 )
 
 
-def _positivity(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _positivity(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s0, c = Fraction(inputs["s0"]), Fraction(inputs["c"])
     lams = [s0] + [c] * 7  # lambda_min over the singleton windows W_0, W_1, ...
     m = min(lams)
@@ -546,7 +545,7 @@ claim(
 )
 
 
-def _merge(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _merge(b: Any, inputs: Mapping[str, Any]) -> Measure:
     S = as_mats(inputs)
     wins = _wins(inputs)
     items = []

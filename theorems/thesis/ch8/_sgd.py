@@ -40,7 +40,7 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles.numerics import recursions as R
-from oracles.numerics.backends import ArbBackend, Backend, ExactBackend, UndecidableError
+from oracles.numerics.backends import ArbBackend, ExactBackend, UndecidableError
 from oracles.numerics.exact import eigenvalue_balls, eigenvalues, is_pd, is_psd, qmat, rmax, rmin
 from oracles.numerics.exact import less as below
 from oracles.numerics.exact import to_float as fl
@@ -106,7 +106,7 @@ def eye(n: int) -> flint.fmpq_mat:
     return EXACT.eye(n)
 
 
-def exact_of(b: Backend) -> bool:
+def exact_of(b: Any) -> bool:
     """Whether a relation runs in the exact backend (then exact spectra decide ties)."""
     return bool(getattr(b, "exact", False))
 
@@ -437,7 +437,7 @@ def _quadratic(inputs: Mapping[str, Any]) -> Quadratic:
 
 
 def _guard(fn: Callable[[Any, Mapping[str, Any]], Any]) -> Callable[[Any, Mapping[str, Any]], Any]:
-    def wrap(b: Backend, inputs: Mapping[str, Any]) -> Any:
+    def wrap(b: Any, inputs: Mapping[str, Any]) -> Any:
         try:
             return fn(b, inputs)
         except Outside:
@@ -449,25 +449,25 @@ def _guard(fn: Callable[[Any, Mapping[str, Any]], Any]) -> Callable[[Any, Mappin
 
 @hypothesis("(U_k) a uniformly bounded interval partition of N_0", "blocks U_j = {jL, ..., jL + L - 1}, L >= 1")
 @_guard
-def H_PARTITION(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_PARTITION(b: Any, inputs: Mapping[str, Any]) -> bool:
     quadratic(inputs)
     return True
 
 
 @hypothesis("A4: A_k in N^n \\ {0}", "every A_k symmetric positive semidefinite and nonzero (exact)")
 @_guard
-def H_A4(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_A4(b: Any, inputs: Mapping[str, Any]) -> bool:
     pr = quadratic(inputs)
     return all(is_psd(A) and any(A[i, j] != 0 for i in range(pr.n) for j in range(pr.n)) for A in pr.As)
 
 
 @hypothesis("(8.12): mu_k in [0, 1/lambda_max(A_k)]", "mu_k = c_k / lambda_max(A_k) with c_k in [0, 1]")
 @_guard
-def H_812(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_812(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(0 <= fq(c) <= 1 for c in inputs["cs"])
 
 
-def _wup(b: Backend, inputs: Mapping[str, Any]) -> Any:
+def _wup(b: Any, inputs: Mapping[str, Any]) -> Any:
     try:
         pr = quadratic(inputs)
     except Outside as exc:
@@ -571,7 +571,7 @@ def _least_squares(inputs: Mapping[str, Any]) -> LeastSquares:
 
 
 def _t14(which: str, printed: bool = False) -> Callable[[Any, Mapping[str, Any]], Any]:
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Any:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Any:
         try:
             d = least_squares(inputs)
         except Outside as exc:

@@ -19,9 +19,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, parse_exact, qmat
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, reduction
@@ -75,20 +73,20 @@ def _norm_le_1(A: flint.fmpq_mat) -> bool:
     "Example 1: A in N^n \\ {0}, ||A|| <= 1, rank(A) < n",
     "A symmetric positive semidefinite, nonzero, I - A positive semidefinite, det(A) = 0 (exact)",
 )
-def H_EX1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_EX1(b: Any, inputs: Mapping[str, Any]) -> bool:
     A = qmat(inputs["A"])
     return A == A.transpose() and is_psd(A) and A.rank() > 0 and _norm_le_1(A) and A.rank() < A.nrows()
 
 
 @hypothesis("||A|| = 1 (lambda_max(A) = 1)", "I - A singular (exact)")
-def H_NORM1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_NORM1(b: Any, inputs: Mapping[str, Any]) -> bool:
     A = qmat(inputs["A"])
     return (G.eye(A.nrows()) - A).det() == 0
 
 
 # ---- A1, A2 --------------------------------------------------------------------------------------------------------
 @guarded
-def _a1(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _a1(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A = qmat(inputs["A"])
     n = A.nrows()
     I = G.eye(n)
@@ -121,7 +119,7 @@ claim(
 
 # ---- N(I - A) != {0} -----------------------------------------------------------------------------------------------
 @guarded
-def _nulls(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _nulls(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A = qmat(inputs["A"])
     I = G.eye(A.nrows())
     n1, n2 = G.nullity(A), G.nullity(I - A)
@@ -153,7 +151,7 @@ claim(
 
 
 @guarded
-def _nulls_iff(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _nulls_iff(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A = qmat(inputs["A"])
     I = G.eye(A.nrows())
     top = G.lmax(A)
@@ -203,7 +201,7 @@ def _J(A: flint.fmpq_mat, k: int, x: flint.fmpq_mat) -> flint.fmpq:
 
 
 @guarded
-def _regret(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _regret(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, xs, _, _ = _sequence(inputs)
     T = len(xs) - 1
     worst = flint.fmpq(0)
@@ -247,7 +245,7 @@ GROWTH = (1 + aa) ** (2 * kk) * cc  # ||x_k - x*||^2 >= alpha^(2k) min(||y_1||^2
 
 
 @guarded
-def _diverge(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _diverge(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, xs, y1, y2 = _sequence(inputs)
     al = G.fq(inputs["alpha"])
     c = min(G.sq(y1), G.sq(y2))
@@ -270,7 +268,7 @@ R_DIV = Relation(
 )
 
 
-def _div_sym(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _div_sym(b: Any, inputs: Mapping[str, Any]) -> Measure:
     a, c = (sp.Rational(Fraction(inputs[k]).numerator, Fraction(inputs[k]).denominator) for k in ("a", "c"))
     L = sp.limit(GROWTH.subs({aa: a, cc: c}), kk, sp.oo)
     return Measure(margin=flint.fmpq(0 if L == sp.oo else 1), test="==0", quantities={"limit": sp.sstr(L)})
@@ -285,11 +283,11 @@ R_DIV_SYM = Relation(
 
 
 @hypothesis("alpha > 1", "exact")
-def H_ALPHA(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_ALPHA(b: Any, inputs: Mapping[str, Any]) -> bool:
     return G.fq(inputs["alpha"]) > 1
 
 
-def check_divergence(ctx: Context) -> Any:
+def check_divergence(ctx: Any) -> Any:
     """Fuzzed A, y_i, alpha in (1, 4]: the lower bound alpha^(2k) min ||y_i||^2 on the prefix (exact) and its limit (sympy); sympy proves lim (1 + a)^(2k) c = oo for symbolic a, c > 0."""
     yield fuzz(
         ctx,
@@ -326,7 +324,7 @@ PROJ = {
 
 
 @guarded
-def _conclusion(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _conclusion(b: Any, inputs: Mapping[str, Any]) -> Measure:
     r = _regret(b, inputs)
     d = _diverge(b, inputs)
     ok = r.margin == 0 and d.margin > 0

@@ -20,9 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, qmat
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Computed, Fuzzed, Given, prove_and_fuzz
 from theorems.engine.symbolic import Statement
@@ -62,7 +60,7 @@ def _mu(A: flint.fmpq_mat) -> flint.fmpq:
 
 
 def _gas(half: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         A = qmat(inputs["A"])
         mu = _mu(A)
         M = G.product([G.emap(H, mu) for H in _hessians(A, half)], A.nrows())  # one period {2k, 2k+1}
@@ -87,14 +85,14 @@ R_GAS_HALF = Relation(
 )
 
 
-def _h_example(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_example(b: Any, inputs: Mapping[str, Any]) -> bool:
     A = qmat(inputs["A"])
     n = A.nrows()
     return A == A.transpose() and is_psd(A) and A.rank() > 0 and is_psd(G.eye(n) - A) and A.rank() < n
 
 
 def _h_814(half: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         A = qmat(inputs["A"])
         mu = _mu(A)
         return Measure(margin=min(1 / G.lmax(H) - mu for H in _hessians(A, half)), test=">=0")
@@ -103,7 +101,7 @@ def _h_814(half: bool):
 
 
 def _h_wup(half: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         A = qmat(inputs["A"])
         H1, H2 = _hessians(A, half)  # phi^T phi of the two costs; U_k = {2k, 2k+1}
         return Measure(margin=G.lmin(H1 + H2), test=">0")
@@ -177,7 +175,7 @@ PERIOD_EIG = Statement(
 )
 
 
-def check_gas_corrected(ctx: Context) -> Any:
+def check_gas_corrected(ctx: Any) -> Any:
     """The three representative A and fuzzed admissible A: Theorem 14's hypotheses (as this claim's, decided exactly) and the spectral radius of A (I - A); z3 proves t (1 - t) <= 1/4 on [0, 1] (the eigenvalues of the period product, a reduction)."""
     yield from prove_and_fuzz(
         ctx, PERIOD_EIG, st.fixed_dictionaries({"t": S.unit(closed=True)}), lemma=True, examples=10

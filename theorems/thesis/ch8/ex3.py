@@ -19,7 +19,6 @@ import flint
 import sympy as sp
 from hypothesis import strategies as st
 
-from oracles.numerics.backends import Backend
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
 from theorems.thesis.ch8 import _sgd as G
@@ -37,7 +36,7 @@ def _gram(k: int) -> flint.fmpq_mat:
     return flint.fmpq_mat([[flint.fmpq(1, k), 0], [0, 0]])
 
 
-def _defined(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _defined(b: Any, inputs: Mapping[str, Any]) -> Measure:
     k = int(Fraction(inputs["k"]))
     bad = 1 if (k % 2 == 0 and k == 0) else 0  # the entry 1/k of the even branch at k = 0
     return Measure(margin=flint.fmpq(bad), test="==0", quantities={"k": k, "undefined entries": bad})
@@ -62,7 +61,7 @@ def _maps(K: int) -> list[flint.fmpq_mat]:
     return [G.eye(2) - _gram(k) * (k * k) for k in range(K)]  # I - mu_k phi_k^T phi_k, mu_k = k^2
 
 
-def _gas(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _gas(b: Any, inputs: Mapping[str, Any]) -> Measure:
     K = int(Fraction(inputs["K"]))
     Ms = _maps(K)
     P = G.eye(2)
@@ -95,13 +94,13 @@ R_GAS = Relation(
 )
 
 
-def _h814(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _h814(b: Any, inputs: Mapping[str, Any]) -> Measure:
     K = int(Fraction(inputs["K"]))
     # mu_k <= 1/lambda_max(phi_k^T phi_k), i.e. k^2 lambda_max(phi_k^T phi_k) <= 1 (k >= 1)
     return Measure(margin=min(1 - (k * k) * G.lmax(_gram(k)) for k in range(1, K)), test=">=0")
 
 
-def _hwup(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _hwup(b: Any, inputs: Mapping[str, Any]) -> Measure:
     # blocks U_j = {2j, 2j+1}: lambda_min(diag(1/(2j+1), 1/(2j)^2)) = 1/(2j)^2 for j >= 1 -> 0; with any uniformly
     # bounded partition (blocks of at most M steps from k onwards) the entries are at most M/k -> 0
     lim = sp.limit(sp.Min(1 / (2 * kk + 1), 1 / (2 * kk) ** 2), kk, sp.oo)

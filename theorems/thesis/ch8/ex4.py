@@ -24,7 +24,6 @@ import flint
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, rmax
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -36,7 +35,7 @@ TRUST = "exact rational arithmetic and Arb-enclosed eigenvalues"
 
 
 # ---- the step range ---------------------------------------------------------------------------------------------
-def _range(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _range(b: Any, inputs: Mapping[str, Any]) -> Measure:
     Nw, beta = int(Fraction(inputs["Nw"])), G.fq(inputs["beta"])
     return Measure(
         margin=flint.fmpq(Nw) * beta, test=">0", quantities={"N_w beta (the divisor)": flint.fmpq(Nw) * beta}
@@ -100,7 +99,7 @@ ALIGNED = object()
 
 def _bound(factor: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         Nw, beta, lm = _beta_sum(inputs, G.exact_of(b))
         rhs = (Nw + factor) * beta
         if lm is ALIGNED:  # margin (N_w + factor) beta - (N_w + 1) beta, decided without cancelling balls
@@ -164,7 +163,7 @@ claim(
 # ---- (mu_k) satisfies (8.14) ----------------------------------------------------------------------------------------
 def _step(factor: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         Nw, beta, lm = _beta_sum(inputs, G.exact_of(b))
         c = G.fq(inputs["c"])
         if not 0 <= c <= 1:
@@ -237,7 +236,7 @@ def _phi(phis: list[flint.fmpq_mat], T0: int, T: int, k: int) -> flint.fmpq_mat:
 
 def _gas(factor: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         phis, T0, T = _seq(inputs)
         Nw = int(Fraction(inputs["Nw"]))
         beta = max(G.lmax(ph.transpose() * ph) for ph in phis)  # rank-one rows: rational
@@ -276,7 +275,7 @@ R_GAS_C = Relation(
 )
 
 
-def _h_wup(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _h_wup(b: Any, inputs: Mapping[str, Any]) -> Measure:
     try:
         phis, T0, T = _seq(inputs)
     except Outside as exc:
@@ -287,11 +286,11 @@ def _h_wup(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=G.lmin(Sm), test=">0")
 
 
-def _h_rank1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_rank1(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(len(ph) == 1 for ph in inputs["phis"]) and any(x != 0 for ph in inputs["phis"] for x in ph[0])
 
 
-def _h_c(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _h_c(b: Any, inputs: Mapping[str, Any]) -> bool:
     return 0 < G.fq(inputs["c"]) <= 1
 
 

@@ -23,9 +23,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, reduction
@@ -70,7 +68,7 @@ class _Maps:
     "f_k nonexpansive with coefficient q_k in (0, 1] and fixed point p",
     "q_k in (0, 1], box radius r > 0 (f_k(p) = p, ||f_k(x) - f_k(y)|| <= q_k ||x - y|| by construction)",
 )
-def H_NONEXP(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_NONEXP(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(0 < G.fq(q) <= 1 for q in inputs["qs"]) and G.fq(inputs["r"]) > 0
 
 
@@ -97,7 +95,7 @@ def _maps(n_rng: tuple[int, int] = (1, 3), K: tuple[int, int] = (1, 8), q_one: b
 
 
 @guarded
-def _prop8(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _prop8(b: Any, inputs: Mapping[str, Any]) -> Measure:
     f = _Maps(inputs)
     x = qvec(inputs["x0"])
     d0 = G.sq(x - f.p)
@@ -120,7 +118,7 @@ R_P8 = Relation(
 
 
 @guarded
-def _prop8_unique(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _prop8_unique(b: Any, inputs: Mapping[str, Any]) -> Measure:
     f = _Maps(inputs)
     pp = qvec(inputs["y0"])
     if pp == f.p:
@@ -140,14 +138,14 @@ R_P8U = Relation(
 @hypothesis(
     "prod_{k >= 0} q_k = 0", "periodic coefficients with one q_k < 1 (their product over m periods is Q^m -> 0)"
 )
-def H_PROD0(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_PROD0(b: Any, inputs: Mapping[str, Any]) -> bool:
     return any(G.fq(q) < 1 for q in inputs["qs"])
 
 
 qq, mm = sp.symbols("t m", positive=True)
 
 
-def _qlim(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _qlim(b: Any, inputs: Mapping[str, Any]) -> Measure:
     Q = sp.Rational(Fraction(inputs["Q"]).numerator, Fraction(inputs["Q"]).denominator)
     L = sp.limit(Q**mm, mm, sp.oo)
     return Measure(margin=flint.fmpq(0 if L == 0 else 1), test="==0", quantities={"limit": sp.sstr(L)})
@@ -156,7 +154,7 @@ def _qlim(b: Backend, inputs: Mapping[str, Any]) -> Measure:
 R_QLIM = Relation("prop8-product-limit", "lim_{m -> oo} Q^m = 0 for 0 < Q < 1", _qlim, trust="sympy exact limit")
 
 
-def check_proposition8(ctx: Context) -> Any:
+def check_proposition8(ctx: Any) -> Any:
     """Fuzzed maps f_k(x) = p + q_k clip_r(O_k (x - p)) (n <= 3, q_k in (0, 1] including 1, rational rotations, boxes from 1e-2 to 1e6, up to 24 steps at the quick budget, 60 at the standard, 200 at the deep): d(x_k, p)^2 <= (prod q)^2 d(x_0, p)^2 at every step, and uniqueness of p for periodic q with a factor < 1; sympy: Q^m -> 0."""
     H = ctx.budget.scaled(24, 60, 200)
     yield fuzz(
@@ -188,7 +186,7 @@ claim(
 
 # ---- Proposition 9 ---------------------------------------------------------------------------------------------------
 @guarded
-def _prop9(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _prop9(b: Any, inputs: Mapping[str, Any]) -> Measure:
     f = _Maps(inputs)
     x = qvec(inputs["x0"])
     d0 = G.sq(x - f.p)
@@ -208,7 +206,7 @@ R_P9 = Relation(
 )
 
 
-def check_proposition9(ctx: Context) -> Any:
+def check_proposition9(ctx: Any) -> Any:
     """As for Proposition 8, and with every q_k = 1 (rotations and box projections, no contraction)."""
     H = ctx.budget.scaled(24, 60, 200)
     for q_one in (False, True):
@@ -276,7 +274,7 @@ def _F(f: _Maps, U: range, x: flint.fmpq_mat) -> flint.fmpq_mat:
 
 
 @guarded
-def _prop10(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _prop10(b: Any, inputs: Mapping[str, Any]) -> Measure:
     f = _Maps(inputs)
     K = int(Fraction(inputs["horizon"]))
     Us = _partition(inputs, K)

@@ -19,7 +19,6 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
@@ -53,13 +52,13 @@ def _ls_instant(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("rank(phi_k) < min(p, n) (phi_k not full rank)", "the regressor of (8.1) is rank deficient (exact rank)")
-def H_NOT_FULL(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_NOT_FULL(b: Any, inputs: Mapping[str, Any]) -> bool:
     phi = qmat(inputs["phi"])
     return phi.rank() < min(phi.nrows(), phi.ncols())
 
 
 @guarded
-def _instant(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _instant(b: Any, inputs: Mapping[str, Any]) -> Measure:
     phi, y = qmat(inputs["phi"]), qvec(inputs["y"])
     t = G.fq(inputs["t"])
     m = D.sgd_costs([inputs["phi"]], [inputs["y"]], backend="exact")
@@ -133,13 +132,13 @@ def _quad_one(draw: Any) -> dict[str, Any]:
     "J_k quadratic, not strictly convex: A_k in N^n \\ {0} singular",
     "A4 with det(A_k) = 0 (exact), mu_k > 0",
 )
-def H_NOT_STRICT(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_NOT_STRICT(b: Any, inputs: Mapping[str, Any]) -> bool:
     A = qmat(inputs["A"])
     return A == A.transpose() and is_psd(A) and A.det() == 0 and A.rank() > 0 and G.fq(inputs["mu"]) > 0
 
 
 @guarded
-def _fixed(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _fixed(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, xs = qmat(inputs["A"]), qvec(inputs["x_star"])
     mu, t = G.fq(inputs["mu"]), G.fq(inputs["t"])
     g = A * xs  # J_k(x) = 1/2 (x - x*)^T A (x - x*): grad J_k(x) = A x - A x*
@@ -205,7 +204,7 @@ def _family(draw: Any) -> dict[str, Any]:
     "rank(phi_k) < min(m, n), y_k = phi_k x*, the intersection of N(phi_k), k >= 1, is {0}",
     "exact ranks; the intersection over the costs k >= 1 of the family",
 )
-def H_FAMILY(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_FAMILY(b: Any, inputs: Mapping[str, Any]) -> bool:
     phis = [qmat(ph) for ph in inputs["phis"]]
     if len(phis) < 2 or any(ph.rank() >= min(ph.nrows(), ph.ncols()) for ph in phis):
         return False
@@ -213,7 +212,7 @@ def H_FAMILY(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @guarded
-def _family_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _family_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     phis = [qmat(ph) for ph in inputs["phis"]]
     xs = qvec(inputs["x_star"])
     items = []
@@ -277,7 +276,7 @@ def _a4_family(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("A4: A_k in N^n \\ {0}, b_k in R(A_k)", "exact: PSD, nonzero, rank([A_k b_k]) = rank(A_k)")
-def H_A4B(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_A4B(b: Any, inputs: Mapping[str, Any]) -> bool:
     for A, bb in zip(inputs["As"], inputs["bs"]):
         Am, bv = qmat(A), qvec(bb)
         if Am != Am.transpose() or not is_psd(Am) or Am.rank() == 0:
@@ -288,7 +287,7 @@ def H_A4B(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @guarded
-def _a4(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _a4(b: Any, inputs: Mapping[str, Any]) -> Measure:
     As = [qmat(A) for A in inputs["As"]]
     bs = [qvec(v) for v in inputs["bs"]]
     n = As[0].nrows()
@@ -344,13 +343,13 @@ def _outside_range(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("A_k in N^n, b_k not in R(A_k)", "exact: PSD and rank([A_k b_k]) > rank(A_k)")
-def H_NOT_RANGE(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_NOT_RANGE(b: Any, inputs: Mapping[str, Any]) -> bool:
     A, bv = qmat(inputs["A"]), qvec(inputs["b"])
     return A == A.transpose() and is_psd(A) and G.solution_set(A, bv)[0] is None
 
 
 @guarded
-def _range(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _range(b: Any, inputs: Mapping[str, Any]) -> Measure:
     A, bv, c = qmat(inputs["A"]), qvec(inputs["b"]), G.fq(inputs["c"])
     Ap, _ = EX.pinv(A)
     v = bv - A * (Ap * bv)  # the component of b in N(A) (R(A) and N(A) are orthogonal)
@@ -388,14 +387,14 @@ def _equilibrium(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("A1-A4 with the common minimiser x*: b_k = -A_k x*, mu_k >= 0", "A_k in N^n \\ {0}, mu_k >= 0")
-def H_EQ(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_EQ(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(is_psd(qmat(A)) and qmat(A).rank() > 0 for A in inputs["As"]) and all(
         G.fq(m) >= 0 for m in inputs["mus"]
     )
 
 
 @guarded
-def _eq(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _eq(b: Any, inputs: Mapping[str, Any]) -> Measure:
     xs = qvec(inputs["x_star"])
     x, dev = xs, flint.fmpq(0)
     for A, mu in zip(inputs["As"], inputs["mus"]):
@@ -432,7 +431,7 @@ def _subiterations(draw: Any) -> dict[str, Any]:
 
 
 @guarded
-def _subit(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _subit(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     ms = [int(Fraction(m)) for m in inputs["m"]]
     if any(m < 1 for m in ms):

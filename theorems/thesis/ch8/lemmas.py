@@ -20,7 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend, UndecidableError
+from oracles.numerics.backends import UndecidableError
 from oracles.numerics.exact import is_psd, qmat, rmax, rmin
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed, Given
@@ -60,7 +60,7 @@ def _psd_norm1(As: list[Any]) -> bool:
 
 
 @hypothesis("A_k in N^n, ||A_k|| <= 1", "exact: A_k and I - A_k positive semidefinite")
-def H_L11(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_L11(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _psd_norm1(inputs["As"])
 
 
@@ -76,7 +76,7 @@ def _blocks_of(inputs: Mapping[str, Any]) -> tuple[list[flint.fmpq_mat], list[ra
     "lim_k ||prod_{j in U_k} A_j|| = 1",
     "periodic data: every block product of one period has norm exactly 1 (I - P^T P singular and PSD)",
 )
-def H_L11_LIM(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_L11_LIM(b: Any, inputs: Mapping[str, Any]) -> bool:
     try:
         As, Us, n = _blocks_of(inputs)
     except Outside:
@@ -90,7 +90,7 @@ def H_L11_LIM(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @guarded
-def _l11_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _l11_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     As, _, n = _blocks_of(inputs)
     off = sum(1 for A in As if (G.eye(n) - A).det() != 0)  # ||A_k|| = lambda_max(A_k) < 1
     return Measure(margin=flint.fmpq(off), test="==0", quantities={"steps with ||A_k|| < 1": off})
@@ -105,7 +105,7 @@ R_L11 = Relation(
 
 
 @guarded
-def _l11_chain(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _l11_chain(b: Any, inputs: Mapping[str, Any]) -> Measure:
     As, Us, n = _blocks_of(inputs)
     ex = G.exact_of(b)
     items = []
@@ -161,7 +161,7 @@ def _seq(kind: str, C: sp.Expr, s: sp.Expr) -> sp.Expr:
     return C * (-1) ** jj / (jj + 1)
 
 
-def _l12(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _l12(b: Any, inputs: Mapping[str, Any]) -> Measure:
     kind = {0: "power", 1: "geometric", 2: "alternating"}[int(Fraction(inputs["kind"]))]
     L = int(Fraction(inputs["L"]))
     C = sp.Rational(Fraction(inputs["C"]).numerator, Fraction(inputs["C"]).denominator)
@@ -222,7 +222,7 @@ claim(
 PRINTED_BLOCKS = {0: [0], 1: [1], 3: [2, 3], 4: [4, 5, 6], 5: [7, 8, 9, 10]}
 
 
-def _labels(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _labels(b: Any, inputs: Mapping[str, Any]) -> Measure:
     bad = [k for k, U in zip(inputs["k"], inputs["U"]) if len(U) != int(Fraction(k))]
     return Measure(
         margin=flint.fmpq(len(bad)),
@@ -258,7 +258,7 @@ claim(
 )
 
 
-def _harmonic(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _harmonic(b: Any, inputs: Mapping[str, Any]) -> Measure:
     K = int(Fraction(inputs["K"]))
     dev = flint.fmpq(0)
     start = 1
@@ -305,7 +305,7 @@ T13_HYP = [G.H_PARTITION, G.H_A4, G.H_812, G.H_WUP]
 
 
 @guarded
-def _l13(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _l13(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     ex = G.exact_of(b)
     qs = [G.norm_sq(P, exact=ex) for P in pr.block_products()]
@@ -367,7 +367,7 @@ def _eig_data(inputs: Mapping[str, Any]) -> tuple[flint.fmpq_mat, list[flint.fmp
 
 
 @hypothesis("A_k in N^n \\ {0} with orthonormal eigenvectors", "eigenvalues d_i >= 0, not all 0; Q orthonormal (exact)")
-def H_EIG(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_EIG(b: Any, inputs: Mapping[str, Any]) -> bool:
     A, d, Qr, c = _eig_data(inputs)
     n = len(d)
     orth = all((Qr[i].transpose() * Qr[j])[0, 0] == (1 if i == j else 0) for i in range(n) for j in range(n))
@@ -376,7 +376,7 @@ def H_EIG(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 def _eigvec(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         A, d, Qr, c = _eig_data(inputs)
         n = len(d)
         i = max(range(n), key=lambda t: d[t]) if which == "max" else min(range(n), key=lambda t: d[t])
@@ -451,7 +451,7 @@ def _norms(pr: G.Quadratic, ex: bool) -> list[Any]:
 
 
 @guarded
-def _limsup_stmt(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _limsup_stmt(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """The step in its context: IF limsup q_k = 1 (the supposition) THEN limsup(1 - ||I - mu_k A_k||) = 0."""
     pr = G.quadratic(inputs)
     ex = G.exact_of(b)
@@ -463,7 +463,7 @@ def _limsup_stmt(b: Backend, inputs: Mapping[str, Any]) -> Measure:
 
 
 @guarded
-def _limsup_just(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _limsup_just(b: Any, inputs: Mapping[str, Any]) -> Measure:
     """The inference: limsup ||I - mu_k A_k|| = 1  =>  limsup (1 - ||I - mu_k A_k||) = 0."""
     pr = G.quadratic(inputs)
     a = _norms(pr, G.exact_of(b))

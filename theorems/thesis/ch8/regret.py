@@ -15,7 +15,6 @@ import flint
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, qmat, qvec
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
@@ -39,7 +38,7 @@ def _costs(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("A4: A_k in N^n \\ {0}, b_k in R(A_k)", "exact: PSD, nonzero, rank([A_k b_k]) = rank(A_k)")
-def H_A4B(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_A4B(b: Any, inputs: Mapping[str, Any]) -> bool:
     for A, bb in zip(inputs["As"], inputs["bs"]):
         Am, bv = qmat(A), qvec(bb)
         if Am != Am.transpose() or not is_psd(Am) or Am.rank() == 0 or G.solution_set(Am, bv)[0] is None:
@@ -48,7 +47,7 @@ def H_A4B(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @guarded
-def _well_defined(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _well_defined(b: Any, inputs: Mapping[str, Any]) -> Measure:
     As = [qmat(A) for A in inputs["As"]]
     bs = [qvec(v) for v in inputs["bs"]]
     A = As[0]

@@ -13,9 +13,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, to_float
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import reduction
@@ -49,7 +47,7 @@ def psd_matrices(draw: Any, n: int, *, decades: int = 3) -> list[list[Fraction]]
 
 # ---- Lemma 4 -------------------------------------------------------------------------------------------------------
 @guarded
-def _lemma4_scalar(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma4_scalar(b: Any, inputs: Mapping[str, Any]) -> Measure:
     s2 = flint.arb(qmat([[inputs["s2"]]])[0, 0])
     eps = flint.arb(qmat([[inputs["eps"]]])[0, 0])
     tail = (eps / (2 * s2).sqrt()).erfc()  # P(|X - theta| >= eps), X ~ N(theta, s2)
@@ -66,7 +64,7 @@ R_L4S = Relation(
 )
 
 
-def _lemma4_mc(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lemma4_mc(b: Any, inputs: Mapping[str, Any]) -> Measure:
     Sig = fl_matrix(inputs["Sigma"])
     eps = float(Fraction(inputs["eps"]))
     n = Sig.shape[0]
@@ -133,7 +131,7 @@ def _l4_inputs(samples: int) -> Any:
     return build()
 
 
-def lemma4_evidence(ctx: Context) -> Any:
+def lemma4_evidence(ctx: Any) -> Any:
     """The checks of Lemma 4 (also the evidence of the chapter-2 remark that rests on it)."""
     yield fuzz(
         ctx,

@@ -22,10 +22,9 @@ import numpy as np
 from hypothesis import strategies as st
 
 from oracles.numerics import recursions as RC
-from oracles.numerics.backends import Backend, ExactBackend
+from oracles.numerics.backends import ExactBackend
 from oracles.numerics.exact import is_pd, is_psd, qmat, qvec, to_fractions
 from oracles.numerics.exact import to_fmpq as fq
-from theorems.engine.budget import Context
 from theorems.engine.claims import hypothesis
 from theorems.maths import sequences as SQ
 
@@ -65,7 +64,7 @@ M = flint.fmpq_mat
 EXACT = "hypothesis cases, each decided in exact rational arithmetic (flint fmpq_mat)"
 
 
-def few(ctx: Context) -> int:
+def few(ctx: Any) -> int:
     """Cases per relation for the heavier exact relations: 20 (quick), 400 (standard), 4000 (deep)."""
     return ctx.budget.scaled(20, 400, 4000)
 
@@ -404,19 +403,19 @@ def _sym(A: flint.fmpq_mat) -> bool:
 
 
 @hypothesis("Q_i positive semidefinite", "Proposition 2: for all i, Q_i in R^{p x p} is positive semidefinite")
-def h_q_psd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_q_psd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(_sym(qmat(x)) and is_psd(qmat(x)) for x in inputs["Qs"])
 
 
 @hypothesis("R_k symmetric", "Proposition 2: R_k in R^{n x n} is symmetric")
-def h_r_sym(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_r_sym(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(_sym(qmat(R)) for R in (inputs["Rs"] if "Rs" in inputs else [inputs["R"]]))
 
 
 @hypothesis(
     "(6.2) A_k positive definite", "Proposition 2: A_k = sum_i phi_i^T Q_i phi_i + R_k (6.2) is positive definite"
 )
-def h_a_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_a_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     if "Rs" in inputs:
         D = M(len(inputs["theta0"]), len(inputs["theta0"]))
         for k in range(len(inputs["ys"])):
@@ -430,23 +429,23 @@ def h_a_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
 @hypothesis(
     "R_{-1}(alpha_{-1} - theta_0) = 0", "Proposition 3: R_{-1} and alpha_{-1} with R_{-1}(alpha_{-1} - theta_0) = 0"
 )
-def h_r_minus1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_r_minus1(b: Any, inputs: Mapping[str, Any]) -> bool:
     v = qmat(inputs["Rs"][0]) * (qvec(inputs["alphas"][0]) - qvec(inputs["theta0"]))
     return fro2(v) == 0
 
 
 @hypothesis("P_0 positive definite", "Theorem 7: P_0 in R^{n x n} is positive definite")
-def h_p0_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_p0_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return is_pd(qmat(inputs["P0"]))
 
 
 @hypothesis("Q_k positive definite", "Theorem 7: for all k, Q_k in R^{p x p} is positive definite")
-def h_q_pd(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_q_pd(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(is_pd(qmat(x)) for x in (inputs.get("Qs") or []))
 
 
 @hypothesis("B_k nonsingular", "Theorem 7: for all k, B_k in R^{n x n} is nonsingular")
-def h_b_nonsingular(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def h_b_nonsingular(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(qmat(B).det() != 0 for B in inputs["Bs"])
 
 

@@ -20,11 +20,10 @@ from typing import Any
 import flint
 
 from oracles.numerics import recursions as R
-from oracles.numerics.backends import Backend, ExactBackend
+from oracles.numerics.backends import ExactBackend
 from oracles.numerics.exact import is_psd, parse_exact, qmat, qvec, sqnorm
 from oracles.numerics.exact import to_float as fl
 from oracles.numerics.exact import to_fmpq as fq
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure
 
 __all__ = [
@@ -144,7 +143,7 @@ def problem(
 def guarded(fn: Callable[..., Measure]) -> Callable[..., Measure]:
     """Turn :class:`Outside` raised while parsing into ``Measure(outside=...)``."""
 
-    def wrap(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def wrap(b: Any, inputs: Mapping[str, Any]) -> Measure:
         try:
             return fn(b, inputs)
         except Outside as exc:
@@ -371,7 +370,7 @@ def scaled_problems(
 
     kw.setdefault("kinds", PERSISTENT_KINDS)
 
-    def factory(ctx: Context) -> Any:
+    def factory(ctx: Any) -> Any:
         budget = ctx.budget
         return problems(length=(min_length, budget.scaled(*length)), window=(min_window, budget.scaled(*window)), **kw)
 

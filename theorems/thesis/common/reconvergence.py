@@ -59,7 +59,6 @@ from typing import Any
 import numpy as np
 
 from theorems.engine import simulation as bh
-from theorems.engine.budget import Context
 
 Q = Fraction
 
@@ -134,18 +133,18 @@ def norm_true(run: bh.SimRun) -> np.ndarray:
     return np.linalg.norm(run.theta_true, axis=-1)[:, None]  # (K+1, 1)
 
 
-def scenario_horizon(ctx: Context, name: str, quick: int | None = None, full: int | None = None) -> int:
+def scenario_horizon(ctx: Any, name: str, quick: int | None = None, full: int | None = None) -> int:
     from estimators.scenarios import scenario
 
     K = full if full is not None else scenario(name).horizon
     return quick if (quick is not None and ctx.budget.short_horizons) else K
 
 
-def scenario_inputs(ctx: Context, name: str, horizon: int, **params: Any) -> dict[str, Any]:
+def scenario_inputs(ctx: Any, name: str, horizon: int, **params: Any) -> dict[str, Any]:
     return {"seeds": list(bh.seeds_for(ctx, name)), "horizon": horizon, **params}
 
 
-def budget_note(ctx: Context, name: str, horizon: int) -> dict[str, Any]:
+def budget_note(ctx: Any, name: str, horizon: int) -> dict[str, Any]:
     from estimators.scenarios import scenario
 
     full = scenario(name).horizon
@@ -209,7 +208,7 @@ def ScenarioRuns(  # noqa: N802 -- the source of the engine, with this module's 
 def std_inputs(name: str, **params: Any):
     """inputs(ctx) for scenario ``name`` at its horizon with the default criterion and ``params``."""
 
-    def make(ctx: Context) -> dict[str, Any]:
+    def make(ctx: Any) -> dict[str, Any]:
         return scenario_inputs(ctx, name, scenario_horizon(ctx, name), **CRIT, **params)
 
     return make
@@ -218,7 +217,7 @@ def std_inputs(name: str, **params: Any):
 def ex2_inputs(**params: Any):
     """inputs(ctx) for Example 2: its horizon, shortened in the quick budget (see EX2_CHANGE_PLUS_BAND)."""
 
-    def make(ctx: Context) -> dict[str, Any]:
+    def make(ctx: Any) -> dict[str, Any]:
         return scenario_inputs(
             ctx, "example2", scenario_horizon(ctx, "example2", quick=EX2_CHANGE_PLUS_BAND), **CRIT, **params
         )

@@ -26,7 +26,6 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from oracles.numerics.backends import Backend
 from theorems.engine.claims import Hypothesis, Relation, hypothesis
 
 __all__ = [
@@ -88,7 +87,7 @@ def _is_int(x: Any) -> bool:
 
 # ---- P_0, lambda -------------------------------------------------------------------------------------------
 @hypothesis("P_0 in P^n", "P_0 symmetric positive definite ((2.12); Theorem 3: P_0 in P^n)")
-def P0_PD(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def P0_PD(b: Any, inputs: Mapping[str, Any]) -> bool:
     from oracles.numerics.exact import is_psd, qmat
 
     P = qmat(inputs["P0"])
@@ -96,7 +95,7 @@ def P0_PD(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @hypothesis("lambda in (0, 1]", "section 4.3: lambda in (0, 1]")
-def LAMBDA(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def LAMBDA(b: Any, inputs: Mapping[str, Any]) -> bool:
     return 0 < _fr(inputs["lam"]) <= 1
 
 
@@ -112,7 +111,7 @@ def _persistent(inputs: Mapping[str, Any]) -> bool:
 
 
 @hypothesis("(1.3): N > 0", "(1.3): a persistency window N > 0 (any N + 1 consecutive regressors)")
-def WINDOW_13(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def WINDOW_13(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _window(inputs)
 
 
@@ -121,12 +120,12 @@ def WINDOW_13(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "(1.3): a lower bound alpha > 0 with sum_{i=0}^N phi_{i+j}^T phi_{i+j} >= alpha I_n for every window j of the "
     "data (decided exactly; the data continue periodically as a persistent sequence with the same N and alpha)",
 )
-def PERSISTENT_13(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def PERSISTENT_13(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _persistent(inputs)
 
 
 @hypothesis("Definition 3: N >= 1", "Definition 3: a persistency window N >= 1")
-def WINDOW_DEF3(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def WINDOW_DEF3(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _window(inputs)
 
 
@@ -136,7 +135,7 @@ def WINDOW_DEF3(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "window j of the data (decided exactly; the data continue periodically as a persistent sequence with the same N "
     "and alpha)",
 )
-def PERSISTENT_DEF3(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def PERSISTENT_DEF3(b: Any, inputs: Mapping[str, Any]) -> bool:
     return _persistent(inputs)
 
 
@@ -144,19 +143,19 @@ def PERSISTENT_DEF3(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "Definition 4: beta < oo",
     "Definition 4 (4.17): the upper bound beta < oo bounds lambda_max of every window sum (decided exactly)",
 )
-def UPPER_BOUND(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def UPPER_BOUND(b: Any, inputs: Mapping[str, Any]) -> bool:
     N, beta = int(_fr(inputs["N"])), _fr(inputs["beta_up"])
     return beta > 0 and _upper(_key(inputs["phis"]), N, beta)
 
 
 # ---- forgetting rates ----------------------------------------------------------------------------------------------
 @hypothesis("beta_k > 0", "Theorem 3 and Lemma 1: beta_k in (0, oo)")
-def BETA_POSITIVE(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def BETA_POSITIVE(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(_fr(x) > 0 for x in inputs["betas"])
 
 
 @hypothesis("beta_k >= 1", "Theorems 4-6: beta_k >= 1 for all k")
-def BETA_GE_1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def BETA_GE_1(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(_fr(x) >= 1 for x in inputs["betas"])
 
 
@@ -177,7 +176,7 @@ def _p_matches(inputs: Mapping[str, Any], V: Any) -> bool:
     "Theorem 6 (and Theorem 2): (nu_k) an R^p-valued stationary Gaussian white noise with variance V in N^p; V = 0 "
     "(no noise) is excluded so that no refutation rests on a degenerate 'noise'; singular V != 0 is allowed",
 )
-def NOISE_V(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def NOISE_V(b: Any, inputs: Mapping[str, Any]) -> bool:
     from oracles.numerics.exact import is_psd
 
     V = _V(inputs)
@@ -186,7 +185,7 @@ def NOISE_V(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @hypothesis("V in P^p", "the corrected forms: the noise variance V positive definite (lambda_min(V) > 0)")
-def NOISE_V_PD(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def NOISE_V_PD(b: Any, inputs: Mapping[str, Any]) -> bool:
     from oracles.numerics.exact import is_psd
 
     V = _V(inputs)
@@ -199,7 +198,7 @@ def NOISE_V_PD(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "Theorem 4 as printed: (phi_k) in R^{n x m} with theta in R^n and y_k = phi_k theta typechecks only for m = n "
     "(square regressors, p = n); ch4.convergence.regressor-shape",
 )
-def SQUARE_REGRESSOR(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def SQUARE_REGRESSOR(b: Any, inputs: Mapping[str, Any]) -> bool:
     phis = inputs["phis"]
     return bool(phis) and len(phis[0]) == len(phis[0][0])
 
@@ -208,7 +207,7 @@ def SQUARE_REGRESSOR(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "p = n",
     "(2.15)/(2.18) as printed: I_n + phi_k P_k phi_k^T (n x n plus p x p) typechecks only for p = n; ch2.rls.2-15",
 )
-def P_EQUALS_N(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def P_EQUALS_N(b: Any, inputs: Mapping[str, Any]) -> bool:
     phis = inputs["phis"]
     return bool(phis) and len(phis[0]) == len(phis[0][0])
 

@@ -23,8 +23,6 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.evidence import Evidence
 from theorems.engine.sources import Computed, Fuzzed, Given, instance, prove_and_fuzz, reduction, rel
@@ -211,7 +209,7 @@ def _fam_outside(inputs: Mapping[str, Any], need_v_positive: bool) -> str | None
     "alpha = beta = N + 1 (Definitions 3 and 4); P_0 = p0 > 0; beta_k >= 1 (constant gamma >= 1, beta_0 = 1 and "
     "1 + 1/k, or the increasing rho_k = R - (R - 1) 2^{-(k+1)} with R > 1)",
 )
-def FAMILY_DATA(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def FAMILY_DATA(b: Any, inputs: Mapping[str, Any]) -> bool:
     fam = FAMILIES[int(Fraction(inputs["family"]))]
     N = Fraction(inputs["N"])
     ok = N.denominator == 1 and N >= 1 and Fraction(inputs["p0"]) > 0
@@ -227,7 +225,7 @@ def _q(x: sp.Expr) -> flint.fmpq:
 
 
 def _implication(which: str, need_v_positive: bool):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         o = _fam_outside(inputs, need_v_positive)
         if o:
             return Measure(outside=o)
@@ -384,7 +382,7 @@ claim(
 )
 
 
-def check_cor41_i_implies_ii(ctx: Context) -> Any:
+def check_cor41_i_implies_ii(ctx: Any) -> Any:
     """(a) exact limits on the families with V positive definite and singular but nonzero; (b) z3: i) => ii) follows from (4.23) and Lemma 4 as real arithmetic (a reduction)."""
     for e in prove_and_fuzz(ctx, IMPL_I, _struct_inputs("i"), try_exact=True):
         yield reduction(e, "the implication as real arithmetic on (4.23)") if e.method == "decision" else e
@@ -404,7 +402,7 @@ claim(
 )
 
 
-def check_cor41_corrected(ctx: Context) -> Any:
+def check_cor41_corrected(ctx: Any) -> Any:
     """(a) exact limits on the families with V > 0; (b) z3: the implications follow from (4.22)-(4.23) and Lemma 4 as real arithmetic, ii) => iii) exactly when alpha lambda_min(V)/beta^2 > 0."""
     for stmt, which in ((IMPL_I, "i"), (IMPL_II, "ii")):
         for e in prove_and_fuzz(ctx, stmt, _struct_inputs(which), try_exact=True):
@@ -431,7 +429,7 @@ def _rho_conv(R: Fraction, decay: str, e: int, t: int) -> flint.fmpq:
 
 def _eq426(corrected: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         R = Fraction(inputs["R"])
         decay = ("power", "geometric")[int(Fraction(inputs["decay"]))]
         e, N = int(Fraction(inputs["e"])), int(Fraction(inputs["N"]))
@@ -506,7 +504,7 @@ R_NOTC = _rel("gamma>1-not-consistent", "gamma > 1: lim var(theta_k) > 0 (not co
 R_NOTC_V = _rel("gamma>1-not-consistent(V>0)", "gamma > 1, V > 0: lim var(theta_k) > 0", "not-consistent", True)
 
 
-def _i_zero(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _i_zero(b: Any, inputs: Mapping[str, Any]) -> Measure:
     o = _fam_outside(inputs, False)
     if o:
         return Measure(outside=o)
@@ -520,7 +518,7 @@ R_I0 = Relation(
 
 
 def _mc(
-    ctx: Context,
+    ctx: Any,
     betas: list[Fraction],
     *,
     expect: str,
@@ -563,7 +561,7 @@ def _conv_betas(K: int) -> list[Fraction]:
 FAM_CONV = _families(fams=("convergent",))
 
 
-def check_cor42_i(ctx: Context) -> Any:
+def check_cor42_i(ctx: Any) -> Any:
     """Exact limits on the convergent family (R drawn up to 10, V positive definite and singular but nonzero); Monte Carlo tail probabilities at two horizons with Wilson intervals (95% family-wise)."""
     K = ctx.budget.scaled(800, 3000, 10000)
     yield _mc(
@@ -615,7 +613,7 @@ claim(
 
 
 # ---- Corollary 4.2 (ii) ---------------------------------------------------------------------------------------------------
-def _rho_harm(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rho_harm(b: Any, inputs: Mapping[str, Any]) -> Measure:
     I = int(Fraction(inputs["I"]))
     betas = [Q(1)] + [1 + Q(1, k) for k in range(1, I + 1)]
     rho = rho_seq(betas)
@@ -642,7 +640,7 @@ def _degrees(N: Any) -> tuple[int, int, sp.Expr]:
     )
 
 
-def _deg_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _deg_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d1, d2, lim = _degrees(int(Fraction(inputs["N"])))
     return Measure(
         margin=Q((d1 - 3) ** 2 + (d2 - 4) ** 2) + (Q(0) if lim == 0 else Q(1)),
@@ -662,7 +660,7 @@ R_DEG = Relation(
 FAM_H = _families(fams=("harmonic",))
 
 
-def check_cor42_ii(ctx: Context) -> Any:
+def check_cor42_ii(ctx: Any) -> Any:
     """(a) rho_i = i + 1 exactly and by sympy's product; (b) the degrees 3 and 4 and the limit 0 (sympy, symbolic N, quick-checked at numeric N); (c) consistency by the exact limit of var(theta_k) (scalar data) and by Monte Carlo on the given data."""
     k = sp.Symbol("k", integer=True, positive=True)
     i = sp.Symbol("i", integer=True, positive=True)
@@ -720,7 +718,7 @@ claim(
 
 # ---- Corollary 4.2 (iii) ----------------------------------------------------------------------------------------------------
 def _crf_display(which: str):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         g = exact_value(inputs["gamma"])
         N = int(Fraction(inputs["N"]))
         if not g > 1:
@@ -767,7 +765,7 @@ R_D3 = Relation(
 )
 
 
-def _g1_display(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _g1_display(b: Any, inputs: Mapping[str, Any]) -> Measure:
     N = int(Fraction(inputs["N"]))
     L = family_limits({"family": 1, "N": N, "p0": 1, "V": [[1]]})
     lim_inv = sp.limit(1 / js, js, sp.oo)
@@ -808,7 +806,7 @@ claim(
 )
 
 
-def check_cor42_iii_corrected(ctx: Context) -> Any:
+def check_cor42_iii_corrected(ctx: Any) -> Any:
     """Exact limits (V > 0); Monte Carlo: for gamma = 1.05 the tail P(|theta_k - theta| >= 0.02) stays above 0.2 at two horizons (95% family-wise Wilson intervals)."""
     K = ctx.budget.scaled(800, 3000, 10000)
     yield _mc(
@@ -857,7 +855,7 @@ claim(
 xg, gg = sp.symbols("x gamma", positive=True)
 
 
-def check_cor42_iii_proof_corrected(ctx: Context) -> Any:
+def check_cor42_iii_proof_corrected(ctx: Any) -> Any:
     """Exact limits; sympy symbolic."""
     ql = gg**2 * (Xs**2 - 1) / (xg**2 - 1)
     su = xg * (xg * Xs - 1) / (xg - 1)
@@ -888,7 +886,7 @@ claim(
 
 
 # ---- the remark: the converse of (i) is false ---------------------------------------------------------------------------------
-def check_remark_converse(ctx: Context) -> Any:
+def check_remark_converse(ctx: Any) -> Any:
     """rho_K = K + 1 exactly (fuzzed K) and sympy's product tends to oo; the consistency is Corollary 4.2 ii)."""
     k = sp.Symbol("k", integer=True, positive=True)
     K = sp.Symbol("K", integer=True, positive=True)

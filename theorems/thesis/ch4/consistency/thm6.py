@@ -20,9 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, lam_max, lam_min, parse_exact, qmat, qvec
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, Given
 from theorems.engine.stochastic import bonferroni, mean_interval, montecarlo_evidence
@@ -145,7 +143,7 @@ def _H(pr: Any, rho: list[Any], V: Any, k: int) -> tuple[Any, Any]:
 # ---- Theorem 6: finite-k forms of (4.22) and (4.23) ---------------------------------------------------------------------
 def _thm6(side: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr, V, bu, rho = _setup(inputs)
         mom = error_moments(pr, V, random_theta0=True)
         lmin0, lmax0 = lam_min(pr.P0inv), lam_max(pr.P0inv)
@@ -182,7 +180,7 @@ R_T6L = Relation(
 )
 
 
-def check_thm6(ctx: Context) -> Any:
+def check_thm6(ctx: Any) -> Any:
     """(a) the finite-k bounds with var(theta_{k+1}) from exact covariance propagation, on fuzzed persistent data, beta_k >= 1 of every kind, and an exactly checked upper bound beta; reach: windows N = 1 up to 2/8/16, horizons up to 8/50/80 steps, noise variances V positive definite over twelve decades, tiny and huge, and singular but nonzero (p = 2); (b) the same on the given cyclic data over 30 steps, exactly; (c) Monte Carlo: the sample mean of theta_k - theta and its mean-square error against the exact covariance, intervals at 99% family-wise confidence."""
     # Monte Carlo: theta_k is Gaussian with mean theta and the propagated covariance.
     K = ctx.budget.scaled(60, 200, 600)
@@ -282,7 +280,7 @@ claim(
 # ---- the recursions of the proof ---------------------------------------------------------------------------------------
 def _recursions(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, beta_positive=True)
         nus = [qvec(v) for v in inputs["nus"]]
         tot = Q(0)
@@ -348,7 +346,7 @@ claim(
 
 def _varz(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr, V, _, rho = _setup(inputs)
         mom = error_moments(pr, V, random_theta0=True)
         tot = Q(0)
@@ -398,7 +396,7 @@ claim(
 
 def _decomp(shift: int):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr, V, _, rho = _setup(inputs)
         mom = error_moments(pr, V, random_theta0=True)
         tot = Q(0)
@@ -450,7 +448,7 @@ claim(
 # ---- (4.24), (4.25), divergence ---------------------------------------------------------------------------------------------
 def _bounds(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr, V, bu, rho = _setup(inputs)
         n = pr.n
         I = eye(n)
@@ -520,7 +518,7 @@ claim(
 # ---- limsup lambda_max(H_0) ----------------------------------------------------------------------------------------------------
 def _h0(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr, V, _, rho = _setup(inputs)
         lmax0, lmin0 = lam_max(pr.P0inv), lam_min(pr.P0inv)
         items = []
@@ -566,7 +564,7 @@ a6, al6, c6, x6 = sp.symbols("a alpha c xi", nonnegative=True)
 EXPR6 = c6 / (a6 + al6 * x6) ** 2
 
 
-def _lim6(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lim6(b: Any, inputs: Mapping[str, Any]) -> Measure:
     from theorems.maths.limits import exact_value, to_fmpq
 
     q = {k: exact_value(v) for k, v in inputs.items()}
@@ -587,7 +585,7 @@ LIM6_IN = st.fixed_dictionaries(
 )
 
 
-def _vanishing_limit(ctx: Context) -> Any:
+def _vanishing_limit(ctx: Any) -> Any:
     """The bound of the members tends to 0: sympy, quick-checked on instances (a proof of a reduction)."""
     from theorems.engine.evidence import Evidence
     from theorems.engine.fuzz import fuzz
@@ -615,7 +613,7 @@ R_H0C = Relation(
 )
 
 
-def check_thm6_proof_h0_limit(ctx: Context) -> Any:
+def check_thm6_proof_h0_limit(ctx: Any) -> Any:
     """Statement: both members bounded by c / (a + alpha s_{l,xi})^2 on fuzzed data within Theorem 6's hypotheses, and that bound tends to 0 (sympy).  Justification: the termwise inequality on the periodic example and on fuzzed data (horizons up to 8/20/40 steps).  Reach: windows N = 1 up to 2/8/16, horizons up to 8/50/80 steps, spread eigenvalues."""
     yield from _vanishing_limit(ctx)
 
@@ -653,7 +651,7 @@ claim(
 # ---- the chains ---------------------------------------------------------------------------------------------------------------
 def _chain(link: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr, V, bu, rho = _setup(inputs)
         mom = error_moments(pr, V, random_theta0=True)
         lmax0 = lam_max(pr.P0inv)
@@ -750,7 +748,7 @@ def _periodic_limits(g: sp.Expr, s: sp.Expr) -> dict[str, sp.Expr]:
 
 
 def _periodic(link: str):
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         from theorems.maths.limits import exact_value, to_fmpq
 
         g, s = exact_value(inputs["gamma"]), exact_value(inputs["s"])
@@ -775,7 +773,7 @@ def _periodic(link: str):
 
 
 @hypothesis("beta_k = gamma >= 1", "Theorem 6: beta_k >= 1 (the periodic example's CRF rate beta_k = gamma)")
-def GAMMA_GE_1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def GAMMA_GE_1(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["gamma"]) >= 1
 
 
@@ -784,7 +782,7 @@ def GAMMA_GE_1(b: Backend, inputs: Mapping[str, Any]) -> bool:
     "the periodic example phi_{2j} = [s 0], phi_{2j+1} = [0 1] is persistent (Definition 3, N = 1, alpha = min(1, s^2)) "
     "with upper bound beta = max(1, s^2) (Definition 4); V = 1 in P^1, P_0 = I",
 )
-def S_NONZERO(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def S_NONZERO(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["s"]) != 0
 
 

@@ -19,9 +19,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, prove_and_fuzz, reduction, rel
 from theorems.engine.symbolic import Statement
@@ -57,7 +55,7 @@ SEC = {"chapter": 4, "section": "4.5.2"}
 # ---- Corollary 4.1 (rates) --------------------------------------------------------------------------------------------------
 def _cor41(case: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
         g = pr.betas[0] if pr.betas else Q(1)
         if any(x != g for x in pr.betas):
@@ -145,7 +143,7 @@ claim(
 )
 
 
-def check_cor41_corrected(ctx: Context) -> Any:
+def check_cor41_corrected(ctx: Any) -> Any:
     """(a) the finite-k bounds with the proof's constants, exactly (gamma = 1, 1 + 2^-60, rational up to 10, 100, 1000); reach: windows N = 1 up to 3/12/24, horizons up to 8/50/100 steps, rank-one regressors; (b) the rates fitted over long float64 runs on the given cyclic sequence with 95% t intervals: slope -1 in log xi (gamma = 1) and -(N+1) log gamma per unit xi (gamma = 1.05)."""
     K = ctx.budget.scaled(3000, 10000, 100000)
     ks, e = _float_run(1.0, K)
@@ -194,7 +192,7 @@ claim(
 )
 
 
-def _rho_const(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _rho_const(b: Any, inputs: Mapping[str, Any]) -> Measure:
     g = fq(inputs["gamma"])
     N = int(Fraction(inputs["N"]))
     kk = int(Fraction(inputs["k"]))
@@ -202,7 +200,7 @@ def _rho_const(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=rho[kk * (N + 1)] - g ** (kk * (N + 1) + 1), test="==0")
 
 
-def _geo_sum(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _geo_sum(b: Any, inputs: Mapping[str, Any]) -> Measure:
     g = fq(inputs["gamma"])
     N = int(Fraction(inputs["N"]))
     x = int(Fraction(inputs["xi"]))
@@ -211,7 +209,7 @@ def _geo_sum(b: Backend, inputs: Mapping[str, Any]) -> Measure:
     return Measure(margin=lhs - rhs, test="==0", quantities={"sum": lhs, "closed form": rhs})
 
 
-def _last_step(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _last_step(b: Any, inputs: Mapping[str, Any]) -> Measure:
     g = fq(inputs["gamma"])
     N = int(Fraction(inputs["N"]))
     x = int(Fraction(inputs["xi"]))
@@ -254,7 +252,7 @@ R_LAST = Relation(
 
 
 @hypothesis("gamma > 1", "the case gamma > 1 of the proof of Corollary 4.1 (beta_k = gamma)")
-def _GAMMA_GT_1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def _GAMMA_GT_1(b: Any, inputs: Mapping[str, Any]) -> bool:
     return Fraction(inputs["gamma"]) > 1
 
 
@@ -278,7 +276,7 @@ CORE_IN = st.tuples(S.interval(1, 10), S.interval(1, 100, lo_closed=True), S.int
 )
 
 
-def check_cor41_proof(ctx: Context) -> Any:
+def check_cor41_proof(ctx: Any) -> Any:
     """Exact on fuzzed gamma (1 + 2^-40 to 1000), N, xi; sympy for the product and the geometric sum; z3 for the last inequality with gamma^N and gamma^{(N+1) xi} as variables (the step needs xi >= 1, i.e. k >= N + 1)."""
     from theorems.engine.evidence import Evidence
 
@@ -336,7 +334,7 @@ claim(
 
 # ---- the remarks after Corollary 4.1 ---------------------------------------------------------------------------------------
 @guarded
-def _inv_le_xi(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _inv_le_xi(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, need_pd=False, beta_ge_1=True)
     rho = rho_seq(pr.betas)
     items = []
@@ -444,7 +442,7 @@ claim(
 
 # ---- Definition 4 ---------------------------------------------------------------------------------------------------------
 @guarded
-def _def4(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _def4(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, need_pd=False, persistent=True)
     items = []
     for j in range(pr.K - pr.N):

@@ -17,9 +17,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, parse_exact
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Computed, Fuzzed, instance
 from theorems.maths import sequences as SQ
@@ -73,7 +71,7 @@ class _Out(Exception):
 
 def _lemma2(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, need_pd=False, persistent=True)
         try:
             a, Ss, bu, kmax = _lemma2_inputs(pr, inputs)
@@ -116,7 +114,7 @@ def _fl(B: flint.fmpq_mat) -> np.ndarray:
     return np.array([[fl(B[i, j]) for j in range(B.ncols())] for i in range(B.nrows())])
 
 
-def _l2_inputs(ctx: Context) -> Any:
+def _l2_inputs(ctx: Any) -> Any:
     """Persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors), an exactly checked upper bound beta (up to
     10 times the float estimate) and a_i = rho_i of every forgetting kind or nondecreasing sums of increments."""
     length = (2, ctx.budget.scaled(14, 50, 80))
@@ -151,7 +149,7 @@ L2_IN = _l2_inputs
 
 
 @hypothesis("(a_i) nondecreasing, a_i >= 0", "Lemma 2: (a_i) a nondecreasing sequence of nonnegative numbers")
-def A_NONDECREASING(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def A_NONDECREASING(b: Any, inputs: Mapping[str, Any]) -> bool:
     a = [Fraction(v) for v in inputs["a"]]
     return all(x >= 0 for x in a) and all(a[i + 1] >= a[i] for i in range(len(a) - 1))
 
@@ -175,7 +173,7 @@ R_L2 = {
 
 
 def _negate(r: Relation, name: str, text: str) -> Relation:
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         m = r(b, inputs)
         if m.outside:
             return m
@@ -207,7 +205,7 @@ ALT_GIVEN = {
 }
 
 
-def check_lemma2(ctx: Context) -> Any:
+def check_lemma2(ctx: Any) -> Any:
     """Both bounds in the exact Loewner order on fuzzed persistent data (windows N = 1 up to 3/12/24, 14/50/80 regressors) with a_i = rho_i of every forgetting kind or nondecreasing sums of increments (zeros included); one exact instance each showing that the printed indices are the tight ones (l_{xi} and r_{xi-1} fail)."""
     from theorems.engine.sources import given
 
@@ -232,7 +230,7 @@ claim(
 
 def _l2_proof(which: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, need_pd=False, persistent=True)
         try:
             a, Ss, bu, kmax = _lemma2_inputs(pr, inputs)

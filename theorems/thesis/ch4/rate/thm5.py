@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import lam_max, lam_min
 from theorems.engine.claims import Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
@@ -48,7 +47,7 @@ REACH = (
 
 
 @guarded
-def _thm5(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _thm5(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
     rho = rho_seq(pr.betas)
     errs, _ = vrf_errors(pr)
@@ -134,7 +133,7 @@ claim(
 
 def _lemma2_bound(printed: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
         rho = rho_seq(pr.betas)
         lmin0 = lam_min(pr.P0inv)
@@ -192,7 +191,7 @@ claim(
 
 def _t5chain(link: str):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = problem(inputs, noise_free=True, persistent=True, beta_ge_1=True)
         rho = rho_seq(pr.betas)
         errs, Ps = vrf_errors(pr)

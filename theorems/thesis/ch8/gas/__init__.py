@@ -20,7 +20,6 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, qmat
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
@@ -42,12 +41,12 @@ def _psd_seq(draw: Any) -> dict[str, Any]:
 
 
 @hypothesis("(S_k) in N^n", "every S_k symmetric positive semidefinite (exact)")
-def H_PSD(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_PSD(b: Any, inputs: Mapping[str, Any]) -> bool:
     return all(qmat(Sm) == qmat(Sm).transpose() and is_psd(qmat(Sm)) for Sm in inputs["Ss"])
 
 
 @guarded
-def _def14(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _def14(b: Any, inputs: Mapping[str, Any]) -> Measure:
     Ss = [qmat(Sm) for Sm in inputs["Ss"]]
     L = int(Fraction(inputs["L"]))
     bad = 0
@@ -85,7 +84,7 @@ claim(
 
 
 # ---- Definition 15: W_{k,0} ----------------------------------------------------------------------------------------
-def _w_indices(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _w_indices(b: Any, inputs: Mapping[str, Any]) -> Measure:
     lk = int(Fraction(inputs["l"]))
     used = set(range(0, lk + 1))  # (8.13) sums i = 0..l_k
     introduced = set(range(1, lk + 1))  # 'for all 1 <= i <= l_k, W_{k,i} in P^p'
@@ -127,7 +126,7 @@ def _ls_window(draw: Any) -> dict[str, Any]:
     "Definition 15 (corrected): phi_k != 0, l_k in {0..k}, W_{k,i} in P^p for 0 <= i <= l_k",
     "every phi_k nonzero; every weight symmetric positive definite (exact)",
 )
-def H_D15C(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_D15C(b: Any, inputs: Mapping[str, Any]) -> bool:
     d = G.least_squares(inputs)
     return all(any(x != 0 for x in ph.entries()) for ph in d.phis) and all(
         W == W.transpose() and G.is_pd(W) for row in d.Ws for W in row
@@ -135,7 +134,7 @@ def H_D15C(b: Backend, inputs: Mapping[str, Any]) -> bool:
 
 
 @guarded
-def _d15c(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _d15c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     k = int(Fraction(inputs["k"]))
     xs = qmat([[x] for x in inputs["x_star"]])
@@ -192,7 +191,7 @@ claim(
 
 
 # ---- Theorem 14: the shape of the weights ---------------------------------------------------------------------------
-def _shape(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _shape(b: Any, inputs: Mapping[str, Any]) -> Measure:
     p, n = int(Fraction(inputs["p"])), int(Fraction(inputs["n"]))
     # W_{k,i} is multiplied by phi_{k-i} in R^{p x n} on both sides in (8.13): a p x p matrix; P^n is n x n
     return Measure(margin=flint.fmpq((p - n) ** 2), test="==0", quantities={"p": p, "size of P^n": n})

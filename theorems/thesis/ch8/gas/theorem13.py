@@ -20,9 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import qmat, qvec, rmax, rmin
-from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, chain, prove_and_fuzz
@@ -42,14 +40,14 @@ STATEMENT = (
 
 # ---- the statement, periodic ------------------------------------------------------------------------------------
 @guarded
-def _attract(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _attract(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     q = G.norm_sq(pr.period_product(), exact=G.exact_of(b))
     return Measure(margin=1 - q, test=">0", quantities={"||prod over one period||^2": q, "period": pr.T}, scale=1.0)
 
 
 @guarded
-def _stable(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _stable(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     items = [1 - G.norm_sq(Mk) for Mk in pr.maps]  # exact: I - mu_k A_k has a rational spectrum here
     return Measure(margin=rmin(items), test=">=0", quantities={"min_k 1 - ||I - mu_k A_k||^2": rmin(items)})
@@ -82,7 +80,7 @@ def _traj_inputs(blocks: int) -> Any:
 
 
 @guarded
-def _traj(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     xs, x = qvec(inputs["x_star"]), qvec(inputs["x0"])
     if x == xs:
@@ -122,7 +120,7 @@ R_TRAJ = Relation(
 )
 
 
-def check_theorem13(ctx: Context) -> Any:
+def check_theorem13(ctx: Any) -> Any:
     """Periodic quadratic data (n <= 3): rank-deficient A_k with rational eigenvectors and eigenvalues from 1e-3 to 1e3, mu_k = c_k / lambda_max(A_k) with c_k = 1 (the (8.12) boundary), generic or 1e-6, blocks of 1-3 steps exciting every direction jointly, barely (two directions 1e-9 apart) on half the draws, one or two blocks per period; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 blocks at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) from x_0 at distance 1e-3 to 1e3 of x*."""
     blocks = ctx.budget.scaled(6, 25, 60)
     yield fuzz(
@@ -166,7 +164,7 @@ def _one(draw: Any) -> dict[str, Any]:
 
 
 @guarded
-def _nonexp(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _nonexp(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     A, mu = pr.As[0], pr.mus[0]
     lm = G.lmin(A)
@@ -210,7 +208,7 @@ def _scalars(draw: Any) -> dict[str, Any]:
     return {"lam": la, "lambda_min": ln, "lambda_max": lx, "mu": draw(S.unit(closed=True)) / lx}
 
 
-def check_t13_nonexpansive(ctx: Context) -> Any:
+def check_t13_nonexpansive(ctx: Any) -> Any:
     r"""Fuzzed A_k in N^n \ {0} (rational spectra, singular ones included) and mu_k = c_k / lambda_max(A_k), c_k in [0, 1] with the boundary: ||I - mu A||^2 = (1 - mu lambda_min)^2 and 1 - mu lambda_min in [0, 1], exactly; z3 proves the scalar core (every eigenvalue 1 - mu lam of I - mu A lies in [0, 1 - mu lambda_min] within [0, 1]), the division 1/lambda_max guarded by lambda_max > 0."""
     for s in SCALAR:
         yield from prove_and_fuzz(ctx, s, _scalars(), lemma=True, examples=ctx.budget.scaled(10, 100, 1000))
@@ -240,7 +238,7 @@ def _block_xy(draw: Any) -> dict[str, Any]:
 
 
 @guarded
-def _block(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _block(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     xs, x, y = qvec(inputs["x_star"]), qvec(inputs["x"]), qvec(inputs["y"])
     ex = G.exact_of(b)
@@ -282,7 +280,7 @@ claim(
 # ---- proof: 1 - limsup q_k in (0, 1) ------------------------------------------------------------------------------------
 def _margin(closed: bool):
     @guarded
-    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
         pr = G.quadratic(inputs)
         top = rmax(G.norm_sq(P, exact=G.exact_of(b)) for P in pr.block_products())  # limsup q_k^2
         # 1 - limsup q_k in (0, 1)  iff  0 < limsup q_k < 1; in (0, 1]  iff  0 <= limsup q_k < 1
@@ -326,7 +324,7 @@ claim(
 
 # ---- proof: x* is the unique fixed point of (f_k) ------------------------------------------------------------------------
 @guarded
-def _fix(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _fix(b: Any, inputs: Mapping[str, Any]) -> Measure:
     pr = G.quadratic(inputs)
     # Fix[(f_k)] = {x : mu_k grad J_k(x) = 0 for all k} = x* + cap_{k : mu_k > 0} N(A_k)
     active = [A for A, m in zip(pr.As, pr.mus) if m != 0]
@@ -343,7 +341,7 @@ R_FIX = Relation(
 
 
 @hypothesis("A1 with A2 (the sequence's costs): the N(A_k) meet in {0}", "exact rank of the stacked A_k")
-def H_A1(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_A1(b: Any, inputs: Mapping[str, Any]) -> bool:
     try:
         pr = G.quadratic(inputs)
     except Outside:
@@ -396,14 +394,14 @@ def _note(draw: Any) -> dict[str, Any]:
     "cap_{k >= 0} [-A_k^+ b_k + N(A_k)] != {} (b_k in R(A_k))",
     "the stacked system A_k x = -b_k is consistent (exact)",
 )
-def H_NONEMPTY(b: Backend, inputs: Mapping[str, Any]) -> bool:
+def H_NONEMPTY(b: Any, inputs: Mapping[str, Any]) -> bool:
     As = [qmat(A) for A in inputs["As"]]
     bs = [qvec(v) for v in inputs["bs"]]
     return G.solution_set(G.stack(As), G.stack([-v for v in bs]))[0] is not None
 
 
 @guarded
-def _note_rel(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _note_rel(b: Any, inputs: Mapping[str, Any]) -> Measure:
     As = [qmat(A) for A in inputs["As"]]
     bs = [qvec(v) for v in inputs["bs"]]
     x, N = G.solution_set(G.stack(As), G.stack([-v for v in bs]))

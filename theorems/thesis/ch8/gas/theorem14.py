@@ -27,9 +27,7 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
-from oracles.numerics.backends import Backend
 from oracles.numerics.exact import is_psd, qvec, rmin
-from theorems.engine.budget import Context
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
@@ -52,7 +50,7 @@ LS_BELOW = G.ls_inputs(w0_below=True)
 
 # ---- periodic and long-horizon forms of GAS ------------------------------------------------------------------------
 @guarded
-def _attract(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _attract(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     M = d.steady_product()
     q = G.norm_sq(M, exact=G.exact_of(b))
@@ -84,7 +82,7 @@ def _traj_inputs(blocks: int) -> Any:
 
 
 @guarded
-def _traj(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     xs, x = qvec(inputs["x_star"]), qvec(inputs["x0"])
     if x == xs:
@@ -119,7 +117,7 @@ R_TRAJ = Relation(
 
 
 # ---- the printed range of the lower bound: a decaying W_{k,0} ------------------------------------------------------
-def _literal(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _literal(b: Any, inputs: Mapping[str, Any]) -> Measure:
     phi, w, r, mu = (G.fq(inputs[k]) for k in ("phi", "w", "r", "mu"))
     a = mu * w * phi * phi  # e_{k+1} = (1 - a r^k) e_k: n = p = 1, l_k = 0, W_{k,0} = w r^k
     K = 64
@@ -194,7 +192,7 @@ claim(
 )
 
 
-def check_theorem14_corrected(ctx: Context) -> Any:
+def check_theorem14_corrected(ctx: Any) -> Any:
     """Periodic (8.13) data: rank-deficient phi_k in R^{p x n} (n <= 3, p <= 2; rows along a rational basis, two directions 1e-9 apart when barely exciting, scales 1e-3 to 1e3), blocks of ceil(n/p)-3 steps exciting every direction jointly, windows l_k up to 3, weights from xi I (the boundary) to 1000 xi, xi from 1e-6 to 1, the rule mu_k = c_k / lambda_max(A_k) with c_k = 1 at the (8.14) boundary; the search steers toward the slowest contraction.  Long horizons: independent blocks of 2-3 steps (6 at the quick budget, 25 at the standard -- 50 to 75 steps --, 60 at the deep), the trajectory of (8.5) on (8.13)."""
     blocks = ctx.budget.scaled(6, 25, 60)
     yield fuzz(
@@ -236,7 +234,7 @@ def _quad_in(draw: Any) -> dict[str, Any]:
 
 
 @guarded
-def _quad(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _quad(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     k = int(Fraction(inputs["k"]))
     xs, x = qvec(inputs["x_star"]), qvec(inputs["x"])
@@ -283,7 +281,7 @@ claim(
 
 # ---- proof: the lower bound of lambda_min(sum mu_j A_j) -------------------------------------------------------------
 @guarded
-def _lower(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+def _lower(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     ex = G.exact_of(b)
     items = []
