@@ -97,7 +97,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, Protocol, runtime_checkable
 
+from oracles.numerics.backends import Backend
+from theorems.engine.budget import Context
+
+#: The sign test of a :class:`Measure`'s margin.
+Test = Literal[">0", ">=0", "==0"]
+
 __all__ = [
+    "Test",
     "KINDS",
     "FORMS",
     "TEMPLATE_SECTIONS",
@@ -176,7 +183,7 @@ class Measure:
     """
 
     margin: Any = None
-    test: Literal[">0", ">=0", "==0"] = ">0"
+    test: Test = ">0"
     quantities: Mapping[str, Any] = field(default_factory=dict)
     scale: float = 1.0
     outside: str | None = None
@@ -197,7 +204,7 @@ class Relation:
     #: horizon and seeds within the claim's largest budget), checked by replay before any work
     limits: Callable[[Mapping[str, Any]], str | None] | None = None
 
-    def __call__(self, b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def __call__(self, b: Backend, inputs: Mapping[str, Any]) -> Measure:
         return self.fn(b, inputs)
 
 
@@ -240,7 +247,7 @@ def hypothesis(name: str, text: str, *, relations: Iterable[str] = ()) -> Callab
     return wrap
 
 
-def hypothesis_holds(h: Hypothesis, b: Any, inputs: Mapping[str, Any]) -> bool:
+def hypothesis_holds(h: Hypothesis, b: Backend, inputs: Mapping[str, Any]) -> bool:
     """Whether ``h`` certainly holds on ``inputs`` in backend ``b`` (raises
     :class:`~oracles.numerics.backends.UndecidableError` when a ball cannot decide, so precision is raised)."""
     from theorems.engine.numeric import hypothesis_status
@@ -260,7 +267,7 @@ def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
         return rel
     inner = rel.fn
 
-    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         for h in hs:
             try:
                 ok = hypothesis_holds(h, b, inputs)
@@ -281,7 +288,7 @@ class EvidenceSource(Protocol):
 
     relations: tuple[Relation, ...]
 
-    def evidence(self, ctx: Any) -> Iterable[Any]: ...
+    def evidence(self, ctx: Context) -> Iterable[Any]: ...
 
 
 _ROOT = Path(__file__).resolve().parents[2]
@@ -354,7 +361,7 @@ class Claim:
         section("Notes", self.notes)
         return "\n".join(parts).rstrip() + "\n"
 
-    def evidence(self, ctx: Any) -> Iterator[Any]:
+    def evidence(self, ctx: Context) -> Iterator[Any]:
         """Run the check: every evidence source in order."""
         for src in self.sources:
             yield from src.evidence(ctx)
@@ -430,8 +437,9 @@ class Registry:
                     continue
                 seen.add(i)
                 stack.extend(self._claims[i].uses)
-                if self._claims[i].corrects:
-                    stack.append(self._claims[i].corrects)
+                corrected = self._claims[i].corrects
+                if corrected:
+                    stack.append(corrected)
             chosen = [c.id for c in self if c.id in seen]
         return [self._claims[i] for i in chosen]
 

@@ -38,6 +38,8 @@ from typing import Any
 
 import sympy as sp
 
+from oracles.numerics.backends import Backend
+from theorems.engine.budget import Context
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.decision import z3_prove
 from theorems.engine.evidence import Evidence
@@ -99,7 +101,7 @@ def chain(
 
 
 def hypotheses_on(
-    ctx: Any, hypotheses: Any, variables: Any, values: Mapping[str, Any], *, what: str
+    ctx: Context, hypotheses: Any, variables: Any, values: Mapping[str, Any], *, what: str
 ) -> Iterator[Evidence]:
     """Each named hypothesis decided on given numbers: certified when it holds, ``inapplicable``
     (naming it, with its margin) when the numbers break it."""
@@ -145,7 +147,7 @@ def statement_relations(*stmts: Statement) -> dict[str, Relation]:
 
 
 def prove_and_fuzz(
-    ctx: Any,
+    ctx: Context,
     stmt: Statement,
     strategy: Any,
     *,
@@ -186,13 +188,13 @@ def prove_and_fuzz(
             )
 
 
-def search(ctx: Any, stmt: Statement, strategy: Any, **kw: Any) -> Iterator[Evidence]:
+def search(ctx: Context, stmt: Statement, strategy: Any, **kw: Any) -> Iterator[Evidence]:
     """Only search (fuzz) a statement -- for relations that involve recursions or matrices."""
     yield fuzz(ctx, stmt.relation(), strategy, statement=stmt.name, **kw)
 
 
 def given(
-    ctx: Any, rel: Relation | Statement, inputs: Mapping[str, Any], *, what: str = "", statement: str | None = None
+    ctx: Context, rel: Relation | Statement, inputs: Mapping[str, Any], *, what: str = "", statement: str | None = None
 ) -> Evidence:
     """Decide a relation on given numbers (the thesis's): certified, exact, or inapplicable."""
     r = rel.relation() if isinstance(rel, Statement) else rel
@@ -243,7 +245,7 @@ def printed_relation(
     """
     p = Printed.parse(printed)
 
-    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         v = compute(b, inputs)
         if isinstance(v, Measure):  # the computation found the inputs outside its hypotheses
             return v
@@ -290,6 +292,11 @@ class Given:
     instance: bool = True
     role: str = "statement"
 
+    @staticmethod
+    def each(items: Iterable[tuple[Any, ...]], *, instance: bool = True) -> list[Given]:
+        """One :class:`Given` per ``(relation, inputs)`` or ``(relation, inputs, what)``."""
+        return [Given(item[0], item[1], item[2] if len(item) > 2 else "", instance=instance) for item in items]
+
     @property
     def relations(self) -> tuple[Relation, ...]:
         return (self.relation,)
@@ -299,7 +306,7 @@ class Given:
         kind = "one instance of the universal claim" if self.instance else "the claim's own numbers"
         return (f"{self.relation.text}: decided on given numbers{on}, {kind}", self.relation.trust)
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         ev = given(ctx, self.relation, self.inputs, what=self.what)
         ev = instance(ev) if self.instance else ev
         yield replace(ev, role=self.role) if self.role != ev.role else ev
@@ -308,7 +315,7 @@ class Given:
 _STRATEGIES: dict[tuple[int, int], Any] = {}
 
 
-def strategy_for(strategy: Any, ctx: Any) -> Any:
+def strategy_for(strategy: Any, ctx: Context) -> Any:
     """``strategy`` itself, or the strategy ``strategy(ctx)`` builds for the budget's tier (built once)."""
     if not callable(strategy):
         return strategy
@@ -337,6 +344,11 @@ class Fuzzed:
     options: Mapping[str, Any] = field(default_factory=dict)
     role: str = "statement"
 
+    @staticmethod
+    def each(items: Iterable[tuple[Any, ...]]) -> list[Fuzzed]:
+        """One :class:`Fuzzed` per ``(relation, strategy)`` or ``(relation, strategy, options)``."""
+        return [Fuzzed(item[0], item[1], **(dict(item[2]) if len(item) > 2 else {})) for item in items]
+
     def __init__(self, relation: Relation, strategy: Any, *, role: str = "statement", **options: Any):
         object.__setattr__(self, "relation", relation)
         object.__setattr__(self, "strategy", strategy)
@@ -349,10 +361,12 @@ class Fuzzed:
 
     def describe(self) -> tuple[str, str]:
         role = " (the argument given for it)" if self.role == "justification" else ""
-        return (f"{self.relation.text}{role}: searched for a counterexample over generated cases",
-                f"hypothesis cases (seeded, steered to small slack); {self.relation.trust}")
+        return (
+            f"{self.relation.text}{role}: searched for a counterexample over generated cases",
+            f"hypothesis cases (seeded, steered to small slack); {self.relation.trust}",
+        )
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         opts = dict(self.options)
         if callable(opts.get("examples")):
             opts["examples"] = opts["examples"](ctx)
@@ -378,10 +392,12 @@ class Proved:
 
     def describe(self) -> tuple[str, str]:
         how = "proved (sympy for an identity, z3 otherwise) and quick-checked" if self.prove else "quick-checked"
-        return (f"{self.statement.text}: {how} over generated cases",
-                ("sympy or z3 (QF_NRA); " if self.prove else "") + "hypothesis cases decided with Arb balls")
+        return (
+            f"{self.statement.text}: {how} over generated cases",
+            ("sympy or z3 (QF_NRA); " if self.prove else "") + "hypothesis cases decided with Arb balls",
+        )
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         yield from prove_and_fuzz(ctx, self.statement, self.strategy, prove=self.prove, try_exact=self.try_exact)
 
 
@@ -401,19 +417,7 @@ class Computed:
         doc = inspect.cleandoc(self.fn.__doc__ or "").split("\n\n", 1)[0]
         return (" ".join(doc.split()) or self.fn.__name__, self.trust)
 
-    def evidence(self, ctx: Any) -> Iterator[Evidence]:
+    def evidence(self, ctx: Context) -> Iterator[Evidence]:
         out = self.fn(ctx)
         if out is not None:
             yield from out
-
-
-def _each_given(items: Iterable[tuple[Any, ...]], *, instance: bool = True) -> list[Given]:
-    return [Given(*item, instance=instance) for item in items]
-
-
-def _each_fuzzed(items: Iterable[tuple[Any, ...]]) -> list[Fuzzed]:
-    return [Fuzzed(item[0], item[1], **(dict(item[2]) if len(item) > 2 else {})) for item in items]
-
-
-Given.each = staticmethod(_each_given)  # type: ignore[attr-defined]
-Fuzzed.each = staticmethod(_each_fuzzed)  # type: ignore[attr-defined]

@@ -16,12 +16,13 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from fractions import Fraction
 from typing import Any
 
 import sympy as sp
 
-from theorems.engine.claims import Measure, Relation
+from oracles.numerics.backends import Backend
+from oracles.numerics.exact import parse_exact, to_float
+from theorems.engine.claims import Measure, Relation, Test
 from theorems.engine.evidence import Evidence
 
 __all__ = ["Statement", "compile_expr", "prove_identity", "sqrt_atoms", "margin_of"]
@@ -53,12 +54,12 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
         name = expr.name
         return lambda b, env: env[name]
     if isinstance(expr, sp.Integer | sp.Rational):
-        q = Fraction(int(expr.p), int(expr.q))
-        return lambda b, env: b.num(q)
+        value = parse_exact(expr)
+        return lambda b, env: b.num(value)
     if isinstance(expr, sp.Add):
         parts = [compile_expr(a) for a in expr.args]
 
-        def add(b: Any, env: Mapping[str, Any]) -> Any:
+        def add(b: Backend, env: Mapping[str, Any]) -> Any:
             s = parts[0](b, env)
             for p in parts[1:]:
                 s = s + p(b, env)
@@ -68,7 +69,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
     if isinstance(expr, sp.Mul):
         parts = [compile_expr(a) for a in expr.args]
 
-        def mul(b: Any, env: Mapping[str, Any]) -> Any:
+        def mul(b: Backend, env: Mapping[str, Any]) -> Any:
             s = parts[0](b, env)
             for p in parts[1:]:
                 s = s * p(b, env)
@@ -82,7 +83,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
             raise TypeError(f"unsupported exponent {e} in {expr}")
         p, q = int(e.p), int(e.q)
 
-        def power(b: Any, env: Mapping[str, Any]) -> Any:
+        def power(b: Backend, env: Mapping[str, Any]) -> Any:
             x = base(b, env)
             if q == 2:
                 x = b.sqrt(x)
@@ -100,7 +101,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
         parts = [compile_expr(a) for a in expr.args]
         is_min = isinstance(expr, sp.Min)
 
-        def minmax(b: Any, env: Mapping[str, Any]) -> Any:
+        def minmax(b: Backend, env: Mapping[str, Any]) -> Any:
             vals = [p(b, env) for p in parts]
             r = vals[0]
             for v in vals[1:]:
@@ -114,7 +115,7 @@ def compile_expr(expr: sp.Basic) -> Callable[[Any, Mapping[str, Any]], Any]:
     raise TypeError(f"cannot compile {type(expr).__name__}: {expr}")
 
 
-def margin_of(rel: sp.Basic) -> tuple[sp.Expr, str, sp.Expr, sp.Expr]:
+def margin_of(rel: sp.Basic) -> tuple[sp.Expr, Test, sp.Expr, sp.Expr]:
     """``(margin, test, lhs, rhs)`` of a relational: the relation holds iff margin passes test."""
     op = _REL.get(type(rel))
     if op is None:
@@ -179,7 +180,7 @@ class Statement:
         quants = {k: compile_expr(v) for k, v in self.quantities.items()}
         names = [v.name for v in self.variables]
 
-        def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
             env = {k: b.num(inputs[k]) for k in names}
             from theorems.engine.numeric import hypothesis_status
 
@@ -200,8 +201,6 @@ class Statement:
 
 
 def _flt(x: Any) -> float:
-    from theorems.engine.numeric import to_float
-
     try:
         return to_float(x)
     except (TypeError, ValueError, OverflowError):

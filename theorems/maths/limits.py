@@ -24,6 +24,8 @@ from typing import Any
 import flint
 import sympy as sp
 
+from oracles.numerics import exact
+from oracles.numerics.backends import Backend
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.evidence import Evidence
 
@@ -34,15 +36,12 @@ def to_fmpq(x: sp.Expr) -> flint.fmpq:
     """An exact rational sympy number as ``fmpq`` (``TypeError`` for irrational or infinite values)."""
     if not (x.is_Rational or x.is_Integer):
         raise TypeError(f"not a rational number: {x}")
-    q = sp.Rational(x)
-    return flint.fmpq(int(q.p), int(q.q))
+    return exact.to_fmpq(x)
 
 
 def exact_value(x: Any) -> sp.Expr:
-    """A sympy Rational from an exact input (Fraction, int, fmpq)."""
-    if isinstance(x, flint.fmpq):
-        return sp.Rational(int(x.p), int(x.q))
-    f = Fraction(x)
+    """A sympy Rational from an exact input (Fraction, int, fmpq, decimal/rational string)."""
+    f = exact.parse_exact(x)
     return sp.Rational(f.numerator, f.denominator)
 
 
@@ -122,7 +121,7 @@ def limit_relation(
     ``outside(inputs)`` may name a hypothesis the parameters break.
     """
 
-    def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+    def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
         if outside is not None:
             o = outside({k: Fraction(v) for k, v in inputs.items() if not isinstance(v, list)})
             if o:

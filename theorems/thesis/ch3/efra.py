@@ -20,6 +20,7 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import lam_max, lam_min, to_fmpq
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Proved, prove_and_fuzz, rel
@@ -41,8 +42,6 @@ from theorems.thesis.ch3._bounded import (
     gamma,
     hyp_failure,
     lam,
-    lam_max,
-    lam_min,
     mat,
     value,
     within,
@@ -127,7 +126,7 @@ def _bounds_rel(scalar: bool, which: str):
         worst, q = None, {"sigma": sg, "nu": nu, "K": len(inp["phis"])}
         for k, ph in enumerate(inp["phis"], start=1):
             Pm = efra_P(b, Pm, mat(b, ph), env, scalar)
-            lo, hi = lam_min(b, Pm), lam_max(b, Pm)
+            lo, hi = lam_min(Pm, exact=False), lam_max(Pm, exact=False)
             if which == "i":
                 m = (lo - sg).min(nu - hi)
             else:  # (ii): beta I + gamma P_k - delta P_k^2 >= 0
@@ -136,7 +135,7 @@ def _bounds_rel(scalar: bool, which: str):
                     b.add(b.scale(env["beta"], b.eye(n)), b.scale(env["gamma"], Pm)),
                     b.scale(env["delta"], b.mul(Pm, Pm)),
                 )
-                m = lam_min(b, Q)
+                m = lam_min(Q, exact=False)
             if worst is None or m < 0 or m.mid() < worst.mid():  # a certified failure, else exact midpoints
                 worst = m
                 q.update({"k": k, "lambda_min(P_k)": lo, "lambda_max(P_k)": hi})
@@ -156,7 +155,7 @@ def efra_run(draw: Any, max_n: int = 4, max_K: int = 4, min_n: int = 1) -> dict[
     import flint
 
     with flint.ctx.workprec(256):
-        q = {k: flint.arb(flint.fmpq(v.numerator, v.denominator)) for k, v in prm.items()}
+        q = {k: flint.arb(to_fmpq(v)) for k, v in prm.items()}
         a, g, be, d = q["alpha"], q["gamma"], q["beta"], q["delta"]
         sg = ((a - g) ** 2 + 4 * be * d).sqrt() - (a - g)
         sg = sg / (2 * d)
@@ -400,7 +399,7 @@ def _between(d: dict[str, Fraction]) -> Fraction:
     import flint
 
     with flint.ctx.workprec(256):
-        q = {k: flint.arb(flint.fmpq(d[k].numerator, d[k].denominator)) for k in NAMES}
+        q = {k: flint.arb(to_fmpq(d[k])) for k in NAMES}
         a, g, be, de = q["alpha"], q["gamma"], q["beta"], q["delta"]
         sg = (((a - g) ** 2 + 4 * be * de).sqrt() - (a - g)) / (2 * de)
         nu = (g + (g * g + 4 * be * de).sqrt()) / (2 * de)
@@ -425,7 +424,7 @@ def _iii_rel(b: Any, inp: Any) -> Measure:
         return Measure(outside="(3.8) sigma I <= P_0 <= nu I")
     for ph in inp["phis"]:  # k < k0: the regressors; from k0 on phi(k) = 0
         Pm = efra_P(b, Pm, mat(b, ph), env, False)
-    lo = lam_min(b, Pm)
+    lo = lam_min(Pm, exact=False)
     # necessary for P_k -> nu I under P <- (1+gamma)P + beta I - delta P^2: every eigenvalue above the
     # negative fixed point p_- (below it the scalar map decreases for ever: lemma iii-escape)
     m = lo - pm

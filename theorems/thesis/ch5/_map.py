@@ -14,8 +14,9 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles.exact_strategies import interval
+from oracles.numerics.exact import qvec
+from oracles.numerics.exact import to_fmpq as _fq
 from theorems.engine.claims import Measure, Relation, hypothesis
-from theorems.maths.spectra import qvec
 from theorems.thesis.common.sym import gauss_tail, quad_real_line, sympy_zero
 
 SEC = {"chapter": 5, "section": "5.1"}
@@ -59,7 +60,7 @@ def _arb(v: Any) -> flint.arb:
     if isinstance(v, flint.fmpq):
         return flint.arb(v)
     f = Fraction(v)
-    return flint.arb(flint.fmpq(f.numerator, f.denominator))
+    return flint.arb(_fq(f))
 
 
 VAR = st.one_of(interval(Fraction(1, 100), 100), st.sampled_from([Fraction(1), Fraction(2), Fraction(1, 2)]))

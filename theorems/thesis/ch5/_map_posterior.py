@@ -10,8 +10,9 @@ from typing import Any
 import flint
 from hypothesis import strategies as st
 
+from oracles.numerics.exact import qmat, qvec
+from oracles.numerics.exact import to_fmpq as _fq
 from theorems.engine.claims import Measure, Relation, hypothesis
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch5._map import REAL, VAR
 
 
@@ -27,10 +28,6 @@ def _gauss_problem(inputs: Mapping[str, Any]) -> dict[str, Any]:
         "th0": qvec(inputs["theta0"]),
         "w": Fraction(inputs["w"]),
     }
-
-
-def _fq(v: Fraction) -> flint.fmpq:
-    return flint.fmpq(v.numerator, v.denominator)
 
 
 def _sumsq(g: dict[str, Any], t: Any) -> flint.fmpq:
@@ -84,7 +81,7 @@ MAP = _map_cases()
     "sigma_{k,j}^2 > 0, 1/sigma_{k,0}^2 > 0, P_0 positive definite",
 )
 def h_map(b: Any, inputs: Mapping[str, Any]) -> bool:
-    from theorems.thesis.common.matrix_forgetting import is_pd
+    from oracles.numerics.exact import is_pd
 
     return all(Fraction(v) > 0 for v in inputs["s2"]) and Fraction(inputs["w"]) > 0 and is_pd(qmat(inputs["P0"]))
 

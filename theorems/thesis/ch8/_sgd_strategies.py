@@ -10,15 +10,10 @@ from typing import Any
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
-from theorems.thesis.common.problems import fl
+from oracles.numerics.exact import to_float as fl
 
 
 # ---- strategies (exact data at the edges of the hypotheses) ---------------------------------------------------------
-def frac_rows(M: Any) -> list[list[Fraction]]:
-    """Nested Fractions of an fmpq_mat."""
-    return [[Fraction(int(M[i, j].p), int(M[i, j].q)) for j in range(M.ncols())] for i in range(M.nrows())]
-
-
 def rank_one(v: Sequence[Fraction], s: Fraction = Fraction(1)) -> list[list[Fraction]]:
     """``s v v^T`` (rank one, ``lambda_max = s ||v||^2`` rational)."""
     return [[s * a * c for c in v] for a in v]

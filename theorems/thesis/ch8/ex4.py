@@ -24,12 +24,12 @@ import flint
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat, rmax, to_float
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.sources import Fuzzed, Given
-from theorems.maths.spectra import qmat
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.ch8 import _sgd_strategies as GS
-from theorems.thesis.common.problems import Outside, fl, guarded, rmax
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.6", "label": "Example 4"}
 TRUST = "exact rational arithmetic and Arb-enclosed eigenvalues"
@@ -112,7 +112,7 @@ def _bound(factor: int):
             margin=rhs - lm,
             test=">=0",
             quantities={"lambda_max(window sum)": lm, "bound": rhs, "beta": beta},
-            scale=float(fl(rhs)) or 1.0,
+            scale=float(to_float(rhs)) or 1.0,
         )
 
     return fn

@@ -19,9 +19,9 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
+from oracles.numerics.exact import is_psd, qmat, qvec, to_fractions
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import Outside, guarded
@@ -271,7 +271,7 @@ def _a4_family(draw: Any) -> dict[str, Any]:
         z = qvec(xs)
         if draw(st.booleans()):
             z = qvec(draw(S.row(n, scale_exp=2)))
-        bs.append([-r[0] for r in GS.frac_rows(Am * z)])
+        bs.append([-r[0] for r in to_fractions(Am * z)])
         As.append(A)
     return {"As": As, "bs": bs}
 

@@ -15,9 +15,9 @@ import flint
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import is_psd, qmat, qvec, to_fractions
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import is_psd, qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import guarded
@@ -34,7 +34,7 @@ def _costs(draw: Any) -> dict[str, Any]:
             A = GS.rank_one([Fraction(1)] * n)
         z = qvec(draw(S.row(n, scale_exp=2)))  # b_k = -A_k z_k in R(A_k), a different minimiser per cost
         As.append(A)
-        bs.append([-r[0] for r in GS.frac_rows(qmat(A) * z)])
+        bs.append([-r[0] for r in to_fractions(qmat(A) * z)])
     return {"As": As, "bs": bs}
 
 

@@ -13,13 +13,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat, to_float
 from theorems.engine.claims import Measure, Relation
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import reduction
 from theorems.engine.stochastic import wilson
 from theorems.maths import sequences as SQ
 from theorems.maths.limits import limit_relation, prove_limit
-from theorems.maths.spectra import qmat
 from theorems.thesis.common.problems import guarded
 
 __all__ = ["fl_matrix", "psd_matrices", "MC_CONF", "R_L4S", "R_L4M", "R_L4L", "ERF_EXPR", "lemma4_evidence"]
@@ -31,7 +31,7 @@ def fl_matrix(A: Any) -> np.ndarray:
     if isinstance(A, list | tuple) and A and not isinstance(A[0], list | tuple):
         return np.array([float(Fraction(v)) for v in A])
     M = qmat(A)
-    return np.array([[int(M[i, j].p) / int(M[i, j].q) for j in range(M.ncols())] for i in range(M.nrows())])
+    return np.array([[to_float(M[i, j]) for j in range(M.ncols())] for i in range(M.nrows())])
 
 
 @st.composite

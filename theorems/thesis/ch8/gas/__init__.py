@@ -20,9 +20,9 @@ from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
+from oracles.numerics.exact import is_psd, qmat, to_fractions
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.sources import Fuzzed
-from theorems.maths.spectra import is_psd, qmat
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.ch8 import _sgd_strategies as GS
 from theorems.thesis.common.problems import guarded
@@ -139,9 +139,9 @@ def _d15c(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     k = int(Fraction(inputs["k"]))
     xs = qmat([[x] for x in inputs["x_star"]])
-    phis = [GS.frac_rows(d.phi(j)) for j in range(k + 1)]
-    ys = [[r[0] for r in GS.frac_rows(d.phi(j) * xs)] for j in range(k + 1)]
-    Wk = {i: GS.frac_rows(W) for i, W in enumerate(d.weights(k))}
+    phis = [to_fractions(d.phi(j)) for j in range(k + 1)]
+    ys = [[r[0] for r in to_fractions(d.phi(j) * xs)] for j in range(k + 1)]
+    Wk = {i: to_fractions(W) for i, W in enumerate(d.weights(k))}
     costs = D.sgd_costs(
         phis,
         ys,

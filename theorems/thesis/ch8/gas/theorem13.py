@@ -20,13 +20,13 @@ import sympy as sp
 from hypothesis import strategies as st
 
 from oracles import exact_strategies as S
+from oracles.numerics.exact import qmat, qvec, rmax, rmin, to_float, to_fractions
 from theorems.engine.claims import Measure, Relation, claim, hypothesis
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given, chain, prove_and_fuzz
-from theorems.maths.spectra import qmat, qvec
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.ch8 import _sgd_strategies as GS
-from theorems.thesis.common.problems import Outside, fl, guarded, rmax, rmin
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.4", "label": "Theorem 13"}
 PROOF = {"chapter": 8, "section": "8.4", "label": "Theorem 13 (proof)"}
@@ -108,7 +108,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
             "prod q_j^2": bound,
             "||x_K - x*||^2 / ||x_0 - x*||^2": G.norm_sq(G.sub(x, xs), exact=True) / e0,
         },
-        scale=float(fl(e0)) or 1.0,
+        scale=float(to_float(e0)) or 1.0,
     )
 
 
@@ -388,7 +388,7 @@ def _note(draw: Any) -> dict[str, Any]:
     d = draw(QUAD)
     n = len(d["As"][0])
     x0 = qvec(draw(S.row(n, scale_exp=2)))
-    return {**d, "bs": [[-r[0] for r in GS.frac_rows(qmat(A) * x0)] for A in d["As"]]}
+    return {**d, "bs": [[-r[0] for r in to_fractions(qmat(A) * x0)] for A in d["As"]]}
 
 
 @hypothesis(

@@ -27,13 +27,13 @@ from hypothesis import strategies as st
 from oracles import exact_strategies as S
 from oracles.numerics import definitions as D
 from oracles.numerics import recursions as R
+from oracles.numerics.exact import is_psd, qvec, rmin, to_float, to_fractions
 from theorems.engine.claims import Hypothesis, Measure, Relation, claim
 from theorems.engine.fuzz import fuzz
 from theorems.engine.sources import Computed, Fuzzed, Given
-from theorems.maths.spectra import is_psd, qvec
 from theorems.thesis.ch8 import _sgd as G
 from theorems.thesis.ch8 import _sgd_strategies as GS
-from theorems.thesis.common.problems import Outside, fl, guarded, rmin
+from theorems.thesis.common.problems import Outside, guarded
 
 SEC = {"chapter": 8, "section": "8.5", "label": "Theorem 14"}
 PROOF = {"chapter": 8, "section": "8.5", "label": "Theorem 14 (proof)"}
@@ -104,7 +104,7 @@ def _traj(b: Any, inputs: Mapping[str, Any]) -> Measure:
         bound = G.lift(bound) * q if G.is_ball(q) or G.is_ball(bound) else bound * q
         items.append(bound * e0 - G.norm_sq(G.sub(x, xs), exact=True))
     return Measure(
-        margin=rmin(items), test=">=0", quantities={"steps": steps, "prod q_j^2": bound}, scale=float(fl(e0)) or 1.0
+        margin=rmin(items), test=">=0", quantities={"steps": steps, "prod q_j^2": bound}, scale=float(to_float(e0)) or 1.0
     )
 
 
@@ -239,9 +239,9 @@ def _quad(b: Any, inputs: Mapping[str, Any]) -> Measure:
     d = G.least_squares(inputs)
     k = int(Fraction(inputs["k"]))
     xs, x = qvec(inputs["x_star"]), qvec(inputs["x"])
-    phis = [GS.frac_rows(d.phi(j)) for j in range(k + 1)]
-    ys = [[r[0] for r in GS.frac_rows(d.phi(j) * xs)] for j in range(k + 1)]
-    Wk = {i: GS.frac_rows(W) for i, W in enumerate(d.weights(k))}
+    phis = [to_fractions(d.phi(j)) for j in range(k + 1)]
+    ys = [[r[0] for r in to_fractions(d.phi(j) * xs)] for j in range(k + 1)]
+    Wk = {i: to_fractions(W) for i, W in enumerate(d.weights(k))}
     eye_p = [[1 if a == c else 0 for c in range(d.p)] for a in range(d.p)]
     costs = D.sgd_costs(
         phis,
