@@ -33,8 +33,6 @@ prefix establishes no class: a ``has``/``lacks`` entry on a prefix is reported a
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -274,19 +272,12 @@ def document(
 
 
 def write_document(path: str | Path, doc: dict[str, Any]) -> Path:
-    """Write a document atomically (a temporary file in the same directory, then a rename)."""
+    """Write a document by the output rules of :mod:`oracles.outputs` (atomically; a device or FIFO
+    written through, a symlink followed, never renamed over)."""
+    from oracles.outputs import write_output
+
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(doc, indent=1, sort_keys=False) + "\n"
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=str(p.parent))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    if not p.parent.exists():
+        p.parent.mkdir(parents=True, exist_ok=True)
+    write_output(p, json.dumps(doc, indent=1, sort_keys=False) + "\n", what="--out")
     return p

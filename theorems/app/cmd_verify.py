@@ -1,56 +1,69 @@
 """``ltf verify``: check the thesis's claims and report computed verdicts with evidence.
 
-The checks run in worker processes (``--jobs``, default: the machine's cores) or on a Dask cluster
-(``--scheduler``); this process only coordinates, so an interrupt (SIGINT, SIGTERM) stops the run at
-once: the workers are terminated, nothing is written (an existing report and the witness folder are
-left as they were) and the exit status is 130 (SIGINT) or 143 (SIGTERM).  ``--out`` and
-``--witness-dir`` are checked before the run; the report and the witnesses are written atomically.
+The checks run in worker processes (``--jobs``, default: the machine's cores, at most
+:data:`theorems.engine.run.MAX_JOBS`) or on a Dask cluster (``--scheduler``); this process only
+coordinates, so an interrupt (SIGINT, SIGTERM) stops the run at once: the workers are terminated,
+nothing is written (an existing report and the witness folder are left as they were) and the exit
+status is 130 (SIGINT) or 143 (SIGTERM).  ``--out`` and ``--witness-dir`` are checked before the run
+(:mod:`oracles.outputs`: a device or FIFO such as ``/dev/null`` is written through, a symlink is
+followed, a folder or a socket is refused); the report, the witnesses and the manifest are written as
+one unit, so a failed write (a full disk) keeps the previous report with its witnesses.
+
+Exit status: 0 written (and no verdict of ``--fail-on`` met), 1 a verdict of ``--fail-on`` met, 2 bad
+usage or an output that cannot be written (one line), 130/143 interrupted.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import signal
 import sys
-from pathlib import Path
 
+from theorems.app.args import MAX_CHAPTER, MAX_SEED, claim_id, integer, not_applicable
 from theorems.engine.evidence import VERDICTS
+from theorems.engine.run import MAX_JOBS
 
 __all__ = ["add_arguments", "main"]
 
 FAIL_ON = (*VERDICTS, "proof-gap", "finding")
 
 
-def _positive_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, found {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, found {v}")
-    return v
-
-
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--chapter", type=int, help="only the claims of chapter N (and the claims they use)")
-    p.add_argument("--claim", action="append", metavar="ID", help="only this claim (repeatable; with what it uses)")
+    p.epilog = (
+        "Exit status: 0 written, 1 a --fail-on verdict met, 2 bad usage or an output that cannot be written "
+        "(one line), 130/143 interrupted (nothing written). Caps: --jobs 1.." + str(MAX_JOBS) + ", --seed 0..2^63-1."
+    )
+    p.add_argument(
+        "--chapter",
+        type=integer(1, MAX_CHAPTER, what="a chapter"),
+        help="only the claims of chapter N (and the claims they use)",
+    )
+    p.add_argument(
+        "--claim", action="append", type=claim_id, metavar="ID", help="only this claim (repeatable; with what it uses)"
+    )
     p.add_argument("--budget", choices=("quick", "standard", "deep"), default="standard", help="how hard to check")
-    p.add_argument("--seed", type=int, default=0, help="seed of every random choice (default 0)")
+    p.add_argument(
+        "--seed", type=integer(0, MAX_SEED, what="a seed"), default=0, help="seed of every random choice (default 0)"
+    )
     p.add_argument("--format", choices=("table", "md", "json", "junit"), default="table")
-    p.add_argument("--out", metavar="PATH", help="write the report here instead of standard output")
+    p.add_argument(
+        "--out",
+        metavar="PATH",
+        help="write the report here instead of standard output (a device or FIFO is written through, a symlink "
+        "followed; never renamed over)",
+    )
     p.add_argument("--witness-dir", metavar="DIR", default="witnesses", help="where refutation witnesses go")
     p.add_argument(
         "--jobs",
-        type=_positive_int,
-        default=os.cpu_count() or 1,
+        type=integer(1, MAX_JOBS, what="a number of worker processes"),
         metavar="N",
-        help="worker processes (default: the machine's cores); the report does not depend on it",
+        help=f"worker processes (default: the machine's cores; at most {MAX_JOBS}); the report does not depend on it",
     )
     p.add_argument(
         "--scheduler",
         metavar="ADDRESS",
-        help="run the claims on the Dask distributed cluster at ADDRESS (tcp://host:port; extra 'distributed')",
+        help="run the claims on the Dask distributed cluster at ADDRESS (tcp://host:port; extra 'distributed'; "
+        "excludes --jobs)",
     )
     p.add_argument(
         "--profile",
@@ -67,6 +80,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
+def default_jobs() -> int:
+    """The machine's cores, within :data:`~theorems.engine.run.MAX_JOBS`."""
+    return max(1, min(os.cpu_count() or 1, MAX_JOBS))
+
+
 def _fail_set(text: str) -> set[str]:
     out = {s.strip() for s in text.split(",") if s.strip()}
     bad = out - set(FAIL_ON)
@@ -75,39 +93,20 @@ def _fail_set(text: str) -> set[str]:
     return out
 
 
-def _writable_dir(d: Path, what: str) -> None:
-    """Create ``d`` if needed and prove it writable now, before the run (a temporary file)."""
-    import tempfile
-
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=d, prefix=".ltf-write-test-"):
-            pass
-    except OSError as exc:
-        raise ValueError(f"{what} {d}: not writable ({exc.strerror or exc})") from None
-
-
-class _Interrupted(BaseException):  # like KeyboardInterrupt: never caught as a check's error
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = signum
-
-
 def main(args: argparse.Namespace) -> int:
+    from oracles.outputs import OutputError, OutputSet, Terminated, check_folder, check_output
     from theorems.engine.claims import load_all
     from theorems.engine.report import profile_text, render
     from theorems.engine.run import run_claims
-    from theorems.engine.witness import atomic_write
 
     try:
         fail_on = _fail_set(args.fail_on)
+        if args.scheduler:
+            not_applicable(args, ["jobs"], "with --scheduler (the cluster's workers run the claims)")
         if args.out:
-            out = Path(args.out)
-            if out.is_dir():
-                raise ValueError(f"--out {out}: is a directory")
-            _writable_dir(out.parent if str(out.parent) else Path("."), "--out folder")
+            check_output(args.out, what="--out")
         if args.witness_dir:
-            _writable_dir(Path(args.witness_dir), "--witness-dir")
+            check_folder(args.witness_dir, what="--witness-dir")
     except ValueError as exc:
         print(f"ltf verify: {exc}", file=sys.stderr)
         return 2
@@ -121,54 +120,45 @@ def main(args: argparse.Namespace) -> int:
         print("ltf verify: no claims selected", file=sys.stderr)
         return 2
     requested = {c.id for c in reg.select(chapter=args.chapter, ids=args.claim, closure=False)}
-
-    def on_signal(signum: int, frame: object) -> None:
-        raise _Interrupted(signum)
-
-    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    outputs = OutputSet()
     kw = dict(
         budget=args.budget,
         seed=args.seed,
         witness_dir=args.witness_dir,
         requested=requested,
-        jobs=args.jobs,
+        jobs=args.jobs or default_jobs(),
         scheduler=args.scheduler,
+        outputs=outputs,
     )
     try:
-        show = not args.no_progress and sys.stderr.isatty()
-        if show:
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+        with outputs:
+            show = not args.no_progress and sys.stderr.isatty()
+            if show:
+                from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-            with Progress(
-                TextColumn("[bold]ltf verify"),
-                BarColumn(),
-                MofNCompleteColumn(),
-                TimeElapsedColumn(),
-                TextColumn("{task.description}"),
-                transient=True,
-            ) as bar:
-                task = bar.add_task("", total=len(claims))
+                with Progress(
+                    TextColumn("[bold]ltf verify"),
+                    BarColumn(),
+                    MofNCompleteColumn(),
+                    TimeElapsedColumn(),
+                    TextColumn("{task.description}"),
+                    transient=True,
+                ) as bar:
+                    task = bar.add_task("", total=len(claims))
 
-                def progress(c, r):
-                    if r is None:
+                    def progress(c, r):
                         bar.update(task, description=c.id)
-                    else:
-                        bar.update(task, description=c.id)
-                        bar.advance(task)
+                        if r is not None:
+                            bar.advance(task)
 
-                rep = run_claims(claims, progress=progress, **kw)
-        else:
-            rep = run_claims(claims, **kw)
-        text = render(rep, args.format)
+                    rep = run_claims(claims, progress=progress, **kw)
+            else:
+                rep = run_claims(claims, **kw)
+            text = render(rep, args.format)
+            if args.out:
+                outputs.stage(args.out, text, what="--out")
+            outputs.commit()  # the report, the witnesses and the manifest together
         if args.out:
-            try:
-                atomic_write(args.out, text)  # the old report stays whole if this fails
-            except OSError as exc:
-                print(
-                    f"ltf verify: --out {args.out}: {exc.strerror or exc}; the previous file is unchanged",
-                    file=sys.stderr,
-                )
-                return 2
             counts = ", ".join(f"{v}: {n}" for v, n in sorted(rep.by_verdict().items()))
             var = rep.by_verdict(variants=True)
             extra = f"; variants: {', '.join(f'{v}: {n}' for v, n in sorted(var.items()))}" if var else ""
@@ -180,8 +170,10 @@ def main(args: argparse.Namespace) -> int:
             sys.stdout.write(text)
         if args.profile:
             print(profile_text(rep), file=sys.stderr)
-    except (_Interrupted, KeyboardInterrupt) as exc:
-        signum = exc.signum if isinstance(exc, _Interrupted) else signal.SIGINT
+    except (Terminated, KeyboardInterrupt) as exc:
+        import signal
+
+        signum = exc.signum if isinstance(exc, Terminated) else signal.SIGINT
         name = signal.Signals(signum).name
         print(
             f"ltf verify: interrupted ({name}); no report written, "
@@ -189,12 +181,19 @@ def main(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 128 + int(signum)
-    except (ValueError, OSError) as exc:  # a scheduler that cannot be reached, a full disk, ...
+    except OutputError as exc:
         print(f"ltf verify: {exc}", file=sys.stderr)
         return 2
-    finally:
-        for s, h in previous.items():
-            signal.signal(s, h)
+    except OSError as exc:  # a full disk: nothing was put in place
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(
+            f"ltf verify: {where}{exc.strerror or exc}; the previous report and witness folder are unchanged",
+            file=sys.stderr,
+        )
+        return 2
+    except ValueError as exc:  # a scheduler that cannot be reached, ...
+        print(f"ltf verify: {' '.join(str(exc).split())}", file=sys.stderr)
+        return 2
     thesis = [r for r in rep.results if not r.claim.variant]
     hit = {r.verdict for r in thesis}
     if any(r.proof_gap for r in thesis):

@@ -14,13 +14,23 @@ Dask distributed cluster (the extra ``distributed``; every worker needs the pack
 claim's evidence depends only on the seed and the claim -- never on the process it ran in, the other
 claims that ran there, the machine's load or the time -- so the report is the same whichever way the
 checks ran, up to the timings.  Workers return their evidence; the witness files are written here,
-at the end, atomically (each file written under a temporary name and renamed), with a manifest of the
-run (``manifest.json``); witness files the same claims left from an earlier run are removed, so a
-rerun never replays a stale refutation.
+at the end, with a manifest of the run (``manifest.json``), as one unit with the report
+(:class:`oracles.outputs.OutputSet`: every file is written under a temporary name, then all are
+renamed into place, so a full disk keeps the previous witnesses, manifest and report together);
+witness files the same claims left from an earlier run are removed, so a rerun never replays a stale
+refutation.
+
+Workers
+-------
+At most :data:`MAX_JOBS` worker processes, and never more than there are groups of claims to run
+(claims of one module form a group).  A worker dies with its coordinator (``PR_SET_PDEATHSIG`` on
+Linux), and the coordinator terminates them on an interrupt, so ``SIGTERM`` ends a run, workers
+included, at once.
 """
 
 from __future__ import annotations
 
+import contextlib
 import time
 import traceback
 from collections.abc import Callable, Iterable
@@ -31,9 +41,19 @@ from typing import Any
 from theorems.engine.budget import Budget, Context, budget_named
 from theorems.engine.claims import Claim, Registry
 from theorems.engine.evidence import FINDINGS, Evidence, claim_verdict, proof_gaps, roll_up
-from theorems.engine.witness import atomic_write, witness_file_prefix, write_witness
+from theorems.engine.witness import witness_file_name, witness_file_prefix, witness_text
 
-__all__ = ["ClaimResult", "Report", "run_claims", "run_registry"]
+__all__ = ["ClaimResult", "Report", "run_claims", "run_registry", "MAX_JOBS", "check_jobs"]
+
+#: Most worker processes of one run (``--jobs``); a run never starts more than it has groups of claims.
+MAX_JOBS = 64
+
+
+def check_jobs(jobs: int) -> int:
+    """``jobs`` as a number of worker processes, or ``ValueError`` naming the cap."""
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= MAX_JOBS:
+        raise ValueError(f"jobs: expected 1..{MAX_JOBS} worker processes, found {jobs!r}")
+    return jobs
 
 
 @dataclass(frozen=True)
@@ -149,12 +169,27 @@ def _groups(claims: list[Claim]) -> list[list[str]]:
 
 def _worker_signals() -> None:
     """Workers leave interrupts to the coordinator (SIGINT ignored: a terminal's Ctrl-C reaches the
-    whole process group) and die at once on the SIGTERM with which it terminates them (the handler
-    a forked worker inherits from the coordinator is replaced by the default)."""
+    whole process group), die at once on the SIGTERM with which it terminates them (the handler a
+    forked worker inherits from the coordinator is replaced by the default, and the signals the
+    coordinator held back while forking are let through), and die with the coordinator (Linux's
+    ``PR_SET_PDEATHSIG``: no worker outlives a coordinator that was killed)."""
+    import os
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGTERM), 0, 0, 0)  # PR_SET_PDEATHSIG
+        if os.getppid() == 1:  # the coordinator died before the line above
+            os._exit(1)
+    except (OSError, AttributeError):  # not Linux: the coordinator's terminate() still ends the workers
+        pass
 
 
 def _results_in_processes(
@@ -167,11 +202,17 @@ def _results_in_processes(
     foreign = [c.id for c in claims if c.id not in REGISTRY or REGISTRY.get(c.id) is not c]
     if foreign:
         raise ValueError(f"jobs > 1 runs registered claims only (not registered: {foreign[:3]})")
+    from oracles.outputs import signals_held
+
     by_id = {c.id: c for c in claims}
     out: dict[str, Any] = {}
-    pool = mp.get_context("fork").Pool(processes=jobs, initializer=_worker_signals, maxtasksperchild=None)
+    groups = _groups(claims)
+    with signals_held():  # an interrupt while forking is delivered once the pool can be terminated
+        pool = mp.get_context("fork").Pool(
+            processes=min(jobs, len(groups)), initializer=_worker_signals, maxtasksperchild=None
+        )
     try:
-        pending = {i: pool.apply_async(work_group, (g, budget, seed)) for i, g in enumerate(_groups(claims))}
+        pending = {i: pool.apply_async(work_group, (g, budget, seed)) for i, g in enumerate(groups)}
         while pending:
             done = [i for i, f in pending.items() if f.ready()]
             for i in done:
@@ -220,16 +261,19 @@ def _results_on_cluster(
 
 # -- witnesses -----------------------------------------------------------------------------------------
 def _write_witnesses(
-    results: list[ClaimResult], wd: Path, *, budget: Budget, seed: int, started: str
+    results: list[ClaimResult], wd: Path, *, budget: Budget, seed: int, started: str, outputs: Any
 ) -> list[ClaimResult]:
-    """Write the run's witnesses atomically, with a manifest; return the results with witness paths."""
+    """Stage the run's witnesses and its manifest in ``outputs`` (an :class:`oracles.outputs.OutputSet`)
+    with the stale files of these claims scheduled for removal; return the results with witness paths.
+    Nothing appears in ``wd`` before the caller commits ``outputs``."""
     import hashlib
     import json
 
-    wd.mkdir(parents=True, exist_ok=True)
+    from oracles.files import CaseFormatError, read_json
+
     entries = []
     out = []
-    written: set[Path] = set()
+    written: set[str] = set()
     for r in results:
         evs = list(r.evidence)
         seen: dict[str, int] = {}
@@ -238,35 +282,38 @@ def _write_witnesses(
                 continue
             n = seen.get(ev.witness.relation, 0)
             seen[ev.witness.relation] = n + 1
-            path = write_witness(ev.witness, wd, index=n)  # atomic: a temporary file renamed
-            written.add(path.resolve())
-            evs[i] = ev.with_witness_path(str(path))
+            name = witness_file_name(ev.witness, index=n)
+            text = witness_text(ev.witness)
+            outputs.stage(wd / name, text, what="witness file", follow_symlinks=False)
+            written.add(name)
+            evs[i] = ev.with_witness_path(str(wd / name))
             entries.append(
                 {
-                    "file": path.name,
+                    "file": name,
                     "claim": r.claim.id,
                     "relation": ev.witness.relation,
-                    "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                    "sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(),
                 }
             )
         out.append(replace(r, evidence=tuple(evs)))
-    # witness files of these claims left by an earlier run are stale: remove them
+    # witness files of these claims left by an earlier run are stale: remove them (regular files only)
     for r in results:
-        for old in wd.glob(witness_file_prefix(r.claim.id) + "*.json"):
-            if old.resolve() in written:
+        for old in sorted(wd.glob(witness_file_prefix(r.claim.id) + "*.json")):
+            if old.name in written or old.is_symlink() or not old.is_file():
                 continue
             try:  # the prefix of ch3.x.y also matches ch3.x.y.corrected: remove only this claim's files
-                if json.loads(old.read_text(encoding="utf-8")).get("claim") == r.claim.id:
-                    old.unlink(missing_ok=True)
-            except (OSError, ValueError, AttributeError):
+                doc = read_json(old, 4 * 1024 * 1024, max_depth=8)
+            except CaseFormatError:
                 continue
+            if isinstance(doc, dict) and doc.get("claim") == r.claim.id:
+                outputs.remove(old)
     manifest = {
         "schema": "ltf-witness-manifest/1",
         "run": {"budget": budget.name, "seed": int(seed), "started": started},
         "claims": [r.claim.id for r in results],
         "witnesses": entries,
     }
-    atomic_write(wd / "manifest.json", json.dumps(manifest, indent=2) + "\n")
+    outputs.stage(wd / "manifest.json", json.dumps(manifest, indent=2) + "\n", what="manifest", follow_symlinks=False)
     return out
 
 
@@ -280,6 +327,7 @@ def run_claims(
     progress: Callable[[Claim, ClaimResult | None], None] | None = None,
     jobs: int = 1,
     scheduler: Any = None,
+    outputs: Any = None,
 ) -> Report:
     """Run every claim's check, decide verdicts, roll them up and find proof gaps; write the witnesses.
 
@@ -291,13 +339,16 @@ def run_claims(
         Every random choice derives from it and the claim id.
     witness_dir : path or None
         Where the witnesses (and ``manifest.json``) go; ``None`` writes none.
+    outputs : oracles.outputs.OutputSet, optional
+        Stage the witnesses there (the caller adds the report and commits them together); without
+        it they are written before this returns.
     requested : iterable of str, optional
         The ids asked for (the others were added as what they use).
     progress : callable, optional
         ``progress(claim, None)`` before a claim runs in this process and ``progress(claim, result)``
         after it (with workers, only after).
     jobs : int
-        Worker processes (1: run here).
+        Worker processes (1: run here; at most :data:`MAX_JOBS`).
     scheduler : str or distributed.Client, optional
         A Dask scheduler address (or client): run the claims on that cluster.
 
@@ -307,8 +358,7 @@ def run_claims(
         The same whatever ``jobs`` or ``scheduler`` (up to the timings).
     """
     b = budget_named(budget) if isinstance(budget, str) else budget
-    if int(jobs) < 1:
-        raise ValueError(f"jobs: expected a positive number of worker processes, found {jobs}")
+    jobs = check_jobs(jobs)
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     t0 = time.perf_counter()
     claims = list(claims)
@@ -342,18 +392,13 @@ def run_claims(
     gaps = proof_gaps({r.claim.id: r.verdict for r in results}, uses)
     results = [replace(r, proof_gap=tuple(gaps.get(r.claim.id, ()))) for r in results]
     if wd is not None:
-        import signal
-        import threading
+        from oracles.outputs import OutputSet, check_folder
 
-        main_thread = threading.current_thread() is threading.main_thread()
-        sigs = {signal.SIGINT, signal.SIGTERM}
-        if main_thread:  # an interrupt waits until the witness folder is whole again
-            signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
-        try:
-            results = _write_witnesses(results, wd, budget=b, seed=int(seed), started=started)
-        finally:
-            if main_thread:
-                signal.pthread_sigmask(signal.SIG_UNBLOCK, sigs)
+        check_folder(wd, what="--witness-dir")
+        with OutputSet() if outputs is None else contextlib.nullcontext(outputs) as staged:
+            results = _write_witnesses(results, wd, budget=b, seed=int(seed), started=started, outputs=staged)
+            if outputs is None:
+                staged.commit()
     return Report(tuple(results), b.name, int(seed), time.perf_counter() - t0, started)
 
 

@@ -24,27 +24,32 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from theorems.engine.claims import Measure, Registry, Relation
+from theorems.engine.claims import UNEVALUABLE, Measure, Registry, Relation
 from theorems.engine.evidence import Witness
 from theorems.engine.numeric import Decision, decide, exact_inputs
 
 __all__ = [
     "WitnessError",
-    "atomic_write",
     "witness_file_prefix",
+    "witness_file_name",
+    "witness_text",
     "write_witness",
     "read_witness",
     "replay",
     "ReplayResult",
     "hypotheses_broken",
+    "is_claim_id",
     "MAX_BYTES",
+    "MAX_ID",
 ]
 
 MAX_BYTES = 4 * 1024 * 1024
 _KEYS_REQUIRED = {"schema", "claim", "relation", "inputs", "test", "margin"}
 _KEYS_OPTIONAL = {"text", "radius", "quantities", "backend", "precision_bits", "found_by"}
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
-_ID = re.compile(r"^ch\d+(\.[a-z0-9][a-z0-9-]*)+$")
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}", re.ASCII)
+_ID = re.compile(r"ch[0-9]{1,3}(\.[a-z0-9][a-z0-9-]*)+", re.ASCII)
+#: Longest claim id (it becomes a file name of the witness folder and of the site).
+MAX_ID = 160
 
 
 class WitnessError(ValueError):
@@ -55,44 +60,41 @@ def _safe_name(s: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]", "_", s)
 
 
-def atomic_write(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, flushed to disk, then
-    renamed over ``path`` -- an interrupted or failed write (a full disk) leaves the old file intact.
-
-    Raises
-    ------
-    OSError
-        The folder is not writable or the disk is full (the temporary file is removed).
-    """
-    import os
-    import tempfile
-
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def witness_file_prefix(claim_id: str) -> str:
     """The start of the names of a claim's witness files (``<claim>.``)."""
     return _safe_name(claim_id) + "."
 
 
-def write_witness(w: Witness, directory: str | Path, *, index: int = 0) -> Path:
-    """Write ``w`` as ``<claim>.<relation>[.<index>].json`` in ``directory`` (created), atomically;
-    return the path."""
-    d = Path(directory)
-    d.mkdir(parents=True, exist_ok=True)
+def is_claim_id(text: Any) -> bool:
+    """Whether ``text`` is a claim id ``ch<N>.<topic>...``: ASCII, at most :data:`MAX_ID` characters,
+    nothing after the last segment (a trailing newline is not an id)."""
+    return isinstance(text, str) and len(text) <= MAX_ID and _ID.fullmatch(text) is not None
+
+
+def witness_file_name(w: Witness, *, index: int = 0) -> str:
+    """The file name of ``w`` in a witness folder: ``<claim>.<relation>[.<index>].json``."""
     suffix = f".{index}" if index else ""
-    path = d / f"{witness_file_prefix(w.claim)}{_safe_name(w.relation)}{suffix}.json"
-    atomic_write(path, json.dumps(w.as_dict(), indent=2, sort_keys=False) + "\n")
+    return f"{witness_file_prefix(w.claim)}{_safe_name(w.relation)}{suffix}.json"
+
+
+def witness_text(w: Witness) -> str:
+    """The JSON text of a witness file."""
+    return json.dumps(w.as_dict(), indent=2, sort_keys=False) + "\n"
+
+
+def write_witness(w: Witness, directory: str | Path, *, index: int = 0, outputs: Any = None) -> Path:
+    """Write ``w`` as :func:`witness_file_name` in ``directory`` (created) by the output rules of
+    :mod:`oracles.outputs` (a symlink or anything but a regular file at that name is refused); with
+    ``outputs`` (an :class:`~oracles.outputs.OutputSet`) the file is staged and appears at its commit.
+    Return the path."""
+    from oracles.outputs import OutputSet, check_folder
+
+    d = check_folder(directory, what="--witness-dir")
+    path = d / witness_file_name(w, index=index)
+    out = outputs if outputs is not None else OutputSet()
+    out.stage(path, witness_text(w), what="witness file", follow_symlinks=False)
+    if outputs is None:
+        out.commit()
     return path
 
 
@@ -123,6 +125,8 @@ def read_witness(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
         raise WitnessError(str(exc)) from None
     if not isinstance(raw, dict):
         raise WitnessError(f"{path}: top level must be an object")
+    if raw.get("schema") == "ltf-witness-manifest/1":
+        raise WitnessError(f"{path}: a run's manifest, not a witness; replay the witness files it lists")
     keys = set(raw)
     missing = _KEYS_REQUIRED - keys
     if missing:
@@ -138,15 +142,15 @@ def read_witness(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
     for k in ("text", "radius", "backend", "found_by"):
         if k in raw and not isinstance(raw[k], str):
             raise WitnessError(f"{path}: {k} must be a string")
-    if not _ID.match(raw["claim"]):
-        raise WitnessError(f"{path}: claim {raw['claim']!r} is not a claim id")
+    if not is_claim_id(raw["claim"]):
+        raise WitnessError(f"{path}: claim {raw['claim'][:80]!r} is not a claim id")
     if raw["test"] not in (">0", ">=0", "==0"):
         raise WitnessError(f"{path}: test {raw['test']!r} not one of >0, >=0, ==0")
     if not isinstance(raw["inputs"], dict):
         raise WitnessError(f"{path}: inputs must be an object")
     inputs = {}
     for k, v in raw["inputs"].items():
-        if not _NAME.match(k):
+        if not _NAME.fullmatch(k):
             raise WitnessError(f"{path}: input name {k!r} is not an identifier")
         inputs[k] = _check_value(v, f"inputs.{k}")
     return raw, inputs
@@ -177,8 +181,11 @@ def replay(path: str | Path, registry: Registry, *, max_prec: int = 8192) -> Rep
             raise WitnessError(f"{path}: inputs: {why}")
     try:
         d = decide(rel, inputs, start_prec=256, max_prec=max_prec, try_exact=True, refine_equalities=True)
-    except (KeyError, TypeError, IndexError) as exc:
-        raise WitnessError(f"{path}: inputs do not fit relation {rel.name}: {type(exc).__name__}: {exc}") from None
+    except (KeyError, TypeError, IndexError, ValueError, ArithmeticError, AttributeError) as exc:
+        why = " ".join(str(exc).split())[:200]
+        raise WitnessError(f"{path}: inputs do not fit relation {rel.name}: {type(exc).__name__}: {why}") from None
+    if d.status == "outside" and f"({UNEVALUABLE}:" in (d.outside or ""):
+        raise WitnessError(f"{path}: inputs do not fit the claim: hypothesis {d.outside}")
     if d.status == "fails":
         mismatch = _stored_mismatch(raw, d)
         if mismatch:
