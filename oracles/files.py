@@ -96,6 +96,11 @@ def _number(token: str) -> _Num:
     return _Num(token)
 
 
+def _float(token: str) -> float:
+    check_number_token(token)
+    return float(token)
+
+
 def _int(token: str) -> int | _Num:
     check_number_token(token)
     if len(token) > 30:
@@ -173,10 +178,14 @@ def _depth(text: str) -> int:
     return best
 
 
-def read_json(path: str | Path, max_bytes: int = MAX_BYTES, *, max_depth: int = MAX_DEPTH) -> Any:
+def read_json(
+    path: str | Path, max_bytes: int = MAX_BYTES, *, max_depth: int = MAX_DEPTH, exact_numbers: bool = True
+) -> Any:
     """Parse an untrusted JSON file strictly (see the module docstring for the rules): size- and
     depth-limited, a regular file only, ASCII numbers with bounded exponents, no NaN/Infinity, no
-    duplicate keys; non-integer numbers are kept as their text (read later by ``parse_exact``).
+    duplicate keys; non-integer numbers are kept as their text (read later by ``parse_exact``), or
+    with ``exact_numbers=False`` read as floats (documents whose numbers are only displayed, such
+    as reports), and integers of more than 30 digits are kept as their text.
 
     Raises
     ------
@@ -193,7 +202,13 @@ def read_json(path: str | Path, max_bytes: int = MAX_BYTES, *, max_depth: int = 
     if d > max_depth:
         raise CaseFormatError(p, f"nested {d} levels deep (the limit is {max_depth})")
     try:
-        return json.loads(text, parse_float=_number, parse_int=_int, parse_constant=_reject, object_pairs_hook=_no_dups)
+        return json.loads(
+            text,
+            parse_float=_number if exact_numbers else _float,
+            parse_int=_int,
+            parse_constant=_reject,
+            object_pairs_hook=_no_dups,
+        )
     except RecursionError:
         raise CaseFormatError(p, "nested too deeply") from None
     except ValueError as exc:

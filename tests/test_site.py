@@ -333,7 +333,7 @@ def test_several_reports_show_the_verdict_of_each_budget_run(tmp_path, report):
 @pytest.mark.parametrize(
     "content, expect",
     [
-        ("{not json", "not JSON"),
+        ("{not json", "not valid JSON"),
         ('{"schema": "ltf-report/2"}', "schema"),
         ("[1, 2]", "a JSON object"),
         (None, "claims[0].id"),

@@ -10,23 +10,35 @@ The thesis text is found as the other commands find it (``../shared`` or ``$LTF_
 overrides).  ``--figures`` also draws the reproducible figures into the site (``ltf reproduce``;
 about a minute here); without it the figures page says how to draw each one.
 
-Exit codes: 0 written; 2 bad usage, a bad report file, or a folder that is not a site (one line each).
+Witness files are copied into the site only from the witness folder (``--witness-dir``, default
+``witnesses``: the folder ``ltf verify`` wrote them to), looked up by file name: a path inside a report
+is never opened.  Every report is read and checked before anything is written; each bad one gets one
+line.  Caps: a report of at most 64 MB and 20000 claims, a thesis text of at most 16 MB; the site's
+size is linear in the report's (links lists and graphs are bounded, every link is in ``links.json``).
+
+Exit codes: 0 written; 2 bad usage, any bad report file (one line each, nothing written), or a folder
+that is not a site; 143 on SIGTERM (the previous site kept, no temporary folder left).
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
+
+from theorems.app.args import MAX_CHAPTER, MAX_SEED, claim_id, integer, not_applicable
+from theorems.engine.run import MAX_JOBS
 
 __all__ = ["add_arguments", "main", "figure_entries"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.epilog = (
+        "Exit status: 0 written, 2 bad usage or a bad report (one line each; nothing written), 143 interrupted. "
+        "Caps: reports of at most 64 MB and 20000 claims; --jobs 1.." + str(MAX_JOBS) + "."
+    )
     p.add_argument(
         "reports", nargs="*", metavar="REPORT.json", help="ltf verify --format json reports (first: primary)"
     )
@@ -34,14 +46,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--thesis", metavar="FILE", help="the thesis text (default: ../shared/thesis/... or $LTF_SHARED)")
     p.add_argument("--figures", action="store_true", help="draw the reproducible figures into the site")
     p.add_argument("--no-witnesses", action="store_true", help="do not copy the witness files into the site")
-    g = p.add_argument_group("without a report: run ltf verify first")
-    g.add_argument("--budget", choices=("quick", "standard", "deep"), default="standard")
-    g.add_argument("--chapter", type=int, help="only chapter N (and the claims it uses)")
-    g.add_argument("--claim", action="append", metavar="ID", help="only this claim (repeatable; with what it uses)")
-    g.add_argument("--seed", type=int, default=0)
-    g.add_argument("--witness-dir", metavar="DIR", default="witnesses", help="where refutation witnesses go")
+    p.add_argument(
+        "--witness-dir",
+        metavar="DIR",
+        help="the witness folder: where ltf verify wrote (with REPORT files) or writes (without) the witnesses; "
+        "only files of this folder, by name, are copied into the site (default: witnesses)",
+    )
+    g = p.add_argument_group("without a report: run ltf verify first (these do not apply to REPORT files)")
+    g.add_argument("--budget", choices=("quick", "standard", "deep"), help="as ltf verify (default: standard)")
     g.add_argument(
-        "--jobs", type=int, default=os.cpu_count() or 1, metavar="N", help="worker processes (as ltf verify)"
+        "--chapter", type=integer(1, MAX_CHAPTER, what="a chapter"), help="only chapter N (and the claims it uses)"
+    )
+    g.add_argument(
+        "--claim", action="append", type=claim_id, metavar="ID", help="only this claim (repeatable; with what it uses)"
+    )
+    g.add_argument("--seed", type=integer(0, MAX_SEED, what="a seed"), help="as ltf verify (default 0)")
+    g.add_argument(
+        "--jobs",
+        type=integer(1, MAX_JOBS, what="a number of worker processes"),
+        metavar="N",
+        help=f"worker processes (as ltf verify; at most {MAX_JOBS})",
     )
 
 
@@ -95,6 +119,7 @@ def figure_entries(
 
 
 def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
+    from theorems.app.cmd_verify import default_jobs
     from theorems.app.site import ReportError
     from theorems.engine.claims import load_all
     from theorems.engine.report import to_json
@@ -108,38 +133,59 @@ def _run_verify(args: argparse.Namespace) -> dict[str, Any]:
     if not claims:
         raise ReportError(f"--chapter {args.chapter}: no claims")
     requested = {c.id for c in reg.select(chapter=args.chapter, ids=args.claim, closure=False)}
-    print(f"ltf report: running ltf verify on {len(claims)} claims at the {args.budget} budget ...", file=sys.stderr)
-    if args.jobs < 1:
-        raise ReportError(f"--jobs: expected a positive number of worker processes, found {args.jobs}")
+    budget = args.budget or "standard"
+    print(f"ltf report: running ltf verify on {len(claims)} claims at the {budget} budget ...", file=sys.stderr)
     rep = run_claims(
         claims,
-        budget=args.budget,
-        seed=args.seed,
-        witness_dir=args.witness_dir,
+        budget=budget,
+        seed=args.seed or 0,
+        witness_dir=args.witness_dir or "witnesses",
         requested=requested,
-        jobs=args.jobs,
+        jobs=args.jobs or default_jobs(),
     )
     return to_json(rep)
 
 
+def _load_all(paths: list[str]) -> list[dict[str, Any]] | None:
+    """Every report read and checked; each bad one is one line on standard error (None if any: then
+    nothing is written)."""
+    from theorems.app.site import ReportError, load_report
+
+    out, bad = [], 0
+    for p in paths:
+        try:
+            out.append(load_report(p))
+        except ReportError as exc:
+            print(f"ltf report: error: {exc}", file=sys.stderr)
+            bad += 1
+    return None if bad else out
+
+
 def main(args: argparse.Namespace) -> int:
-    from theorems.app.site import ReportError, SiteError, ThesisText, build_site, load_report, thesis_path
+    from oracles.outputs import temporary_folder
+    from theorems.app.site import ReportError, SiteError, ThesisText, build_site, thesis_path
     from theorems.app.site.build import check_target
     from theorems.engine.claims import load_all
 
     try:
-        check_target(Path(args.html))
         if args.reports:
-            reports = [load_report(p) for p in args.reports]
+            not_applicable(args, ["budget", "chapter", "claim", "seed", "jobs"], "to REPORT files (only to a run)")
+        if args.no_witnesses and args.reports:
+            not_applicable(args, ["witness_dir"], "with --no-witnesses and REPORT files")
+        check_target(Path(args.html))
+        tpath = Path(args.thesis) if args.thesis else thesis_path()
+        if args.reports:
+            reports = _load_all(args.reports)
+            if reports is None:
+                return 2
             names = [Path(p).name for p in args.reports]
         else:
             reports = [_run_verify(args)]
             names = [
-                f"ltf verify --budget {args.budget}"
+                f"ltf verify --budget {args.budget or 'standard'}"
                 + (f" --chapter {args.chapter}" if args.chapter else "")
                 + "".join(f" --claim {i}" for i in args.claim or ())
             ]
-        tpath = Path(args.thesis) if args.thesis else thesis_path()
         thesis, note = None, ""
         try:
             thesis = ThesisText.from_file(tpath)
@@ -148,8 +194,8 @@ def main(args: argparse.Namespace) -> int:
                 raise ReportError(f"--thesis {tpath}: {getattr(exc, 'strerror', None) or exc}") from None
             note = f"The thesis text was not found at {tpath} (set LTF_SHARED or --thesis): no passage is shown."
             print(f"ltf report: {note}", file=sys.stderr)
-        with tempfile.TemporaryDirectory(prefix="ltf-figures-") as tmp:
-            entries = figure_entries(load_all(), draw_into=Path(tmp) if args.figures else None)
+        with temporary_folder(prefix="ltf-figures-") as tmp:
+            entries = figure_entries(load_all(), draw_into=tmp if args.figures else None)
             res = build_site(
                 reports,
                 args.html,
@@ -157,12 +203,15 @@ def main(args: argparse.Namespace) -> int:
                 thesis=thesis,
                 thesis_note=note,
                 figures=entries,
-                copy_witnesses=not args.no_witnesses,
+                witness_dir=None if args.no_witnesses else Path(args.witness_dir or "witnesses"),
             )
-    except (ReportError, SiteError) as exc:
-        print(f"ltf report: error: {exc}", file=sys.stderr)
+    except (ReportError, SiteError, ValueError) as exc:
+        print(f"ltf report: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
-    graphs = ", ".join(f"chapter {ch}: {n} nodes, {e} edges" for ch, (n, e) in res.graphs.items())
+    items = list(res.graphs.items())
+    graphs = ", ".join(f"chapter {ch}: {n} nodes, {e} edges" for ch, (n, e) in items[:12])
+    if len(items) > 12:
+        graphs += f", and {len(items) - 12} more chapters"
     print(
         f"ltf report: {res.claims} claim pages ({res.located} with their thesis passage), {res.pages} pages in all, "
         f"{res.witnesses} witness files copied; graphs: {graphs} -> {res.path / 'index.html'}"

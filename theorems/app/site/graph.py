@@ -16,6 +16,12 @@ reduction by the barycenter heuristic, dummy vertices routing long edges).  It i
 library whose wheels bundle its C core, so ``pip install`` is all it needs -- no Graphviz binary
 -- and it lays out a few hundred nodes in milliseconds.  Layers run left to right, so a wide layer
 becomes a tall column that scrolls, and labels are never squeezed.
+
+Size: a long edge is drawn through one bend per layer it crosses, so a graph whose claims each use
+all earlier ones would need cubically many.  When more than :data:`MAX_EDGES` edges or
+:data:`MAX_BENDS` bends would be drawn, the graph is drawn with its transitive reduction (an edge
+implied by a longer path is left out, and the page says how many); when that is still too large,
+its claims are set out in rows without edges.  Every edge is always in the site's ``links.json``.
 """
 
 from __future__ import annotations
@@ -49,6 +55,11 @@ _LABEL_CHARS = 33
 
 _RESULTS = ("theorem", "lemma", "proposition", "corollary")
 
+#: Most edges of one drawn graph (beyond, its transitive reduction is drawn).
+MAX_EDGES = 3000
+#: Most bends (layers crossed by long edges) of one drawn graph (beyond, its transitive reduction is drawn).
+MAX_BENDS = 12_000
+
 
 @dataclass(frozen=True)
 class Graph:
@@ -61,6 +72,8 @@ class Graph:
     edges: tuple[tuple[str, str, str], ...]  # (from, to, "uses" | "corrects")
     boxes: Mapping[str, tuple[float, float]]  # node -> top-left corner
     layout: str
+    total_edges: int = -1  # edges of the claims, drawn or not (-1: all drawn)
+    note: str = ""  # what was left out of the drawing, and why
 
 
 def _short(cid: str, chapter: int) -> str:
@@ -128,19 +141,100 @@ def _routes(ext: Any, n: int, m: int, coords: Sequence[Sequence[float]]) -> list
     return out
 
 
+def _order(n: int, edges: Sequence[tuple[int, int]]) -> list[int] | None:
+    """A topological order of ``0..n-1`` (Kahn), or None when the edges hold a cycle."""
+    succ: list[list[int]] = [[] for _ in range(n)]
+    indeg = [0] * n
+    for a, b in edges:
+        succ[a].append(b)
+        indeg[b] += 1
+    todo = [v for v in range(n) if indeg[v] == 0]
+    out = []
+    while todo:
+        v = todo.pop()
+        out.append(v)
+        for w in succ[v]:
+            indeg[w] -= 1
+            if indeg[w] == 0:
+                todo.append(w)
+    return out if len(out) == n else None
+
+
+def _bends(n: int, edges: Sequence[tuple[int, int]], order: list[int]) -> int:
+    """Bends a layered drawing needs: the layers each edge crosses (longest-path layers)."""
+    layer = [0] * n
+    succ: list[list[int]] = [[] for _ in range(n)]
+    for a, b in edges:
+        succ[a].append(b)
+    for v in order:
+        for w in succ[v]:
+            layer[w] = max(layer[w], layer[v] + 1)
+    return sum(max(0, abs(layer[b] - layer[a]) - 1) for a, b in edges)
+
+
+def _reduction(n: int, edges: Sequence[tuple[int, int]], order: list[int]) -> set[int]:
+    """Indices of the edges of the transitive reduction of a DAG (bit sets of reachable nodes)."""
+    pos = {v: k for k, v in enumerate(order)}
+    out_edges: list[list[tuple[int, int]]] = [[] for _ in range(n)]
+    for k, (a, b) in enumerate(edges):
+        out_edges[a].append((b, k))
+    reach = [0] * n
+    keep: set[int] = set()
+    for v in reversed(order):
+        r = 0
+        for w, k in sorted(out_edges[v], key=lambda e: pos[e[0]]):
+            if not (r >> w) & 1:
+                keep.add(k)
+                r |= reach[w] | (1 << w)
+            else:
+                r |= reach[w]
+        reach[v] = r
+    # parallel edges (a uses and a corrects edge between the same claims) both stay
+    pairs = {edges[k] for k in keep}
+    return {k for k, e in enumerate(edges) if e in pairs}
+
+
+def _drawable(ranked: list[str], edges: list[tuple[str, str, str]]) -> tuple[list[tuple[str, str, str]], str]:
+    """The edges to draw within :data:`MAX_EDGES` and :data:`MAX_BENDS`, and a note on what is left out."""
+    index = {i: k for k, i in enumerate(ranked)}
+    pairs = [(index[a], index[b]) for a, b, _ in edges]
+    order = _order(len(ranked), pairs)
+    if order is not None and len(edges) <= MAX_EDGES and _bends(len(ranked), pairs, order) <= MAX_BENDS:
+        return edges, ""
+    if order is not None:
+        keep = _reduction(len(ranked), pairs, order)
+        kept = [e for k, e in enumerate(edges) if k in keep]
+        kp = [pairs[k] for k in sorted(keep)]
+        if len(kept) <= MAX_EDGES and _bends(len(ranked), kp, order) <= MAX_BENDS:
+            why = (
+                f"{len(edges) - len(kept)} of the {len(edges)} edges are implied by longer paths and not drawn "
+                "(transitive reduction; every edge is in links.json)"
+            )
+            return kept, why
+    why = (
+        f"the {len(edges)} edges are too many to draw (more than {MAX_EDGES} edges or {MAX_BENDS} bends"
+        + (", or a cycle" if order is None else "")
+        + "); the claims are set out in rows and every edge is in links.json"
+    )
+    return [], why
+
+
 def chapter_graph(
     chapter: int,
     claims: Mapping[str, Mapping[str, Any]],
     *,
     href: Callable[[str], str],
     labels: Mapping[str, str] | None = None,
+    own: Sequence[Mapping[str, Any]] | None = None,
 ) -> Graph:
-    """Draw the graph of ``chapter``'s claims (``claims``: every claim of the report by id).
+    """Draw the graph of ``chapter``'s claims (``claims``: every claim of the report by id; ``own``:
+    the chapter's claims, when the caller has them at hand).
 
     ``href(id)`` gives each node's link; ``labels`` optional text per id (default: the id without
-    ``ch<N>.``).
+    ``ch<N>.``).  The drawing stays within :data:`MAX_EDGES` and :data:`MAX_BENDS` (module docstring).
     """
-    own = [c for c in claims.values() if c["ref"]["chapter"] == chapter]
+    if own is None:
+        own = [c for c in claims.values() if c["ref"]["chapter"] == chapter]
     ids = [c["id"] for c in own]
     members = set(ids)
     edges: list[tuple[str, str, str]] = []
@@ -158,7 +252,11 @@ def chapter_graph(
     nodes = ids + external
     linked = {a for a, _, _ in edges} | {b for _, b, _ in edges}
     ranked = [i for i in nodes if i in linked]
-    alone = [i for i in nodes if i not in linked]
+    total = len(edges)
+    edges, note = _drawable(ranked, edges)
+    if not edges:
+        ranked = []
+    alone = [i for i in nodes if i not in ranked]
     index = {i: k for k, i in enumerate(ranked)}
     boxes: dict[str, tuple[float, float]] = {}
     paths: list[tuple[str, str, str, list[tuple[float, float]]]] = []
@@ -266,4 +364,6 @@ def chapter_graph(
         tuple(edges),
         boxes,
         "igraph Sugiyama" if ranked else "rows (no edges)",
+        total,
+        note,
     )

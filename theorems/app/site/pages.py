@@ -1,5 +1,11 @@
 """The site's pages as HTML text: the overview, a page per chapter, per graph, per claim, the figures
 and the search page.  Every value from a report is escaped; every link is relative.
+
+Sizes are linear in the report's: a claim page lists at most :data:`MAX_LINKS` of its uses, users,
+references, failing steps and corrected forms (then a count; every link is in the site's
+``links.json``), a verdict names at most :data:`MAX_RESTS` of the claims it rests on, a statement
+quoted on another claim's page is cut at :data:`MAX_QUOTE` characters, and the navigation names at
+most :data:`MAX_NAV` chapters (the overview lists them all).
 """
 
 from __future__ import annotations
@@ -15,9 +21,17 @@ from theorems.app.site.model import Site, counts, is_finding
 from theorems.app.site.thesis import Passage
 from theorems.engine.evidence import VERDICTS
 
-__all__ = ["FigureEntry", "Pages", "claim_file"]
+__all__ = ["FigureEntry", "Pages", "claim_file", "MAX_LINKS", "MAX_RESTS", "MAX_NAV", "MAX_QUOTE"]
 
 _MAX_VALUE = 1500  # characters of one evidence detail shown
+#: Links of one list on a claim page (uses, used by, ...); the rest are counted and in links.json.
+MAX_LINKS = 60
+#: Claims named in one verdict's "rests on".
+MAX_RESTS = 4
+#: Chapters named in the navigation bar of every page.
+MAX_NAV = 16
+#: Characters of a statement quoted on another claim's page.
+MAX_QUOTE = 2000
 
 
 @dataclass(frozen=True)
@@ -67,7 +81,8 @@ def _verdict_cell(c: Mapping[str, Any]) -> str:
     text = c["verdict"]
     below = [x for x in c.get("rests_on", []) if x != c["id"]]
     if below:
-        text += " (rests on " + ", ".join(below) + ")"
+        more = f" and {len(below) - MAX_RESTS} more" if len(below) > MAX_RESTS else ""
+        text += " (rests on " + ", ".join(below[:MAX_RESTS]) + more + ")"
     elif c["own_verdict"] != c["verdict"]:
         text += f" (own: {c['own_verdict']})"
     return _badge(c["verdict"], text) + _tags(c)
@@ -115,8 +130,11 @@ class Pages:
     def _page(self, title: str, body: str, *, depth: int = 0, wide: bool = False) -> str:
         up = "../" * depth
         nav = [f'<a class="brand" href="{up}index.html">ltf verdicts</a>', f'<a href="{up}index.html">Overview</a>']
-        for ch in self.site.chapters():
+        chapters = self.site.chapters()
+        for ch in chapters[:MAX_NAV]:
             nav.append(f'<a href="{up}chapter-{ch}.html">Chapter {ch}</a>')
+        if len(chapters) > MAX_NAV:
+            nav.append(f'<a href="{up}index.html#chapters">{len(chapters) - MAX_NAV} more chapters</a>')
         nav += [f'<a href="{up}figures.html">Figures</a>', f'<a href="{up}search.html">Search</a>']
         run = self.site.primary["run"]
         foot = (
@@ -261,7 +279,7 @@ class Pages:
                 f"have no page: {_e(', '.join(extra))}</p>"
             )
         body += [
-            "<h2>Verdicts per chapter</h2>",
+            '<h2 id="chapters">Verdicts per chapter</h2>',
             "<p class=muted>Headline verdicts of the thesis's claims (the claims they use taken into account); "
             "labelled variants are counted apart and are never findings.</p>",
             self._counts_table(self.site.chapters()),
@@ -296,8 +314,8 @@ class Pages:
             if not c.get("variant"):
                 sections.setdefault(c["ref"]["section"], []).append(c)
 
-        def key(s: str) -> tuple[int, ...]:
-            return tuple(int(x) if x.isdigit() else 0 for x in s.split("."))
+        def key(s: str) -> tuple[int, ...]:  # sections are checked: at most 3 ASCII digits per part
+            return tuple(int(x) if x.isascii() and x.isdigit() and len(x) <= 9 else 0 for x in s.split("."))
 
         rows = []
         for sec in sorted(sections, key=key):
@@ -347,12 +365,14 @@ class Pages:
         )  # fmt: skip
         body = [
             f"<h1>Dependency graph of chapter {ch}</h1>",
-            f"<p>{len(g.nodes)} claims, {len(g.edges)} edges; layout: {_e(g.layout)} "
+            f"<p>{len(g.nodes)} claims, {g.total_edges if g.total_edges >= 0 else len(g.edges)} edges; "
+            f"layout: {_e(g.layout)} "
             "(python-igraph). As in the Lean blueprints, a node shows two statuses: its <b>fill</b> is the "
             "headline verdict (with the claims it uses taken into account), its <b>border</b> the claim's own "
             "verdict. Hover a node to highlight its edges; click it for its page.</p>",
             f'<div class="legend">{keys}</div>',
             f'<p class="muted">{_e(shapes)}</p>',
+            f'<p class="note">Not drawn: {_e(g.note)}.</p>' if g.note else "",
             '<div class="controls"><button id="zoom-in" type="button">zoom in</button>'
             '<button id="zoom-out" type="button">zoom out</button><button id="zoom-reset" type="button">100%</button>'
             '<input id="graph-find" type="search" placeholder="find a claim in the graph"> <span id="graph-found" '
@@ -459,7 +479,10 @@ class Pages:
         def section(title: str, ids: Sequence[str], empty: str = "none") -> None:
             out.append(f"<h2>{_e(title)} ({len(ids)})</h2>")
             if ids:
-                out.append("<ul class=links>" + "".join(f"<li>{self._link(i, d)}</li>" for i in ids) + "</ul>")
+                out.append(
+                    "<ul class=links>" + "".join(f"<li>{self._link(i, d)}</li>" for i in ids[:MAX_LINKS]) + "</ul>"
+                )
+                out.append(self._more(ids, d))
             else:
                 out.append(f'<p class="muted">{_e(empty)}</p>')
 
@@ -475,26 +498,57 @@ class Pages:
             out.append("<h2>Corrects</h2>")
             out.append(f"<p>This is the corrected form of {self._link(t, d)}.</p>")
             if printed is not None:
-                out.append(f'<p>As printed:</p><div class="statement">{_e(printed["statement"])}</div>')
+                quoted = _short(printed["statement"], MAX_QUOTE)
+                out.append(f'<p>As printed:</p><div class="statement">{_e(quoted)}</div>')
                 out.append(f"<p class=muted>What fails as printed: {_e(_short(_detail(printed), 400))}</p>")
         fixes = self.site.corrected_by.get(cid, [])
         if fixes:
             out.append(f"<h2>Corrected forms ({len(fixes)})</h2><ul class=links>")
-            for i in fixes:
+            for i in fixes[:MAX_LINKS]:
                 f = self.site.claims[i]
                 out.append(f"<li>{self._link(i, d)}<div class=statement>{_e(f['statement'])}</div></li>")
-            out.append("</ul>")
+            out.append("</ul>" + self._more(fixes, d))
         if c.get("rests_on"):
+            ids = c["rests_on"]
             out.append(
-                "<p>Ill-formed because it rests on: " + ", ".join(self._link(i, d) for i in c["rests_on"]) + "</p>"
+                "<p>Ill-formed because it rests on: " + ", ".join(self._link(i, d) for i in ids[:MAX_LINKS]) + "</p>"
             )
+            out.append(self._more(ids, d))
         if c.get("proof_gap"):
+            ids = c["proof_gap"]
             out.append(
                 "<p>Proof gap: it rests on failing steps "
-                + ", ".join(self._link(i, d) for i in c["proof_gap"])
+                + ", ".join(self._link(i, d) for i in ids[:MAX_LINKS])
                 + "</p>"
             )
+            out.append(self._more(ids, d))
         return "\n".join(out)
+
+    @staticmethod
+    def _more(ids: Sequence[str], d: int) -> str:
+        if len(ids) <= MAX_LINKS:
+            return ""
+        return (
+            f'<p class="muted">and {len(ids) - MAX_LINKS} more: every link of every claim is in '
+            f'<a href="{"../" * d}links.json">links.json</a>.</p>'
+        )
+
+    def links_json(self) -> str:
+        """Every claim's links in one document (the claim pages list at most :data:`MAX_LINKS` of each)."""
+        doc = {
+            cid: {
+                "uses": list(c.get("uses", [])),
+                "used_by": self.site.used_by.get(cid, []),
+                "about": list(c.get("about", [])),
+                "referred_by": self.site.referred_by.get(cid, []),
+                "corrects": c.get("corrects"),
+                "corrected_by": self.site.corrected_by.get(cid, []),
+                "rests_on": list(c.get("rests_on", [])),
+                "proof_gap": list(c.get("proof_gap", [])),
+            }
+            for cid, c in self.site.claims.items()
+        }
+        return json.dumps({"schema": "ltf-site-links/1", "claims": doc}, indent=0) + "\n"
 
     def _runs(self, cid: str) -> str:
         rows = []

@@ -33,8 +33,11 @@ from pathlib import Path
 
 __all__ = ["ThesisText", "Section", "Excerpt", "Passage", "thesis_path", "MAX_BYTES"]
 
-#: Largest thesis text read.
-MAX_BYTES = 64 * 1024 * 1024
+#: Largest thesis text read (the thesis is 260 kB).
+MAX_BYTES = 16 * 1024 * 1024
+#: Most lines of a section searched for one claim (the longest section of the thesis has 141), so
+#: that locating every claim of a report costs at most this many lines per claim.
+MAX_SCAN = 4000
 
 _HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*$")
 _NUMBERED = re.compile(r"^(?:\*\*)?\s*(\d+(?:\.\d+)+)\.?\s+(.*?)(?:\*\*)?$")
@@ -121,16 +124,19 @@ class ThesisText:
         self.sections: dict[str, Section] = {}
         self.equations: dict[str, int] = {}
         self._index()
+        self._tags_at: dict[int, list[str]] = {}  # line -> the equations tagged on it, in order
+        for e, ln in sorted(self.equations.items(), key=lambda x: x[1]):
+            self._tags_at.setdefault(ln, []).append(e)
+        self._section_at: dict[int, Section | None] = {}
 
     @classmethod
     def from_file(cls, path: str | Path) -> ThesisText:
-        """Read the text (at most :data:`MAX_BYTES`); raises ``OSError`` or ``ValueError`` with the path."""
-        p = Path(path)
-        with p.open("rb") as fh:
-            raw = fh.read(MAX_BYTES + 1)
-        if len(raw) > MAX_BYTES:
-            raise ValueError(f"{p}: larger than {MAX_BYTES} bytes")
-        return cls(raw.decode("utf-8", errors="replace"), str(p))
+        """Read the text: a regular file (a FIFO or a device is refused, never waited on) of at most
+        :data:`MAX_BYTES`; raises ``ValueError`` (:class:`oracles.files.CaseFormatError`) with the path."""
+        from oracles.files import read_bytes
+
+        raw = read_bytes(path, MAX_BYTES)
+        return cls(raw.decode("utf-8", errors="replace"), str(path))
 
     # ---- index ---------------------------------------------------------------------------------
     def _index(self) -> None:
@@ -169,11 +175,13 @@ class ThesisText:
 
     def section_at(self, line: int) -> Section | None:
         """The innermost numbered section holding ``line``."""
-        best = None
-        for s in self.sections.values():
-            if s.contains(line) and (best is None or s.start >= best.start):
-                best = s
-        return best
+        if line not in self._section_at:
+            best = None
+            for s in self.sections.values():
+                if s.contains(line) and (best is None or s.start >= best.start):
+                    best = s
+            self._section_at[line] = best
+        return self._section_at[line]
 
     def _excerpt(self, start: int, end: int, why: str) -> Excerpt:
         return Excerpt(start, end, self.lines[start - 1 : end], why)
@@ -256,7 +264,7 @@ class ThesisText:
                 if text.startswith(("where", "for ", "and ", "with ")) or text[:1].islower():
                     end = ln
                 break
-            tags = ", ".join(f"({e})" for e, ln in sorted(self.equations.items(), key=lambda x: x[1]) if ln in cl)
+            tags = ", ".join(f"({e})" for ln in sorted(set(cl)) for e in self._tags_at.get(ln, ()))
             out.append(self._excerpt(start, end, f"equation tag{'s' if len(cl) > 1 else ''} {tags}"))
         return tuple(out)
 
@@ -279,7 +287,7 @@ class ThesisText:
         if not grams:
             return None
         best, hits = 0, 0
-        for ln in range(sec.start, sec.end + 1):
+        for ln in range(sec.start, min(sec.end, sec.start + MAX_SCAN) + 1):
             w = _WORD.findall(self.lines[ln - 1].lower())
             k = sum(tuple(w[i : i + n]) in grams for i in range(len(w) - n + 1))
             if k > hits:
@@ -291,7 +299,7 @@ class ThesisText:
     def _references(self, eqs: Sequence[str], sec: Section) -> tuple[Excerpt, ...]:
         """Lines of the section whose text cites one of ``eqs`` as "(3.12)"."""
         out = []
-        for ln in range(sec.start, sec.end + 1):
+        for ln in range(sec.start, min(sec.end, sec.start + MAX_SCAN) + 1):
             cited = [e for e in eqs if f"({e})" in self.lines[ln - 1]]
             if cited:
                 out.append(self._excerpt(ln, ln, "cites " + ", ".join(f"({e})" for e in cited)))
@@ -308,7 +316,7 @@ class ThesisText:
             pats += [rf"^\*\*{word} {re.escape(num)}\.?\*\*", rf"^{word} {re.escape(num)}:"]
             for pat in pats:
                 rx = re.compile(pat)
-                for ln in range(sec.start, sec.end + 1):
+                for ln in range(sec.start, min(sec.end, sec.start + MAX_SCAN) + 1):
                     if rx.match(self.lines[ln - 1].strip()):
                         end = ln
                         for ln2 in range(ln + 1, min(sec.end, ln + _LABEL_LINES) + 1):
@@ -330,7 +338,7 @@ class ThesisText:
             own = re.compile(rf"^\*\*Proof of {word} {n}\.?\*\*")
             result = re.compile(rf"^\*\*{word} {n}\.?\*\*")
             start = None
-            for ln in range(sec.start, sec.end + 1):
+            for ln in range(sec.start, min(sec.end, sec.start + MAX_SCAN) + 1):
                 t = self.lines[ln - 1].strip()
                 if own.match(t):
                     start = ln
