@@ -113,6 +113,7 @@ __all__ = [
     "hypothesis",
     "hypothesis_holds",
     "guarded_relation",
+    "UNEVALUABLE",
     "claim",
     "table",
     "module_of",
@@ -253,6 +254,12 @@ def hypothesis_holds(h: Hypothesis, b: Any, inputs: Mapping[str, Any]) -> bool:
     return hypothesis_status(m.margin, m.test)
 
 
+#: What an ``outside`` of :func:`guarded_relation` says when a hypothesis cannot be evaluated on the
+#: inputs at all (inputs of another shape: a list where a number belongs): a malformed input, not a
+#: case outside the hypotheses.
+UNEVALUABLE = "cannot be evaluated"
+
+
 def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
     """``rel`` preceded by the hypotheses that apply to it: an input that breaks one is outside."""
     hs = tuple(h for h in hyps if h.applies_to(rel.name))
@@ -261,11 +268,16 @@ def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
     inner = rel.fn
 
     def fn(b: Any, inputs: Mapping[str, Any]) -> Measure:
+        from theorems.engine.numeric import NotSymmetricError
+
         for h in hs:
             try:
                 ok = hypothesis_holds(h, b, inputs)
+            except NotSymmetricError as exc:  # a definiteness hypothesis on a matrix that is not symmetric
+                return Measure(outside=f"{h.name} ({exc})")
             except (KeyError, IndexError, TypeError, ValueError) as exc:  # inputs of another shape
-                return Measure(outside=f"{h.name} (cannot be evaluated: {type(exc).__name__})")
+                why = " ".join(str(exc).split())[:120] or type(exc).__name__
+                return Measure(outside=f"{h.name} ({UNEVALUABLE}: {why})")
             if not ok:
                 return Measure(outside=h.name)
         return inner(b, inputs)

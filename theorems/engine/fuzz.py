@@ -123,6 +123,25 @@ def _set(v: Any, path: tuple, x: Any) -> Any:
     return out_l
 
 
+def _mirror(v: Any, path: tuple) -> tuple | None:
+    """The path of the mirrored entry ``(j, i)`` when ``path`` ends at the off-diagonal entry
+    ``(i, j)`` of a square symmetric matrix (so that a shrink move keeps it symmetric), else None."""
+    if len(path) < 2:
+        return None
+    i, j = path[-2], path[-1]
+    if not (isinstance(i, int) and isinstance(j, int)) or i == j:
+        return None
+    M = _get(v, path[:-2])
+    if not isinstance(M, list | tuple) or not all(isinstance(r, list | tuple) and len(r) == len(M) for r in M):
+        return None
+    try:
+        if any(Fraction(M[a][b]) != Fraction(M[b][a]) for a in range(len(M)) for b in range(a + 1, len(M))):
+            return None
+    except (TypeError, ValueError):
+        return None
+    return (*path[:-2], j, i)
+
+
 def _truncations(inputs: Mapping[str, Any]) -> list[dict[str, Any]]:
     """Drop the last element of every top-level list of the same length at once (sequences of data
     that go together: regressors, measurements, rates), longest lengths first."""
@@ -145,7 +164,8 @@ def shrink(
     """A simpler input on which ``rel`` still certainly fails, found greedily and deterministically.
 
     Moves, in a fixed order: shorten the sequences that go together, then simplify each number
-    (to 0, +-1, its integer part, a nearby rational with a small denominator); a move is kept when the
+    (to 0, +-1, its integer part, a nearby rational with a small denominator; an off-diagonal entry of
+    a symmetric matrix together with its mirror, so the matrix stays symmetric); a move is kept when the
     relation still certainly fails (inside the relation's and the claim's hypotheses -- an input
     outside them is never a witness) and the input is strictly simpler.  At most ``steps`` candidates
     are decided (unbounded when ``None``).  Returns ``(input, candidates decided)``.
@@ -183,6 +203,9 @@ def shrink(
                 if not budget_left():
                     break
                 cand = _set(cur, path, x)
+                twin = _mirror(cur, path)
+                if twin is not None:
+                    cand = _set(cand, twin, x)
                 if fails(cand):
                     cur, improved = cand, True
                     break

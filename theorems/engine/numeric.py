@@ -31,6 +31,8 @@ __all__ = [
     "to_float",
     "min_eig",
     "is_psd_exact",
+    "NotSymmetricError",
+    "symmetric_rows",
     "arb_of",
 ]
 
@@ -128,21 +130,76 @@ def arb_of(b: Backend, x: Any) -> flint.arb:
     return flint.arb(parse_exact(x).numerator) / parse_exact(x).denominator
 
 
-def min_eig(b: Backend, A: Any) -> Any:
-    """A ball enclosing the smallest eigenvalue of a symmetric backend matrix (rigorous)."""
-    n = b.shape(A)[0]
-    if n == 1:
-        return b.entry(A, 0, 0)
+class NotSymmetricError(ValueError):
+    """The smallest eigenvalue (or definiteness) of a matrix that is not symmetric was asked: the
+    thesis's ``P^n``/``N^n`` hypotheses are about symmetric matrices, so such an input is outside them."""
+
+
+def symmetric_rows(rows: Any) -> bool:
+    """Whether exact input rows (nested lists of rationals) form a square symmetric matrix, decided
+    exactly -- the check a hypothesis on an input matrix makes before its definiteness."""
+    try:
+        n = len(rows)
+        if any(len(r) != n for r in rows):
+            return False
+        q = [[parse_exact(x) for x in r] for r in rows]
+    except (TypeError, ValueError, ArithmeticError):
+        return False
+    return all(q[i][j] == q[j][i] for i in range(n) for j in range(i + 1, n))
+
+
+def _arb_matrix(b: Backend | None, A: Any) -> tuple[flint.arb_mat, int]:
+    """``A`` as an Arb matrix, after checking it square and not certainly asymmetric (exact
+    matrices: exactly symmetric); raises :class:`NotSymmetricError`."""
     if isinstance(A, flint.fmpq_mat):
-        M = flint.arb_mat(A)
-    elif isinstance(A, flint.arb_mat):
+        n = A.nrows()
+        if A.ncols() != n or A != A.transpose():
+            raise NotSymmetricError("the matrix is not symmetric")
+        return flint.arb_mat(A), n
+    if isinstance(A, flint.arb_mat):
         M = A
     else:
-        M = flint.arb_mat([[arb_of(b, b.entry(A, i, j)) for j in range(n)] for i in range(n)])
+        rows, cols = b.shape(A)
+        if rows != cols:
+            raise NotSymmetricError(f"a {rows} x {cols} matrix is not symmetric")
+        M = flint.arb_mat([[arb_of(b, b.entry(A, i, j)) for j in range(cols)] for i in range(rows)])
+    n = M.nrows()
+    if M.ncols() != n:
+        raise NotSymmetricError(f"a {n} x {M.ncols()} matrix is not symmetric")
+    for i in range(n):
+        for j in range(i + 1, n):
+            if not (M[i, j] - M[j, i]).contains(0):
+                raise NotSymmetricError(
+                    f"the matrix is not symmetric (entries ({i + 1}, {j + 1}) and ({j + 1}, {i + 1}))"
+                )
+    return M, n
+
+
+def min_eig(b: Backend | None, A: Any) -> Any:
+    """A ball enclosing the smallest eigenvalue of a symmetric backend matrix (rigorous).
+
+    The matrix is checked symmetric first (:class:`NotSymmetricError` when it certainly is not: an
+    exact matrix must be exactly symmetric, balls must overlap their transposes); the eigenvalues are
+    those of its symmetric part ``(A + A^T) / 2``, which encloses every symmetric matrix ``A``
+    encloses, and each must be real (a ball whose imaginary part excludes 0 is never read through its
+    real part: :class:`UndecidableError`, so the precision goes up).
+    """
+    if isinstance(A, flint.fmpq_mat | flint.arb_mat):
+        n = A.nrows()
+    else:
+        n = b.shape(A)[0]
+    if n == 1:
+        M, _ = _arb_matrix(b, A)
+        return b.entry(A, 0, 0) if b is not None else M[0, 0]
+    M, n = _arb_matrix(b, A)
+    M = (M + M.transpose()) * flint.arb(0.5)
     try:
         ev = flint.acb_mat(M).eig(multiple=True)
     except ValueError as exc:
         raise UndecidableError(f"eigenvalues not isolated: {exc}") from None
+    for e in ev:
+        if not e.imag.contains(0):
+            raise UndecidableError(f"eigenvalue ball {e} is not real")
     lo = ev[0].real
     for e in ev[1:]:
         lo = lo.min(e.real)
@@ -150,8 +207,11 @@ def min_eig(b: Backend, A: Any) -> Any:
 
 
 def is_psd_exact(A: flint.fmpq_mat) -> bool:
-    """Exact positive semidefiniteness of a rational symmetric matrix: every principal minor >= 0."""
+    """Exact positive semidefiniteness of a rational symmetric matrix: every principal minor >= 0
+    (:class:`NotSymmetricError` for a matrix that is not symmetric: the minors do not decide it)."""
     n = A.nrows()
+    if A.ncols() != n or A != A.transpose():
+        raise NotSymmetricError("the matrix is not symmetric")
     from itertools import combinations
 
     for r in range(1, n + 1):

@@ -357,23 +357,44 @@ class SeedRelation:
         )
 
     def _limits(self, inputs: Mapping[str, Any]) -> str | None:
-        """A witness read from a file stays within the largest budget: the longest horizon of the
-        thesis's scenarios (a long run of one example may reach another's horizon) and the deep
-        budget's seeds."""
+        """A witness read from a file stays within the largest budget and the relation's domain: an
+        integer horizon up to the longest horizon of the thesis's scenarios (a long run of one example
+        may reach another's horizon), 1 to the deep budget's number of seeds, each a nonnegative
+        integer, a confidence in (0, 1), a positive threshold, a positive integer hold, and every
+        other input one number (never a list)."""
         from estimators.scenarios import SCENARIOS
         from theorems.engine.budget import BUDGETS
 
-        try:
-            K = int(Fraction(inputs["horizon"]))
-            n = len(inputs["seeds"])
-        except (KeyError, TypeError, ValueError) as exc:
-            return f"horizon and seeds are required ({type(exc).__name__})"
+        def integer(v: Any) -> int | None:
+            return int(v) if isinstance(v, int | Fraction) and Fraction(v).denominator == 1 else None
+
+        if "horizon" not in inputs or "seeds" not in inputs:
+            return "horizon and seeds are required"
+        K = integer(inputs["horizon"])
         top = max(sc.horizon for sc in SCENARIOS.values())
-        if not 1 <= K <= top:
-            return f"horizon {K} outside 1..{top} (scenario {self.scenario!r})"
+        if K is None or not 1 <= K <= top:
+            return f"horizon {str(inputs['horizon'])[:40]} is not an integer in 1..{top} (scenario {self.scenario!r})"
+        seeds = inputs["seeds"]
+        if not isinstance(seeds, list):
+            return "seeds: expected a list of nonnegative integers"
         most = self.max_seeds or BUDGETS["deep"].seeds
-        if not 1 <= n <= most:
-            return f"{n} seeds outside 1..{most} (the claim's largest budget)"
+        if not 1 <= len(seeds) <= most:
+            return f"{len(seeds)} seeds outside 1..{most} (the claim's largest budget)"
+        for i, s in enumerate(seeds):
+            v = integer(s)
+            if v is None or not 0 <= v < 2**63:
+                return f"seeds[{i}] = {str(s)[:40]} is not a nonnegative integer below 2^63"
+        for k, v in inputs.items():
+            if k != "seeds" and isinstance(v, list):
+                return f"{k}: expected one number, found a list"
+        if "confidence" in inputs and not 0 < Fraction(inputs["confidence"]) < 1:
+            return f"confidence {str(inputs['confidence'])[:40]} outside (0, 1)"
+        if "threshold" in inputs and not Fraction(inputs["threshold"]) > 0:
+            return f"threshold {str(inputs['threshold'])[:40]}: expected a positive relative error"
+        if "hold" in inputs:
+            h = integer(inputs["hold"])
+            if h is None or not 1 <= h <= K:
+                return f"hold {str(inputs['hold'])[:40]} is not an integer in 1..horizon"
         return None
 
     def runs(self, inputs: Mapping[str, Any]) -> dict[str, SimRun]:

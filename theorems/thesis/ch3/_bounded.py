@@ -220,9 +220,11 @@ def band_hypothesis(
     expressions in ``params``, or ``None``: ``lo = None`` with ``hi = None`` is positive
     semidefiniteness, ``lo = 0``), decided with rigorous eigenvalue enclosures."""
     from theorems.engine.claims import Hypothesis
-    from theorems.engine.numeric import hypothesis_status
+    from theorems.engine.numeric import NotSymmetricError, hypothesis_status, symmetric_rows
 
     def fn(b: Any, inputs: Any) -> bool:
+        if not symmetric_rows(inputs[key]):  # symmetry, exactly, before definiteness
+            raise NotSymmetricError(f"{key} is not symmetric")
         env = {k: b.num(inputs[k]) for k in params if k in inputs}
         A = mat(b, inputs[key])
         ms = []
@@ -250,9 +252,11 @@ def pd_hypothesis(name: str, key: str, *, relations: Any = ()) -> Any:
     """A hypothesis: the symmetric matrix ``inputs[key]`` is positive definite (rigorous enclosure of its
     smallest eigenvalue; an undecided ball raises, so the precision goes up)."""
     from theorems.engine.claims import Hypothesis
-    from theorems.engine.numeric import hypothesis_status
+    from theorems.engine.numeric import NotSymmetricError, hypothesis_status, symmetric_rows
 
     def fn(b: Any, inputs: Any) -> bool:
+        if not symmetric_rows(inputs[key]):  # symmetry, exactly, before definiteness
+            raise NotSymmetricError(f"{key} is not symmetric")
         return hypothesis_status(lam_min(b, mat(b, inputs[key])), ">0")
 
     return Hypothesis(name, f"{key} positive definite", fn, tuple(relations))
