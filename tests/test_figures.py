@@ -114,7 +114,7 @@ def test_reproduce_all_writes_every_available_figure(tmp_path, capsys):
         (["--all"], "--all needs --out DIR"),
         ([], "give one FIGURE or --all"),
         (["3.3", "--horizon", "0"], "--horizon"),
-        (["3.3", "--report", "nope.json"], "no such file"),
+        (["3.3", "--report", "nope.json"], "No such file"),
     ],
 )
 def test_reproduce_bad_usage_gets_one_line_and_exit_2(args, expect, capsys, tmp_path, monkeypatch):

@@ -8,9 +8,15 @@ verdicts: computed now at ``--budget`` (quick by default), or read from a saved 
 (``--report FILE``), or not at all (``--no-verdicts``).  ``ltf reproduce --all --out DIR`` writes
 every available figure as ``DIR/figure-<name>.png``; ``--list`` lists them.
 
+Outputs are written by :mod:`oracles.outputs` (checked before any drawing: a device or FIFO is
+written through, a symlink followed, a folder refused); ``--report`` is read as ``ltf report`` reads
+reports (a regular file, bounded, every field checked).  An option that does not apply (``--budget``
+with ``--report`` or ``--no-verdicts``, anything but ``--list`` itself with ``--list``) is refused.
+
 Exit codes: 0 written; 1 a figure could not be drawn in this installation (an estimator it needs
-is not importable; ``--all`` draws the others); 2 bad usage, an unknown figure, or a figure that is
-not available yet ("not available yet: <reason>").
+is not importable; ``--all`` draws the others); 2 bad usage, an unknown figure, a bad report, an
+output that cannot be written, or a figure that is not available yet ("not available yet: <reason>"),
+one line.  Caps: ``--horizon`` at most :data:`theorems.app.cmd_simulate.MAX_HORIZON` samples.
 """
 
 from __future__ import annotations
@@ -28,14 +34,30 @@ class UsageError(ValueError):
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    from theorems.app.args import MAX_SEED, integer
+    from theorems.app.cmd_simulate import MAX_HORIZON
+
+    p.epilog = (
+        "Exit status: 0 written, 1 a figure cannot be drawn here, 2 bad usage, a bad report or an output that "
+        f"cannot be written (one line). Caps: --horizon 1..{MAX_HORIZON}, --seed 0..2^63-1."
+    )
     p.add_argument("figure", nargs="?", help="figure name as printed, e.g. 3.3 (see --list)")
     p.add_argument("--all", action="store_true", help="every available figure, into the directory --out")
     p.add_argument("--out", metavar="PATH", help="output file (default figure-<name>.png); with --all a directory")
     p.add_argument("--list", action="store_true", help="list the figures and the claims measured on them, then exit")
-    p.add_argument("--seed", type=int, default=0, help="seed of the input and noise of the drawn run (default 0)")
-    p.add_argument("--horizon", type=int, metavar="K", help="shorter run than the scenario's (the title says so)")
     p.add_argument(
-        "--budget", choices=("quick", "standard", "deep"), default="quick", help="budget of the claims' checks"
+        "--seed",
+        type=integer(0, MAX_SEED, what="a seed"),
+        help="seed of the input and noise of the drawn run (default 0)",
+    )
+    p.add_argument(
+        "--horizon",
+        type=integer(1, MAX_HORIZON, what="a number of samples"),
+        metavar="K",
+        help=f"shorter run than the scenario's (the title says so; at most {MAX_HORIZON})",
+    )
+    p.add_argument(
+        "--budget", choices=("quick", "standard", "deep"), help="budget of the claims' checks (default quick)"
     )
     p.add_argument("--report", metavar="REPORT.json", help="take the claims' verdicts from this ltf verify report")
     p.add_argument("--no-verdicts", action="store_true", help="list the claims measured on it without verdicts")
@@ -75,19 +97,6 @@ def verdicts_for(ids: list[str], *, budget: str, seed: int, report: str | None) 
     return {r.claim.id: _label(claim_json(r)) for r in rep.results if r.claim.id in ids}
 
 
-def _check_out(path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib.figure import Figure as MplFigure
-
-    suffix = path.suffix.lower().lstrip(".")
-    if suffix not in MplFigure().canvas.get_supported_filetypes():
-        raise UsageError(f"--out {path}: unsupported file type {path.suffix or '(none)'!r}; use e.g. FILE.png")
-    if not path.parent.exists():
-        raise UsageError(f"--out {path}: directory {str(path.parent)!r} does not exist")
-
-
 def _describe(fig: Any) -> list[str]:
     lines = [f"{fig.title} (section {fig.section}): {' '.join(fig.caption.split())}"]
     for name in fig.scenarios:
@@ -120,18 +129,26 @@ def _draw(fig: Any, out: Path, args: argparse.Namespace, claims: list[str]) -> N
 
 
 def main(args: argparse.Namespace) -> int:
-    from theorems.app.cmd_simulate import UnavailableError
+    from oracles.outputs import OutputError, check_folder
+    from theorems.app.args import not_applicable
+    from theorems.app.cmd_simulate import UnavailableError, check_figure_path
     from theorems.app.cmd_simulate import UsageError as SimulateUsage
     from theorems.app.figures import FIGURES, FigureError, claims_on, figure
     from theorems.engine.claims import load_all
 
     try:
-        if args.horizon is not None and args.horizon < 1:
-            raise UsageError(f"--horizon: expected a positive number of samples, found {args.horizon}")
-        if args.seed < 0:
-            raise UsageError(f"--seed: expected a non-negative integer, found {args.seed}")
-        if args.report and not Path(args.report).is_file():
-            raise UsageError(f"--report {args.report}: no such file")
+        if args.list:
+            not_applicable(
+                args, ["figure", "all", "out", "seed", "horizon", "budget", "report", "no_verdicts"], "with --list"
+            )
+        if args.report or args.no_verdicts:
+            not_applicable(args, ["budget"], "with --report or --no-verdicts (no claim is run)")
+        if args.report and args.no_verdicts:
+            raise UsageError("--report and --no-verdicts exclude each other")
+        args.seed = args.seed or 0
+        args.budget = args.budget or "quick"
+        if args.report:
+            verdicts_for([], budget=args.budget, seed=args.seed, report=args.report)  # read and checked now
         if args.list:
             reg = load_all()
             for fig in FIGURES.values():
@@ -146,10 +163,10 @@ def main(args: argparse.Namespace) -> int:
         if args.all:
             if not args.out:
                 raise UsageError("--all needs --out DIR")
-            outdir = Path(args.out)
-            if outdir.exists() and not outdir.is_dir():
-                raise UsageError(f"--out {outdir}: not a directory")
-            outdir.mkdir(parents=True, exist_ok=True)
+            try:
+                outdir = check_folder(args.out, what="--out")
+            except OutputError as exc:
+                raise UsageError(str(exc)) from None
             reg = load_all()
             status = 0
             for fig in FIGURES.values():
@@ -167,10 +184,10 @@ def main(args: argparse.Namespace) -> int:
             print(f"ltf reproduce: {fig.title}: not available yet: {fig.pending}", file=sys.stderr)
             return 2
         out = Path(args.out or f"figure-{fig.name}.png")
-        _check_out(out)
+        check_figure_path(out, what="--out")
         _draw(fig, out, args, claims_on(fig, load_all()))
-    except (UsageError, SimulateUsage, FigureError) as exc:
-        print(f"ltf reproduce: error: {exc}", file=sys.stderr)
+    except (UsageError, SimulateUsage, FigureError, ValueError) as exc:
+        print(f"ltf reproduce: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     except UnavailableError as exc:
         print(f"ltf reproduce: cannot be drawn in this installation: {exc}", file=sys.stderr)

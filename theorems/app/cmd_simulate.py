@@ -19,7 +19,10 @@ over the block ``U_j`` of the example's partition, and the step sizes ``mu_k`` a
 bound ``1/lambda_max(A_k)``; ``--plot`` draws both (:func:`run_sgd_scenario`, :func:`plot_sgd`).
 
 Exit codes: 0 success; 1 an estimator that was asked for is not available in this installation
-(or none is); 2 bad usage (unknown scenario or estimator, bad option values).
+(or none is); 2 bad usage (unknown scenario or estimator, bad option values, an option that does not
+apply, a ``--plot`` path that cannot be written -- checked before the run), one line.  Caps:
+``--horizon`` at most :data:`MAX_HORIZON` samples (twice the longest printed horizon), ``--hold`` at
+most the horizon.
 """
 
 from __future__ import annotations
@@ -47,7 +50,11 @@ __all__ = [
     "run_sgd_scenario",
     "print_sgd_report",
     "plot_sgd",
+    "MAX_HORIZON",
 ]
+
+#: Longest run of ``--horizon`` (twice the longest horizon of the thesis's scenarios, example 2's 100,000).
+MAX_HORIZON = 200_000
 
 
 @dataclass(frozen=True)
@@ -440,10 +447,7 @@ def plot(result: ScenarioRun, path: str | Path) -> Path:
         marks += "; shaded: input persistently exciting (green) or not (red)"
     fig.suptitle(f"{sc.title} (seed {data.meta['seed']}, {K} samples)\n{marks}", fontsize=9)
     fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return save_figure(fig, path)
 
 
 # ---- chapter 8: sequential-cost gradient descent ------------------------------------------------------------------
@@ -631,25 +635,65 @@ def plot_sgd(result: SGDScenarioRun, path: str | Path) -> Path:
             a.set_xlabel("k")
     fig.suptitle(f"{sc.title} (seed {data.meta['seed']}, {data.horizon} steps)", fontsize=9)
     fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return save_figure(fig, path)
+
+
+def save_figure(fig: Any, path: str | Path, *, what: str = "--plot") -> Path:
+    """Render a matplotlib figure (the format from the suffix) and write it by the output rules of
+    :mod:`oracles.outputs` (atomically; a device or FIFO written through); close the figure."""
+    import io
+
+    import matplotlib.pyplot as plt
+
+    from oracles.outputs import write_output
+
+    buf = io.BytesIO()
+    try:
+        fig.savefig(buf, dpi=110, format=Path(path).suffix.lower().lstrip(".") or "png")
+    finally:
+        plt.close(fig)
+    return write_output(path, buf.getvalue(), what=what)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from theorems.app.args import MAX_SEED, integer, real
+
+    parser.epilog = (
+        "Exit status: 0 done, 1 an estimator asked for is not available here, 2 bad usage (one line). "
+        f"Caps: --horizon 1..{MAX_HORIZON}, --hold 1..horizon, --seed 0..2^63-1."
+    )
     parser.add_argument("scenario", nargs="?", help="scenario name (see --list)")
     parser.add_argument(
         "--estimators",
         metavar="KEYS",
         help="comma-separated estimator keys of the scenario (default: all of its configurations)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the input and noise (default 0)")
-    parser.add_argument("--horizon", type=int, metavar="K", help="number of samples (default: the scenario's)")
+    parser.add_argument(
+        "--seed", type=integer(0, MAX_SEED, what="a seed"), default=0, help="seed of the input and noise (default 0)"
+    )
+    parser.add_argument(
+        "--horizon",
+        type=integer(1, MAX_HORIZON, what="a number of samples"),
+        metavar="K",
+        help=f"number of samples (default: the scenario's; at most {MAX_HORIZON})",
+    )
     parser.add_argument("--plot", metavar="FILE.png", help="draw theta_k and the eigenvalues of P_k to this file")
-    parser.add_argument("--threshold", type=float, default=0.05, help="relative-error threshold (default 0.05)")
-    parser.add_argument("--hold", type=int, default=10, help="steps the error must stay below it (default 10)")
-    parser.add_argument("--noise-std", type=float, metavar="SIGMA", help="override the noise standard deviation")
+    parser.add_argument(
+        "--threshold",
+        type=real(0.0, 1e6, lo_open=True, what="a relative error"),
+        help="relative-error threshold of the reconvergence criterion (default 0.05; not for chapter-8 scenarios)",
+    )
+    parser.add_argument(
+        "--hold",
+        type=integer(1, MAX_HORIZON, what="a number of steps"),
+        help="steps the error must stay below it (default 10; not for chapter-8 scenarios)",
+    )
+    parser.add_argument(
+        "--noise-std",
+        type=real(0.0, 1e6, what="a standard deviation"),
+        metavar="SIGMA",
+        help="override the noise standard deviation",
+    )
     parser.add_argument("--no-noise", action="store_true", help="run the noise-free data of the same input")
     parser.add_argument("--list", action="store_true", help="list the scenarios and their estimators, then exit")
 
@@ -662,19 +706,25 @@ def _list(console: Any) -> None:
         console.print()
 
 
-def _check_plot_path(path: str) -> None:
+def check_figure_path(path: str | Path, *, what: str = "--plot") -> None:
+    """Before the run: a figure file type matplotlib writes, and a path :mod:`oracles.outputs` may
+    write (raises :class:`UsageError` with one line)."""
     import matplotlib
 
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
+    from oracles.outputs import OutputError, check_output
+
     p = Path(path)
     supported = Figure().canvas.get_supported_filetypes()
     suffix = p.suffix.lower().lstrip(".")
     if suffix not in supported:
-        raise UsageError(f"--plot {path}: unsupported file type {p.suffix or '(none)'!r}; use e.g. FILE.png")
-    if not p.parent.exists():
-        raise UsageError(f"--plot {path}: directory {str(p.parent)!r} does not exist")
+        raise UsageError(f"{what} {path}: unsupported file type {p.suffix or '(none)'!r}; use e.g. FILE.png")
+    try:
+        check_output(p, what=what)
+    except OutputError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def main(args: argparse.Namespace) -> int:
@@ -685,32 +735,35 @@ def main(args: argparse.Namespace) -> int:
     from estimators.systems import ReconvergenceCriterion
 
     out = Console(width=None if sys.stdout.isatty() else 120)
-    err = Console(stderr=True, width=None if sys.stderr.isatty() else 120)
-    if args.list:
-        _list(out)
-        return 0
+    from theorems.app.args import not_applicable
+
     try:
+        if args.list:
+            not_applicable(
+                args, ["scenario", "estimators", "horizon", "plot", "threshold", "hold", "noise_std", "no_noise"],
+                "with --list",
+            )  # fmt: skip
+            _list(out)
+            return 0
         if not args.scenario:
             raise UsageError(f"missing SCENARIO; valid scenarios: {', '.join([*SCENARIOS, *SGD_SCENARIOS])}")
+        if args.scenario in SGD_SCENARIOS:
+            not_applicable(args, ["threshold", "hold"], f"to {args.scenario} (no reconvergence criterion in chapter 8)")
         try:
-            crit = ReconvergenceCriterion(threshold=args.threshold, hold=args.hold)
+            crit = ReconvergenceCriterion(
+                threshold=0.05 if args.threshold is None else args.threshold,
+                hold=10 if args.hold is None else args.hold,
+            )
         except InputError as exc:
             raise UsageError(f"--{exc.argument}: expected {exc.expected}, found {exc.found}") from None
         if args.plot:
-            _check_plot_path(args.plot)
+            check_figure_path(args.plot)
         if args.noise_std is not None and args.no_noise:
             raise UsageError("--noise-std and --no-noise exclude each other")
-        noise: bool | float = True
-        if args.no_noise:
-            noise = False
-        elif args.noise_std is not None:
-            if not (math.isfinite(args.noise_std) and args.noise_std >= 0):
-                raise UsageError(f"--noise-std: expected a standard deviation >= 0, found {args.noise_std!r}")
-            noise = args.noise_std
-        if args.horizon is not None and args.horizon < 1:
-            raise UsageError(f"--horizon: expected a positive number of samples, found {args.horizon}")
-        if args.seed < 0:
-            raise UsageError(f"--seed: expected a non-negative integer, found {args.seed}")
+        noise: bool | float = False if args.no_noise else True if args.noise_std is None else args.noise_std
+        sc = (SGD_SCENARIOS.get(args.scenario) or SCENARIOS.get(args.scenario)) if args.scenario else None
+        if sc is not None and crit.hold > (args.horizon or sc.horizon):
+            raise UsageError(f"--hold {crit.hold}: longer than the horizon of {args.horizon or sc.horizon} samples")
         keys = None
         if args.estimators is not None:
             keys = [k.strip() for k in args.estimators.split(",") if k.strip()]
@@ -725,11 +778,11 @@ def main(args: argparse.Namespace) -> int:
             result = run_scenario(
                 args.scenario, keys, seed=args.seed, horizon=args.horizon, noise=noise, criterion=crit
             )
-    except UsageError as exc:
-        err.print(f"ltf simulate: error: {exc}", highlight=False)
+    except (UsageError, ValueError) as exc:
+        print(f"ltf simulate: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     except UnavailableError as exc:
-        err.print(f"ltf simulate: not available: {exc}", highlight=False)
+        print(f"ltf simulate: not available: {' '.join(str(exc).split())}", file=sys.stderr)
         return 1
     if sgd is not None:
         print_sgd_report(sgd, console=out)
