@@ -51,6 +51,7 @@ __all__ = [
     "OutputSet",
     "check_output",
     "check_folder",
+    "stat_output",
     "write_output",
     "new_folder",
     "replace_folder",
@@ -176,20 +177,18 @@ def file_mode(*, folder: bool = False) -> int:
 
 
 # ---- what a path is -------------------------------------------------------------------------------------------
+_KINDS = (
+    (stat.S_ISDIR, "a folder"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+    (stat.S_ISREG, "a regular file"),
+)
+
+
 def _kind(mode: int) -> str:
-    if stat.S_ISDIR(mode):
-        return "a folder"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO"
-    if stat.S_ISCHR(mode):
-        return "a character device"
-    if stat.S_ISBLK(mode):
-        return "a block device"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    if stat.S_ISREG(mode):
-        return "a regular file"
-    return "not a regular file"
+    return next((name for test, name in _KINDS if test(mode)), "not a regular file")
 
 
 def _through_proc(path: str) -> bool:
@@ -205,6 +204,17 @@ def _through_proc(path: str) -> bool:
             return False
         p = os.path.normpath(os.path.join(os.path.dirname(p), target))
     return False
+
+
+def stat_output(path: str | Path, *, what: str, follow_symlinks: bool = True) -> os.stat_result | None:
+    """``os.stat`` (``os.lstat`` without ``follow_symlinks``) of an output path: None when it does not
+    exist, :class:`OutputError` naming ``what`` when it cannot be examined."""
+    try:
+        return os.stat(path) if follow_symlinks else os.lstat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise OutputError(f"{what} {os.fspath(path)}: {exc.strerror or exc}") from None
 
 
 @dataclass(frozen=True)
@@ -225,20 +235,10 @@ def _target(path: str | Path, what: str, *, follow_symlinks: bool = True) -> _Ta
         raise OutputError(f"{what}: an empty path")
     if "\0" in given:
         raise OutputError(f"{what} {given!r}: the path holds a NUL character")
-    try:
-        lst = os.lstat(given)
-    except FileNotFoundError:
-        lst = None
-    except OSError as exc:
-        raise OutputError(f"{what} {given}: {exc.strerror or exc}") from None
+    lst = stat_output(given, what=what, follow_symlinks=False)
     if lst is not None and stat.S_ISLNK(lst.st_mode) and not follow_symlinks:
         raise OutputError(f"{what} {given}: a symlink where a file of ours belongs; remove it first")
-    try:
-        st = os.stat(given)
-    except FileNotFoundError:
-        st = None
-    except OSError as exc:
-        raise OutputError(f"{what} {given}: {exc.strerror or exc}") from None
+    st = stat_output(given, what=what)
     if st is None:
         real = Path(os.path.realpath(given)) if lst is not None else Path(given)
         if not real.parent.is_dir():
@@ -292,12 +292,7 @@ def check_folder(path: str | Path, *, what: str, create: bool = True) -> Path:
     given = os.fspath(path)
     if not given or "\0" in given:
         raise OutputError(f"{what} {given!r}: not a folder name")
-    try:
-        st = os.stat(p)
-    except FileNotFoundError:
-        st = None
-    except OSError as exc:
-        raise OutputError(f"{what} {given}: {exc.strerror or exc}") from None
+    st = stat_output(p, what=what)
     if st is None:
         if os.path.islink(p):
             raise OutputError(f"{what} {given}: a symlink to a folder that does not exist")

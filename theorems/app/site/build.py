@@ -61,7 +61,7 @@ def check_target(out: Path) -> Path:
     SiteError
         A file, a device, a dangling symlink, or a folder that is neither empty nor a site.
     """
-    from oracles.outputs import OutputError, check_folder
+    from oracles.outputs import OutputError, check_folder, stat_output
 
     out = Path(out)
     if os.path.islink(out):
@@ -70,16 +70,11 @@ def check_target(out: Path) -> Path:
             raise SiteError(f"{out}: a symlink to {real}, which is not a folder")
         out = real
     try:
-        st = os.stat(out)
-    except FileNotFoundError:
-        st = None
-    except OSError as exc:
-        raise SiteError(f"{out}: {exc.strerror or exc}") from None
-    if st is not None and not stat.S_ISDIR(st.st_mode):
-        raise SiteError(f"{out}: exists and is not a folder")
-    if st is not None and not _is_site(out) and any(out.iterdir()):
-        raise SiteError(f"{out}: a folder that is neither empty nor a site written by ltf report; choose another")
-    try:
+        st = stat_output(out, what="--html")
+        if st is not None and not stat.S_ISDIR(st.st_mode):
+            raise SiteError(f"{out}: exists and is not a folder")
+        if st is not None and not _is_site(out) and any(out.iterdir()):
+            raise SiteError(f"{out}: a folder that is neither empty nor a site written by ltf report; choose another")
         check_folder(out.parent if str(out.parent) else Path("."), what="--html: the folder of")
     except OutputError as exc:
         raise SiteError(str(exc)) from None
