@@ -10,7 +10,9 @@ __all__ = ["add_arguments", "main"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--chapter", type=int, help="only chapter N")
+    from theorems.app.args import MAX_CHAPTER, integer
+
+    p.add_argument("--chapter", type=integer(1, MAX_CHAPTER, what="a chapter"), help="only chapter N")
     p.add_argument(
         "--format",
         choices=("table", "json"),

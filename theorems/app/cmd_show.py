@@ -9,7 +9,9 @@ __all__ = ["add_arguments", "main"]
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("id", help="claim id (see ltf list)")
+    from theorems.app.args import claim_id
+
+    p.add_argument("id", type=claim_id, help="claim id (see ltf list)")
 
 
 def main(args: argparse.Namespace) -> int:

@@ -206,11 +206,14 @@ def draw_window_diagram(fig: Figure, out: Path, *, seed: int = 0, horizon: int |
     from oracles.excitation import decide, document, from_json
     from oracles.excitation.plot import plot_document
     from oracles.excitation.rls_consequence import consequence
+    from oracles.outputs import temporary_folder, write_output
 
     fam = from_json(json.loads(spec), "figure")
     certs = decide(fam).certificates
     doc = document(fam, certs, extra={"consequence": consequence(fam, certs, K=horizon or 48)})
-    return plot_document(doc, out, K=min(horizon or 48, 120))
+    with temporary_folder(prefix="ltf-figure-") as tmp:  # drawn in a folder of ours, then written by the rules
+        drawn = plot_document(doc, tmp / Path(out).name, K=min(horizon or 48, 120))
+        return write_output(out, drawn.read_bytes(), what="--out")
 
 
 # ---- the claims measured on a figure -------------------------------------------------------------------
