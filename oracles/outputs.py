@@ -11,7 +11,7 @@ through this module, which follows one set of rules, checked before any work sta
 * a **symlink is followed**: its target is written (atomically, if it is a regular file or absent
   in an existing folder), the link itself is never replaced; a link whose target folder is missing
   is refused.  Files we name inside a folder of ours (a witness folder) are written with
-  ``follow_symlinks=False``: a link there is refused;
+  ``follow_symlinks=False``: a link, a device or a FIFO there is refused;
 * a **character device or FIFO** (``/dev/null``, ``/dev/stdout``, a named pipe) is written through:
   opened for writing and written, never renamed over.  A FIFO that no process reads is refused at
   once (the open does not block), and so are block devices, sockets and folders;
@@ -252,6 +252,8 @@ def _target(path: str | Path, what: str, *, follow_symlinks: bool = True) -> _Ta
                 return _Target(given, Path(given), "through", None)
             return _Target(given, Path(os.path.realpath(given)), "atomic", stat.S_IMODE(mode))
         return _Target(given, Path(given), "atomic", stat.S_IMODE(mode))
+    if (stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)) and not follow_symlinks:
+        raise OutputError(f"{what} {given}: is {_kind(mode)} where a file of ours belongs; remove it first")
     if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
         return _Target(given, Path(given), "through", None, fifo=stat.S_ISFIFO(mode))
     raise OutputError(f"{what} {given}: is {_kind(mode)}; give a file name")

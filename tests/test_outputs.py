@@ -79,6 +79,9 @@ def test_a_symlink_is_followed_and_never_replaced(tmp_path):
     with pytest.raises(OutputError, match="symlink"):
         write_output(link, "x", follow_symlinks=False)  # a link where a file of ours belongs
     assert target.read_text() == "new"
+    os.mkfifo(tmp_path / "manifest.json")
+    with pytest.raises(OutputError, match="a FIFO where a file of ours belongs"):
+        write_output(tmp_path / "manifest.json", "x", follow_symlinks=False)
 
 
 def test_a_dangling_symlink_into_a_missing_folder_is_refused(tmp_path):

@@ -106,7 +106,8 @@ def main(args: argparse.Namespace) -> int:
         if args.out:
             check_output(args.out, what="--out")
         if args.witness_dir:
-            check_folder(args.witness_dir, what="--witness-dir")
+            wd = check_folder(args.witness_dir, what="--witness-dir")
+            check_output(wd / "manifest.json", what="--witness-dir: the manifest", follow_symlinks=False)
     except ValueError as exc:
         print(f"ltf verify: {exc}", file=sys.stderr)
         return 2
