@@ -122,8 +122,9 @@ def run_claim(claim: Claim, budget: Budget, seed: int) -> ClaimResult:
                 raise TypeError(f"a witness names relation {ev.witness.relation!r}, not declared by the claim")
             evs.append(ev)
     except Exception as exc:  # a check that raises is an engine error, reported, never a verdict
-        tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
-        errors.append(f"check raised {tb}")
+        # the exception's own message (hypothesis appends notes -- the failing case -- after it)
+        message = " ".join(str(exc).split())[:500]
+        errors.append(f"check raised {type(exc).__name__}" + (f": {message}" if message else ""))
         errors.append("".join(traceback.format_tb(exc.__traceback__)[-3:]).strip())
     if not errors:
         verdict, why = claim_verdict(evs, form=claim.form)
