@@ -57,8 +57,8 @@ def outputs(wd: Path, report: dict | None) -> tuple[dict[str, bytes], dict, dict
     return files, manifest, claims
 
 
-def run_here(ids: list[str], wd: Path, *, jobs: int) -> tuple[dict[str, bytes], dict, dict[str, dict]]:
-    rep = run_claims(REG.select(ids=ids, closure=False), budget="quick", seed=0, witness_dir=wd, jobs=jobs)
+def run_here(ids: list[str], wd: Path, *, jobs: int, seed: int = 0) -> tuple[dict[str, bytes], dict, dict[str, dict]]:
+    rep = run_claims(REG.select(ids=ids, closure=False), budget="quick", seed=seed, witness_dir=wd, jobs=jobs)
     return outputs(wd, to_json(rep))
 
 
@@ -69,18 +69,18 @@ from theorems.engine.report import to_json
 reg = load_all()
 ids = json.loads(sys.argv[1])
 claims = reg.select(ids=ids, closure=False) if ids else list(reg)
-rep = run_claims(claims, budget="quick", seed=0, witness_dir=os.path.abspath("w"), jobs=int(sys.argv[2]))
+rep = run_claims(claims, budget="quick", seed=int(sys.argv[3]), witness_dir=os.path.abspath("w"), jobs=int(sys.argv[2]))
 open("r.json", "w").write(json.dumps(to_json(rep)))
 """
 
 
-def run_elsewhere(ids: list[str], cwd: Path, *, jobs: int, hash_seed: str, busy: int = 0):
+def run_elsewhere(ids: list[str], cwd: Path, *, jobs: int, hash_seed: str, busy: int = 0, seed: int = 0):
     """The claims ``ids`` (every claim: empty) run in a fresh process with another hash seed (``busy``
     processes spinning beside it)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT), "PYTHONHASHSEED": hash_seed}
     hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(busy)]
     try:
-        r = subprocess.run([sys.executable, "-c", _ELSEWHERE, json.dumps(ids), str(jobs)], cwd=cwd, env=env,
+        r = subprocess.run([sys.executable, "-c", _ELSEWHERE, json.dumps(ids), str(jobs), str(seed)], cwd=cwd, env=env,
                            capture_output=True, text=True, timeout=3600)  # fmt: skip
     finally:
         for h in hogs:
@@ -119,6 +119,21 @@ def test_a_chapters_witnesses_do_not_depend_on_jobs_hash_seed_or_what_ran_before
 
 def elsewhere_manifest(run: tuple) -> list[dict]:
     return run[1]["witnesses"]
+
+
+def test_lemma_6_witnesses_of_seed_7_do_not_depend_on_cpu_load(tmp_path):
+    """Issue 23 saw the Lemma 6 witnesses of ``--seed 7`` differ with and without CPU load: here in this
+    process against a fresh one with two busy processes beside it, two workers and another hash seed."""
+    ids = ["ch4.lemmas.lemma6", "ch4.lemmas.lemma6.corrected", "ch4.lemmas.lemma6-bounds"]
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    files, manifest, claims = run_here(ids, tmp_path / "a", jobs=1, seed=7)
+    assert files
+    loaded = run_elsewhere(ids, tmp_path / "b", jobs=2, hash_seed="77", busy=2, seed=7)
+    assert loaded[0] == files and loaded[1] == manifest
+    assert {k: {x: v.get(x) for x in OWN} for k, v in loaded[2].items()} == {
+        k: {x: v.get(x) for x in OWN} for k, v in claims.items()
+    }
 
 
 @pytest.mark.deep
