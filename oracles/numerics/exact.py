@@ -61,6 +61,8 @@ import mpmath
 import numpy as np
 
 __all__ = [
+    "NotSymmetricError",
+    "symmetric_rows",
     "UndecidableError",
     "MAX_NUMBER_STRING",
     "MAX_DECIMAL_EXPONENT",
@@ -366,9 +368,27 @@ def loewner_ge(A: Any, alpha: Any) -> bool:
 
 
 # -- spectra --------------------------------------------------------------------------------------------
+class NotSymmetricError(ValueError):
+    """An eigenvalue (or definiteness) of a matrix that is not symmetric was asked: the thesis's
+    ``P^n``/``N^n`` hypotheses are about symmetric matrices, so such an input is outside them."""
+
+
+def symmetric_rows(rows: Any) -> bool:
+    """Whether exact input rows (nested lists of rationals) form a square symmetric matrix, decided
+    exactly -- the check a hypothesis on an input matrix makes before its definiteness."""
+    try:
+        n = len(rows)
+        if any(len(r) != n for r in rows):
+            return False
+        q = [[parse_exact(x) for x in r] for r in rows]
+    except (TypeError, ValueError, ArithmeticError):
+        return False
+    return all(q[i][j] == q[j][i] for i in range(n) for j in range(i + 1, n))
+
+
 def _require_symmetric(A: Any, what: str) -> None:
     if not is_symmetric(A):
-        raise ValueError(f"{what}: the matrix is not symmetric")
+        raise NotSymmetricError(f"{what}: the matrix is not symmetric")
 
 
 def eigenvalues(A: Any) -> list[Any]:

@@ -120,6 +120,7 @@ __all__ = [
     "hypothesis",
     "hypothesis_holds",
     "guarded_relation",
+    "UNEVALUABLE",
     "claim",
     "table",
     "module_of",
@@ -260,6 +261,12 @@ def hypothesis_holds(h: Hypothesis, b: Backend, inputs: Mapping[str, Any]) -> bo
     return hypothesis_status(m.margin, m.test)
 
 
+#: What an ``outside`` of :func:`guarded_relation` says when a hypothesis cannot be evaluated on the
+#: inputs at all (inputs of another shape: a list where a number belongs): a malformed input, not a
+#: case outside the hypotheses.
+UNEVALUABLE = "cannot be evaluated"
+
+
 def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
     """``rel`` preceded by the hypotheses that apply to it: an input that breaks one is outside."""
     hs = tuple(h for h in hyps if h.applies_to(rel.name))
@@ -268,11 +275,16 @@ def guarded_relation(rel: Relation, hyps: Iterable[Hypothesis]) -> Relation:
     inner = rel.fn
 
     def fn(b: Backend, inputs: Mapping[str, Any]) -> Measure:
+        from oracles.numerics.exact import NotSymmetricError
+
         for h in hs:
             try:
                 ok = hypothesis_holds(h, b, inputs)
+            except NotSymmetricError as exc:  # a definiteness hypothesis on a matrix that is not symmetric
+                return Measure(outside=f"{h.name} ({exc})")
             except (KeyError, IndexError, TypeError, ValueError) as exc:  # inputs of another shape
-                return Measure(outside=f"{h.name} (cannot be evaluated: {type(exc).__name__})")
+                why = " ".join(str(exc).split())[:120] or type(exc).__name__
+                return Measure(outside=f"{h.name} ({UNEVALUABLE}: {why})")
             if not ok:
                 return Measure(outside=h.name)
         return inner(b, inputs)

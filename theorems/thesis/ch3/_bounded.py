@@ -210,10 +210,13 @@ def band_hypothesis(
     """A hypothesis ``lo I <= inputs[key] <= hi I`` on a symmetric matrix (``lo``/``hi`` sympy
     expressions in ``params``, or ``None``: ``lo = None`` with ``hi = None`` is positive
     semidefiniteness, ``lo = 0``), decided with rigorous eigenvalue enclosures."""
+    from oracles.numerics.exact import NotSymmetricError, symmetric_rows
     from theorems.engine.claims import Hypothesis
     from theorems.engine.numeric import hypothesis_status
 
     def fn(b: Any, inputs: Any) -> bool:
+        if not symmetric_rows(inputs[key]):  # symmetry, exactly, before definiteness
+            raise NotSymmetricError(f"{key} is not symmetric")
         env = {k: b.num(inputs[k]) for k in params if k in inputs}
         A = mat(b, inputs[key])
         ms = []
@@ -240,10 +243,13 @@ def positive_entries(name: str, key: str, *, relations: Any = ()) -> Any:
 def pd_hypothesis(name: str, key: str, *, relations: Any = ()) -> Any:
     """A hypothesis: the symmetric matrix ``inputs[key]`` is positive definite (rigorous enclosure of its
     smallest eigenvalue; an undecided ball raises, so the precision goes up)."""
+    from oracles.numerics.exact import NotSymmetricError, symmetric_rows
     from theorems.engine.claims import Hypothesis
     from theorems.engine.numeric import hypothesis_status
 
     def fn(b: Any, inputs: Any) -> bool:
+        if not symmetric_rows(inputs[key]):  # symmetry, exactly, before definiteness
+            raise NotSymmetricError(f"{key} is not symmetric")
         return hypothesis_status(lam_min(mat(b, inputs[key]), exact=False), ">0")
 
     return Hypothesis(name, f"{key} positive definite", fn, tuple(relations))
