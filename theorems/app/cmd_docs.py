@@ -39,10 +39,12 @@ def pages_of(args: argparse.Namespace) -> dict[str, str]:
 
 
 def main(args: argparse.Namespace) -> int:
-    from theorems.engine.witness import atomic_write
+    from oracles.outputs import OutputSet, check_folder
 
-    pages = pages_of(args)
     out = Path(args.out)
+    if not args.check:
+        check_folder(out, what="--out")  # before the run: an unusable folder fails at once
+    pages = pages_of(args)
     if args.check:
         differ = [n for n, text in sorted(pages.items()) if not (out / n).is_file() or (out / n).read_text() != text]
         extra = sorted(p.name for p in out.glob("*.md") if p.name not in pages) if out.is_dir() else []
@@ -51,8 +53,9 @@ def main(args: argparse.Namespace) -> int:
         for n in extra:
             print(f"ltf docs: {out / n} is not a generated page", file=sys.stderr)
         return 1 if differ or extra else 0
-    out.mkdir(parents=True, exist_ok=True)
-    for name, text in sorted(pages.items()):
-        atomic_write(out / name, text)
+    with OutputSet() as outputs:  # every page or none
+        for name, text in sorted(pages.items()):
+            outputs.stage(out / name, text, what="--out")
+        outputs.commit()
     print(f"ltf docs: {len(pages)} pages -> {out}")
     return 0
